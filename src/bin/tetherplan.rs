@@ -1,0 +1,2 @@
+//! The `tetherplan` command-line tool.
+fn main() {}

@@ -1,0 +1,167 @@
+//! Serial kinematic chains (planning groups): forward kinematics and the geometric Jacobian.
+
+use super::model::{JointKind, Robot};
+use crate::error::{Error, Result};
+use crate::math::{Iso3, UnitQuat, UnitVec3};
+use nalgebra::{Matrix6xX, Translation3};
+
+/// One movable joint of a [`Chain`].
+#[derive(Debug, Clone)]
+pub struct ChainJoint {
+    /// Joint name.
+    pub name: String,
+    /// Fixed transform from the previous movable joint's moved frame (or the chain base) to
+    /// this joint's frame; fixed joints in between are folded in.
+    pub origin: Iso3,
+    /// Motion axis in this joint's frame.
+    pub axis: UnitVec3,
+    /// `true` for prismatic joints, `false` for revolute ones.
+    pub prismatic: bool,
+}
+
+/// A serial chain of a robot from a base link to a tip link.
+#[derive(Debug, Clone)]
+pub struct Chain {
+    /// Group name (for example `left_arm`).
+    pub name: String,
+    /// Index of the base link in the robot.
+    pub base_link: usize,
+    /// Index of the tip link in the robot.
+    pub tip_link: usize,
+    /// Movable joints from base to tip.
+    pub joints: Vec<ChainJoint>,
+    /// Fixed transform from the last movable joint's moved frame to the tip link frame.
+    pub tip_offset: Iso3,
+    /// For each chain joint, its index in the robot's full configuration vector.
+    pub dof_indices: Vec<usize>,
+    /// For each chain joint, its index in [`Robot::joints`].
+    pub robot_joints: Vec<usize>,
+    /// Lower joint limits.
+    pub lower: Vec<f64>,
+    /// Upper joint limits.
+    pub upper: Vec<f64>,
+    /// Joint velocity limits.
+    pub max_velocity: Vec<f64>,
+    /// Joint effort limits.
+    pub max_effort: Vec<f64>,
+}
+
+impl Chain {
+    /// The chain of `robot` from link `base` to link `tip` (names), called `name`.
+    pub fn new(robot: &Robot, name: &str, base: &str, tip: &str) -> Result<Self> {
+        let base_link = robot
+            .link_index(base)
+            .ok_or_else(|| Error::Robot(format!("group `{name}`: no link called `{base}`")))?;
+        let tip_link = robot
+            .link_index(tip)
+            .ok_or_else(|| Error::Robot(format!("group `{name}`: no link called `{tip}`")))?;
+        let path = robot
+            .path_joints(base_link, tip_link)
+            .map_err(|e| Error::Robot(format!("group `{name}`: {e}")))?;
+        let mut joints = Vec::new();
+        let mut dof_indices = Vec::new();
+        let mut robot_joints = Vec::new();
+        let (mut lower, mut upper, mut max_velocity, mut max_effort) = (vec![], vec![], vec![], vec![]);
+        let mut pending = Iso3::identity();
+        for &j in &path {
+            let joint = &robot.joints()[j];
+            if joint.kind == JointKind::Fixed {
+                pending *= joint.origin;
+                continue;
+            }
+            joints.push(ChainJoint {
+                name: joint.name.clone(),
+                origin: pending * joint.origin,
+                axis: joint.axis,
+                prismatic: joint.kind == JointKind::Prismatic,
+            });
+            pending = Iso3::identity();
+            dof_indices.push(joint.dof_index.unwrap_or(usize::MAX));
+            robot_joints.push(j);
+            let (lo, hi) = if joint.kind == JointKind::Continuous {
+                (-2.0 * std::f64::consts::PI, 2.0 * std::f64::consts::PI)
+            } else {
+                (joint.lower, joint.upper)
+            };
+            lower.push(lo);
+            upper.push(hi);
+            max_velocity.push(joint.max_velocity);
+            max_effort.push(joint.max_effort);
+        }
+        if joints.is_empty() {
+            return Err(Error::Robot(format!("group `{name}`: no movable joint between `{base}` and `{tip}`")));
+        }
+        Ok(Chain {
+            name: name.to_string(),
+            base_link,
+            tip_link,
+            joints,
+            tip_offset: pending,
+            dof_indices,
+            robot_joints,
+            lower,
+            upper,
+            max_velocity,
+            max_effort,
+        })
+    }
+
+    /// Number of movable joints.
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// Names of the movable joints, base to tip.
+    pub fn joint_names(&self) -> Vec<&str> {
+        self.joints.iter().map(|j| j.name.as_str()).collect()
+    }
+
+    /// `true` when every value of `q` lies within the joint limits.
+    pub fn within_limits(&self, q: &[f64]) -> bool {
+        q.len() == self.dof() && q.iter().zip(self.lower.iter().zip(&self.upper)).all(|(&v, (&lo, &hi))| v >= lo && v <= hi)
+    }
+
+    #[inline]
+    fn joint_motion(joint: &ChainJoint, q: f64) -> Iso3 {
+        if joint.prismatic {
+            joint.origin * Translation3::from(joint.axis.into_inner() * q)
+        } else {
+            joint.origin * UnitQuat::from_axis_angle(&joint.axis, q)
+        }
+    }
+
+    /// Pose of the tip link in the base link frame at configuration `q`.
+    #[inline]
+    pub fn fk(&self, q: &[f64]) -> Iso3 {
+        debug_assert_eq!(q.len(), self.dof());
+        let mut t = Iso3::identity();
+        for (joint, &qi) in self.joints.iter().zip(q) {
+            t *= Self::joint_motion(joint, qi);
+        }
+        t * self.tip_offset
+    }
+
+    /// Geometric Jacobian of the tip origin in the base frame: rows 0–2 linear velocity,
+    /// rows 3–5 angular velocity, one column per joint.
+    pub fn jacobian(&self, q: &[f64]) -> Matrix6xX<f64> {
+        let n = self.dof();
+        let mut frames = Vec::with_capacity(n);
+        let mut t = Iso3::identity();
+        for (joint, &qi) in self.joints.iter().zip(q) {
+            let frame = t * joint.origin;
+            frames.push((frame.translation.vector, frame.rotation * joint.axis.into_inner(), joint.prismatic));
+            t *= Self::joint_motion(joint, qi);
+        }
+        let tip = (t * self.tip_offset).translation.vector;
+        let mut jac = Matrix6xX::zeros(n);
+        for (c, (origin, axis, prismatic)) in frames.into_iter().enumerate() {
+            if prismatic {
+                jac.fixed_view_mut::<3, 1>(0, c).copy_from(&axis);
+            } else {
+                jac.fixed_view_mut::<3, 1>(0, c).copy_from(&axis.cross(&(tip - origin)));
+                jac.fixed_view_mut::<3, 1>(3, c).copy_from(&axis);
+            }
+        }
+        jac
+    }
+}

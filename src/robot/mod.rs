@@ -1,0 +1,10 @@
+//! The robot: kinematic tree from URDF, planning groups, FK, Jacobian, IK and geometry.
+
+pub mod chain;
+pub mod ik;
+pub mod mesh;
+pub mod model;
+pub mod urdf;
+
+pub use chain::{Chain, ChainJoint};
+pub use model::{Joint, JointKind, Link, LinkShape, Robot, ShapeSource};

@@ -1,0 +1,321 @@
+//! The robot as a kinematic tree: links, joints, and forward kinematics of every link.
+
+use crate::error::{Error, Result};
+use crate::math::{Iso3, UnitQuat, UnitVec3, Vec3};
+use parry3d_f64::shape::SharedShape;
+use std::path::PathBuf;
+
+/// How a joint moves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JointKind {
+    /// Rotation about the axis, within limits.
+    Revolute,
+    /// Rotation about the axis without limits (treated as [−2π, 2π] when planning).
+    Continuous,
+    /// Translation along the axis, within limits.
+    Prismatic,
+    /// No motion.
+    Fixed,
+}
+
+/// A joint between a parent and a child link.
+#[derive(Debug, Clone)]
+pub struct Joint {
+    /// Joint name from the URDF.
+    pub name: String,
+    /// How the joint moves.
+    pub kind: JointKind,
+    /// Index of the parent link in [`Robot::links`].
+    pub parent_link: usize,
+    /// Index of the child link in [`Robot::links`].
+    pub child_link: usize,
+    /// Pose of the joint frame in the parent link frame.
+    pub origin: Iso3,
+    /// Motion axis in the joint frame (unit).
+    pub axis: UnitVec3,
+    /// Lower position limit (rad or m).
+    pub lower: f64,
+    /// Upper position limit (rad or m).
+    pub upper: f64,
+    /// Velocity limit (rad/s or m/s).
+    pub max_velocity: f64,
+    /// Effort limit (N·m or N).
+    pub max_effort: f64,
+    /// Index of this joint's position in a full configuration vector; `None` for fixed joints.
+    pub dof_index: Option<usize>,
+}
+
+impl Joint {
+    /// Transform from the parent link frame to the child link frame at position `q`.
+    #[inline]
+    pub fn transform(&self, q: f64) -> Iso3 {
+        match self.kind {
+            JointKind::Fixed => self.origin,
+            JointKind::Revolute | JointKind::Continuous => {
+                self.origin * UnitQuat::from_axis_angle(&self.axis, q)
+            }
+            JointKind::Prismatic => {
+                self.origin * nalgebra::Translation3::from(self.axis.into_inner() * q)
+            }
+        }
+    }
+}
+
+/// Where a collision shape came from: kept so that viewers can draw the same geometry.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum ShapeSource {
+    /// A box with the given full side lengths.
+    Box {
+        /// Side lengths x, y, z (m).
+        size: [f64; 3],
+    },
+    /// A cylinder along its local z axis.
+    Cylinder {
+        /// Radius (m).
+        radius: f64,
+        /// Length (m).
+        length: f64,
+    },
+    /// A sphere.
+    Sphere {
+        /// Radius (m).
+        radius: f64,
+    },
+    /// A capsule along its local z axis.
+    Capsule {
+        /// Radius (m).
+        radius: f64,
+        /// Length of the segment between the two hemisphere centres (m).
+        length: f64,
+    },
+    /// A mesh file, used as its convex hull.
+    Mesh {
+        /// Resolved path of the mesh file.
+        path: PathBuf,
+        /// Scale applied to the mesh.
+        scale: [f64; 3],
+    },
+}
+
+/// One collision shape of a link, placed in the link frame.
+#[derive(Clone)]
+pub struct LinkShape {
+    /// Pose of the shape in the link frame.
+    pub origin: Iso3,
+    /// The parry shape.
+    pub shape: SharedShape,
+    /// What the shape was built from.
+    pub source: ShapeSource,
+}
+
+impl std::fmt::Debug for LinkShape {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LinkShape").field("origin", &self.origin).field("source", &self.source).finish()
+    }
+}
+
+/// A rigid link.
+#[derive(Debug, Clone)]
+pub struct Link {
+    /// Link name from the URDF.
+    pub name: String,
+    /// Index in [`Robot::joints`] of the joint whose child this link is; `None` for the root.
+    pub parent_joint: Option<usize>,
+    /// Collision geometry in the link frame.
+    pub collision: Vec<LinkShape>,
+}
+
+/// A robot: a tree of links connected by joints, rooted at one link placed at the world origin.
+#[derive(Debug, Clone)]
+pub struct Robot {
+    /// Robot name.
+    pub name: String,
+    links: Vec<Link>,
+    /// Joints in topological order: a joint's parent link is the root or the child of an
+    /// earlier joint.
+    joints: Vec<Joint>,
+    root: usize,
+    dof_joints: Vec<usize>,
+}
+
+impl Robot {
+    /// Builds a robot from its links and joints, checking that they form one tree.
+    ///
+    /// `joints[*].parent_link/child_link` index `links`; `Link::parent_joint` and
+    /// `Joint::dof_index` are filled in here (whatever they held is ignored). Joints are
+    /// reordered topologically.
+    pub fn new(name: impl Into<String>, mut links: Vec<Link>, joints: Vec<Joint>) -> Result<Self> {
+        let name = name.into();
+        let n = links.len();
+        if n == 0 {
+            return Err(Error::Robot(format!("robot `{name}` has no links")));
+        }
+        let mut parent_of: Vec<Option<usize>> = vec![None; n];
+        for (j, joint) in joints.iter().enumerate() {
+            if joint.parent_link >= n || joint.child_link >= n {
+                return Err(Error::Robot(format!("joint `{}` refers to a missing link", joint.name)));
+            }
+            if let Some(other) = parent_of[joint.child_link] {
+                return Err(Error::Robot(format!(
+                    "link `{}` is the child of two joints: `{}` and `{}`",
+                    links[joint.child_link].name, joints[other].name, joint.name
+                )));
+            }
+            parent_of[joint.child_link] = Some(j);
+        }
+        let roots: Vec<usize> = (0..n).filter(|&l| parent_of[l].is_none()).collect();
+        if roots.len() != 1 {
+            let names: Vec<&str> = roots.iter().map(|&l| links[l].name.as_str()).collect();
+            return Err(Error::Robot(format!(
+                "robot `{name}` must have exactly one root link, found {}: [{}]",
+                roots.len(),
+                names.join(", ")
+            )));
+        }
+        let root = roots[0];
+        // Topological order by breadth-first walk from the root.
+        let mut order: Vec<usize> = Vec::with_capacity(joints.len());
+        let mut frontier = vec![root];
+        while let Some(link) = frontier.pop() {
+            for (j, joint) in joints.iter().enumerate() {
+                if joint.parent_link == link {
+                    order.push(j);
+                    frontier.push(joint.child_link);
+                }
+            }
+        }
+        if order.len() != joints.len() {
+            return Err(Error::Robot(format!("robot `{name}` has a kinematic loop")));
+        }
+        let mut sorted: Vec<Joint> = order.iter().map(|&j| joints[j].clone()).collect();
+        let mut dof_joints = Vec::new();
+        for (j, joint) in sorted.iter_mut().enumerate() {
+            joint.dof_index = if joint.kind == JointKind::Fixed {
+                None
+            } else {
+                dof_joints.push(j);
+                Some(dof_joints.len() - 1)
+            };
+            if !(joint.lower <= joint.upper) {
+                return Err(Error::Robot(format!(
+                    "joint `{}` has lower limit {} above upper limit {}",
+                    joint.name, joint.lower, joint.upper
+                )));
+            }
+        }
+        for link in links.iter_mut() {
+            link.parent_joint = None;
+        }
+        for (j, joint) in sorted.iter().enumerate() {
+            links[joint.child_link].parent_joint = Some(j);
+        }
+        Ok(Robot { name, links, joints: sorted, root, dof_joints })
+    }
+
+    /// All links; a link's index is its position here.
+    pub fn links(&self) -> &[Link] {
+        &self.links
+    }
+
+    /// All joints in topological order.
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+
+    /// Index of the root link.
+    pub fn root_link(&self) -> usize {
+        self.root
+    }
+
+    /// Number of movable joints (length of a full configuration vector).
+    pub fn dof(&self) -> usize {
+        self.dof_joints.len()
+    }
+
+    /// Indices in [`Robot::joints`] of the movable joints, in configuration-vector order.
+    pub fn dof_joints(&self) -> &[usize] {
+        &self.dof_joints
+    }
+
+    /// Index of the link called `name`.
+    pub fn link_index(&self, name: &str) -> Option<usize> {
+        self.links.iter().position(|l| l.name == name)
+    }
+
+    /// Index of the joint called `name`.
+    pub fn joint_index(&self, name: &str) -> Option<usize> {
+        self.joints.iter().position(|j| j.name == name)
+    }
+
+    /// Poses of every link in the world, for the full configuration `q` (one value per
+    /// movable joint, see [`Robot::dof_joints`]) with the root link at `root_pose`.
+    ///
+    /// `out` must hold one pose per link.
+    pub fn link_poses(&self, q: &[f64], root_pose: &Iso3, out: &mut [Iso3]) {
+        debug_assert_eq!(q.len(), self.dof());
+        debug_assert_eq!(out.len(), self.links.len());
+        out[self.root] = *root_pose;
+        for joint in &self.joints {
+            let qi = joint.dof_index.map_or(0.0, |i| q[i]);
+            out[joint.child_link] = out[joint.parent_link] * joint.transform(qi);
+        }
+    }
+
+    /// The joints on the path from link `from` up to link `to`, where `from` is an ancestor
+    /// of `to`, ordered from `from` to `to`.
+    pub fn path_joints(&self, from: usize, to: usize) -> Result<Vec<usize>> {
+        let mut path = Vec::new();
+        let mut link = to;
+        while link != from {
+            let Some(j) = self.links[link].parent_joint else {
+                return Err(Error::Robot(format!(
+                    "link `{}` is not an ancestor of link `{}`",
+                    self.links[from].name, self.links[to].name
+                )));
+            };
+            path.push(j);
+            link = self.joints[j].parent_link;
+        }
+        path.reverse();
+        Ok(path)
+    }
+
+    /// Indices of the joints whose child link moves when any joint in `joints` moves
+    /// (the joints themselves and all their descendants), in topological order.
+    pub fn descendant_joints(&self, joints: &[usize]) -> Vec<usize> {
+        let mut moving = vec![false; self.links.len()];
+        let mut out = Vec::new();
+        for (j, joint) in self.joints.iter().enumerate() {
+            if joints.contains(&j) || moving[joint.parent_link] {
+                moving[joint.child_link] = true;
+                out.push(j);
+            }
+        }
+        out
+    }
+
+    /// Links whose pose depends on any joint in `joints`.
+    pub fn links_moved_by(&self, joints: &[usize]) -> Vec<usize> {
+        self.descendant_joints(joints).iter().map(|&j| self.joints[j].child_link).collect()
+    }
+
+    /// Updates in `out` only the link poses that `descendants` (from
+    /// [`Robot::descendant_joints`]) move, leaving the others as they are.
+    #[inline]
+    pub fn update_link_poses(&self, q: &[f64], descendants: &[usize], out: &mut [Iso3]) {
+        for &j in descendants {
+            let joint = &self.joints[j];
+            let qi = joint.dof_index.map_or(0.0, |i| q[i]);
+            out[joint.child_link] = out[joint.parent_link] * joint.transform(qi);
+        }
+    }
+
+    /// Axis of a joint in the world, given link poses from [`Robot::link_poses`].
+    pub fn joint_axis_world(&self, joint: usize, poses: &[Iso3]) -> (Vec3, Vec3) {
+        let j = &self.joints[joint];
+        let frame = poses[j.parent_link] * j.origin;
+        (frame.translation.vector, frame.rotation * j.axis.into_inner())
+    }
+}
