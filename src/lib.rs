@@ -9,6 +9,7 @@ pub mod collision;
 pub mod error;
 pub mod math;
 pub mod motion;
+pub mod plan;
 pub mod report;
 pub mod robot;
 pub mod scene;
