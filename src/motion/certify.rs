@@ -20,9 +20,6 @@ use parry3d_f64::shape::Capsule;
 pub struct CertifySettings {
     /// Largest joint step (rad) between two re-checked states (default: 0.5°).
     pub max_joint_step: f64,
-    /// Largest joint change (rad) between two consecutive waypoints that a planner may
-    /// produce; more is reported as [`CheckKind::Continuity`] (default: 0.5 rad).
-    pub max_waypoint_gap: f64,
 }
 
 impl Default for CertifySettings {
@@ -31,12 +28,13 @@ impl Default for CertifySettings {
     /// assert!((s.max_joint_step.to_degrees() - 0.5).abs() < 1e-12);
     /// ```
     fn default() -> Self {
-        CertifySettings { max_joint_step: 0.5f64.to_radians(), max_waypoint_gap: 0.5 }
+        CertifySettings { max_joint_step: 0.5f64.to_radians() }
     }
 }
 
-/// Certifies every segment of a plan in order; `grasped_before[k]` is whether the tool has
-/// been grasped before segment `k` starts (the cable is an obstacle until then).
+/// Certifies every segment of a plan in order. The whole cable is an obstacle until the
+/// first transfer (the grasp); after it, all but the grasp clearance. A segment that does
+/// not start where the previous one ended fails with [`CheckKind::Continuity`].
 pub fn certify_segments(world: &World, segments: &[Segment], settings: &CertifySettings) -> Vec<Certificate> {
     let mut grasped = false;
     segments
@@ -44,6 +42,23 @@ pub fn certify_segments(world: &World, segments: &[Segment], settings: &CertifyS
         .enumerate()
         .map(|(index, segment)| {
             grasped |= segment.kind == SegmentKind::Transfer;
+            let previous_end = index.checked_sub(1).and_then(|i| segments[i].waypoints.last());
+            if let (Some(end), Some(start)) = (previous_end, segment.waypoints.first()) {
+                let gap = max_abs_difference(end, start);
+                if !(gap <= 1e-9) {
+                    return Certificate {
+                        certified: false,
+                        failure: Some(Violation {
+                            check: CheckKind::Continuity,
+                            segment: index,
+                            waypoint: 0.0,
+                            detail: format!("starts {gap:.3e} rad away from where segment {} ended", index - 1),
+                        }),
+                        max_theta_deg: 0.0,
+                        states_checked: 0,
+                    };
+                }
+            }
             certify_segment(world, index, segment, grasped, settings)
         })
         .collect()
@@ -69,13 +84,6 @@ pub fn certify_segment(
     };
     if segment.waypoints.is_empty() {
         return fail(CheckKind::Continuity, 0.0, "segment has no waypoints".into(), 0.0, 0);
-    }
-    for (k, pair) in segment.waypoints.windows(2).enumerate() {
-        let gap = max_abs_difference(&pair[0], &pair[1]);
-        if !(gap <= settings.max_waypoint_gap) {
-            let detail = format!("joint jump of {gap:.3} rad between waypoints {k} and {}", k + 1);
-            return fail(CheckKind::Continuity, k as f64, detail, max_theta, states);
-        }
     }
     let last = segment.waypoints.len() - 1;
     for k in 0..=last {

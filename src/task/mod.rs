@@ -1,1 +1,67 @@
-//! (to be written)
+//! Tasks: what to do with the tool, and the planners that turn a task into a [`Plan`].
+//!
+//! [`single_arm`] plans home → transit → approach → grasp → transfer → release → retreat
+//! with one arm.
+//!
+//! [`Plan`]: crate::plan::Plan
+
+pub mod single_arm;
+
+use crate::math::Iso3;
+use crate::motion::certify::CertifySettings;
+use crate::motion::ompl::PlannerSettings;
+
+/// A named grasp: the gripper's centre frame (TCP) in the tool frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grasp {
+    /// Name, for reports.
+    pub name: String,
+    /// TCP pose in the tool frame.
+    pub pose: Iso3,
+}
+
+/// Pick the hanging tool and bring it to a goal pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Task {
+    /// The arm (group name) that picks, for single-arm plans.
+    pub arm: String,
+    /// Whether the tether constraints apply (θ and the cable as an obstacle).
+    pub constrained: bool,
+    /// Length (m) of the straight approach to the grasp and of the retreat after release.
+    pub approach_distance: f64,
+    /// The tool's pose (world) at the start, hanging from the balancer.
+    pub start: Iso3,
+    /// The tool's pose (world) at the goal.
+    pub goal: Iso3,
+    /// Candidate grasps, tried in order.
+    pub grasps: Vec<Grasp>,
+}
+
+/// How to plan: the OMPL planner, the certifier and the resolution of output paths.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanSettings {
+    /// The OMPL planner for every free motion.
+    pub planner: PlannerSettings,
+    /// The independent dense re-check.
+    pub certify: CertifySettings,
+    /// Cartesian step (m) of straight-line approach and retreat (default: 5 mm).
+    pub linear_step: f64,
+    /// Largest joint step (rad) between the waypoints written to a plan (default: 2°).
+    pub output_step: f64,
+}
+
+impl Default for PlanSettings {
+    /// ```
+    /// let s = tetherplan::task::PlanSettings::default();
+    /// assert_eq!(s.planner.planner, "RRTConnect");
+    /// assert!((s.linear_step - 0.005).abs() < 1e-12);
+    /// ```
+    fn default() -> Self {
+        PlanSettings {
+            planner: PlannerSettings::default(),
+            certify: CertifySettings::default(),
+            linear_step: 0.005,
+            output_step: 2f64.to_radians(),
+        }
+    }
+}

@@ -1,0 +1,222 @@
+//! The planner's state validity checker for one arm motion: joint limits are OMPL's bounds;
+//! this checks collisions, the tool, the cable and θ, on the planning hot path.
+//!
+//! A checker is built once per motion: the other arm's configuration, the static link
+//! poses, the self-collision pairs that can change and the links to test against the tool
+//! and the cable are all fixed then, so a state check only updates the moving arm's link
+//! poses and runs the prebuilt tests. Per-thread scratch memory makes it `Send + Sync`
+//! without locks.
+
+use super::ompl::StateValidity;
+use crate::collision::{CheckScratch, LinkMask, MovingShape, PreparedCheck};
+use crate::error::{Error, Result};
+use crate::math::{Iso3, Point3};
+use crate::world::{set_arm, Group, World};
+use parry3d_f64::query;
+use parry3d_f64::shape::SharedShape;
+use std::cell::RefCell;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Where the tool is while the arm moves.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Carry {
+    /// The tool rests at this world pose; the gripper is open.
+    Resting(Iso3),
+    /// The moving arm holds the tool with this grasp (TCP pose in the tool frame).
+    Held(Iso3),
+}
+
+/// Which part of the cable is an obstacle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CableRule {
+    /// The cable is not checked (the unconstrained baseline).
+    Ignore,
+    /// The whole cable, anchor to connection point: before the tool is grasped.
+    Whole,
+    /// The cable except [`crate::tether::Tether::grasp_clearance`] next to the connection
+    /// point: once the tool has been grasped (no entanglement).
+    AfterGrasp,
+}
+
+/// What one motion checks.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MotionSpec {
+    /// The tool during the motion.
+    pub carry: Carry,
+    /// The cable as an obstacle.
+    pub cable: CableRule,
+    /// Whether θ must stay within the threshold (only meaningful while the tool is held).
+    pub check_theta: bool,
+}
+
+/// The validity checker of one motion of one arm.
+pub struct ArmChecker<'w> {
+    world: &'w World,
+    group: &'w Group,
+    spec: MotionSpec,
+    base_q: Vec<f64>,
+    base_poses: Vec<Iso3>,
+    robot_check: PreparedCheck,
+    tool_shape: MovingShape,
+    /// Links tested against the tool.
+    tool_links: Vec<usize>,
+    /// Links tested against the cable.
+    cable_links: Vec<usize>,
+    /// Set when something that does not move already collides: no state is valid.
+    static_contact: Option<String>,
+    id: u64,
+}
+
+struct Scratch {
+    owner: u64,
+    q: Vec<f64>,
+    poses: Vec<Iso3>,
+    collision: CheckScratch,
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Scratch> = RefCell::new(Scratch {
+        owner: u64::MAX,
+        q: Vec::new(),
+        poses: Vec::new(),
+        collision: CheckScratch::default(),
+    });
+}
+
+static NEXT_ID: AtomicU64 = AtomicU64::new(0);
+
+impl<'w> ArmChecker<'w> {
+    /// The checker of a motion of `group` with every other joint at `full_q`.
+    pub fn new(world: &'w World, group: &'w Group, full_q: &[f64], spec: MotionSpec) -> Result<Self> {
+        if full_q.len() != world.robot.dof() {
+            return Err(Error::Query(format!(
+                "configuration has {} values, the robot has {} joints",
+                full_q.len(),
+                world.robot.dof()
+            )));
+        }
+        let links = world.robot.links().len();
+        let moving = LinkMask::from_links(links, &group.moving_links);
+        let base_poses = world.link_poses(full_q);
+        let with_geometry = |l: &usize| world.collision.has_geometry(*l);
+        let tool_links: Vec<usize> = match spec.carry {
+            Carry::Resting(_) => group.moving_links.iter().copied().filter(with_geometry).collect(),
+            Carry::Held(_) => (0..links).filter(|l| with_geometry(l) && !group.gripper_links.contains(l)).collect(),
+        };
+        let cable_links: Vec<usize> = match (spec.cable, spec.carry) {
+            (CableRule::Ignore, _) => Vec::new(),
+            (_, Carry::Resting(_)) => group.moving_links.iter().copied().filter(with_geometry).collect(),
+            (_, Carry::Held(_)) => (0..links).filter(with_geometry).collect(),
+        };
+        let shapes: Vec<(Iso3, SharedShape)> = world.tool.shapes.iter().map(|s| (s.origin, s.shape.clone())).collect();
+        let tool_shape = MovingShape::new(SharedShape::compound(shapes));
+        let mut checker = ArmChecker {
+            world,
+            group,
+            spec,
+            base_q: full_q.to_vec(),
+            base_poses,
+            robot_check: world.collision.prepare(&moving),
+            tool_shape,
+            tool_links,
+            cable_links,
+            static_contact: None,
+            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
+        };
+        checker.static_contact = checker.static_contacts(&moving);
+        Ok(checker)
+    }
+
+    /// Why no state can be valid, when something that does not move in this motion already
+    /// collides (for example the resting tool with the other arm).
+    pub fn static_contact(&self) -> Option<&str> {
+        self.static_contact.as_deref()
+    }
+
+    fn static_contacts(&self, moving: &LinkMask) -> Option<String> {
+        let Carry::Resting(tool_pose) = self.spec.carry else { return None };
+        let world = self.world;
+        let still: Vec<usize> =
+            (0..world.robot.links().len()).filter(|&l| !moving.contains(l) && world.collision.has_geometry(l)).collect();
+        if let Some(l) = world.collision.shape_collision(&self.base_poses, &still, &self.tool_shape, &tool_pose) {
+            return Some(format!("the resting tool hits {}", world.robot.links()[l].name));
+        }
+        if self.spec.cable != CableRule::Ignore {
+            if let Some((a, b)) = self.cable_segment(&tool_pose) {
+                if let Some(l) = world.collision.capsule_collision(&self.base_poses, &still, a, b, world.tether.cable_radius) {
+                    return Some(format!("{} touches the cable", world.robot.links()[l].name));
+                }
+            }
+        }
+        None
+    }
+
+    fn cable_segment(&self, tool_pose: &Iso3) -> Option<(Point3, Point3)> {
+        match self.spec.cable {
+            CableRule::Ignore => None,
+            CableRule::Whole => Some(self.world.tether.cable_segment(tool_pose)),
+            CableRule::AfterGrasp => self.world.tether.cable_segment_after_grasp(tool_pose),
+        }
+    }
+
+    /// Checks the arm configuration `arm_q` (one value per chain joint).
+    pub fn check(&self, arm_q: &[f64]) -> bool {
+        if self.static_contact.is_some() || arm_q.len() != self.group.chain.dof() {
+            return false;
+        }
+        SCRATCH.with(|cell| {
+            let mut scratch = cell.borrow_mut();
+            let scratch = &mut *scratch;
+            if scratch.owner != self.id {
+                scratch.q.clone_from(&self.base_q);
+                scratch.poses.clone_from(&self.base_poses);
+                scratch.owner = self.id;
+            }
+            set_arm(&mut scratch.q, &self.group.chain, arm_q);
+            self.world.robot.update_link_poses(&scratch.q, &self.group.moving_joints, &mut scratch.poses);
+            self.state_is_valid(&scratch.poses, &mut scratch.collision)
+        })
+    }
+
+    fn state_is_valid(&self, poses: &[Iso3], scratch: &mut CheckScratch) -> bool {
+        let world = self.world;
+        let tool_pose = match self.spec.carry {
+            Carry::Resting(pose) => pose,
+            Carry::Held(grasp) => poses[self.group.chain.tip_link] * grasp.inverse(),
+        };
+        if self.spec.check_theta
+            && matches!(self.spec.carry, Carry::Held(_))
+            && !world.tether.within_threshold(&tool_pose)
+        {
+            return false;
+        }
+        if self.robot_check.check(poses, scratch).is_some() {
+            return false;
+        }
+        if world.collision.shape_collision(poses, &self.tool_links, &self.tool_shape, &tool_pose).is_some() {
+            return false;
+        }
+        if matches!(self.spec.carry, Carry::Held(_)) {
+            let shape = self.tool_shape.shape();
+            let hits_obstacle = world
+                .collision
+                .obstacles()
+                .any(|o| query::intersection_test(&tool_pose, &**shape, &o.pose, &*o.shape).unwrap_or(true));
+            if hits_obstacle {
+                return false;
+            }
+        }
+        if let Some((a, b)) = self.cable_segment(&tool_pose) {
+            if world.collision.capsule_collision(poses, &self.cable_links, a, b, world.tether.cable_radius).is_some() {
+                return false;
+            }
+        }
+        true
+    }
+}
+
+impl StateValidity for ArmChecker<'_> {
+    fn is_valid(&self, q: &[f64]) -> bool {
+        self.check(q)
+    }
+}
