@@ -1,1 +1,46 @@
-fn main() {}
+//! Build script: finds OMPL through pkg-config and compiles the C++ side of the bridge.
+//!
+//! Debian's `ompl.pc` (libompl-dev 1.5.2) has a partly broken `Libs` line
+//! (`-L_link_dirs-NOTFOUND` and absolute boost `.so` paths that need not exist), so it is
+//! probed for include paths only; the link line (`-lompl`, which pulls its own boost and ode
+//! dependencies in through the shared library) is written here.
+
+const MISSING: &str = "OMPL not found: install Debian's libompl-dev (apt-get install libompl-dev pkg-config)";
+
+fn main() {
+    let ompl = match pkg_config::Config::new()
+        .atleast_version("1.5")
+        .cargo_metadata(false)
+        .env_metadata(false)
+        .probe("ompl")
+    {
+        Ok(lib) => lib,
+        Err(err) => {
+            eprintln!("{MISSING}\npkg-config said: {err}");
+            panic!("{MISSING}");
+        }
+    };
+
+    let libdir = pkg_config::get_variable("ompl", "libdir")
+        .ok()
+        .filter(|dir| !dir.is_empty())
+        .unwrap_or_else(|| "/usr/lib/x86_64-linux-gnu".to_string());
+    println!("cargo:rustc-link-search=native={libdir}");
+    println!("cargo:rustc-link-lib=dylib=ompl");
+
+    let mut build = cxx_build::bridge("src/motion/ompl.rs");
+    build
+        .file("cpp/bridge.cc")
+        .std("c++17")
+        .flag_if_supported("-Wno-deprecated-declarations")
+        .flag_if_supported("-Wno-unused-parameter");
+    for dir in &ompl.include_paths {
+        build.include(dir);
+    }
+    build.compile("tetherplan_ompl_bridge");
+
+    println!("cargo:rerun-if-changed=src/motion/ompl.rs");
+    println!("cargo:rerun-if-changed=cpp/bridge.h");
+    println!("cargo:rerun-if-changed=cpp/bridge.cc");
+    println!("cargo:rerun-if-env-changed=PKG_CONFIG_PATH");
+}

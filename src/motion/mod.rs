@@ -1,1 +1,3 @@
-//! (to be written)
+//! Motion planning: OMPL's sampling planners behind a safe Rust API.
+
+pub mod ompl;

@@ -1,0 +1,390 @@
+//! Safe Rust API over OMPL's geometric planners (Debian's libompl-dev 1.5), through `cxx`.
+//!
+//! A query is a box-bounded joint space, one start configuration and a *set* of goal
+//! configurations (for example every IK branch of a pose: OMPL's `GoalStates`). The planner
+//! is chosen by name from [`planner_names`] and tuned with string parameters (see
+//! [`planner_parameters`]); validity is decided by a Rust [`StateValidity`] checker.
+//!
+//! # Errors
+//! Malformed queries and settings give [`Error::Query`], unknown planners
+//! [`Error::UnknownPlanner`], refused parameters [`Error::PlannerParameter`], C++ exceptions
+//! [`Error::Ompl`], a panicking checker [`Error::CheckerPanic`] (planning is stopped and the
+//! process goes on), and a query without an *exact* solution [`Error::NoPlan`]
+//! (approximate solutions are not solutions).
+//!
+//! # Seeds and reproducibility
+//! OMPL's `RNG::setSeed` is process-global and only takes effect before OMPL creates its
+//! first random number generator. This module therefore seeds OMPL exactly once per process:
+//! with the [`PlannerSettings::seed`] of the first [`plan`] call, or with the default seed
+//! (1) if [`planner_parameters`] runs first. Later seeds do not touch the global seed.
+//!
+//! In addition, every query installs its own state sampler whose generator is seeded from
+//! that query's seed (one stream per sampler the planner allocates), and the path simplifier
+//! is seeded the same way. So a query repeated with the same seed gives the same path, even
+//! after other queries in the same process, for planners whose only randomness comes from
+//! the state sampler and that stop on the first solution: **RRTConnect** (tested), and the
+//! simplified path on top of it. Planners that also draw from a generator of their own
+//! (created from the global seed sequence, so it depends on how many OMPL generators the
+//! process made before) are reproducible only as the same sequence of queries in a fresh
+//! process: RRT and the other goal-biased trees (RRTstar, TRRT, LBTRRT, ...), KPIECE, EST,
+//! SBL, ... **PRM** is not reproducible even then: besides its own generator it builds the
+//! roadmap on the calling thread while another thread looks for a solution, and it switches
+//! between growing and expanding the roadmap on wall-clock time. Multi-threaded planners
+//! (pRRT, pSBL, CForest, AnytimePathShortening) are not reproducible either.
+//!
+//! # Threads
+//! RRTConnect, PRM and most planners call the checker from the calling thread (PRM also
+//! from its solution-checking thread); pRRT, pSBL, CForest and AnytimePathShortening call it
+//! from several threads at once. Hence `StateValidity: Send + Sync`.
+//!
+//! # Logging
+//! OMPL's messages go to `tracing` with target `"ompl"` (OMPL's debug, info, warn and error
+//! levels map to the same `tracing` levels), with the C++ file and line as fields.
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Mutex, Once};
+
+use crate::{Error, Result};
+
+#[cxx::bridge(namespace = "tetherplan")]
+mod ffi {
+    /// One planner parameter, as OMPL's `ParamSet::setParam` takes it.
+    struct Param {
+        key: String,
+        value: String,
+    }
+
+    /// A validated query and its settings. `goals` holds the goal set row by row.
+    struct PlanRequest<'a> {
+        lower: &'a [f64],
+        upper: &'a [f64],
+        start: &'a [f64],
+        goals: &'a [f64],
+        planner: &'a str,
+        params: &'a [Param],
+        time_limit_s: f64,
+        simplify: bool,
+        resolution: f64,
+        seed: u64,
+        stop_at_first_solution: bool,
+    }
+
+    /// What planning gave: the path's states row by row when `solved`.
+    struct PlanOutcome {
+        solved: bool,
+        status: String,
+        elapsed_s: f64,
+        states: Vec<f64>,
+        rejected_param: bool,
+        rejected_index: usize,
+    }
+
+    extern "Rust" {
+        type CheckerHandle<'a>;
+        fn checker_is_valid(handle: &CheckerHandle<'_>, q: &[f64]) -> bool;
+        fn checker_aborted(handle: &CheckerHandle<'_>) -> bool;
+        fn ompl_log(level: u8, message: &[u8], file: &[u8], line: i32);
+    }
+
+    unsafe extern "C++" {
+        include!("tetherplan/cpp/bridge.h");
+
+        fn init_process(seed: u64);
+        fn planner_names() -> Vec<String>;
+        fn planner_params(name: &str) -> Result<Vec<String>>;
+        fn plan(checker: &CheckerHandle<'_>, request: &PlanRequest<'_>) -> Result<PlanOutcome>;
+    }
+}
+
+/// Decides whether a joint configuration is valid (collision free, within constraints, ...).
+///
+/// Called by OMPL for every state it checks, possibly from several threads at once. A panic
+/// is caught: planning stops and [`plan`] returns [`Error::CheckerPanic`]. Closures
+/// `Fn(&[f64]) -> bool + Send + Sync` implement it.
+pub trait StateValidity: Send + Sync {
+    /// `true` if the configuration `q` (one value per joint) is valid.
+    fn is_valid(&self, q: &[f64]) -> bool;
+}
+
+impl<F: Fn(&[f64]) -> bool + Send + Sync> StateValidity for F {
+    fn is_valid(&self, q: &[f64]) -> bool {
+        self(q)
+    }
+}
+
+/// One motion planning query in a box-bounded joint space.
+#[derive(Debug, Clone, Copy)]
+pub struct MotionQuery<'a> {
+    /// Lower joint bounds, one per joint.
+    pub lower: &'a [f64],
+    /// Upper joint bounds, one per joint; each strictly above its lower bound.
+    pub upper: &'a [f64],
+    /// Start configuration, within the bounds.
+    pub start: &'a [f64],
+    /// The goal set (at least one configuration, each within the bounds): reaching any
+    /// of them solves the query.
+    pub goals: &'a [Vec<f64>],
+}
+
+/// How to plan a query.
+///
+/// ```
+/// let settings = tetherplan::motion::ompl::PlannerSettings::default();
+/// assert_eq!(settings.planner, "RRTConnect");
+/// assert!(settings.params.is_empty());
+/// assert_eq!(settings.time_limit_s, 1.0);
+/// assert!(settings.simplify);
+/// assert_eq!(settings.resolution, 0.005);
+/// assert_eq!(settings.seed, 1);
+/// assert!(settings.stop_at_first_solution);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannerSettings {
+    /// Planner name, one of [`planner_names`] (default: `"RRTConnect"`).
+    pub planner: String,
+    /// Planner parameters as `(key, value)` pairs, set in order through OMPL's
+    /// `ParamSet::setParam`; see [`planner_parameters`] (default: none).
+    pub params: Vec<(String, String)>,
+    /// Wall-clock limit for planning, in seconds, finite and positive (default: 1.0).
+    /// Simplification gets at most half of it again.
+    pub time_limit_s: f64,
+    /// Simplify the solution with OMPL's path simplifier (default: true). The path's states
+    /// are returned as OMPL gives them, without densification.
+    pub simplify: bool,
+    /// OMPL's state validity checking resolution: the longest motion segment that is
+    /// checked without intermediate states, as a fraction of the space's extent, strictly
+    /// between 0 and 1 (OMPL checks the range; a refusal comes back as [`Error::Ompl`])
+    /// (default: 0.005).
+    pub resolution: f64,
+    /// Seed of this query's samplers; see the module documentation (default: 1).
+    pub seed: u64,
+    /// Stop as soon as an exact solution exists, instead of optimizing until the time
+    /// limit (default: true).
+    pub stop_at_first_solution: bool,
+}
+
+impl Default for PlannerSettings {
+    fn default() -> Self {
+        PlannerSettings {
+            planner: "RRTConnect".to_string(),
+            params: Vec::new(),
+            time_limit_s: 1.0,
+            simplify: true,
+            resolution: 0.005,
+            seed: 1,
+            stop_at_first_solution: true,
+        }
+    }
+}
+
+/// The names of every planner [`plan`] accepts, in a fixed order.
+pub fn planner_names() -> Vec<String> {
+    ffi::planner_names()
+}
+
+/// The parameter names of planner `name` (the keys [`PlannerSettings::params`] may use).
+pub fn planner_parameters(name: &str) -> Result<Vec<String>> {
+    check_planner(name)?;
+    init_process(PlannerSettings::default().seed);
+    ffi::planner_params(name).map_err(ompl_error)
+}
+
+/// Plans a motion from `query.start` to any of `query.goals`.
+///
+/// Returns the path's states (start first, a goal last), simplified if
+/// [`PlannerSettings::simplify`]; straight segments between them are valid at OMPL's
+/// [`PlannerSettings::resolution`].
+pub fn plan(
+    query: &MotionQuery,
+    checker: &dyn StateValidity,
+    settings: &PlannerSettings,
+) -> Result<Vec<Vec<f64>>> {
+    validate(query, settings)?;
+    check_planner(&settings.planner)?;
+    init_process(settings.seed);
+
+    let goals: Vec<f64> = query.goals.iter().flatten().copied().collect();
+    let params: Vec<ffi::Param> = settings
+        .params
+        .iter()
+        .map(|(key, value)| ffi::Param { key: key.clone(), value: value.clone() })
+        .collect();
+    let request = ffi::PlanRequest {
+        lower: query.lower,
+        upper: query.upper,
+        start: query.start,
+        goals: &goals,
+        planner: &settings.planner,
+        params: &params,
+        time_limit_s: settings.time_limit_s,
+        simplify: settings.simplify,
+        resolution: settings.resolution,
+        seed: settings.seed,
+        stop_at_first_solution: settings.stop_at_first_solution,
+    };
+    let handle = CheckerHandle { checker, aborted: AtomicBool::new(false), panic: Mutex::new(None) };
+    // The C++ side keeps a reference to `handle` only inside this call: every OMPL object
+    // that can call the checker (space information, planner, its threads, the simplifier)
+    // is created and destroyed within `ffi::plan`, so the borrow of `checker` outlives it.
+    let result = ffi::plan(&handle, &request);
+    if let Some(message) = handle.take_panic() {
+        return Err(Error::CheckerPanic(message));
+    }
+    let outcome = result.map_err(ompl_error)?;
+    if outcome.rejected_param {
+        let (key, value) = settings.params.get(outcome.rejected_index).cloned().unwrap_or_default();
+        return Err(Error::PlannerParameter {
+            planner: settings.planner.clone(),
+            key,
+            value,
+            valid: ffi::planner_params(&settings.planner).map_err(ompl_error)?,
+        });
+    }
+    if !outcome.solved {
+        return Err(Error::NoPlan(format!(
+            "{} found no exact solution ({}) after {:.3} s",
+            settings.planner, outcome.status, outcome.elapsed_s
+        )));
+    }
+    Ok(outcome.states.chunks(query.lower.len()).map(<[f64]>::to_vec).collect())
+}
+
+/// Installs the OMPL log handler and seeds OMPL's global RNG, once per process.
+fn init_process(seed: u64) {
+    static INIT: Once = Once::new();
+    INIT.call_once(|| ffi::init_process(seed));
+}
+
+fn ompl_error(exception: cxx::Exception) -> Error {
+    Error::Ompl(exception.what().to_string())
+}
+
+fn check_planner(name: &str) -> Result<()> {
+    let valid = planner_names();
+    if valid.iter().any(|known| known == name) {
+        Ok(())
+    } else {
+        Err(Error::UnknownPlanner { name: name.to_string(), valid })
+    }
+}
+
+fn validate(query: &MotionQuery, settings: &PlannerSettings) -> Result<()> {
+    let dim = query.lower.len();
+    let fail = |message: String| Err(Error::Query(message));
+    if dim == 0 {
+        return fail("the joint space has no joints (`lower` is empty)".to_string());
+    }
+    let same_dim = [("upper", query.upper), ("start", query.start)];
+    for (name, values) in same_dim {
+        if values.len() != dim {
+            return fail(format!("`{name}` has {} values, `lower` has {dim}", values.len()));
+        }
+    }
+    if query.goals.is_empty() {
+        return fail("the goal set is empty".to_string());
+    }
+    for (i, goal) in query.goals.iter().enumerate() {
+        if goal.len() != dim {
+            return fail(format!("`goals[{i}]` has {} values, `lower` has {dim}", goal.len()));
+        }
+    }
+    for (name, values) in [("lower", query.lower), ("upper", query.upper), ("start", query.start)] {
+        check_finite(name, values)?;
+    }
+    for (i, goal) in query.goals.iter().enumerate() {
+        check_finite(&format!("goals[{i}]"), goal)?;
+    }
+    for (j, (lo, hi)) in query.lower.iter().zip(query.upper).enumerate() {
+        if lo >= hi {
+            return fail(format!("joint {j}: lower bound {lo} is not below upper bound {hi}"));
+        }
+    }
+    check_within("start", query.start, query)?;
+    for (i, goal) in query.goals.iter().enumerate() {
+        check_within(&format!("goals[{i}]"), goal, query)?;
+    }
+    if !(settings.time_limit_s.is_finite() && settings.time_limit_s > 0.0) {
+        return fail(format!(
+            "settings `time_limit_s` = {} must be finite and positive",
+            settings.time_limit_s
+        ));
+    }
+    if !settings.resolution.is_finite() {
+        return fail(format!("settings `resolution` = {} must be finite", settings.resolution));
+    }
+    Ok(())
+}
+
+fn check_finite(name: &str, values: &[f64]) -> Result<()> {
+    match values.iter().position(|v| !v.is_finite()) {
+        Some(j) => Err(Error::Query(format!("`{name}[{j}]` = {} is not finite", values[j]))),
+        None => Ok(()),
+    }
+}
+
+fn check_within(name: &str, q: &[f64], query: &MotionQuery) -> Result<()> {
+    for (j, ((v, lo), hi)) in q.iter().zip(query.lower).zip(query.upper).enumerate() {
+        if v < lo || v > hi {
+            return Err(Error::Query(format!("`{name}[{j}]` = {v} is outside the bounds [{lo}, {hi}]")));
+        }
+    }
+    Ok(())
+}
+
+/// The Rust checker as OMPL's C++ `StateValidityChecker` sees it (opaque to C++).
+struct CheckerHandle<'a> {
+    checker: &'a dyn StateValidity,
+    /// Set when the checker panicked; the planner's termination condition polls it.
+    aborted: AtomicBool,
+    /// The first panic's message.
+    panic: Mutex<Option<String>>,
+}
+
+impl CheckerHandle<'_> {
+    fn take_panic(&self) -> Option<String> {
+        if !self.aborted.load(Ordering::Acquire) {
+            return None;
+        }
+        let message = self.panic.lock().unwrap_or_else(|poisoned| poisoned.into_inner()).take();
+        Some(message.unwrap_or_else(|| "(no message)".to_string()))
+    }
+}
+
+fn checker_is_valid(handle: &CheckerHandle<'_>, q: &[f64]) -> bool {
+    if handle.aborted.load(Ordering::Acquire) {
+        return false;
+    }
+    match catch_unwind(AssertUnwindSafe(|| handle.checker.is_valid(q))) {
+        Ok(valid) => valid,
+        Err(payload) => {
+            let message = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "(non-string panic payload)".to_string());
+            let mut slot = handle.panic.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+            slot.get_or_insert(message);
+            handle.aborted.store(true, Ordering::Release);
+            false
+        }
+    }
+}
+
+fn checker_aborted(handle: &CheckerHandle<'_>) -> bool {
+    handle.aborted.load(Ordering::Acquire)
+}
+
+fn ompl_log(level: u8, message: &[u8], file: &[u8], line: i32) {
+    // A panicking subscriber must not unwind into C++.
+    let _ = catch_unwind(|| {
+        let message = String::from_utf8_lossy(message);
+        let file = String::from_utf8_lossy(file);
+        match level {
+            0 => tracing::debug!(target: "ompl", %file, line, "{}", message.trim_end()),
+            1 => tracing::info!(target: "ompl", %file, line, "{}", message.trim_end()),
+            2 => tracing::warn!(target: "ompl", %file, line, "{}", message.trim_end()),
+            _ => tracing::error!(target: "ompl", %file, line, "{}", message.trim_end()),
+        }
+    });
+}

@@ -1,0 +1,286 @@
+//! Tests of the OMPL bridge: planning, planner table, parameters, errors, seeds.
+
+use tetherplan::motion::ompl::{
+    plan, planner_names, planner_parameters, MotionQuery, PlannerSettings, StateValidity,
+};
+use tetherplan::Error;
+
+const LOWER: [f64; 2] = [0.0, 0.0];
+const UPPER: [f64; 2] = [1.0, 1.0];
+
+/// Unit square with a wall at x in [0.45, 0.55], open only for y in [0.48, 0.52].
+struct NarrowPassage;
+
+impl StateValidity for NarrowPassage {
+    fn is_valid(&self, q: &[f64]) -> bool {
+        let in_wall = (0.45..=0.55).contains(&q[0]);
+        let in_gap = (0.48..=0.52).contains(&q[1]);
+        !in_wall || in_gap
+    }
+}
+
+fn free(_: &[f64]) -> bool {
+    true
+}
+
+fn settings(planner: &str) -> PlannerSettings {
+    PlannerSettings { planner: planner.to_string(), ..PlannerSettings::default() }
+}
+
+fn query<'a>(start: &'a [f64], goals: &'a [Vec<f64>]) -> MotionQuery<'a> {
+    MotionQuery { lower: &LOWER, upper: &UPPER, start, goals }
+}
+
+/// Asserts that `path` starts at `start`, ends at one of `goals`, and that every state and
+/// every straight segment (re-checked at steps of 1e-4) is valid; returns the goal index.
+fn assert_valid_path(path: &[Vec<f64>], start: &[f64], goals: &[Vec<f64>], checker: &dyn StateValidity) -> usize {
+    assert!(path.len() >= 2, "path too short: {path:?}");
+    assert_eq!(path[0], start);
+    let last = path.last().map(Vec::as_slice).unwrap_or_default();
+    let goal = goals.iter().position(|g| g.as_slice() == last);
+    let goal = goal.unwrap_or_else(|| panic!("path ends at {last:?}, not at a goal"));
+    for pair in path.windows(2) {
+        let (a, b) = (&pair[0], &pair[1]);
+        assert_eq!(a.len(), 2);
+        let length = a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt();
+        let steps = (length / 1e-4).ceil().max(1.0) as usize;
+        for k in 0..=steps {
+            let t = k as f64 / steps as f64;
+            let q: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect();
+            assert!(checker.is_valid(&q), "invalid state {q:?} on segment {a:?} -> {b:?}");
+        }
+    }
+    goal
+}
+
+fn crosses_gap(path: &[Vec<f64>]) -> bool {
+    path.iter().any(|q| q[0] > 0.55) && path.iter().any(|q| q[0] < 0.45)
+}
+
+#[test]
+fn rrtconnect_solves_narrow_passage() {
+    let start = [0.1, 0.1];
+    let goals = vec![vec![0.9, 0.9]];
+    let path = plan(&query(&start, &goals), &NarrowPassage, &settings("RRTConnect")).expect("plan");
+    assert_eq!(assert_valid_path(&path, &start, &goals, &NarrowPassage), 0);
+    assert!(crosses_gap(&path));
+}
+
+#[test]
+fn prm_solves_narrow_passage() {
+    let start = [0.1, 0.8];
+    let goals = vec![vec![0.9, 0.2]];
+    let settings = PlannerSettings { time_limit_s: 2.0, ..settings("PRM") };
+    let path = plan(&query(&start, &goals), &NarrowPassage, &settings).expect("plan");
+    assert_valid_path(&path, &start, &goals, &NarrowPassage);
+    assert!(crosses_gap(&path));
+}
+
+#[test]
+fn unsimplified_path_is_valid_too() {
+    let start = [0.2, 0.3];
+    let goals = vec![vec![0.8, 0.6]];
+    let settings = PlannerSettings { simplify: false, ..settings("RRTConnect") };
+    let path = plan(&query(&start, &goals), &NarrowPassage, &settings).expect("plan");
+    assert_valid_path(&path, &start, &goals, &NarrowPassage);
+}
+
+#[test]
+fn goal_set_is_reachable_through_any_member() {
+    // The first goal is enclosed by walls (unreachable), the second is free.
+    let boxed = |q: &[f64]| !(q[0] > 0.05 && q[0] < 0.35 && q[1] > 0.05 && q[1] < 0.35) || (q[0] - 0.2).abs() < 0.1 && (q[1] - 0.2).abs() < 0.1;
+    let start = [0.9, 0.9];
+    let goals = vec![vec![0.2, 0.2], vec![0.6, 0.1]];
+    let settings = PlannerSettings { time_limit_s: 0.5, ..settings("RRTConnect") };
+    let path = plan(&query(&start, &goals), &boxed, &settings).expect("plan");
+    assert_eq!(assert_valid_path(&path, &start, &goals, &boxed), 1);
+}
+
+#[test]
+fn every_planner_in_the_table_solves_an_easy_problem() {
+    let names = planner_names();
+    assert!(names.len() >= 30, "only {} planners: {names:?}", names.len());
+    let start = [0.1, 0.2];
+    let goals = vec![vec![0.8, 0.9], vec![0.9, 0.1]];
+    let mut failures = Vec::new();
+    for name in &names {
+        let settings = PlannerSettings { time_limit_s: 2.0, ..settings(name) };
+        match plan(&query(&start, &goals), &free, &settings) {
+            Ok(path) => {
+                assert_valid_path(&path, &start, &goals, &free);
+            }
+            Err(err) => failures.push(format!("{name}: {err}")),
+        }
+    }
+    assert!(failures.is_empty(), "planners that failed: {failures:#?}");
+}
+
+#[test]
+fn unknown_planner_lists_all_names() {
+    let start = [0.1, 0.1];
+    let goals = vec![vec![0.9, 0.9]];
+    let err = plan(&query(&start, &goals), &free, &settings("NoSuchPlanner")).unwrap_err();
+    match &err {
+        Error::UnknownPlanner { name, valid } => {
+            assert_eq!(name, "NoSuchPlanner");
+            assert_eq!(valid, &planner_names());
+        }
+        other => panic!("expected UnknownPlanner, got {other:?}"),
+    }
+    let text = err.to_string();
+    for name in ["RRTConnect", "PRM", "BITstar", "KPIECE1"] {
+        assert!(text.contains(name), "{text}");
+    }
+    assert!(matches!(planner_parameters("NoSuchPlanner"), Err(Error::UnknownPlanner { .. })));
+}
+
+#[test]
+fn planner_parameters_come_from_ompl() {
+    let rrtc = planner_parameters("RRTConnect").expect("params");
+    assert!(rrtc.contains(&"range".to_string()), "{rrtc:?}");
+    let prm = planner_parameters("PRM").expect("params");
+    assert!(prm.contains(&"max_nearest_neighbors".to_string()), "{prm:?}");
+}
+
+#[test]
+fn unknown_parameter_lists_the_planners_parameters() {
+    let start = [0.1, 0.1];
+    let goals = vec![vec![0.9, 0.9]];
+    let settings = PlannerSettings {
+        params: vec![("range".into(), "0.1".into()), ("no_such_key".into(), "3".into())],
+        ..settings("RRTConnect")
+    };
+    match plan(&query(&start, &goals), &free, &settings) {
+        Err(Error::PlannerParameter { planner, key, value, valid }) => {
+            assert_eq!(planner, "RRTConnect");
+            assert_eq!(key, "no_such_key");
+            assert_eq!(value, "3");
+            assert_eq!(valid, planner_parameters("RRTConnect").expect("params"));
+        }
+        other => panic!("expected PlannerParameter, got {other:?}"),
+    }
+    let bad_value = PlannerSettings { params: vec![("range".into(), "far".into())], ..settings };
+    assert!(matches!(
+        plan(&query(&start, &goals), &free, &bad_value),
+        Err(Error::PlannerParameter { key, .. }) if key == "range"
+    ));
+}
+
+#[test]
+fn valid_parameter_is_applied() {
+    // With range 0.1 an unsimplified RRTConnect path has no step longer than 0.1.
+    let start = [0.05, 0.05];
+    let goals = vec![vec![0.95, 0.95]];
+    let settings = PlannerSettings {
+        params: vec![("range".into(), "0.1".into())],
+        simplify: false,
+        ..settings("RRTConnect")
+    };
+    let path = plan(&query(&start, &goals), &free, &settings).expect("plan");
+    assert!(path.len() >= 13, "{} states", path.len());
+    for pair in path.windows(2) {
+        let d = ((pair[0][0] - pair[1][0]).powi(2) + (pair[0][1] - pair[1][1]).powi(2)).sqrt();
+        assert!(d <= 0.1 + 1e-9, "step {d}");
+    }
+}
+
+#[test]
+fn checker_panic_is_reported_and_process_survives() {
+    let start = [0.1, 0.1];
+    let goals = vec![vec![0.9, 0.9]];
+    let panicking = |q: &[f64]| {
+        if q[0] > 0.3 {
+            panic!("checker exploded at x = {}", q[0]);
+        }
+        true
+    };
+    for planner in ["RRTConnect", "PRM", "pRRT"] {
+        let settings = PlannerSettings { time_limit_s: 5.0, ..settings(planner) };
+        let started = std::time::Instant::now();
+        match plan(&query(&start, &goals), &panicking, &settings) {
+            Err(Error::CheckerPanic(message)) => assert!(message.contains("checker exploded"), "{message}"),
+            other => panic!("{planner}: expected CheckerPanic, got {other:?}"),
+        }
+        assert!(started.elapsed().as_secs_f64() < 4.0, "{planner} did not stop on the panic");
+    }
+    // The process and the bridge still work.
+    assert!(plan(&query(&start, &goals), &free, &PlannerSettings::default()).is_ok());
+}
+
+#[test]
+fn cpp_exception_becomes_ompl_error() {
+    let start = [0.1, 0.1];
+    let goals = vec![vec![0.9, 0.9]];
+    for resolution in [0.0, 1.5] {
+        let settings = PlannerSettings { resolution, ..PlannerSettings::default() };
+        match plan(&query(&start, &goals), &free, &settings) {
+            Err(Error::Ompl(message)) => assert!(message.contains("fraction"), "{message}"),
+            other => panic!("expected Ompl error, got {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn bad_queries_are_rejected_naming_the_problem() {
+    let ok_goals = vec![vec![0.9, 0.9]];
+    let cases: Vec<(MotionQuery, &str)> = vec![
+        (MotionQuery { lower: &[], upper: &[], start: &[], goals: &ok_goals }, "no joints"),
+        (MotionQuery { lower: &LOWER, upper: &[1.0], start: &[0.1, 0.1], goals: &ok_goals }, "`upper`"),
+        (MotionQuery { lower: &LOWER, upper: &UPPER, start: &[0.1], goals: &ok_goals }, "`start`"),
+        (MotionQuery { lower: &LOWER, upper: &UPPER, start: &[0.1, 0.1], goals: &[] }, "goal set is empty"),
+        (MotionQuery { lower: &LOWER, upper: &UPPER, start: &[0.1, 0.1], goals: &[vec![0.5]] }, "`goals[0]`"),
+        (MotionQuery { lower: &LOWER, upper: &UPPER, start: &[f64::NAN, 0.1], goals: &ok_goals }, "`start[0]`"),
+        (MotionQuery { lower: &[0.0, 1.0], upper: &UPPER, start: &[0.1, 1.0], goals: &ok_goals }, "joint 1"),
+        (MotionQuery { lower: &LOWER, upper: &UPPER, start: &[0.1, 1.5], goals: &ok_goals }, "`start[1]`"),
+        (
+            MotionQuery { lower: &LOWER, upper: &UPPER, start: &[0.1, 0.1], goals: &[vec![0.5, 0.5], vec![-0.5, 0.5]] },
+            "`goals[1][0]`",
+        ),
+    ];
+    for (q, expected) in cases {
+        match plan(&q, &free, &PlannerSettings::default()) {
+            Err(Error::Query(message)) => assert!(message.contains(expected), "{message} lacks {expected}"),
+            other => panic!("expected Query error with {expected}, got {other:?}"),
+        }
+    }
+    let start = [0.1, 0.1];
+    for time_limit_s in [0.0, f64::INFINITY] {
+        let settings = PlannerSettings { time_limit_s, ..PlannerSettings::default() };
+        match plan(&query(&start, &ok_goals), &free, &settings) {
+            Err(Error::Query(message)) => assert!(message.contains("time_limit_s"), "{message}"),
+            other => panic!("expected Query error, got {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn unreachable_goal_is_no_plan() {
+    let start = [0.1, 0.1];
+    let goals = vec![vec![0.9, 0.9]];
+    let wall = |q: &[f64]| !(0.45..=0.55).contains(&q[0]);
+    let settings = PlannerSettings { time_limit_s: 0.2, ..PlannerSettings::default() };
+    match plan(&query(&start, &goals), &wall, &settings) {
+        Err(Error::NoPlan(message)) => assert!(message.contains("after"), "{message}"),
+        other => panic!("expected NoPlan, got {other:?}"),
+    }
+}
+
+#[test]
+fn same_seed_gives_same_rrtconnect_path_after_other_queries() {
+    let start = [0.1, 0.1];
+    let goals = vec![vec![0.9, 0.9]];
+    let first = plan(&query(&start, &goals), &NarrowPassage, &PlannerSettings { seed: 7, ..settings("RRTConnect") });
+    let first = first.expect("plan");
+    let other_start = [0.2, 0.8];
+    let other = PlannerSettings { seed: 99, ..settings("RRTConnect") };
+    plan(&query(&other_start, &goals), &NarrowPassage, &other).expect("plan");
+    let again = plan(&query(&start, &goals), &NarrowPassage, &PlannerSettings { seed: 7, ..settings("RRTConnect") });
+    assert_eq!(first, again.expect("plan"));
+    let unsimplified = PlannerSettings { seed: 7, simplify: false, ..settings("RRTConnect") };
+    let raw_a = plan(&query(&start, &goals), &NarrowPassage, &unsimplified).expect("plan");
+    let raw_b = plan(&query(&start, &goals), &NarrowPassage, &unsimplified).expect("plan");
+    assert_eq!(raw_a, raw_b);
+    let seed8 = PlannerSettings { seed: 8, simplify: false, ..settings("RRTConnect") };
+    let raw_c = plan(&query(&start, &goals), &NarrowPassage, &seed8).expect("plan");
+    assert_ne!(raw_a, raw_c, "a different seed should give a different raw path");
+}
