@@ -1,5 +1,9 @@
 //! Arm motions: the OMPL bridge, the state validity checker, straight-line moves,
-//! time parameterization and the independent certifier.
+//! interpolation, time parameterization and the independent certifier.
 
+pub mod certify;
+pub mod checker;
+pub mod interpolate;
 pub mod linear;
+pub mod ompl;
 pub mod timing;
