@@ -1,1 +1,91 @@
-//! (to be written)
+//! Inverse kinematics of a [`Chain`]: closed form for UR-type arms ([`UrIk`]), damped least
+//! squares for any chain ([`NumericIk`]), behind one [`Ik`] API.
+
+pub mod numeric;
+pub mod ur;
+
+pub use numeric::{NumericIk, NumericIkSettings};
+pub use ur::{IkSolutions, UrIk, UrParams};
+
+use crate::error::{Error, Result};
+use crate::math::Iso3;
+use crate::robot::chain::Chain;
+
+/// Which IK solver a chain uses (scene TOML: `"ur"` or `"numeric"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum IkKind {
+    /// Closed form for UR-type 6R arms ([`UrIk`]).
+    Ur,
+    /// Damped least squares for any chain ([`NumericIk`]).
+    Numeric,
+}
+
+/// An IK solver for one chain.
+#[derive(Debug, Clone)]
+pub enum Ik {
+    /// Closed form, all branches.
+    Ur(UrIk),
+    /// Numeric, one solution per call.
+    Numeric(NumericIk),
+}
+
+/// The IK solver of `kind` for `chain` (numeric IK with [`NumericIkSettings::default`]).
+///
+/// Fails with [`Error::Ik`] when `kind` is [`IkKind::Ur`] and the chain is not UR-like.
+pub fn for_chain(chain: &Chain, kind: IkKind) -> Result<Ik> {
+    Ok(match kind {
+        IkKind::Ur => Ik::Ur(UrIk::new(chain)?),
+        IkKind::Numeric => Ik::Numeric(NumericIk::new(chain, NumericIkSettings::default())?),
+    })
+}
+
+impl Ik {
+    /// Joint configurations (within the joint limits) whose tip pose in the chain base frame
+    /// is `target`, sorted by Euclidean distance to `reference`.
+    ///
+    /// [`Ik::Ur`] returns every analytic branch (at most 8), each wrapped by multiples of 2π
+    /// closest to `reference`; [`Ik::Numeric`] returns at most one solution, iterated from
+    /// `reference` as the seed. Empty when the pose is unreachable (or, numerically, not
+    /// found). Fails with [`Error::Ik`] when `reference` does not have one value per joint.
+    pub fn solve_all(&self, target: &Iso3, reference: &[f64]) -> Result<Vec<Vec<f64>>> {
+        let mut out: Vec<Vec<f64>> = match self {
+            Ik::Ur(ik) => {
+                let reference: &[f64; 6] = reference.try_into().map_err(|_| self.length_error(reference))?;
+                let mut sols = IkSolutions::new();
+                ik.solve_into(target, reference, &mut sols);
+                sols.iter().map(|q| q.to_vec()).collect()
+            }
+            Ik::Numeric(ik) => {
+                if reference.len() != ik.chain().dof() {
+                    return Err(self.length_error(reference));
+                }
+                ik.solve(target, reference).into_iter().collect()
+            }
+        };
+        let dist = |q: &[f64]| q.iter().zip(reference).map(|(a, b)| (a - b) * (a - b)).sum::<f64>();
+        out.sort_by(|a, b| dist(a).total_cmp(&dist(b)));
+        Ok(out)
+    }
+
+    /// The solution of [`Ik::solve_all`] closest to `reference`, if any.
+    pub fn solve_nearest(&self, target: &Iso3, reference: &[f64]) -> Result<Option<Vec<f64>>> {
+        Ok(self.solve_all(target, reference)?.into_iter().next())
+    }
+
+    /// Number of joints of the chain.
+    pub fn dof(&self) -> usize {
+        match self {
+            Ik::Ur(_) => 6,
+            Ik::Numeric(ik) => ik.chain().dof(),
+        }
+    }
+
+    fn length_error(&self, reference: &[f64]) -> Error {
+        Error::Ik(format!(
+            "reference configuration has {} values, the chain has {} joints",
+            reference.len(),
+            self.dof()
+        ))
+    }
+}
