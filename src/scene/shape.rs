@@ -1,0 +1,226 @@
+//! Poses and collision shapes as written in a scene file.
+//!
+//! A shape entry is one flat TOML table: `type` picks the kind, the kind's own keys give its
+//! size, and `pose` places it. Entries are read through [`RawShape`], which knows every key of
+//! every kind (so that serde reports exact field paths and lines), and then checked against
+//! the keys the chosen kind allows.
+
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+use crate::math::Iso3;
+
+/// A rigid placement: translation and URDF-style roll, pitch, yaw in degrees.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Pose {
+    /// Translation x, y, z (m) (default: `[0, 0, 0]`).
+    #[serde(default)]
+    pub xyz: [f64; 3],
+    /// Roll, pitch, yaw (degrees): fixed-axis rotations about x, then y, then z, as in URDF
+    /// (default: `[0, 0, 0]`).
+    #[serde(default)]
+    pub rpy_deg: [f64; 3],
+}
+
+impl Pose {
+    /// Roll, pitch, yaw in radians.
+    pub fn rpy_rad(&self) -> [f64; 3] {
+        self.rpy_deg.map(f64::to_radians)
+    }
+
+    /// The transform this pose describes.
+    pub fn to_iso(&self) -> Iso3 {
+        crate::math::iso_xyz_rpy(self.xyz, self.rpy_rad())
+    }
+}
+
+/// A collision primitive or mesh, in its own frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Shape {
+    /// A box centred on its frame.
+    Box {
+        /// Full side lengths x, y, z (m).
+        size: [f64; 3],
+    },
+    /// A cylinder along its local z axis, centred on its frame.
+    Cylinder {
+        /// Radius (m).
+        radius: f64,
+        /// Full length along z (m).
+        length: f64,
+    },
+    /// A sphere centred on its frame.
+    Sphere {
+        /// Radius (m).
+        radius: f64,
+    },
+    /// A capsule along its local z axis, centred on its frame.
+    Capsule {
+        /// Radius (m).
+        radius: f64,
+        /// Length of the segment between the two hemisphere centres (m).
+        length: f64,
+    },
+    /// A mesh file (the collision module decides how to use it, e.g. its convex hull).
+    Mesh {
+        /// The mesh file; relative to the scene file in the TOML, resolved after loading.
+        file: PathBuf,
+        /// Scale per axis (default: `[1, 1, 1]`).
+        #[serde(default = "unit_scale")]
+        scale: [f64; 3],
+    },
+}
+
+fn unit_scale() -> [f64; 3] {
+    [1.0; 3]
+}
+
+/// One collision shape of the tool, placed in the tool frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "RawShape")]
+pub struct ToolShape {
+    /// The geometry (TOML keys `type` and the kind's own keys).
+    #[serde(flatten)]
+    pub shape: Shape,
+    /// Placement in the tool frame (default: identity).
+    pub pose: Pose,
+}
+
+/// A named static obstacle, placed in the world frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "RawShape")]
+pub struct Obstacle {
+    /// Name, unique among the obstacles.
+    pub name: String,
+    /// The geometry (TOML keys `type` and the kind's own keys).
+    #[serde(flatten)]
+    pub shape: Shape,
+    /// Placement in the world frame (default: identity).
+    pub pose: Pose,
+}
+
+/// The kinds of [`Shape`], as spelled in the `type` key.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum ShapeKind {
+    Box,
+    Cylinder,
+    Sphere,
+    Capsule,
+    Mesh,
+}
+
+impl ShapeKind {
+    fn name(self) -> &'static str {
+        match self {
+            ShapeKind::Box => "box",
+            ShapeKind::Cylinder => "cylinder",
+            ShapeKind::Sphere => "sphere",
+            ShapeKind::Capsule => "capsule",
+            ShapeKind::Mesh => "mesh",
+        }
+    }
+
+    /// The size keys this kind accepts.
+    fn keys(self) -> &'static [&'static str] {
+        match self {
+            ShapeKind::Box => &["size"],
+            ShapeKind::Cylinder | ShapeKind::Capsule => &["radius", "length"],
+            ShapeKind::Sphere => &["radius"],
+            ShapeKind::Mesh => &["file", "scale"],
+        }
+    }
+}
+
+/// Every key any shape entry may have; [`RawShape::into_parts`] checks them against the kind.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawShape {
+    name: Option<String>,
+    #[serde(rename = "type")]
+    kind: ShapeKind,
+    size: Option<[f64; 3]>,
+    radius: Option<f64>,
+    length: Option<f64>,
+    file: Option<PathBuf>,
+    scale: Option<[f64; 3]>,
+    #[serde(default)]
+    pose: Pose,
+}
+
+impl RawShape {
+    /// Splits into name, shape and pose. `named` says whether the entry may have a `name`
+    /// (obstacles) or not (tool shapes). Messages follow serde's wording
+    /// (``unknown field `k` ``, ``missing field `k` ``) so the loader can name the key.
+    fn into_parts(self, named: bool) -> Result<(Option<String>, Shape, Pose), String> {
+        let kind = self.kind;
+        let present = [
+            ("size", self.size.is_some()),
+            ("radius", self.radius.is_some()),
+            ("length", self.length.is_some()),
+            ("file", self.file.is_some()),
+            ("scale", self.scale.is_some()),
+            ("name", self.name.is_some()),
+        ];
+        for (key, is_present) in present {
+            let allowed = kind.keys().contains(&key) || (named && key == "name");
+            if is_present && !allowed {
+                let mut expected = vec!["type"];
+                if named {
+                    expected.push("name");
+                }
+                expected.extend_from_slice(kind.keys());
+                expected.push("pose");
+                let expected: Vec<String> = expected.iter().map(|k| format!("`{k}`")).collect();
+                return Err(format!(
+                    "unknown field `{key}` for type `{}`, expected one of {}",
+                    kind.name(),
+                    expected.join(", ")
+                ));
+            }
+        }
+        let shape = match kind {
+            ShapeKind::Box => Shape::Box { size: self.size.ok_or_else(|| missing("size"))? },
+            ShapeKind::Cylinder => Shape::Cylinder {
+                radius: self.radius.ok_or_else(|| missing("radius"))?,
+                length: self.length.ok_or_else(|| missing("length"))?,
+            },
+            ShapeKind::Sphere => Shape::Sphere { radius: self.radius.ok_or_else(|| missing("radius"))? },
+            ShapeKind::Capsule => Shape::Capsule {
+                radius: self.radius.ok_or_else(|| missing("radius"))?,
+                length: self.length.ok_or_else(|| missing("length"))?,
+            },
+            ShapeKind::Mesh => Shape::Mesh {
+                file: self.file.ok_or_else(|| missing("file"))?,
+                scale: self.scale.unwrap_or_else(unit_scale),
+            },
+        };
+        Ok((self.name, shape, self.pose))
+    }
+}
+
+fn missing(key: &str) -> String {
+    format!("missing field `{key}`")
+}
+
+impl TryFrom<RawShape> for ToolShape {
+    type Error = String;
+
+    fn try_from(raw: RawShape) -> Result<Self, String> {
+        let (_, shape, pose) = raw.into_parts(false)?;
+        Ok(ToolShape { shape, pose })
+    }
+}
+
+impl TryFrom<RawShape> for Obstacle {
+    type Error = String;
+
+    fn try_from(raw: RawShape) -> Result<Self, String> {
+        let (name, shape, pose) = raw.into_parts(true)?;
+        let name = name.ok_or_else(|| missing("name"))?;
+        Ok(Obstacle { name, shape, pose })
+    }
+}
