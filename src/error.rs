@@ -30,6 +30,14 @@ pub enum Error {
         /// What is wrong.
         message: String,
     },
+    /// An SRDF file (allowed-collision pairs) is malformed or names an unknown link.
+    #[error("SRDF {path}: {message}")]
+    Srdf {
+        /// The SRDF file (or `<string>` when parsed from memory).
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
     /// A mesh file could not be loaded or is degenerate.
     #[error("mesh {path}: {message}")]
     Mesh {

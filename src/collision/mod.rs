@@ -1,1 +1,24 @@
-//! (to be written)
+//! Collision checking for the state validity checker, with parry3d-f64.
+//!
+//! - [`Acm`]: the allowed-collision matrix (adjacent links, SRDF `<disable_collisions>`,
+//!   pairs found by sampling, cached on disk).
+//! - [`CollisionModel`]: the robot's shapes with a bounding sphere per link, the
+//!   self-collision pairs the matrix leaves, and the static [`Obstacle`]s; queries for
+//!   self-collision, obstacles, a moving shape (the tool) and a capsule (the cable).
+//! - [`PreparedCheck`]: the check of one motion (one [`LinkMask`] of moving links) with its
+//!   pair lists prebuilt, for the hot path.
+//!
+//! No padding is applied here: inflate shapes before building the model if a margin is
+//! wanted.
+
+mod acm;
+mod mask;
+mod prepared;
+mod sampling;
+mod world;
+
+pub use acm::{Acm, AllowReason};
+pub use mask::LinkMask;
+pub use prepared::{CheckScratch, Contact, PreparedCheck};
+pub use sampling::DEFAULT_SAMPLES;
+pub use world::{CollisionModel, MovingShape, Obstacle, PairList};
