@@ -15,5 +15,6 @@ pub mod robot;
 pub mod scene;
 pub mod task;
 pub mod tether;
+pub mod world;
 
 pub use error::{Error, Result};

@@ -1,2 +1,97 @@
 //! The `tetherplan` command-line tool.
-fn main() {}
+
+use clap::{Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use tetherplan::report::{summary::plan_summary, write_plan_json};
+use tetherplan::scene::Scene;
+use tetherplan::task::single_arm;
+
+#[derive(Parser)]
+#[command(name = "tetherplan", version, about = "Plans the pick of a tool hanging from a tool balancer, keeping its cable safe")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Plans the scene's task and prints a summary; exits 0 only for a certified plan.
+    Plan {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// Write the plan as JSON here.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override the scene's arm.
+        #[arg(long)]
+        arm: Option<String>,
+        /// Override the scene's mode.
+        #[arg(long, value_enum)]
+        mode: Option<Mode>,
+        /// Override the scene's OMPL planner.
+        #[arg(long)]
+        planner: Option<String>,
+        /// Override the scene's seed.
+        #[arg(long)]
+        seed: Option<u64>,
+    },
+    /// Lists the OMPL planners tetherplan can use, with their parameters.
+    Planners,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Mode {
+    Constrained,
+    Unconstrained,
+}
+
+fn main() -> ExitCode {
+    tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn")),
+        )
+        .with_writer(std::io::stderr)
+        .init();
+    match run(Cli::parse()) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
+    match cli.command {
+        Command::Plan { scene, out, arm, mode, planner, seed } => {
+            let mut scene = Scene::load(&scene)?;
+            if let Some(arm) = arm {
+                scene.task.arm = arm;
+            }
+            if let Some(mode) = mode {
+                scene.task.constrained = matches!(mode, Mode::Constrained);
+            }
+            if let Some(planner) = planner {
+                scene.settings.planner.planner = planner;
+            }
+            if let Some(seed) = seed {
+                scene.settings.planner.seed = seed;
+            }
+            let plan = single_arm::plan(&scene.world, &scene.task, &scene.settings)?;
+            print!("{}", plan_summary(&plan));
+            if let Some(out) = out {
+                write_plan_json(&plan, &out)?;
+                println!("plan written to {}", out.display());
+            }
+            Ok(if plan.certified { ExitCode::SUCCESS } else { ExitCode::from(1) })
+        }
+        Command::Planners => {
+            for name in tetherplan::motion::ompl::planner_names() {
+                let params = tetherplan::motion::ompl::planner_parameters(&name)?;
+                println!("{name}: {}", params.join(", "));
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}

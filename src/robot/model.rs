@@ -110,6 +110,55 @@ pub struct LinkShape {
     pub source: ShapeSource,
 }
 
+impl LinkShape {
+    /// Builds the parry shape for `source`, placed at `frame` (in which cylinders and
+    /// capsules lie along z, as in URDF). Parry's cylinders lie along y, so a cylinder's
+    /// [`LinkShape::origin`] is `frame · Rx(π/2)`. Mesh files become their convex hull.
+    ///
+    /// Fails with [`Error::Mesh`] for an unusable mesh and [`Error::Robot`] for a dimension
+    /// that is not finite and positive (the caller adds where the shape came from).
+    pub fn from_source(source: ShapeSource, frame: Iso3) -> Result<Self> {
+        let positive = |dims: &[(&str, f64)]| match dims.iter().find(|(_, v)| !(v.is_finite() && *v > 0.0)) {
+            Some((field, v)) => Err(Error::Robot(format!("{field} {v} must be finite and positive"))),
+            None => Ok(()),
+        };
+        let (origin, shape) = match &source {
+            ShapeSource::Box { size } => {
+                positive(&[("box size x", size[0]), ("box size y", size[1]), ("box size z", size[2])])?;
+                (frame, SharedShape::cuboid(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0))
+            }
+            &ShapeSource::Cylinder { radius, length } => {
+                positive(&[("cylinder radius", radius), ("cylinder length", length)])?;
+                (frame * cylinder_turn(), SharedShape::cylinder(length / 2.0, radius))
+            }
+            &ShapeSource::Sphere { radius } => {
+                positive(&[("sphere radius", radius)])?;
+                (frame, SharedShape::ball(radius))
+            }
+            &ShapeSource::Capsule { radius, length } => {
+                positive(&[("capsule radius", radius), ("capsule length", length)])?;
+                (frame, SharedShape::capsule_z(length / 2.0, radius))
+            }
+            ShapeSource::Mesh { path, scale } => (frame, super::mesh::load_convex_mesh(path, *scale)?),
+        };
+        Ok(LinkShape { origin, shape, source })
+    }
+
+    /// The frame in which [`LinkShape::source`] is described (cylinders along z): the
+    /// inverse of the turn [`LinkShape::from_source`] applies.
+    pub fn source_frame(&self) -> Iso3 {
+        match self.source {
+            ShapeSource::Cylinder { .. } => self.origin * cylinder_turn().inverse(),
+            _ => self.origin,
+        }
+    }
+}
+
+/// Turns parry's y-axis cylinder onto the z axis.
+fn cylinder_turn() -> UnitQuat {
+    UnitQuat::from_axis_angle(&Vec3::x_axis(), std::f64::consts::FRAC_PI_2)
+}
+
 impl std::fmt::Debug for LinkShape {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("LinkShape").field("origin", &self.origin).field("source", &self.source).finish()

@@ -18,6 +18,7 @@
 //! [`Pose::to_iso`] give radians. Building robots and collision worlds from this data is the
 //! job of other modules.
 
+mod build;
 mod files;
 mod schema;
 mod shape;
@@ -29,6 +30,7 @@ pub use schema::{
     BalancerConfig, CableReference, CertifyConfig, GroupConfig, Grasp, IkKind, PlannerConfig,
     RobotConfig, SceneConfig, TaskConfig, TaskMode, ToolConfig,
 };
+pub use build::{Scene, ACM_SAMPLES};
 pub use shape::{Obstacle, Pose, Shape, ToolShape};
 
 use crate::error::{Error, Result};

@@ -1,0 +1,150 @@
+//! From a validated [`SceneConfig`] to the runtime [`Scene`]: the [`World`], the [`Task`]
+//! and the [`PlanSettings`].
+
+use super::schema::{CableReference, IkKind as ConfigIk, SceneConfig, TaskMode};
+use super::shape::Shape;
+use crate::collision::{Acm, Obstacle};
+use crate::error::{Error, Result};
+use crate::math::{Iso3, Vec3};
+use crate::motion::certify::CertifySettings;
+use crate::motion::ompl::PlannerSettings;
+use crate::robot::ik::IkKind;
+use crate::robot::urdf::load_urdf;
+use crate::robot::{LinkShape, ShapeSource};
+use crate::task::{Grasp, PlanSettings, Task};
+use crate::tether::{ReferenceDirection, Tether, ToolMass};
+use crate::world::{Group, Tool, World};
+use std::path::Path;
+
+/// Configurations sampled to find link pairs that never collide, when the scene gives no
+/// SRDF (MoveIt's setup assistant uses 10,000 too).
+pub const ACM_SAMPLES: usize = 10_000;
+
+/// A loaded scene, ready to plan.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    /// The configuration it was built from.
+    pub config: SceneConfig,
+    /// Robot, collision, tool and cable.
+    pub world: World,
+    /// The task of the scene file.
+    pub task: Task,
+    /// Planner and certifier settings.
+    pub settings: PlanSettings,
+}
+
+impl Scene {
+    /// Reads, validates and builds the scene file at `path`.
+    pub fn load(path: &Path) -> Result<Self> {
+        Self::from_config(super::load_scene(path)?)
+    }
+
+    /// Builds the robot, world and task that `config` describes. Errors name the scene
+    /// file and field (a group whose links do not exist, a mesh that cannot be used, a
+    /// cable of zero length, ...).
+    pub fn from_config(config: SceneConfig) -> Result<Self> {
+        let file = config.file.clone();
+        let robot = load_urdf(&config.robot.urdf)?;
+        let mut acm = Acm::adjacent(&robot);
+        match &config.robot.srdf {
+            Some(srdf) => acm.union_with(&Acm::from_srdf_file(&robot, srdf)?),
+            None => acm = Acm::sampled_cached(&robot, acm, ACM_SAMPLES, 0)?,
+        }
+        let mut groups = Vec::new();
+        for (i, g) in config.robot.groups.iter().enumerate() {
+            let kind = match g.ik {
+                ConfigIk::Ur => IkKind::Ur,
+                ConfigIk::Numeric => IkKind::Numeric,
+            };
+            let group = Group::new(&robot, &g.name, &g.base_link, &g.tip_link, kind, g.home_rad())
+                .map_err(|e| Error::scene(&file, format!("robot.groups[{i}]"), e.to_string()))?;
+            groups.push(group);
+        }
+        let mut obstacles = Vec::new();
+        for (i, o) in config.environment.iter().enumerate() {
+            let field = format!("environment[{i}]");
+            let placed = link_shape(&o.shape, o.pose.to_iso()).map_err(|e| Error::scene(&file, &field, e.to_string()))?;
+            obstacles.push(Obstacle { name: o.name.clone(), pose: placed.origin, shape: placed.shape });
+        }
+        let mut shapes = Vec::new();
+        for (i, s) in config.tool.shapes.iter().enumerate() {
+            let field = format!("tool.shapes[{i}]");
+            shapes.push(link_shape(&s.shape, s.pose.to_iso()).map_err(|e| Error::scene(&file, &field, e.to_string()))?);
+        }
+        let tool = Tool {
+            name: config.tool.name.clone(),
+            shapes,
+            mass: ToolMass { mass: config.tool.mass_kg, center_of_mass: Vec3::from(config.tool.center_of_mass) },
+        };
+        let b = &config.balancer;
+        let tether = Tether {
+            anchor: Vec3::from(b.anchor),
+            connection_point: Vec3::from(config.tool.connection_point),
+            reference: match b.reference {
+                CableReference::WorldZ => ReferenceDirection::WorldZ,
+                CableReference::Cable => ReferenceDirection::Cable,
+            },
+            threshold: b.threshold_rad(),
+            tension: b.tension_n,
+            cable_radius: b.cable_radius,
+            grasp_clearance: b.grasp_clearance,
+        };
+        let start = config.tool.start.to_iso();
+        check_cable(&file, &tether, &start)?;
+        let world = World::new(robot, groups, acm, obstacles, tool, tether)?;
+        let task = Task {
+            arm: config.task.arm.clone(),
+            constrained: config.task.mode == TaskMode::Constrained,
+            approach_distance: config.task.approach_distance,
+            start,
+            goal: config.task.goal.to_iso(),
+            grasps: config.task.grasps.iter().map(|g| Grasp { name: g.name.clone(), pose: g.pose.to_iso() }).collect(),
+        };
+        let p = &config.planner;
+        let settings = PlanSettings {
+            planner: PlannerSettings {
+                planner: p.name.clone(),
+                params: p.params.iter().map(|(k, v)| (k.clone(), v.clone())).collect(),
+                time_limit_s: p.time_limit_s,
+                simplify: p.simplify,
+                resolution: p.resolution,
+                seed: p.seed,
+                ..PlannerSettings::default()
+            },
+            certify: CertifySettings { max_joint_step: config.certify.max_joint_step_rad() },
+            ..PlanSettings::default()
+        };
+        Ok(Scene { config, world, task, settings })
+    }
+}
+
+/// The collision shape of a scene [`Shape`] placed at `pose`.
+fn link_shape(shape: &Shape, pose: Iso3) -> Result<LinkShape> {
+    let source = match shape {
+        Shape::Box { size } => ShapeSource::Box { size: *size },
+        &Shape::Cylinder { radius, length } => ShapeSource::Cylinder { radius, length },
+        &Shape::Sphere { radius } => ShapeSource::Sphere { radius },
+        &Shape::Capsule { radius, length } => ShapeSource::Capsule { radius, length },
+        Shape::Mesh { file, scale } => ShapeSource::Mesh { path: file.clone(), scale: *scale },
+    };
+    LinkShape::from_source(source, pose)
+}
+
+/// The cable must hang: the anchor strictly above the tool's connection point at the start.
+fn check_cable(file: &Path, tether: &Tether, start: &Iso3) -> Result<()> {
+    let connection = tether.connection_world(start);
+    let along = tether.anchor - connection;
+    if !(along.norm() > tether.grasp_clearance && along.z > 0.0) {
+        return Err(Error::scene(
+            file,
+            "balancer.anchor",
+            format!(
+                "the anchor {:?} must be above the tool's connection point {:?} at the start, by more than the grasp clearance ({} m)",
+                tether.anchor.as_slice(),
+                connection.as_slice(),
+                tether.grasp_clearance
+            ),
+        ));
+    }
+    Ok(())
+}
