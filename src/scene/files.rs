@@ -15,7 +15,11 @@ pub fn resolve(scene: &mut SceneConfig, file: &Path) -> Result<()> {
         if path.is_file() {
             Ok(())
         } else {
-            Err(Error::scene(file, field, format!("file {} does not exist", path.display())))
+            Err(Error::scene(
+                file,
+                field,
+                format!("file {} does not exist", path.display()),
+            ))
         }
     };
     existing("robot.urdf", &mut scene.robot.urdf)?;

@@ -26,7 +26,7 @@ mod validate;
 use std::path::Path;
 
 pub use schema::{
-    BalancerConfig, CableReference, CertifyConfig, GroupConfig, Grasp, IkKind, PlannerConfig,
+    BalancerConfig, CableReference, CertifyConfig, Grasp, GroupConfig, IkKind, PlannerConfig,
     RobotConfig, SceneConfig, TaskConfig, TaskMode, ToolConfig,
 };
 pub use shape::{Obstacle, Pose, Shape, ToolShape};
@@ -42,7 +42,8 @@ pub fn load_scene(path: &Path) -> Result<SceneConfig> {
 /// Parses and validates scene TOML `text`. `file` names the scene in messages, and relative
 /// paths in the scene are resolved against its directory.
 pub fn parse_scene(text: &str, file: &Path) -> Result<SceneConfig> {
-    let deserializer = toml::Deserializer::parse(text).map_err(|e| toml_error(text, file, "", &e))?;
+    let deserializer =
+        toml::Deserializer::parse(text).map_err(|e| toml_error(text, file, "", &e))?;
     let mut scene: SceneConfig = serde_path_to_error::deserialize(deserializer).map_err(|e| {
         let path = e.path().to_string();
         let path = if path == "." { String::new() } else { path };
@@ -60,13 +61,16 @@ fn toml_error(text: &str, file: &Path, path: &str, e: &toml::de::Error) -> Error
     let message = e.message();
     let field = match named_key(message) {
         Some(key) if path.is_empty() => key.to_owned(),
-        Some(key) if path.ends_with(&format!(".{key}")) => path.to_owned(),
+        Some(key) if path == key || path.ends_with(&format!(".{key}")) => path.to_owned(),
         Some(key) => format!("{path}.{key}"),
         None => path.to_owned(),
     };
-    let message = match e.span() {
-        Some(span) => {
-            let before = &text[..span.start.min(text.len())];
+    let before = e
+        .span()
+        .filter(|_| !message.contains(shape::CONVERSION_MARK))
+        .and_then(|span| text.get(..span.start));
+    let message = match before {
+        Some(before) => {
             let line = before.matches('\n').count() + 1;
             let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
             format!("line {line}, column {column}: {message}")
@@ -78,8 +82,10 @@ fn toml_error(text: &str, file: &Path, path: &str, e: &toml::de::Error) -> Error
 
 /// The key in a serde ``unknown field `k` `` or ``missing field `k` `` message.
 fn named_key(message: &str) -> Option<&str> {
-    ["unknown field `", "missing field `"].iter().find_map(|prefix| {
-        let rest = message.strip_prefix(prefix)?;
-        rest.find('`').map(|end| &rest[..end])
-    })
+    ["unknown field `", "missing field `"]
+        .iter()
+        .find_map(|prefix| {
+            let rest = message.strip_prefix(prefix)?;
+            rest.find('`').map(|end| &rest[..end])
+        })
 }

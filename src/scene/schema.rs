@@ -264,7 +264,9 @@ impl CertifyConfig {
 
 impl Default for CertifyConfig {
     fn default() -> Self {
-        CertifyConfig { max_joint_step_deg: 0.5 }
+        CertifyConfig {
+            max_joint_step_deg: 0.5,
+        }
     }
 }
 

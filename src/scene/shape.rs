@@ -74,6 +74,19 @@ pub enum Shape {
     },
 }
 
+impl Shape {
+    /// This shape's `type` value in a scene file (`box`, `cylinder`, ...).
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            Shape::Box { .. } => "box",
+            Shape::Cylinder { .. } => "cylinder",
+            Shape::Sphere { .. } => "sphere",
+            Shape::Capsule { .. } => "capsule",
+            Shape::Mesh { .. } => "mesh",
+        }
+    }
+}
+
 fn unit_scale() -> [f64; 3] {
     [1.0; 3]
 }
@@ -154,7 +167,8 @@ struct RawShape {
 impl RawShape {
     /// Splits into name, shape and pose. `named` says whether the entry may have a `name`
     /// (obstacles) or not (tool shapes). Messages follow serde's wording
-    /// (``unknown field `k` ``, ``missing field `k` ``) so the loader can name the key.
+    /// (``unknown field `k` ``, ``missing field `k` ``) so the loader can name the key, and
+    /// carry [`CONVERSION_MARK`].
     fn into_parts(self, named: bool) -> Result<(Option<String>, Shape, Pose), String> {
         let kind = self.kind;
         let present = [
@@ -176,25 +190,29 @@ impl RawShape {
                 expected.push("pose");
                 let expected: Vec<String> = expected.iter().map(|k| format!("`{k}`")).collect();
                 return Err(format!(
-                    "unknown field `{key}` for type `{}`, expected one of {}",
+                    "unknown field `{key}`{CONVERSION_MARK}{}`, expected one of {}",
                     kind.name(),
                     expected.join(", ")
                 ));
             }
         }
         let shape = match kind {
-            ShapeKind::Box => Shape::Box { size: self.size.ok_or_else(|| missing("size"))? },
-            ShapeKind::Cylinder => Shape::Cylinder {
-                radius: self.radius.ok_or_else(|| missing("radius"))?,
-                length: self.length.ok_or_else(|| missing("length"))?,
+            ShapeKind::Box => Shape::Box {
+                size: self.size.ok_or_else(|| missing("size", kind.name()))?,
             },
-            ShapeKind::Sphere => Shape::Sphere { radius: self.radius.ok_or_else(|| missing("radius"))? },
+            ShapeKind::Cylinder => Shape::Cylinder {
+                radius: self.radius.ok_or_else(|| missing("radius", kind.name()))?,
+                length: self.length.ok_or_else(|| missing("length", kind.name()))?,
+            },
+            ShapeKind::Sphere => Shape::Sphere {
+                radius: self.radius.ok_or_else(|| missing("radius", kind.name()))?,
+            },
             ShapeKind::Capsule => Shape::Capsule {
-                radius: self.radius.ok_or_else(|| missing("radius"))?,
-                length: self.length.ok_or_else(|| missing("length"))?,
+                radius: self.radius.ok_or_else(|| missing("radius", kind.name()))?,
+                length: self.length.ok_or_else(|| missing("length", kind.name()))?,
             },
             ShapeKind::Mesh => Shape::Mesh {
-                file: self.file.ok_or_else(|| missing("file"))?,
+                file: self.file.ok_or_else(|| missing("file", kind.name()))?,
                 scale: self.scale.unwrap_or_else(unit_scale),
             },
         };
@@ -202,8 +220,12 @@ impl RawShape {
     }
 }
 
-fn missing(key: &str) -> String {
-    format!("missing field `{key}`")
+/// Marks the messages of shape conversion errors. Those are found after the entry has been
+/// read, where TOML knows only the span of the whole array, so the loader gives no line.
+pub(super) const CONVERSION_MARK: &str = " for type `";
+
+fn missing(key: &str, what: &str) -> String {
+    format!("missing field `{key}`{CONVERSION_MARK}{what}`")
 }
 
 impl TryFrom<RawShape> for ToolShape {
@@ -220,7 +242,7 @@ impl TryFrom<RawShape> for Obstacle {
 
     fn try_from(raw: RawShape) -> Result<Self, String> {
         let (name, shape, pose) = raw.into_parts(true)?;
-        let name = name.ok_or_else(|| missing("name"))?;
+        let name = name.ok_or_else(|| missing("name", shape.type_name()))?;
         Ok(Obstacle { name, shape, pose })
     }
 }

@@ -36,13 +36,19 @@ pub fn validate(scene: &SceneConfig, file: &Path) -> Result<()> {
     c.finite_all("balancer.anchor", &b.anchor)?;
     c.finite("balancer.threshold_deg", b.threshold_deg)?;
     if !(b.threshold_deg > 0.0 && b.threshold_deg <= 180.0) {
-        return Err(c.err("balancer.threshold_deg", format!("{} is outside (0, 180]", b.threshold_deg)));
+        return Err(c.err(
+            "balancer.threshold_deg",
+            format!("{} is outside (0, 180]", b.threshold_deg),
+        ));
     }
     c.positive("balancer.tension_n", b.tension_n)?;
     c.positive("balancer.cable_radius", b.cable_radius)?;
     c.non_negative("balancer.grasp_clearance", b.grasp_clearance)?;
 
-    c.unique_names("environment", scene.environment.iter().map(|o| o.name.as_str()))?;
+    c.unique_names(
+        "environment",
+        scene.environment.iter().map(|o| o.name.as_str()),
+    )?;
     for (i, o) in scene.environment.iter().enumerate() {
         c.shape(&format!("environment[{i}]"), &o.shape, &o.pose)?;
     }
@@ -52,7 +58,11 @@ pub fn validate(scene: &SceneConfig, file: &Path) -> Result<()> {
         let names: Vec<&str> = robot.groups.iter().map(|g| g.name.as_str()).collect();
         return Err(c.err(
             "task.arm",
-            format!("`{}` is not a group; robot.groups are: {}", task.arm, names.join(", ")),
+            format!(
+                "`{}` is not a group; robot.groups are: {}",
+                task.arm,
+                names.join(", ")
+            ),
         ));
     }
     c.non_negative("task.approach_distance", task.approach_distance)?;
@@ -67,9 +77,15 @@ pub fn validate(scene: &SceneConfig, file: &Path) -> Result<()> {
     c.positive("planner.time_limit_s", p.time_limit_s)?;
     c.finite("planner.resolution", p.resolution)?;
     if !(p.resolution > 0.0 && p.resolution < 1.0) {
-        return Err(c.err("planner.resolution", format!("{} is outside (0, 1)", p.resolution)));
+        return Err(c.err(
+            "planner.resolution",
+            format!("{} is outside (0, 1)", p.resolution),
+        ));
     }
-    c.positive("certify.max_joint_step_deg", scene.certify.max_joint_step_deg)
+    c.positive(
+        "certify.max_joint_step_deg",
+        scene.certify.max_joint_step_deg,
+    )
 }
 
 /// The checks, each naming the field and the scene file.
