@@ -170,42 +170,42 @@
     <child link="left_shoulder_link"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-5.235987755982989" upper="-1.0471975511965976" velocity="3.141592653589793" effort="56"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" velocity="3.141592653589793" effort="56"/>
   </joint>
   <joint name="left_shoulder_lift_joint" type="revolute">
     <parent link="left_shoulder_link"/>
     <child link="left_upper_arm_link"/>
     <origin xyz="0 0 0.1519" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-3.141592653589793" upper="0" velocity="3.141592653589793" effort="56"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" velocity="3.141592653589793" effort="56"/>
   </joint>
   <joint name="left_elbow_joint" type="revolute">
     <parent link="left_upper_arm_link"/>
     <child link="left_forearm_link"/>
     <origin xyz="-0.24365 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="0" upper="3.141592653589793" velocity="3.141592653589793" effort="28"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" velocity="3.141592653589793" effort="28"/>
   </joint>
   <joint name="left_wrist_1_joint" type="revolute">
     <parent link="left_forearm_link"/>
     <child link="left_wrist_1_link"/>
     <origin xyz="-0.21325 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="0.5235987755982988" upper="3.665191429188092" velocity="6.283185307179586" effort="12"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" velocity="6.283185307179586" effort="12"/>
   </joint>
   <joint name="left_wrist_2_joint" type="revolute">
     <parent link="left_wrist_1_link"/>
     <child link="left_wrist_2_link"/>
     <origin xyz="0 0 0.11235" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" velocity="6.283185307179586" effort="12"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" velocity="6.283185307179586" effort="12"/>
   </joint>
   <joint name="left_wrist_3_joint" type="revolute">
     <parent link="left_wrist_2_link"/>
     <child link="left_wrist_3_link"/>
     <origin xyz="0 0 0.08535" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" velocity="6.283185307179586" effort="12"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" velocity="6.283185307179586" effort="12"/>
   </joint>
   <joint name="left_flange_joint" type="fixed">
     <parent link="left_wrist_3_link"/>
@@ -389,42 +389,42 @@
     <child link="right_shoulder_link"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="1.0471975511965976" upper="5.235987755982989" velocity="3.141592653589793" effort="56"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" velocity="3.141592653589793" effort="56"/>
   </joint>
   <joint name="right_shoulder_lift_joint" type="revolute">
     <parent link="right_shoulder_link"/>
     <child link="right_upper_arm_link"/>
     <origin xyz="0 0 0.1519" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-3.141592653589793" upper="0" velocity="3.141592653589793" effort="56"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" velocity="3.141592653589793" effort="56"/>
   </joint>
   <joint name="right_elbow_joint" type="revolute">
     <parent link="right_upper_arm_link"/>
     <child link="right_forearm_link"/>
     <origin xyz="-0.24365 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-3.141592653589793" upper="0" velocity="3.141592653589793" effort="28"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" velocity="3.141592653589793" effort="28"/>
   </joint>
   <joint name="right_wrist_1_joint" type="revolute">
     <parent link="right_forearm_link"/>
     <child link="right_wrist_1_link"/>
     <origin xyz="-0.21325 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.6179938779914944" upper="0.5235987755982988" velocity="6.283185307179586" effort="12"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" velocity="6.283185307179586" effort="12"/>
   </joint>
   <joint name="right_wrist_2_joint" type="revolute">
     <parent link="right_wrist_1_link"/>
     <child link="right_wrist_2_link"/>
     <origin xyz="0 0 0.11235" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" velocity="6.283185307179586" effort="12"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" velocity="6.283185307179586" effort="12"/>
   </joint>
   <joint name="right_wrist_3_joint" type="revolute">
     <parent link="right_wrist_2_link"/>
     <child link="right_wrist_3_link"/>
     <origin xyz="0 0 0.08535" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" velocity="6.283185307179586" effort="12"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" velocity="6.283185307179586" effort="12"/>
   </joint>
   <joint name="right_flange_joint" type="fixed">
     <parent link="right_wrist_3_link"/>

@@ -8,7 +8,7 @@
 //! without locks.
 
 use super::ompl::StateValidity;
-use crate::collision::{CheckScratch, LinkMask, MovingShape, PreparedCheck};
+use crate::collision::{CheckScratch, Contact, LinkMask, MovingShape, PreparedCheck};
 use crate::error::{Error, Result};
 use crate::math::{Iso3, Point3};
 use crate::world::{set_arm, Group, World};
@@ -161,8 +161,29 @@ impl<'w> ArmChecker<'w> {
 
     /// Checks the arm configuration `arm_q` (one value per chain joint).
     pub fn check(&self, arm_q: &[f64]) -> bool {
-        if self.static_contact.is_some() || arm_q.len() != self.group.chain.dof() {
-            return false;
+        self.rejection(arm_q).is_none()
+    }
+
+    /// Why `arm_q` is invalid, in words (`None` when it is valid): for failure reports.
+    pub fn explain(&self, arm_q: &[f64]) -> Option<String> {
+        let names = |l: usize| self.world.robot.links()[l].name.as_str();
+        Some(match self.rejection(arm_q)? {
+            Rejection::Static => self.static_contact.clone().unwrap_or_default(),
+            Rejection::Dimension => format!("{} values for {} joints", arm_q.len(), self.group.chain.dof()),
+            Rejection::Theta => format!("θ above {:.1}°", self.world.tether.threshold.to_degrees()),
+            Rejection::Robot(contact) => self.world.collision.describe(&contact),
+            Rejection::Tool(l) => format!("the tool hits {}", names(l)),
+            Rejection::ToolObstacle(name) => format!("the tool hits {name}"),
+            Rejection::Cable(l) => format!("{} touches the cable", names(l)),
+        })
+    }
+
+    fn rejection(&self, arm_q: &[f64]) -> Option<Rejection> {
+        if self.static_contact.is_some() {
+            return Some(Rejection::Static);
+        }
+        if arm_q.len() != self.group.chain.dof() {
+            return Some(Rejection::Dimension);
         }
         SCRATCH.with(|cell| {
             let mut scratch = cell.borrow_mut();
@@ -174,45 +195,50 @@ impl<'w> ArmChecker<'w> {
             }
             set_arm(&mut scratch.q, &self.group.chain, arm_q);
             self.world.robot.update_link_poses(&scratch.q, &self.group.moving_joints, &mut scratch.poses);
-            self.state_is_valid(&scratch.poses, &mut scratch.collision)
+            self.state_rejection(&scratch.poses, &mut scratch.collision)
         })
     }
 
-    fn state_is_valid(&self, poses: &[Iso3], scratch: &mut CheckScratch) -> bool {
+    fn state_rejection(&self, poses: &[Iso3], scratch: &mut CheckScratch) -> Option<Rejection> {
         let world = self.world;
+        let held = matches!(self.spec.carry, Carry::Held(_));
         let tool_pose = match self.spec.carry {
             Carry::Resting(pose) => pose,
             Carry::Held(grasp) => poses[self.group.chain.tip_link] * grasp.inverse(),
         };
-        if self.spec.check_theta
-            && matches!(self.spec.carry, Carry::Held(_))
-            && !world.tether.within_threshold(&tool_pose)
-        {
-            return false;
+        if self.spec.check_theta && held && !world.tether.within_threshold(&tool_pose) {
+            return Some(Rejection::Theta);
         }
-        if self.robot_check.check(poses, scratch).is_some() {
-            return false;
+        if let Some(contact) = self.robot_check.check(poses, scratch) {
+            return Some(Rejection::Robot(contact));
         }
-        if world.collision.shape_collision(poses, &self.tool_links, &self.tool_shape, &tool_pose).is_some() {
-            return false;
+        if let Some(l) = world.collision.shape_collision(poses, &self.tool_links, &self.tool_shape, &tool_pose) {
+            return Some(Rejection::Tool(l));
         }
-        if matches!(self.spec.carry, Carry::Held(_)) {
+        if held {
             let shape = self.tool_shape.shape();
-            let hits_obstacle = world
+            let hit = world
                 .collision
                 .obstacles()
-                .any(|o| query::intersection_test(&tool_pose, &**shape, &o.pose, &*o.shape).unwrap_or(true));
-            if hits_obstacle {
-                return false;
+                .find(|o| query::intersection_test(&tool_pose, &**shape, &o.pose, &*o.shape).unwrap_or(true));
+            if let Some(obstacle) = hit {
+                return Some(Rejection::ToolObstacle(obstacle.name.clone()));
             }
         }
-        if let Some((a, b)) = self.cable_segment(&tool_pose) {
-            if world.collision.capsule_collision(poses, &self.cable_links, a, b, world.tether.cable_radius).is_some() {
-                return false;
-            }
-        }
-        true
+        let (a, b) = self.cable_segment(&tool_pose)?;
+        world.collision.capsule_collision(poses, &self.cable_links, a, b, world.tether.cable_radius).map(Rejection::Cable)
     }
+}
+
+/// Why a state is invalid.
+enum Rejection {
+    Static,
+    Dimension,
+    Theta,
+    Robot(Contact),
+    Tool(usize),
+    ToolObstacle(String),
+    Cable(usize),
 }
 
 impl StateValidity for ArmChecker<'_> {

@@ -90,11 +90,16 @@ fn plan_with_grasp(world: &World, group: &Group, task: &Task, grasp: &Grasp, set
     }
     let d = task.approach_distance;
     let step = settings.certify.max_joint_step;
-    let linear = |from: &Iso3, q: &[f64], along: f64, checker: &ArmChecker| -> Option<Vec<Vec<f64>>> {
+    // A straight move of the gripper along its axis from `q`, valid in every dense state.
+    let linear = |from: &Iso3, q: &[f64], along: f64, checker: &ArmChecker| -> std::result::Result<Vec<Vec<f64>>, String> {
         let path = straight_line(from, q, &Vec3::new(0.0, 0.0, along), settings.linear_step, |pose, reference| {
             group.ik.solve_nearest(pose, reference).ok().flatten()
-        })?;
-        densify(&path, step).iter().all(|q| checker.check(q)).then_some(path)
+        })
+        .ok_or_else(|| "the IK branch breaks along the straight line".to_string())?;
+        match densify(&path, step).iter().find_map(|q| checker.explain(q)) {
+            Some(why) => Err(why),
+            None => Ok(path),
+        }
     };
 
     // Approach: from each pre-grasp branch straight to the grasp.
@@ -104,14 +109,8 @@ fn plan_with_grasp(world: &World, group: &Group, task: &Task, grasp: &Grasp, set
     if pregrasps.is_empty() {
         return Err(Error::NoPlan(format!("no IK for {} at the pre-grasp pose", group.name)));
     }
-    let approaches: Vec<Vec<Vec<f64>>> =
-        pregrasps.iter().filter(|q| reach_checker.check(q)).filter_map(|q| linear(&tcp_pregrasp, q, d, &reach_checker)).collect();
-    if approaches.is_empty() {
-        return Err(Error::NoPlan(format!(
-            "none of the {} pre-grasp IK branches has a valid straight approach",
-            pregrasps.len()
-        )));
-    }
+    let approaches = usable(pregrasps.iter().map(|q| linear(&tcp_pregrasp, q, d, &reach_checker)))
+        .map_err(|why| Error::NoPlan(format!("no pre-grasp IK branch has a valid straight approach ({why})")))?;
 
     // Goal: branches valid with the tool held and with a valid straight retreat.
     let tcp_goal = base_inverse * task.goal * grasp.pose;
@@ -119,17 +118,11 @@ fn plan_with_grasp(world: &World, group: &Group, task: &Task, grasp: &Grasp, set
     if goal_branches.is_empty() {
         return Err(Error::NoPlan(format!("no IK for {} at the goal pose", group.name)));
     }
-    let retreats: Vec<Vec<Vec<f64>>> = goal_branches
-        .iter()
-        .filter(|q| carry_checker.check(q))
-        .filter_map(|q| linear(&tcp_goal, q, -d, &leave_checker))
-        .collect();
-    if retreats.is_empty() {
-        return Err(Error::NoPlan(format!(
-            "none of the {} goal IK branches is valid with the tool held and a straight retreat",
-            goal_branches.len()
-        )));
-    }
+    let retreats = usable(goal_branches.iter().map(|q| match carry_checker.explain(q) {
+        Some(why) => Err(format!("holding the tool at the goal: {why}")),
+        None => linear(&tcp_goal, q, -d, &leave_checker),
+    }))
+    .map_err(|why| Error::NoPlan(format!("no goal IK branch is valid with the tool held and a straight retreat ({why})")))?;
 
     let planner = planner_settings(&settings.planner, &group.chain.lower, &group.chain.upper, step);
     let transit_goals: Vec<Vec<f64>> = approaches.iter().map(|p| p[0].clone()).collect();
@@ -148,6 +141,24 @@ fn plan_with_grasp(world: &World, group: &Group, task: &Task, grasp: &Grasp, set
         Draft { name: format!("{arm} transfer to the goal"), kind: SegmentKind::Transfer, tool: held, gripper_closed: true, arm_path: densify(&transfer, settings.output_step) },
         Draft { name: format!("{arm} release and retreat"), kind: SegmentKind::Retreat, tool: ToolState::Resting { pose: task.goal }, gripper_closed: false, arm_path: retreat },
     ])
+}
+
+/// The successful results, or (when there is none) the distinct reasons of the failures.
+fn usable<T>(results: impl Iterator<Item = std::result::Result<T, String>>) -> std::result::Result<Vec<T>, String> {
+    let mut ok = Vec::new();
+    let mut reasons: Vec<String> = Vec::new();
+    for result in results {
+        match result {
+            Ok(value) => ok.push(value),
+            Err(why) if !reasons.contains(&why) => reasons.push(why),
+            Err(_) => {}
+        }
+    }
+    if ok.is_empty() {
+        Err(reasons.join("; "))
+    } else {
+        Ok(ok)
+    }
 }
 
 /// The planner settings for one arm: the configured ones, checking motions no coarser than
