@@ -135,34 +135,34 @@
   <!-- DH frame 3 turned by joint 4: housing along the joint 4 axis up to joint 5 at z = d4 -->
   <link name="left_wrist_1_link">
     <visual>
-      <origin xyz="0 0 0.07" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.032" length="0.1"/></geometry>
+      <origin xyz="0 0 0.056175" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.032" length="0.11235"/></geometry>
     </visual>
     <collision>
-      <origin xyz="0 0 0.07" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.032" length="0.1"/></geometry>
+      <origin xyz="0 0 0.056175" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.032" length="0.11235"/></geometry>
     </collision>
   </link>
   <!-- DH frame 4 turned by joint 5: housing along the joint 5 axis up to joint 6 at z = d5 -->
   <link name="left_wrist_2_link">
     <visual>
-      <origin xyz="0 0 0.035" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.032" length="0.07"/></geometry>
+      <origin xyz="0 0 0.025174999999999996" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.032" length="0.12035"/></geometry>
     </visual>
     <collision>
-      <origin xyz="0 0 0.035" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.032" length="0.07"/></geometry>
+      <origin xyz="0 0 0.025174999999999996" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.032" length="0.12035"/></geometry>
     </collision>
   </link>
   <!-- DH frame 5 turned by joint 6: housing along the joint 6 axis up to the flange at z = d6 -->
   <link name="left_wrist_3_link">
     <visual>
-      <origin xyz="0 0 0.045" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.032" length="0.0738"/></geometry>
+      <origin xyz="0 0 0.02345" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.032" length="0.1169"/></geometry>
     </visual>
     <collision>
-      <origin xyz="0 0 0.045" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.032" length="0.0738"/></geometry>
+      <origin xyz="0 0 0.02345" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.032" length="0.1169"/></geometry>
     </collision>
   </link>
   <joint name="left_shoulder_pan_joint" type="revolute">
@@ -215,12 +215,12 @@
   <!-- DH frame 6 (tool0); coupling of 0.0484 m to the gripper -->
   <link name="left_flange">
     <visual>
-      <origin xyz="0 0 0.0242" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0375" length="0.0484"/></geometry>
+      <origin xyz="0 0 0.0232" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.0375" length="0.0504"/></geometry>
     </visual>
     <collision>
-      <origin xyz="0 0 0.0242" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0375" length="0.0484"/></geometry>
+      <origin xyz="0 0 0.0232" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.0375" length="0.0504"/></geometry>
     </collision>
   </link>
   <joint name="left_gripper_joint" type="fixed">
@@ -354,34 +354,34 @@
   <!-- DH frame 3 turned by joint 4: housing along the joint 4 axis up to joint 5 at z = d4 -->
   <link name="right_wrist_1_link">
     <visual>
-      <origin xyz="0 0 0.07" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.032" length="0.1"/></geometry>
+      <origin xyz="0 0 0.056175" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.032" length="0.11235"/></geometry>
     </visual>
     <collision>
-      <origin xyz="0 0 0.07" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.032" length="0.1"/></geometry>
+      <origin xyz="0 0 0.056175" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.032" length="0.11235"/></geometry>
     </collision>
   </link>
   <!-- DH frame 4 turned by joint 5: housing along the joint 5 axis up to joint 6 at z = d5 -->
   <link name="right_wrist_2_link">
     <visual>
-      <origin xyz="0 0 0.035" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.032" length="0.07"/></geometry>
+      <origin xyz="0 0 0.025174999999999996" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.032" length="0.12035"/></geometry>
     </visual>
     <collision>
-      <origin xyz="0 0 0.035" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.032" length="0.07"/></geometry>
+      <origin xyz="0 0 0.025174999999999996" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.032" length="0.12035"/></geometry>
     </collision>
   </link>
   <!-- DH frame 5 turned by joint 6: housing along the joint 6 axis up to the flange at z = d6 -->
   <link name="right_wrist_3_link">
     <visual>
-      <origin xyz="0 0 0.045" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.032" length="0.0738"/></geometry>
+      <origin xyz="0 0 0.02345" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.032" length="0.1169"/></geometry>
     </visual>
     <collision>
-      <origin xyz="0 0 0.045" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.032" length="0.0738"/></geometry>
+      <origin xyz="0 0 0.02345" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.032" length="0.1169"/></geometry>
     </collision>
   </link>
   <joint name="right_shoulder_pan_joint" type="revolute">
@@ -434,12 +434,12 @@
   <!-- DH frame 6 (tool0); coupling of 0.0484 m to the gripper -->
   <link name="right_flange">
     <visual>
-      <origin xyz="0 0 0.0242" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0375" length="0.0484"/></geometry>
+      <origin xyz="0 0 0.0232" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.0375" length="0.0504"/></geometry>
     </visual>
     <collision>
-      <origin xyz="0 0 0.0242" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0375" length="0.0484"/></geometry>
+      <origin xyz="0 0 0.0232" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.0375" length="0.0504"/></geometry>
     </collision>
   </link>
   <joint name="right_gripper_joint" type="fixed">

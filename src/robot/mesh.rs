@@ -56,8 +56,112 @@ pub fn load_convex_mesh(path: &Path, scale: [f64; 3]) -> Result<SharedShape> {
             points.len()
         )));
     }
-    SharedShape::convex_hull(&points)
+    SharedShape::convex_hull(&extreme_points(points))
         .ok_or_else(|| fail("convex hull computation failed".to_string()))
+}
+
+/// Above this many distinct vertices, the hull is built from [`extreme_points`] only.
+const MAX_HULL_INPUT: usize = 4096;
+/// Number of directions sampled by [`extreme_points`].
+const DIRECTIONS: usize = 2000;
+/// Points per block of the spatial index of [`extreme_points`].
+const BLOCK: usize = 64;
+
+/// `points` unchanged when there are at most [`MAX_HULL_INPUT`]; otherwise the points that
+/// are farthest along one of [`DIRECTIONS`] directions spread evenly over the sphere (a
+/// Fibonacci lattice). Their hull is the mesh's hull with its smooth parts slightly
+/// flattened (for a sphere of radius r, by about 0.001·r); corners are kept exactly.
+///
+/// The points are sorted along a Morton curve and cut into blocks of [`BLOCK`] with their
+/// bounding boxes, so that each direction only scans the few blocks that can beat the best
+/// point found: a million-triangle STL loads in about a second.
+fn extreme_points(points: Vec<Point3>) -> Vec<Point3> {
+    if points.len() <= MAX_HULL_INPUT {
+        return points;
+    }
+    let points = morton_sorted(points);
+    let blocks: Vec<(Vec3, Vec3)> = points
+        .chunks(BLOCK)
+        .map(|chunk| {
+            let (lo, hi) = bounds(chunk);
+            ((lo + hi) / 2.0, (hi - lo) / 2.0)
+        })
+        .collect();
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    let mut keep = vec![false; points.len()];
+    let mut bound = vec![0.0; blocks.len()];
+    for k in 0..DIRECTIONS {
+        let z = 1.0 - 2.0 * (k as f64 + 0.5) / DIRECTIONS as f64;
+        let r = (1.0 - z * z).sqrt();
+        let (s, c) = (golden * k as f64).sin_cos();
+        let dir = Vec3::new(r * c, r * s, z);
+        let abs_dir = dir.abs();
+        for (b, (centre, half)) in bound.iter_mut().zip(&blocks) {
+            *b = dir.dot(centre) + abs_dir.dot(half);
+        }
+        let scan = |block: usize, best: &mut (usize, f64)| {
+            let start = block * BLOCK;
+            for (i, p) in points[start..points.len().min(start + BLOCK)]
+                .iter()
+                .enumerate()
+            {
+                let v = dir.dot(&p.coords);
+                if v > best.1 {
+                    *best = (start + i, v);
+                }
+            }
+        };
+        let first = bound
+            .iter()
+            .enumerate()
+            .fold(0, |m, (b, &v)| if v > bound[m] { b } else { m });
+        let mut best = (first * BLOCK, f64::NEG_INFINITY);
+        scan(first, &mut best);
+        for (b, &v) in bound.iter().enumerate() {
+            if v > best.1 && b != first {
+                scan(b, &mut best);
+            }
+        }
+        keep[best.0] = true;
+    }
+    points
+        .into_iter()
+        .zip(keep)
+        .filter_map(|(p, k)| k.then_some(p))
+        .collect()
+}
+
+/// Componentwise minimum and maximum of non-empty `points`.
+fn bounds(points: &[Point3]) -> (Vec3, Vec3) {
+    let first = points.first().map_or(Vec3::zeros(), |p| p.coords);
+    points.iter().fold((first, first), |(lo, hi), p| {
+        (lo.inf(&p.coords), hi.sup(&p.coords))
+    })
+}
+
+/// `points` in the order of a 3-D Morton (Z-order) curve over their bounding box, with
+/// 10 bits per axis, so that runs of consecutive points are spatially compact.
+fn morton_sorted(points: Vec<Point3>) -> Vec<Point3> {
+    fn spread(v: u32) -> u32 {
+        let v = (v | (v << 16)) & 0x0300_00FF;
+        let v = (v | (v << 8)) & 0x0300_F00F;
+        let v = (v | (v << 4)) & 0x030C_30C3;
+        (v | (v << 2)) & 0x0924_9249
+    }
+    let (lo, hi) = bounds(&points);
+    let scale = (hi - lo).map(|e| if e > 0.0 { 1023.0 / e } else { 0.0 });
+    let cell = |p: &Point3, axis: usize| ((p[axis] - lo[axis]) * scale[axis]) as u32;
+    let mut keyed: Vec<(u32, Point3)> = points
+        .into_iter()
+        .map(|p| {
+            (
+                spread(cell(&p, 0)) | (spread(cell(&p, 1)) << 1) | (spread(cell(&p, 2)) << 2),
+                p,
+            )
+        })
+        .collect();
+    keyed.sort_unstable_by_key(|&(key, _)| key);
+    keyed.into_iter().map(|(_, p)| p).collect()
 }
 
 /// `true` when `points` contain 4 points that are not coplanar, relative to the size of the
