@@ -156,7 +156,7 @@ fn joint(j: &urdf_rs::Joint, index: &HashMap<&str, usize>) -> std::result::Resul
         }
     };
     for (field, v) in [("velocity", max_velocity), ("effort", max_effort)] {
-        if !(v >= 0.0) {
+        if v.is_nan() || v < 0.0 {
             return Err(format!("limit {field} {v} must be non-negative"));
         }
     }
