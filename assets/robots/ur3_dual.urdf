@@ -5,7 +5,7 @@
   primitives. Each arm follows the standard UR3 DH table: the origin of joint i+1 in link i
   is Tz(d_i) Tx(a_i) Rx(alpha_i) and every joint turns about its local z, so the chain
   <side>_base_link -> <side>_flange equals the textbook DH product.
-  Generated from the DH table; visuals repeat the collision shapes.
+  Visuals repeat the collision shapes. Link frames: see the comment above each link.
 -->
 <robot name="ur3_dual">
   <link name="world"/>
