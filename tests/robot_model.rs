@@ -107,22 +107,10 @@ fn bundled_robot_structure() {
     assert_eq!(robot.dof(), 12);
     assert_eq!(robot.links()[robot.root_link()].name, "world");
     let pi = PI;
-    let left = [
-        (-5.0 * pi / 3.0, -pi / 3.0),
-        (-pi, 0.0),
-        (0.0, pi),
-        (pi / 6.0, 7.0 * pi / 6.0),
-        (-pi, pi),
-        (-pi, pi),
-    ];
-    let right = [
-        (pi / 3.0, 5.0 * pi / 3.0),
-        (-pi, 0.0),
-        (-pi, 0.0),
-        (-5.0 * pi / 6.0, pi / 6.0),
-        (-pi, pi),
-        (-pi, pi),
-    ];
+    // The UR3's own joint ranges, ±360° on every joint (see the README: the ranges quoted
+    // from the paper's model do not contain its home configurations in this DH convention).
+    let left = [(-2.0 * pi, 2.0 * pi); 6];
+    let right = left;
     let names = [
         "shoulder_pan",
         "shoulder_lift",
