@@ -4,9 +4,11 @@
 //! poses come from a full-tree [`Robot::link_poses`] (not the incremental update), every
 //! shape pair goes straight to parry's exact test (no bounding-sphere prefilter, no prepared
 //! pair lists), and θ is computed here as `atan2(|a×b|, a·b)` from the raw tether fields.
-//! Only the model data (shapes, allowed-collision matrix, tether parameters) is shared.
+//! Only the model data (shapes, tether parameters) is shared; of the allowed-collision
+//! matrix it trusts only the structural entries (adjacent links, pairs that always overlap,
+//! and pairs the user disabled), and checks the pairs that sampling found "never" colliding.
 
-use crate::collision::Acm;
+use crate::collision::{Acm, AllowReason};
 use crate::math::{Iso3, Point3, Vec3};
 use crate::plan::{Certificate, CheckKind, Segment, SegmentKind, ToolState, Violation};
 use crate::robot::LinkShape;
@@ -151,6 +153,12 @@ impl<'a> DenseChecker<'a> {
         }
     }
 
+    /// Whether the pair `(a, b)` may overlap by construction; pairs allowed only because
+    /// sampling never saw them collide are still checked here.
+    fn structurally_allowed(&self, a: usize, b: usize) -> bool {
+        matches!(self.acm.reason(a, b), Some(reason) if reason != AllowReason::Never)
+    }
+
     /// Checks one full configuration; returns θ (rad) of the tool when it moves (else 0).
     fn check(&mut self, q: &[f64]) -> Result<f64, (CheckKind, String)> {
         let robot = &self.world.robot;
@@ -168,7 +176,7 @@ impl<'a> DenseChecker<'a> {
         // Robot against itself and against the static obstacles.
         for a in 0..links.len() {
             for b in a + 1..links.len() {
-                if !self.acm.is_allowed(a, b) && shapes_touch(&links[a].collision, &self.poses[a], &links[b].collision, &self.poses[b]) {
+                if !self.structurally_allowed(a, b) && shapes_touch(&links[a].collision, &self.poses[a], &links[b].collision, &self.poses[b]) {
                     return Err((CheckKind::Collision, format!("{} hits {}", links[a].name, links[b].name)));
                 }
             }
