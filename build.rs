@@ -5,27 +5,24 @@
 //! probed for include paths only; the link line (`-lompl`, which pulls its own boost and ode
 //! dependencies in through the shared library) is written here.
 
-const MISSING: &str = "OMPL not found: install Debian's libompl-dev (apt-get install libompl-dev pkg-config)";
+const MISSING: &str =
+    "OMPL not found: install Debian's libompl-dev (apt-get install libompl-dev pkg-config)";
 
 fn main() {
     let ompl = match pkg_config::Config::new()
         .atleast_version("1.5")
         .cargo_metadata(false)
-        .env_metadata(false)
         .probe("ompl")
     {
         Ok(lib) => lib,
-        Err(err) => {
-            eprintln!("{MISSING}\npkg-config said: {err}");
-            panic!("{MISSING}");
-        }
+        Err(err) => panic!("{MISSING}\n(pkg-config: {err})"),
     };
 
-    let libdir = pkg_config::get_variable("ompl", "libdir")
-        .ok()
-        .filter(|dir| !dir.is_empty())
-        .unwrap_or_else(|| "/usr/lib/x86_64-linux-gnu".to_string());
-    println!("cargo:rustc-link-search=native={libdir}");
+    if let Ok(libdir) = pkg_config::get_variable("ompl", "libdir") {
+        if !libdir.is_empty() {
+            println!("cargo:rustc-link-search=native={libdir}");
+        }
+    }
     println!("cargo:rustc-link-lib=dylib=ompl");
 
     let mut build = cxx_build::bridge("src/motion/ompl.rs");
@@ -42,5 +39,4 @@ fn main() {
     println!("cargo:rerun-if-changed=src/motion/ompl.rs");
     println!("cargo:rerun-if-changed=cpp/bridge.h");
     println!("cargo:rerun-if-changed=cpp/bridge.cc");
-    println!("cargo:rerun-if-env-changed=PKG_CONFIG_PATH");
 }

@@ -17,6 +17,7 @@
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateValidityChecker.h>
 #include <ompl/base/goals/GoalStates.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateProjections.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
@@ -60,8 +61,6 @@
 #include <ompl/geometric/planners/rrt/TRRT.h>
 #include <ompl/geometric/planners/rrt/pRRT.h>
 #include <ompl/geometric/planners/sbl/SBL.h>
-#include <ompl/geometric/planners/sbl/pSBL.h>
-#include <ompl/geometric/planners/sst/SST.h>
 #include <ompl/geometric/planners/stride/STRIDE.h>
 
 #include "tetherplan/src/motion/ompl.rs.h"
@@ -162,9 +161,11 @@ ob::PlannerPtr allocate(const ob::SpaceInformationPtr &si) {
   return std::make_shared<P>(si);
 }
 
-// Every OMPL 1.5 geometric planner that needs nothing but a SpaceInformation. Left out:
-// TSRRT (task space), VFRRT (vector field), XXL (decomposition), QRRT (quotient spaces),
-// Lightning/Thunder (experience databases).
+// Every OMPL 1.5 geometric planner that needs nothing but a SpaceInformation and solves a
+// goal set exactly. Left out: TSRRT (task space), VFRRT (vector field), XXL (decomposition),
+// QRRT (quotient spaces), Lightning/Thunder (experience databases), pSBL (accepts a single
+// GoalState only, not GoalStates), SST (its random-length propagation never lands exactly
+// on a goal state, so it only finds approximate solutions to a goal set).
 const std::vector<std::pair<std::string, Allocator>> &planner_table() {
   static const std::vector<std::pair<std::string, Allocator>> table{
       {"RRTConnect", &allocate<og::RRTConnect>},
@@ -196,12 +197,10 @@ const std::vector<std::pair<std::string, Allocator>> &planner_table() {
       {"BiEST", &allocate<og::BiEST>},
       {"ProjEST", &allocate<og::ProjEST>},
       {"SBL", &allocate<og::SBL>},
-      {"pSBL", &allocate<og::pSBL>},
       {"STRIDE", &allocate<og::STRIDE>},
       {"PDST", &allocate<og::PDST>},
       {"FMT", &allocate<og::FMT>},
       {"BFMT", &allocate<og::BFMT>},
-      {"SST", &allocate<og::SST>},
       {"RLRT", &allocate<og::RLRT>},
       {"BiRLRT", &allocate<og::BiRLRT>},
       {"CForest", &allocate<og::CForest>},
@@ -295,12 +294,25 @@ PlanOutcome plan(const CheckerHandle &checker, const PlanRequest &request) {
     goal->addState(goal_state);
   }
   pdef->setGoal(goal);
+  if (request.stop_at_first_solution) {
+    // Optimizing planners (RRTstar, PRMstar, CForest, ...) keep their solution to themselves
+    // until they stop; an objective that any path satisfies makes them stop at the first one.
+    auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+    objective->setCostThreshold(objective->infiniteCost());
+    pdef->setOptimizationObjective(objective);
+  }
 
   auto planner = allocate_planner(std::string(request.planner), si);
   planner->setProblemDefinition(pdef);
   for (std::size_t i = 0; i < request.params.size(); ++i) {
     const auto &param = request.params[i];
-    if (!planner->params().setParam(std::string(param.key), std::string(param.value))) {
+    bool accepted = false;
+    try {
+      accepted = planner->params().setParam(std::string(param.key), std::string(param.value));
+    } catch (const std::exception &) {
+      // OMPL 1.5 lets the number parser's std::runtime_error escape for malformed values.
+    }
+    if (!accepted) {
       outcome.rejected_param = true;
       outcome.rejected_index = i;
       return outcome;

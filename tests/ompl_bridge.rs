@@ -8,32 +8,60 @@ use tetherplan::Error;
 const LOWER: [f64; 2] = [0.0, 0.0];
 const UPPER: [f64; 2] = [1.0, 1.0];
 
-/// Unit square with a wall at x in [0.45, 0.55], open only for y in [0.48, 0.52].
-struct NarrowPassage;
+/// Unit square with a wall at x in [0.45, 0.55], open only for y in [0.48, 0.52], the wall
+/// grown by `margin` on every side.
+///
+/// OMPL checks a segment at discrete states at most `resolution · extent` apart (0.005 · √2
+/// by default), so a segment may clip a corner by up to half of that. Planning against the
+/// wall grown by more than half a step guarantees that the exact wall (`margin` 0), used to
+/// re-check the path densely, is never touched: the way callers plan with a margin and
+/// certify with an independent dense check.
+struct NarrowPassage {
+    margin: f64,
+}
 
 impl StateValidity for NarrowPassage {
     fn is_valid(&self, q: &[f64]) -> bool {
-        let in_wall = (0.45..=0.55).contains(&q[0]);
-        let in_gap = (0.48..=0.52).contains(&q[1]);
+        let m = self.margin;
+        let in_wall = (0.45 - m..=0.55 + m).contains(&q[0]);
+        let in_gap = (0.48 + m..=0.52 - m).contains(&q[1]);
         !in_wall || in_gap
     }
 }
+
+/// The wall used for planning.
+const PLANNING_WALL: NarrowPassage = NarrowPassage { margin: 0.004 };
+/// The exact wall, for dense re-checks.
+const EXACT_WALL: NarrowPassage = NarrowPassage { margin: 0.0 };
 
 fn free(_: &[f64]) -> bool {
     true
 }
 
 fn settings(planner: &str) -> PlannerSettings {
-    PlannerSettings { planner: planner.to_string(), ..PlannerSettings::default() }
+    PlannerSettings {
+        planner: planner.to_string(),
+        ..PlannerSettings::default()
+    }
 }
 
 fn query<'a>(start: &'a [f64], goals: &'a [Vec<f64>]) -> MotionQuery<'a> {
-    MotionQuery { lower: &LOWER, upper: &UPPER, start, goals }
+    MotionQuery {
+        lower: &LOWER,
+        upper: &UPPER,
+        start,
+        goals,
+    }
 }
 
 /// Asserts that `path` starts at `start`, ends at one of `goals`, and that every state and
 /// every straight segment (re-checked at steps of 1e-4) is valid; returns the goal index.
-fn assert_valid_path(path: &[Vec<f64>], start: &[f64], goals: &[Vec<f64>], checker: &dyn StateValidity) -> usize {
+fn assert_valid_path(
+    path: &[Vec<f64>],
+    start: &[f64],
+    goals: &[Vec<f64>],
+    checker: &dyn StateValidity,
+) -> usize {
     assert!(path.len() >= 2, "path too short: {path:?}");
     assert_eq!(path[0], start);
     let last = path.last().map(Vec::as_slice).unwrap_or_default();
@@ -42,12 +70,20 @@ fn assert_valid_path(path: &[Vec<f64>], start: &[f64], goals: &[Vec<f64>], check
     for pair in path.windows(2) {
         let (a, b) = (&pair[0], &pair[1]);
         assert_eq!(a.len(), 2);
-        let length = a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt();
+        let length = a
+            .iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).powi(2))
+            .sum::<f64>()
+            .sqrt();
         let steps = (length / 1e-4).ceil().max(1.0) as usize;
         for k in 0..=steps {
             let t = k as f64 / steps as f64;
             let q: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect();
-            assert!(checker.is_valid(&q), "invalid state {q:?} on segment {a:?} -> {b:?}");
+            assert!(
+                checker.is_valid(&q),
+                "invalid state {q:?} on segment {a:?} -> {b:?}"
+            );
         }
     }
     goal
@@ -61,8 +97,13 @@ fn crosses_gap(path: &[Vec<f64>]) -> bool {
 fn rrtconnect_solves_narrow_passage() {
     let start = [0.1, 0.1];
     let goals = vec![vec![0.9, 0.9]];
-    let path = plan(&query(&start, &goals), &NarrowPassage, &settings("RRTConnect")).expect("plan");
-    assert_eq!(assert_valid_path(&path, &start, &goals, &NarrowPassage), 0);
+    let path = plan(
+        &query(&start, &goals),
+        &PLANNING_WALL,
+        &settings("RRTConnect"),
+    )
+    .expect("plan");
+    assert_eq!(assert_valid_path(&path, &start, &goals, &EXACT_WALL), 0);
     assert!(crosses_gap(&path));
 }
 
@@ -70,9 +111,12 @@ fn rrtconnect_solves_narrow_passage() {
 fn prm_solves_narrow_passage() {
     let start = [0.1, 0.8];
     let goals = vec![vec![0.9, 0.2]];
-    let settings = PlannerSettings { time_limit_s: 2.0, ..settings("PRM") };
-    let path = plan(&query(&start, &goals), &NarrowPassage, &settings).expect("plan");
-    assert_valid_path(&path, &start, &goals, &NarrowPassage);
+    let settings = PlannerSettings {
+        time_limit_s: 2.0,
+        ..settings("PRM")
+    };
+    let path = plan(&query(&start, &goals), &PLANNING_WALL, &settings).expect("plan");
+    assert_valid_path(&path, &start, &goals, &EXACT_WALL);
     assert!(crosses_gap(&path));
 }
 
@@ -80,31 +124,52 @@ fn prm_solves_narrow_passage() {
 fn unsimplified_path_is_valid_too() {
     let start = [0.2, 0.3];
     let goals = vec![vec![0.8, 0.6]];
-    let settings = PlannerSettings { simplify: false, ..settings("RRTConnect") };
-    let path = plan(&query(&start, &goals), &NarrowPassage, &settings).expect("plan");
-    assert_valid_path(&path, &start, &goals, &NarrowPassage);
+    let settings = PlannerSettings {
+        simplify: false,
+        ..settings("RRTConnect")
+    };
+    let path = plan(&query(&start, &goals), &PLANNING_WALL, &settings).expect("plan");
+    assert_valid_path(&path, &start, &goals, &EXACT_WALL);
+}
+
+/// Valid except in a square ring (outer box (0.05, 0.35)², inner box (0.1, 0.3)²) grown by
+/// `margin`: the inside of the ring is unreachable from outside.
+fn enclosure(margin: f64) -> impl Fn(&[f64]) -> bool + Send + Sync {
+    move |q: &[f64]| {
+        let within = |lo: f64, hi: f64| q.iter().all(|v| *v > lo && *v < hi);
+        !within(0.05 - margin, 0.35 + margin) || within(0.1 + margin, 0.3 - margin)
+    }
 }
 
 #[test]
 fn goal_set_is_reachable_through_any_member() {
-    // The first goal is enclosed by walls (unreachable), the second is free.
-    let boxed = |q: &[f64]| !(q[0] > 0.05 && q[0] < 0.35 && q[1] > 0.05 && q[1] < 0.35) || (q[0] - 0.2).abs() < 0.1 && (q[1] - 0.2).abs() < 0.1;
+    // The first goal lies inside the ring (unreachable), the second outside.
     let start = [0.9, 0.9];
     let goals = vec![vec![0.2, 0.2], vec![0.6, 0.1]];
-    let settings = PlannerSettings { time_limit_s: 0.5, ..settings("RRTConnect") };
-    let path = plan(&query(&start, &goals), &boxed, &settings).expect("plan");
-    assert_eq!(assert_valid_path(&path, &start, &goals, &boxed), 1);
+    let settings = PlannerSettings {
+        time_limit_s: 0.5,
+        ..settings("RRTConnect")
+    };
+    let path = plan(&query(&start, &goals), &enclosure(0.004), &settings).expect("plan");
+    assert_eq!(assert_valid_path(&path, &start, &goals, &enclosure(0.0)), 1);
 }
 
 #[test]
 fn every_planner_in_the_table_solves_an_easy_problem() {
     let names = planner_names();
-    assert!(names.len() >= 30, "only {} planners: {names:?}", names.len());
+    assert!(
+        names.len() >= 30,
+        "only {} planners: {names:?}",
+        names.len()
+    );
     let start = [0.1, 0.2];
     let goals = vec![vec![0.8, 0.9], vec![0.9, 0.1]];
     let mut failures = Vec::new();
     for name in &names {
-        let settings = PlannerSettings { time_limit_s: 2.0, ..settings(name) };
+        let settings = PlannerSettings {
+            time_limit_s: 2.0,
+            ..settings(name)
+        };
         match plan(&query(&start, &goals), &free, &settings) {
             Ok(path) => {
                 assert_valid_path(&path, &start, &goals, &free);
@@ -131,7 +196,10 @@ fn unknown_planner_lists_all_names() {
     for name in ["RRTConnect", "PRM", "BITstar", "KPIECE1"] {
         assert!(text.contains(name), "{text}");
     }
-    assert!(matches!(planner_parameters("NoSuchPlanner"), Err(Error::UnknownPlanner { .. })));
+    assert!(matches!(
+        planner_parameters("NoSuchPlanner"),
+        Err(Error::UnknownPlanner { .. })
+    ));
 }
 
 #[test]
@@ -139,7 +207,10 @@ fn planner_parameters_come_from_ompl() {
     let rrtc = planner_parameters("RRTConnect").expect("params");
     assert!(rrtc.contains(&"range".to_string()), "{rrtc:?}");
     let prm = planner_parameters("PRM").expect("params");
-    assert!(prm.contains(&"max_nearest_neighbors".to_string()), "{prm:?}");
+    assert!(
+        prm.contains(&"max_nearest_neighbors".to_string()),
+        "{prm:?}"
+    );
 }
 
 #[test]
@@ -147,11 +218,19 @@ fn unknown_parameter_lists_the_planners_parameters() {
     let start = [0.1, 0.1];
     let goals = vec![vec![0.9, 0.9]];
     let settings = PlannerSettings {
-        params: vec![("range".into(), "0.1".into()), ("no_such_key".into(), "3".into())],
+        params: vec![
+            ("range".into(), "0.1".into()),
+            ("no_such_key".into(), "3".into()),
+        ],
         ..settings("RRTConnect")
     };
     match plan(&query(&start, &goals), &free, &settings) {
-        Err(Error::PlannerParameter { planner, key, value, valid }) => {
+        Err(Error::PlannerParameter {
+            planner,
+            key,
+            value,
+            valid,
+        }) => {
             assert_eq!(planner, "RRTConnect");
             assert_eq!(key, "no_such_key");
             assert_eq!(value, "3");
@@ -159,7 +238,10 @@ fn unknown_parameter_lists_the_planners_parameters() {
         }
         other => panic!("expected PlannerParameter, got {other:?}"),
     }
-    let bad_value = PlannerSettings { params: vec![("range".into(), "far".into())], ..settings };
+    let bad_value = PlannerSettings {
+        params: vec![("range".into(), "far".into())],
+        ..settings
+    };
     assert!(matches!(
         plan(&query(&start, &goals), &free, &bad_value),
         Err(Error::PlannerParameter { key, .. }) if key == "range"
@@ -195,13 +277,21 @@ fn checker_panic_is_reported_and_process_survives() {
         true
     };
     for planner in ["RRTConnect", "PRM", "pRRT"] {
-        let settings = PlannerSettings { time_limit_s: 5.0, ..settings(planner) };
+        let settings = PlannerSettings {
+            time_limit_s: 5.0,
+            ..settings(planner)
+        };
         let started = std::time::Instant::now();
         match plan(&query(&start, &goals), &panicking, &settings) {
-            Err(Error::CheckerPanic(message)) => assert!(message.contains("checker exploded"), "{message}"),
+            Err(Error::CheckerPanic(message)) => {
+                assert!(message.contains("checker exploded"), "{message}")
+            }
             other => panic!("{planner}: expected CheckerPanic, got {other:?}"),
         }
-        assert!(started.elapsed().as_secs_f64() < 4.0, "{planner} did not stop on the panic");
+        assert!(
+            started.elapsed().as_secs_f64() < 4.0,
+            "{planner} did not stop on the panic"
+        );
     }
     // The process and the bridge still work.
     assert!(plan(&query(&start, &goals), &free, &PlannerSettings::default()).is_ok());
@@ -212,7 +302,10 @@ fn cpp_exception_becomes_ompl_error() {
     let start = [0.1, 0.1];
     let goals = vec![vec![0.9, 0.9]];
     for resolution in [0.0, 1.5] {
-        let settings = PlannerSettings { resolution, ..PlannerSettings::default() };
+        let settings = PlannerSettings {
+            resolution,
+            ..PlannerSettings::default()
+        };
         match plan(&query(&start, &goals), &free, &settings) {
             Err(Error::Ompl(message)) => assert!(message.contains("fraction"), "{message}"),
             other => panic!("expected Ompl error, got {other:?}"),
@@ -223,29 +316,105 @@ fn cpp_exception_becomes_ompl_error() {
 #[test]
 fn bad_queries_are_rejected_naming_the_problem() {
     let ok_goals = vec![vec![0.9, 0.9]];
+    let short_goal = vec![vec![0.5]];
+    let outside_goal = vec![vec![0.5, 0.5], vec![-0.5, 0.5]];
     let cases: Vec<(MotionQuery, &str)> = vec![
-        (MotionQuery { lower: &[], upper: &[], start: &[], goals: &ok_goals }, "no joints"),
-        (MotionQuery { lower: &LOWER, upper: &[1.0], start: &[0.1, 0.1], goals: &ok_goals }, "`upper`"),
-        (MotionQuery { lower: &LOWER, upper: &UPPER, start: &[0.1], goals: &ok_goals }, "`start`"),
-        (MotionQuery { lower: &LOWER, upper: &UPPER, start: &[0.1, 0.1], goals: &[] }, "goal set is empty"),
-        (MotionQuery { lower: &LOWER, upper: &UPPER, start: &[0.1, 0.1], goals: &[vec![0.5]] }, "`goals[0]`"),
-        (MotionQuery { lower: &LOWER, upper: &UPPER, start: &[f64::NAN, 0.1], goals: &ok_goals }, "`start[0]`"),
-        (MotionQuery { lower: &[0.0, 1.0], upper: &UPPER, start: &[0.1, 1.0], goals: &ok_goals }, "joint 1"),
-        (MotionQuery { lower: &LOWER, upper: &UPPER, start: &[0.1, 1.5], goals: &ok_goals }, "`start[1]`"),
         (
-            MotionQuery { lower: &LOWER, upper: &UPPER, start: &[0.1, 0.1], goals: &[vec![0.5, 0.5], vec![-0.5, 0.5]] },
+            MotionQuery {
+                lower: &[],
+                upper: &[],
+                start: &[],
+                goals: &ok_goals,
+            },
+            "no joints",
+        ),
+        (
+            MotionQuery {
+                lower: &LOWER,
+                upper: &[1.0],
+                start: &[0.1, 0.1],
+                goals: &ok_goals,
+            },
+            "`upper`",
+        ),
+        (
+            MotionQuery {
+                lower: &LOWER,
+                upper: &UPPER,
+                start: &[0.1],
+                goals: &ok_goals,
+            },
+            "`start`",
+        ),
+        (
+            MotionQuery {
+                lower: &LOWER,
+                upper: &UPPER,
+                start: &[0.1, 0.1],
+                goals: &[],
+            },
+            "goal set is empty",
+        ),
+        (
+            MotionQuery {
+                lower: &LOWER,
+                upper: &UPPER,
+                start: &[0.1, 0.1],
+                goals: &short_goal,
+            },
+            "`goals[0]`",
+        ),
+        (
+            MotionQuery {
+                lower: &LOWER,
+                upper: &UPPER,
+                start: &[f64::NAN, 0.1],
+                goals: &ok_goals,
+            },
+            "`start[0]`",
+        ),
+        (
+            MotionQuery {
+                lower: &[0.0, 1.0],
+                upper: &UPPER,
+                start: &[0.1, 1.0],
+                goals: &ok_goals,
+            },
+            "joint 1",
+        ),
+        (
+            MotionQuery {
+                lower: &LOWER,
+                upper: &UPPER,
+                start: &[0.1, 1.5],
+                goals: &ok_goals,
+            },
+            "`start[1]`",
+        ),
+        (
+            MotionQuery {
+                lower: &LOWER,
+                upper: &UPPER,
+                start: &[0.1, 0.1],
+                goals: &outside_goal,
+            },
             "`goals[1][0]`",
         ),
     ];
     for (q, expected) in cases {
         match plan(&q, &free, &PlannerSettings::default()) {
-            Err(Error::Query(message)) => assert!(message.contains(expected), "{message} lacks {expected}"),
+            Err(Error::Query(message)) => {
+                assert!(message.contains(expected), "{message} lacks {expected}")
+            }
             other => panic!("expected Query error with {expected}, got {other:?}"),
         }
     }
     let start = [0.1, 0.1];
     for time_limit_s in [0.0, f64::INFINITY] {
-        let settings = PlannerSettings { time_limit_s, ..PlannerSettings::default() };
+        let settings = PlannerSettings {
+            time_limit_s,
+            ..PlannerSettings::default()
+        };
         match plan(&query(&start, &ok_goals), &free, &settings) {
             Err(Error::Query(message)) => assert!(message.contains("time_limit_s"), "{message}"),
             other => panic!("expected Query error, got {other:?}"),
@@ -258,7 +427,10 @@ fn unreachable_goal_is_no_plan() {
     let start = [0.1, 0.1];
     let goals = vec![vec![0.9, 0.9]];
     let wall = |q: &[f64]| !(0.45..=0.55).contains(&q[0]);
-    let settings = PlannerSettings { time_limit_s: 0.2, ..PlannerSettings::default() };
+    let settings = PlannerSettings {
+        time_limit_s: 0.2,
+        ..PlannerSettings::default()
+    };
     match plan(&query(&start, &goals), &wall, &settings) {
         Err(Error::NoPlan(message)) => assert!(message.contains("after"), "{message}"),
         other => panic!("expected NoPlan, got {other:?}"),
@@ -269,18 +441,128 @@ fn unreachable_goal_is_no_plan() {
 fn same_seed_gives_same_rrtconnect_path_after_other_queries() {
     let start = [0.1, 0.1];
     let goals = vec![vec![0.9, 0.9]];
-    let first = plan(&query(&start, &goals), &NarrowPassage, &PlannerSettings { seed: 7, ..settings("RRTConnect") });
+    let first = plan(
+        &query(&start, &goals),
+        &PLANNING_WALL,
+        &PlannerSettings {
+            seed: 7,
+            ..settings("RRTConnect")
+        },
+    );
     let first = first.expect("plan");
     let other_start = [0.2, 0.8];
-    let other = PlannerSettings { seed: 99, ..settings("RRTConnect") };
-    plan(&query(&other_start, &goals), &NarrowPassage, &other).expect("plan");
-    let again = plan(&query(&start, &goals), &NarrowPassage, &PlannerSettings { seed: 7, ..settings("RRTConnect") });
+    let other = PlannerSettings {
+        seed: 99,
+        ..settings("RRTConnect")
+    };
+    plan(&query(&other_start, &goals), &PLANNING_WALL, &other).expect("plan");
+    let again = plan(
+        &query(&start, &goals),
+        &PLANNING_WALL,
+        &PlannerSettings {
+            seed: 7,
+            ..settings("RRTConnect")
+        },
+    );
     assert_eq!(first, again.expect("plan"));
-    let unsimplified = PlannerSettings { seed: 7, simplify: false, ..settings("RRTConnect") };
-    let raw_a = plan(&query(&start, &goals), &NarrowPassage, &unsimplified).expect("plan");
-    let raw_b = plan(&query(&start, &goals), &NarrowPassage, &unsimplified).expect("plan");
+    let unsimplified = PlannerSettings {
+        seed: 7,
+        simplify: false,
+        ..settings("RRTConnect")
+    };
+    let raw_a = plan(&query(&start, &goals), &PLANNING_WALL, &unsimplified).expect("plan");
+    let raw_b = plan(&query(&start, &goals), &PLANNING_WALL, &unsimplified).expect("plan");
     assert_eq!(raw_a, raw_b);
-    let seed8 = PlannerSettings { seed: 8, simplify: false, ..settings("RRTConnect") };
-    let raw_c = plan(&query(&start, &goals), &NarrowPassage, &seed8).expect("plan");
-    assert_ne!(raw_a, raw_c, "a different seed should give a different raw path");
+    let seed8 = PlannerSettings {
+        seed: 8,
+        simplify: false,
+        ..settings("RRTConnect")
+    };
+    let raw_c = plan(&query(&start, &goals), &PLANNING_WALL, &seed8).expect("plan");
+    assert_ne!(
+        raw_a, raw_c,
+        "a different seed should give a different raw path"
+    );
+}
+
+#[test]
+fn optimizing_planners_respect_the_time_limit() {
+    let start = [0.1, 0.2];
+    let goals = vec![vec![0.8, 0.9], vec![0.9, 0.1]];
+    for name in [
+        "RRTstar",
+        "SORRTstar",
+        "InformedRRTstar",
+        "BITstar",
+        "PRMstar",
+        "CForest",
+    ] {
+        let settings = PlannerSettings {
+            time_limit_s: 0.5,
+            stop_at_first_solution: false,
+            ..settings(name)
+        };
+        let t0 = std::time::Instant::now();
+        let path = plan(&query(&start, &goals), &PLANNING_WALL, &settings).expect("plan");
+        let elapsed = t0.elapsed().as_secs_f64();
+        assert!((0.45..1.5).contains(&elapsed), "{name} took {elapsed} s");
+        assert_valid_path(&path, &start, &goals, &EXACT_WALL);
+    }
+}
+
+#[test]
+fn invalid_start_is_no_plan_naming_the_start() {
+    let start = [0.5, 0.1]; // inside the wall
+    let goals = vec![vec![0.9, 0.9]];
+    match plan(
+        &query(&start, &goals),
+        &PLANNING_WALL,
+        &PlannerSettings::default(),
+    ) {
+        Err(Error::NoPlan(message)) => {
+            assert!(message.to_lowercase().contains("start"), "{message}")
+        }
+        other => panic!("expected NoPlan, got {other:?}"),
+    }
+}
+
+/// A `tracing` writer that keeps everything in memory.
+#[derive(Clone, Default)]
+struct Captured(std::sync::Arc<std::sync::Mutex<Vec<u8>>>);
+
+impl std::io::Write for Captured {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.0
+            .lock()
+            .map_err(|_| std::io::Error::other("poisoned"))?
+            .extend_from_slice(buf);
+        Ok(buf.len())
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+#[test]
+fn ompl_log_goes_to_tracing() {
+    let captured = Captured::default();
+    let writer = captured.clone();
+    let subscriber = tracing_subscriber::fmt()
+        .with_max_level(tracing::Level::DEBUG)
+        .with_ansi(false)
+        .with_writer(move || writer.clone())
+        .finish();
+    let start = [0.1, 0.1];
+    let goals = vec![vec![0.9, 0.9]];
+    tracing::subscriber::with_default(subscriber, || {
+        plan(&query(&start, &goals), &free, &PlannerSettings::default()).expect("plan");
+    });
+    let text = String::from_utf8_lossy(&captured.0.lock().expect("lock")).to_string();
+    let line = text
+        .lines()
+        .find(|l| l.contains("RRTConnect"))
+        .unwrap_or_else(|| panic!("no OMPL line in {text:?}"));
+    assert!(line.contains("ompl:"), "{line}");
+    assert!(line.contains("INFO") || line.contains("DEBUG"), "{line}");
+    assert!(line.contains(".cpp"), "file field missing: {line}");
 }

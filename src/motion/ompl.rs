@@ -26,15 +26,22 @@
 //! simplified path on top of it. Planners that also draw from a generator of their own
 //! (created from the global seed sequence, so it depends on how many OMPL generators the
 //! process made before) are reproducible only as the same sequence of queries in a fresh
-//! process: RRT and the other goal-biased trees (RRTstar, TRRT, LBTRRT, ...), KPIECE, EST,
-//! SBL, ... **PRM** is not reproducible even then: besides its own generator it builds the
-//! roadmap on the calling thread while another thread looks for a solution, and it switches
-//! between growing and expanding the roadmap on wall-clock time. Multi-threaded planners
-//! (pRRT, pSBL, CForest, AnytimePathShortening) are not reproducible either.
+//! process (checked for RRT, KPIECE1, EST and BITstar): RRT and the other goal-biased trees
+//! (RRTstar, TRRT, LBTRRT, ...), KPIECE, EST, SBL, BITstar, ... **PRM** is not reproducible
+//! even then (checked): besides its own generator it builds the roadmap on the calling
+//! thread while another thread looks for a solution, and it switches between growing and
+//! expanding the roadmap on wall-clock time. Multi-threaded planners (pRRT, CForest,
+//! AnytimePathShortening) are not reproducible either.
+//!
+//! # Stopping
+//! Planning stops at the time limit, when the checker panicked, and (with
+//! [`PlannerSettings::stop_at_first_solution`]) at the first exact solution; optimizing
+//! planners are told to stop there through an optimization objective that any path
+//! satisfies. LBTRRT and LazyLBTRRT ignore that objective and always use the full time.
 //!
 //! # Threads
 //! RRTConnect, PRM and most planners call the checker from the calling thread (PRM also
-//! from its solution-checking thread); pRRT, pSBL, CForest and AnytimePathShortening call it
+//! from its solution-checking thread); pRRT, CForest and AnytimePathShortening call it
 //! from several threads at once. Hence `StateValidity: Send + Sync`.
 //!
 //! # Logging
@@ -208,7 +215,10 @@ pub fn plan(
     let params: Vec<ffi::Param> = settings
         .params
         .iter()
-        .map(|(key, value)| ffi::Param { key: key.clone(), value: value.clone() })
+        .map(|(key, value)| ffi::Param {
+            key: key.clone(),
+            value: value.clone(),
+        })
         .collect();
     let request = ffi::PlanRequest {
         lower: query.lower,
@@ -223,7 +233,11 @@ pub fn plan(
         seed: settings.seed,
         stop_at_first_solution: settings.stop_at_first_solution,
     };
-    let handle = CheckerHandle { checker, aborted: AtomicBool::new(false), panic: Mutex::new(None) };
+    let handle = CheckerHandle {
+        checker,
+        aborted: AtomicBool::new(false),
+        panic: Mutex::new(None),
+    };
     // The C++ side keeps a reference to `handle` only inside this call: every OMPL object
     // that can call the checker (space information, planner, its threads, the simplifier)
     // is created and destroyed within `ffi::plan`, so the borrow of `checker` outlives it.
@@ -233,7 +247,11 @@ pub fn plan(
     }
     let outcome = result.map_err(ompl_error)?;
     if outcome.rejected_param {
-        let (key, value) = settings.params.get(outcome.rejected_index).cloned().unwrap_or_default();
+        let (key, value) = settings
+            .params
+            .get(outcome.rejected_index)
+            .cloned()
+            .unwrap_or_default();
         return Err(Error::PlannerParameter {
             planner: settings.planner.clone(),
             key,
@@ -247,7 +265,11 @@ pub fn plan(
             settings.planner, outcome.status, outcome.elapsed_s
         )));
     }
-    Ok(outcome.states.chunks(query.lower.len()).map(<[f64]>::to_vec).collect())
+    Ok(outcome
+        .states
+        .chunks(query.lower.len())
+        .map(<[f64]>::to_vec)
+        .collect())
 }
 
 /// Installs the OMPL log handler and seeds OMPL's global RNG, once per process.
@@ -265,7 +287,10 @@ fn check_planner(name: &str) -> Result<()> {
     if valid.iter().any(|known| known == name) {
         Ok(())
     } else {
-        Err(Error::UnknownPlanner { name: name.to_string(), valid })
+        Err(Error::UnknownPlanner {
+            name: name.to_string(),
+            valid,
+        })
     }
 }
 
@@ -278,7 +303,10 @@ fn validate(query: &MotionQuery, settings: &PlannerSettings) -> Result<()> {
     let same_dim = [("upper", query.upper), ("start", query.start)];
     for (name, values) in same_dim {
         if values.len() != dim {
-            return fail(format!("`{name}` has {} values, `lower` has {dim}", values.len()));
+            return fail(format!(
+                "`{name}` has {} values, `lower` has {dim}",
+                values.len()
+            ));
         }
     }
     if query.goals.is_empty() {
@@ -286,10 +314,17 @@ fn validate(query: &MotionQuery, settings: &PlannerSettings) -> Result<()> {
     }
     for (i, goal) in query.goals.iter().enumerate() {
         if goal.len() != dim {
-            return fail(format!("`goals[{i}]` has {} values, `lower` has {dim}", goal.len()));
+            return fail(format!(
+                "`goals[{i}]` has {} values, `lower` has {dim}",
+                goal.len()
+            ));
         }
     }
-    for (name, values) in [("lower", query.lower), ("upper", query.upper), ("start", query.start)] {
+    for (name, values) in [
+        ("lower", query.lower),
+        ("upper", query.upper),
+        ("start", query.start),
+    ] {
         check_finite(name, values)?;
     }
     for (i, goal) in query.goals.iter().enumerate() {
@@ -297,7 +332,9 @@ fn validate(query: &MotionQuery, settings: &PlannerSettings) -> Result<()> {
     }
     for (j, (lo, hi)) in query.lower.iter().zip(query.upper).enumerate() {
         if lo >= hi {
-            return fail(format!("joint {j}: lower bound {lo} is not below upper bound {hi}"));
+            return fail(format!(
+                "joint {j}: lower bound {lo} is not below upper bound {hi}"
+            ));
         }
     }
     check_within("start", query.start, query)?;
@@ -311,14 +348,20 @@ fn validate(query: &MotionQuery, settings: &PlannerSettings) -> Result<()> {
         ));
     }
     if !settings.resolution.is_finite() {
-        return fail(format!("settings `resolution` = {} must be finite", settings.resolution));
+        return fail(format!(
+            "settings `resolution` = {} must be finite",
+            settings.resolution
+        ));
     }
     Ok(())
 }
 
 fn check_finite(name: &str, values: &[f64]) -> Result<()> {
     match values.iter().position(|v| !v.is_finite()) {
-        Some(j) => Err(Error::Query(format!("`{name}[{j}]` = {} is not finite", values[j]))),
+        Some(j) => Err(Error::Query(format!(
+            "`{name}[{j}]` = {} is not finite",
+            values[j]
+        ))),
         None => Ok(()),
     }
 }
@@ -326,7 +369,9 @@ fn check_finite(name: &str, values: &[f64]) -> Result<()> {
 fn check_within(name: &str, q: &[f64], query: &MotionQuery) -> Result<()> {
     for (j, ((v, lo), hi)) in q.iter().zip(query.lower).zip(query.upper).enumerate() {
         if v < lo || v > hi {
-            return Err(Error::Query(format!("`{name}[{j}]` = {v} is outside the bounds [{lo}, {hi}]")));
+            return Err(Error::Query(format!(
+                "`{name}[{j}]` = {v} is outside the bounds [{lo}, {hi}]"
+            )));
         }
     }
     Ok(())
@@ -346,7 +391,11 @@ impl CheckerHandle<'_> {
         if !self.aborted.load(Ordering::Acquire) {
             return None;
         }
-        let message = self.panic.lock().unwrap_or_else(|poisoned| poisoned.into_inner()).take();
+        let message = self
+            .panic
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+            .take();
         Some(message.unwrap_or_else(|| "(no message)".to_string()))
     }
 }
@@ -363,7 +412,10 @@ fn checker_is_valid(handle: &CheckerHandle<'_>, q: &[f64]) -> bool {
                 .map(|s| s.to_string())
                 .or_else(|| payload.downcast_ref::<String>().cloned())
                 .unwrap_or_else(|| "(non-string panic payload)".to_string());
-            let mut slot = handle.panic.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+            let mut slot = handle
+                .panic
+                .lock()
+                .unwrap_or_else(|poisoned| poisoned.into_inner());
             slot.get_or_insert(message);
             handle.aborted.store(true, Ordering::Release);
             false
