@@ -13,7 +13,10 @@ use tetherplan::robot::{Chain, Joint, JointKind, Link, Robot};
 /// Tz(d) · Tx(a) · Rx(α).
 fn dh_origin(d: f64, a: f64, alpha: f64) -> Iso3 {
     Iso3::from_parts(Translation3::new(0.0, 0.0, d), UnitQuat::identity())
-        * Iso3::from_parts(Translation3::new(a, 0.0, 0.0), UnitQuat::from_axis_angle(&Vec3::x_axis(), alpha))
+        * Iso3::from_parts(
+            Translation3::new(a, 0.0, 0.0),
+            UnitQuat::from_axis_angle(&Vec3::x_axis(), alpha),
+        )
 }
 
 /// The UR3 (official DH values) on a tilted mount, with a 0.2 m tool: chain `world` → `tool`.
@@ -22,7 +25,14 @@ fn ur3_chain() -> Chain {
     let a = [0.0, -0.24365, -0.21325, 0.0, 0.0, 0.0];
     let alpha = [FRAC_PI_2, 0.0, 0.0, FRAC_PI_2, -FRAC_PI_2, 0.0];
     let names = ["world", "base", "l1", "l2", "l3", "l4", "l5", "l6", "tool"];
-    let links = names.iter().map(|n| Link { name: n.to_string(), parent_joint: None, collision: vec![] }).collect();
+    let links = names
+        .iter()
+        .map(|n| Link {
+            name: n.to_string(),
+            parent_joint: None,
+            collision: vec![],
+        })
+        .collect();
     let mount = Iso3::from_parts(
         Translation3::new(0.0, 0.2585, 1.6105),
         UnitQuat::from_axis_angle(&Vec3::x_axis(), -3.0 * PI / 4.0),
@@ -40,9 +50,16 @@ fn ur3_chain() -> Chain {
         max_effort: 1.0,
         dof_index: None,
     };
-    let mut joints = vec![joint(0, mount, JointKind::Fixed), joint(1, Iso3::identity(), JointKind::Revolute)];
+    let mut joints = vec![
+        joint(0, mount, JointKind::Fixed),
+        joint(1, Iso3::identity(), JointKind::Revolute),
+    ];
     for i in 0..5 {
-        joints.push(joint(i + 2, dh_origin(d[i], a[i], alpha[i]), JointKind::Revolute));
+        joints.push(joint(
+            i + 2,
+            dh_origin(d[i], a[i], alpha[i]),
+            JointKind::Revolute,
+        ));
     }
     joints.push(joint(7, dh_origin(d[5] + 0.2, 0.0, 0.0), JointKind::Fixed));
     let robot = Robot::new("ur3", links, joints).expect("bench robot is valid");
@@ -68,10 +85,13 @@ fn bench_ik(c: &mut Criterion) {
         })
     });
 
-    let numeric = NumericIk::new(&chain, NumericIkSettings::default()).expect("default settings are valid");
+    let numeric =
+        NumericIk::new(&chain, NumericIkSettings::default()).expect("default settings are valid");
     let target = chain.fk(&[0.4, -1.2, 1.1, -0.6, 0.9, 0.3]);
     let seed = [0.2, -1.0, 0.8, -0.4, 0.6, 0.0];
-    c.bench_function("ur3_numeric_ik_one_solve", |b| b.iter(|| numeric.solve(black_box(&target), &seed)));
+    c.bench_function("ur3_numeric_ik_one_solve", |b| {
+        b.iter(|| numeric.solve(black_box(&target), &seed))
+    });
 }
 
 criterion_group!(benches, bench_ik);

@@ -51,7 +51,9 @@ impl Ik {
     pub fn solve_all(&self, target: &Iso3, reference: &[f64]) -> Result<Vec<Vec<f64>>> {
         let mut out: Vec<Vec<f64>> = match self {
             Ik::Ur(ik) => {
-                let reference: &[f64; 6] = reference.try_into().map_err(|_| self.length_error(reference))?;
+                let reference: &[f64; 6] = reference
+                    .try_into()
+                    .map_err(|_| self.length_error(reference))?;
                 let mut sols = IkSolutions::new();
                 ik.solve_into(target, reference, &mut sols);
                 sols.iter().map(|q| q.to_vec()).collect()
@@ -63,7 +65,12 @@ impl Ik {
                 ik.solve(target, reference).into_iter().collect()
             }
         };
-        let dist = |q: &[f64]| q.iter().zip(reference).map(|(a, b)| (a - b) * (a - b)).sum::<f64>();
+        let dist = |q: &[f64]| {
+            q.iter()
+                .zip(reference)
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum::<f64>()
+        };
         out.sort_by(|a, b| dist(a).total_cmp(&dist(b)));
         Ok(out)
     }

@@ -16,7 +16,7 @@ use rand_chacha::ChaCha8Rng;
 /// assert_eq!(s.tolerance_position, 1e-9);
 /// assert_eq!(s.tolerance_rotation, 1e-9);
 /// assert_eq!(s.damping, 1e-2);
-/// assert_eq!(s.restarts, 20);
+/// assert_eq!(s.restarts, 50);
 /// assert_eq!(s.seed, 0);
 /// ```
 #[derive(Debug, Clone, PartialEq, serde::Deserialize)]
@@ -34,6 +34,8 @@ pub struct NumericIkSettings {
     /// m or rad); it is halved after an accepted step and quadrupled after a rejected one.
     pub damping: f64,
     /// Random starts, uniform within the joint limits, tried after the seed start fails.
+    /// Tight limits leave many poses a single in-limit solution whose basin random starts
+    /// must hit, hence the default of 50; a start that stops improving ends early.
     pub restarts: usize,
     /// Seed of the random starts: a solve depends only on its inputs and this seed.
     pub seed: u64,
@@ -46,7 +48,7 @@ impl Default for NumericIkSettings {
             tolerance_position: 1e-9,
             tolerance_rotation: 1e-9,
             damping: 1e-2,
-            restarts: 20,
+            restarts: 50,
             seed: 0,
         }
     }
@@ -86,7 +88,10 @@ impl NumericIk {
         if !(settings.damping >= 0.0 && settings.damping.is_finite()) {
             return Err(bad("damping", "must be a non-negative number"));
         }
-        Ok(NumericIk { chain: chain.clone(), settings })
+        Ok(NumericIk {
+            chain: chain.clone(),
+            settings,
+        })
     }
 
     /// The chain.
@@ -107,7 +112,11 @@ impl NumericIk {
         if seed_q.len() != self.chain.dof() {
             return None;
         }
-        let start: Vec<f64> = seed_q.iter().enumerate().map(|(i, &v)| self.clamp(i, v)).collect();
+        let start: Vec<f64> = seed_q
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| self.clamp(i, v))
+            .collect();
         if let Some(q) = self.iterate(target, start) {
             return Some(q);
         }
@@ -138,7 +147,8 @@ impl NumericIk {
     }
 
     fn converged(&self, (dp, dr): &(Vec3, Vec3)) -> bool {
-        dp.norm() <= self.settings.tolerance_position && dr.norm() <= self.settings.tolerance_rotation
+        dp.norm() <= self.settings.tolerance_position
+            && dr.norm() <= self.settings.tolerance_rotation
     }
 
     /// Levenberg–Marquardt from `q`, projecting every step onto the joint limits.
@@ -169,6 +179,9 @@ impl NumericIk {
                 err = trial_err;
                 cost = trial_cost;
                 lambda = (lambda * 0.5).max(DAMPING_RANGE.0);
+            } else if lambda >= DAMPING_RANGE.1 {
+                // Steps of any size fail to improve: a local minimum (often against a limit).
+                return None;
             } else {
                 lambda = (lambda * 4.0).min(DAMPING_RANGE.1);
             }

@@ -11,8 +11,9 @@
 //!
 //! Conventions of the derivation (any chain that fits the structure gets a valid model;
 //! these rules only pick one of the equivalent ones):
-//! - DH frame 0 sits at the foot of the perpendicular from the chain base origin to axis 1;
-//!   its x axis is x1 at q = 0, so `offsets[0] = 0`.
+//! - DH frame 0 sits at the foot of the perpendicular to axis 1 from the origin of joint 1's
+//!   frame (for a URDF, usually the base link or the shoulder); its x axis is x1 at q = 0,
+//!   so `offsets[0] = 0`.
 //! - The DH z axes are the joint axes with signs chosen so that d1, d4, d5 and d6 are
 //!   non-negative; `signs[i]` is −1 where the DH z axis is opposite to the chain's axis.
 //! - x2 and x3 point along the links with the sign that keeps them closest to x1 at q = 0
@@ -50,7 +51,14 @@ const COS_SLACK: f64 = 1e-9;
 const TINY: f64 = 1e-12;
 
 /// Twist angles of the UR DH model as (cos α, sin α).
-const ALPHA: [(f64, f64); 6] = [(0.0, 1.0), (1.0, 0.0), (1.0, 0.0), (0.0, 1.0), (0.0, -1.0), (1.0, 0.0)];
+const ALPHA: [(f64, f64); 6] = [
+    (0.0, 1.0),
+    (1.0, 0.0),
+    (1.0, 0.0),
+    (0.0, 1.0),
+    (0.0, -1.0),
+    (1.0, 0.0),
+];
 
 /// The DH model of a UR-type arm, derived by [`UrIk::new`] (see the module documentation).
 #[derive(Debug, Clone, PartialEq)]
@@ -96,7 +104,10 @@ impl IkSolutions {
 
     /// An empty set.
     pub const fn new() -> Self {
-        IkSolutions { q: [[0.0; 6]; 8], len: 0 }
+        IkSolutions {
+            q: [[0.0; 6]; 8],
+            len: 0,
+        }
     }
 
     /// Number of solutions.
@@ -164,11 +175,17 @@ impl Angle {
     }
 
     fn add(self, o: Angle) -> Self {
-        Angle { c: self.c * o.c - self.s * o.s, s: self.s * o.c + self.c * o.s }
+        Angle {
+            c: self.c * o.c - self.s * o.s,
+            s: self.s * o.c + self.c * o.s,
+        }
     }
 
     fn sub(self, o: Angle) -> Self {
-        Angle { c: self.c * o.c + self.s * o.s, s: self.s * o.c - self.c * o.s }
+        Angle {
+            c: self.c * o.c + self.s * o.s,
+            s: self.s * o.c - self.c * o.s,
+        }
     }
 
     fn value(self) -> f64 {
@@ -185,7 +202,10 @@ struct Tf {
 
 impl Tf {
     fn from_iso(iso: &Iso3) -> Self {
-        Tf { r: iso.rotation.to_rotation_matrix().into_inner(), p: iso.translation.vector }
+        Tf {
+            r: iso.rotation.to_rotation_matrix().into_inner(),
+            p: iso.translation.vector,
+        }
     }
 
     fn to_iso(self) -> Iso3 {
@@ -194,12 +214,18 @@ impl Tf {
     }
 
     fn mul(&self, o: &Tf) -> Tf {
-        Tf { r: self.r * o.r, p: self.r * o.p + self.p }
+        Tf {
+            r: self.r * o.r,
+            p: self.r * o.p + self.p,
+        }
     }
 
     fn inverse(&self) -> Tf {
         let rt = self.r.transpose();
-        Tf { r: rt, p: -(rt * self.p) }
+        Tf {
+            r: rt,
+            p: -(rt * self.p),
+        }
     }
 
     /// Rz(θ) · Tz(d) · Tx(a) · Rx(α), with α given as (cos α, sin α).
@@ -210,7 +236,10 @@ impl Tf {
             t.s, t.c * ca, -t.c * sa,
             0.0, sa, ca,
         );
-        Tf { r, p: Vec3::new(a * t.c, a * t.s, d) }
+        Tf {
+            r,
+            p: Vec3::new(a * t.c, a * t.s, d),
+        }
     }
 }
 
@@ -242,7 +271,10 @@ impl Line {
 }
 
 fn ik_err(chain: &Chain, msg: String) -> Error {
-    Error::Ik(format!("chain `{}` is not a UR-type arm: {msg}", chain.name))
+    Error::Ik(format!(
+        "chain `{}` is not a UR-type arm: {msg}",
+        chain.name
+    ))
 }
 
 fn sign_of(x: f64) -> f64 {
@@ -259,14 +291,20 @@ fn intersection(chain: &Chain, l: &Line, m: &Line, i: usize, j: usize) -> Result
     let b = l.u.dot(&m.u);
     let den = 1.0 - b * b;
     if den < STRUCTURE_TOL {
-        return Err(ik_err(chain, format!("axes of joints {i} and {j} are parallel, they must intersect")));
+        return Err(ik_err(
+            chain,
+            format!("axes of joints {i} and {j} are parallel, they must intersect"),
+        ));
     }
     let (dl, dm) = (l.u.dot(&w), m.u.dot(&w));
     let on_l = l.p + l.u * ((b * dm - dl) / den);
     let on_m = m.p + m.u * ((dm - b * dl) / den);
     let gap = (on_l - on_m).norm();
     if gap > STRUCTURE_TOL {
-        return Err(ik_err(chain, format!("axes of joints {i} and {j} must intersect, they are {gap:e} m apart")));
+        return Err(ik_err(
+            chain,
+            format!("axes of joints {i} and {j} must intersect, they are {gap:e} m apart"),
+        ));
     }
     Ok((on_l + on_m) * 0.5)
 }
@@ -274,7 +312,10 @@ fn intersection(chain: &Chain, l: &Line, m: &Line, i: usize, j: usize) -> Result
 fn check_perpendicular(chain: &Chain, l: &Line, m: &Line, i: usize, j: usize) -> Result<()> {
     let c = l.u.dot(&m.u);
     if c.abs() > STRUCTURE_TOL {
-        return Err(ik_err(chain, format!("axes of joints {i} and {j} must be perpendicular (cos = {c:e})")));
+        return Err(ik_err(
+            chain,
+            format!("axes of joints {i} and {j} must be perpendicular (cos = {c:e})"),
+        ));
     }
     Ok(())
 }
@@ -282,7 +323,10 @@ fn check_perpendicular(chain: &Chain, l: &Line, m: &Line, i: usize, j: usize) ->
 fn check_parallel(chain: &Chain, l: &Line, m: &Line, i: usize, j: usize) -> Result<()> {
     let s = l.u.cross(&m.u).norm();
     if s > STRUCTURE_TOL {
-        return Err(ik_err(chain, format!("axes of joints {i} and {j} must be parallel (sin = {s:e})")));
+        return Err(ik_err(
+            chain,
+            format!("axes of joints {i} and {j} must be parallel (sin = {s:e})"),
+        ));
     }
     Ok(())
 }
@@ -293,11 +337,20 @@ fn angle_about(from: &Vec3, to: &Vec3, axis: &Vec3) -> f64 {
 }
 
 /// The link direction from `from` to `to` (⟂ to the parallel axes), oriented towards `prev`.
-fn link_axis(chain: &Chain, from: &Vec3, to: &Vec3, prev: &Vec3, name: &str) -> Result<(Vec3, f64)> {
+fn link_axis(
+    chain: &Chain,
+    from: &Vec3,
+    to: &Vec3,
+    prev: &Vec3,
+    name: &str,
+) -> Result<(Vec3, f64)> {
     let v = to - from;
     let len = v.norm();
     if len < STRUCTURE_TOL {
-        return Err(ik_err(chain, format!("{name} is zero: the closed form needs two non-degenerate links")));
+        return Err(ik_err(
+            chain,
+            format!("{name} is zero: the closed form needs two non-degenerate links"),
+        ));
     }
     let x = v / len * sign_of(v.dot(prev));
     Ok((x, v.dot(&x)))
@@ -314,16 +367,25 @@ impl UrIk {
     /// [`VERIFY_TOL`].
     pub fn new(chain: &Chain) -> Result<Self> {
         if chain.dof() != 6 {
-            return Err(ik_err(chain, format!("it has {} movable joints, not 6", chain.dof())));
+            return Err(ik_err(
+                chain,
+                format!("it has {} movable joints, not 6", chain.dof()),
+            ));
         }
         if let Some(j) = chain.joints.iter().find(|j| j.prismatic) {
             return Err(ik_err(chain, format!("joint `{}` is prismatic", j.name)));
         }
-        let mut lines = [Line { p: Vec3::zeros(), u: Vec3::z() }; 6];
+        let mut lines = [Line {
+            p: Vec3::zeros(),
+            u: Vec3::z(),
+        }; 6];
         let mut t = Iso3::identity();
         for (line, joint) in lines.iter_mut().zip(&chain.joints) {
             t *= joint.origin;
-            *line = Line { p: t.translation.vector, u: t.rotation * joint.axis.into_inner() };
+            *line = Line {
+                p: t.translation.vector,
+                u: t.rotation * joint.axis.into_inner(),
+            };
         }
         let [l1, l2, l3, l4, l5, l6] = lines;
         check_perpendicular(chain, &l1, &l2, 1, 2)?;
@@ -335,7 +397,7 @@ impl UrIk {
         let o4 = intersection(chain, &l4, &l5, 4, 5)?;
         let o5 = intersection(chain, &l5, &l6, 5, 6)?;
         let tip0 = chain.fk(&[0.0; 6]);
-        let o0 = l1.project(&Vec3::zeros());
+        let o0 = l1.project(&lines[0].p);
         let o2 = l3.project(&o1);
         let o3 = l4.project(&o2);
         let o6 = l6.project(&tip0.translation.vector);
@@ -344,7 +406,14 @@ impl UrIk {
         let s2 = sign_of((o4 - o3).dot(&l2.u));
         let s5 = sign_of((o5 - o4).dot(&l5.u));
         let s6 = sign_of((o6 - o5).dot(&l6.u));
-        let signs = [s1, s2, s2 * sign_of(l3.u.dot(&l2.u)), s2 * sign_of(l4.u.dot(&l2.u)), s5, s6];
+        let signs = [
+            s1,
+            s2,
+            s2 * sign_of(l3.u.dot(&l2.u)),
+            s2 * sign_of(l4.u.dot(&l2.u)),
+            s5,
+            s6,
+        ];
         let z0 = l1.u * s1;
         let z1 = l2.u * s2;
         let z4 = l5.u * s5;
@@ -362,8 +431,16 @@ impl UrIk {
             angle_about(&x4, &x5, &z4),
             0.0,
         ];
-        let (d1, d4, d5, d6) = ((o1 - o0).dot(&z0), (o4 - o3).dot(&z1), (o5 - o4).dot(&z4), (o6 - o5).dot(&z5));
-        let base = Tf { r: Matrix3::from_columns(&[x1, z0.cross(&x1), z0]), p: o0 };
+        let (d1, d4, d5, d6) = (
+            (o1 - o0).dot(&z0),
+            (o4 - o3).dot(&z1),
+            (o5 - o4).dot(&z4),
+            (o6 - o5).dot(&z5),
+        );
+        let base = Tf {
+            r: Matrix3::from_columns(&[x1, z0.cross(&x1), z0]),
+            p: o0,
+        };
         let mut ik = UrIk {
             params: UrParams {
                 d1,
@@ -385,7 +462,11 @@ impl UrIk {
             lower: [0.0; 6],
             upper: [0.0; 6],
         };
-        let tip = ik.dh_fk(&offsets.map(Angle::of)).inverse().mul(&ik.base_inv).mul(&Tf::from_iso(&tip0));
+        let tip = ik
+            .dh_fk(&offsets.map(Angle::of))
+            .inverse()
+            .mul(&ik.base_inv)
+            .mul(&Tf::from_iso(&tip0));
         ik.params.tip = tip.to_iso();
         ik.tip_inv = tip.inverse();
         ik.tip_point = tip.p;
@@ -428,7 +509,11 @@ impl UrIk {
     /// Tip pose in the chain base frame at `q`, through the DH model (equals [`Chain::fk`]).
     pub fn fk(&self, q: &[f64; 6]) -> Iso3 {
         let angles = self.angles(q);
-        self.base_inv.inverse().mul(&self.dh_fk(&angles)).mul(&self.tip_inv.inverse()).to_iso()
+        self.base_inv
+            .inverse()
+            .mul(&self.dh_fk(&angles))
+            .mul(&self.tip_inv.inverse())
+            .to_iso()
     }
 
     /// DH angles of chain configuration `q`.
@@ -480,7 +565,8 @@ impl UrIk {
         out.clear();
         let reference = reference.map(|r| if r.is_finite() { r } else { 0.0 });
         let t = self.base_inv.mul(&Tf::from_iso(target)).mul(&self.tip_inv);
-        let theta_ref = |i: usize| Angle::of(self.params.signs[i] * reference[i] + self.params.offsets[i]);
+        let theta_ref =
+            |i: usize| Angle::of(self.params.signs[i] * reference[i] + self.params.offsets[i]);
         let (r, p) = (&t.r, &t.p);
         let [d1, _, _, d4, d5, d6] = self.d;
         let (a2, a3) = (self.a[1], self.a[2]);
@@ -500,24 +586,34 @@ impl UrIk {
             }
             let ratio = ratio.clamp(-1.0, 1.0);
             let c = (1.0 - ratio * ratio).sqrt();
-            let phi = Angle { c: wx / rr, s: wy / rr };
-            [phi.add(Angle { c, s: ratio }), phi.add(Angle { c: -c, s: ratio })]
+            let phi = Angle {
+                c: wx / rr,
+                s: wy / rr,
+            };
+            [
+                phi.add(Angle { c, s: ratio }),
+                phi.add(Angle { c: -c, s: ratio }),
+            ]
         };
         for t1 in shoulder {
             // z1 = (sin θ1, −cos θ1, 0); cos θ5 = z6 · z1, and (x6 · z1, y6 · z1) = sin θ5 (cos θ6, −sin θ6).
-            let c5 = (r[(0, 2)] * t1.s - r[(1, 2)] * t1.c).clamp(-1.0, 1.0);
+            // |sin θ5| from (x6 · z1, y6 · z1) stays accurate near the wrist singularity,
+            // where the square root of 1 − cos² θ5 would not.
+            let c5 = r[(0, 2)] * t1.s - r[(1, 2)] * t1.c;
             let vx = r[(0, 0)] * t1.s - r[(1, 0)] * t1.c;
             let vy = r[(0, 1)] * t1.s - r[(1, 1)] * t1.c;
-            let s5_abs = (1.0 - c5 * c5).sqrt();
+            let s5_abs = vx.hypot(vy);
             let a1_inv = Tf::dh(t1, d1, 0.0, ALPHA[0]).inverse().mul(&t);
             for wrist in [1.0, -1.0] {
-                let t5 = Angle { c: c5, s: wrist * s5_abs };
-                let t6 = if vx.hypot(vy) > WRIST_SINGULAR {
+                let t5 = Angle::of_xy(c5, wrist * s5_abs);
+                let t6 = if s5_abs > WRIST_SINGULAR {
                     Angle::of_xy(wrist * vx, -wrist * vy)
                 } else {
                     theta_ref(5)
                 };
-                let a56_inv = Tf::dh(t5, d5, 0.0, ALPHA[4]).mul(&Tf::dh(t6, d6, 0.0, ALPHA[5])).inverse();
+                let a56_inv = Tf::dh(t5, d5, 0.0, ALPHA[4])
+                    .mul(&Tf::dh(t6, d6, 0.0, ALPHA[5]))
+                    .inverse();
                 let t14 = a1_inv.mul(&a56_inv);
                 let (x, y) = (t14.p.x, t14.p.y);
                 let rho = x.hypot(y);
@@ -530,7 +626,10 @@ impl UrIk {
                 let t234 = Angle::of_xy(t14.r[(0, 0)], t14.r[(1, 0)]);
                 let toward = Angle::of_xy(x, y);
                 for elbow in [1.0, -1.0] {
-                    let t3 = Angle { c: c3, s: elbow * s3_abs };
+                    let t3 = Angle {
+                        c: c3,
+                        s: elbow * s3_abs,
+                    };
                     let (bx, by) = (a2 + a3 * t3.c, a3 * t3.s);
                     if bx.hypot(by) < TINY {
                         continue;
