@@ -73,7 +73,8 @@ fn pose_error(current: &Iso3, target: &Iso3) -> (Vec3, Vec3) {
 
 impl NumericIk {
     /// Numeric IK for `chain`; fails with [`Error::Ik`] naming the setting that is out of
-    /// range (no iterations, a tolerance that is not positive, a negative damping).
+    /// range (no iterations, a tolerance that is not positive, a negative damping) or when
+    /// the chain's limits are not one ordered pair per joint.
     pub fn new(chain: &Chain, settings: NumericIkSettings) -> Result<Self> {
         let bad = |field: &str, why: &str| Error::Ik(format!("numeric IK setting `{field}` {why}"));
         if settings.max_iterations == 0 {
@@ -88,6 +89,7 @@ impl NumericIk {
         if !(settings.damping >= 0.0 && settings.damping.is_finite()) {
             return Err(bad("damping", "must be a non-negative number"));
         }
+        super::ur::check_limits(chain)?;
         Ok(NumericIk {
             chain: chain.clone(),
             settings,

@@ -170,7 +170,7 @@ impl Angle {
 
     /// The direction of (x, y); callers make sure it is not the zero vector.
     fn of_xy(x: f64, y: f64) -> Self {
-        let n = x.hypot(y);
+        let n = norm2(x, y);
         Angle { c: x / n, s: y / n }
     }
 
@@ -285,6 +285,32 @@ fn sign_of(x: f64) -> f64 {
     }
 }
 
+/// Checks that `chain` has one ordered, non-NaN pair of limits per joint.
+pub(crate) fn check_limits(chain: &Chain) -> Result<()> {
+    let n = chain.dof();
+    if chain.lower.len() != n || chain.upper.len() != n {
+        return Err(Error::Ik(format!(
+            "chain `{}` has {n} joints but {} lower and {} upper limits",
+            chain.name,
+            chain.lower.len(),
+            chain.upper.len()
+        )));
+    }
+    for (j, (lo, hi)) in chain
+        .joints
+        .iter()
+        .zip(chain.lower.iter().zip(&chain.upper))
+    {
+        if !(lo <= hi) {
+            return Err(Error::Ik(format!(
+                "chain `{}`: joint `{}` has invalid limits [{lo}, {hi}]",
+                chain.name, j.name
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// The point where lines `l` and `m` (joint numbers `i`, `j`) intersect.
 fn intersection(chain: &Chain, l: &Line, m: &Line, i: usize, j: usize) -> Result<Vec3> {
     let w = l.p - m.p;
@@ -372,6 +398,7 @@ impl UrIk {
                 format!("it has {} movable joints, not 6", chain.dof()),
             ));
         }
+        check_limits(chain)?;
         if let Some(j) = chain.joints.iter().find(|j| j.prismatic) {
             return Err(ik_err(chain, format!("joint `{}` is prismatic", j.name)));
         }
@@ -573,7 +600,7 @@ impl UrIk {
         // Wrist centre (origin of DH frame 5): its distance along z1 from axis 1 is d4.
         let wx = p.x - d6 * r[(0, 2)];
         let wy = p.y - d6 * r[(1, 2)];
-        let rr = wx.hypot(wy);
+        let rr = norm2(wx, wy);
         let shoulder = if rr < TINY {
             if d4.abs() > TINY {
                 return;
@@ -596,13 +623,15 @@ impl UrIk {
             ]
         };
         for t1 in shoulder {
-            // z1 = (sin θ1, −cos θ1, 0); cos θ5 = z6 · z1, and (x6 · z1, y6 · z1) = sin θ5 (cos θ6, −sin θ6).
-            // |sin θ5| from (x6 · z1, y6 · z1) stays accurate near the wrist singularity,
-            // where the square root of 1 − cos² θ5 would not.
+            let v1 = t1.value();
+            // z1 = (sin θ1, −cos θ1, 0); cos θ5 = z6 · z1 and (x6 · z1, y6 · z1) =
+            // sin θ5 (cos θ6, −sin θ6). |sin θ5| from the latter stays accurate near the wrist
+            // singularity, where the square root of 1 − cos² θ5 would not.
             let c5 = r[(0, 2)] * t1.s - r[(1, 2)] * t1.c;
             let vx = r[(0, 0)] * t1.s - r[(1, 0)] * t1.c;
             let vy = r[(0, 1)] * t1.s - r[(1, 1)] * t1.c;
-            let s5_abs = vx.hypot(vy);
+            let s5_abs = norm2(vx, vy);
+            let v5_abs = s5_abs.atan2(c5);
             let a1_inv = Tf::dh(t1, d1, 0.0, ALPHA[0]).inverse().mul(&t);
             for wrist in [1.0, -1.0] {
                 let t5 = Angle::of_xy(c5, wrist * s5_abs);
@@ -614,62 +643,81 @@ impl UrIk {
                 let a56_inv = Tf::dh(t5, d5, 0.0, ALPHA[4])
                     .mul(&Tf::dh(t6, d6, 0.0, ALPHA[5]))
                     .inverse();
+                // Frame 4 in frame 1: a planar 2R problem for θ2, θ3, then θ4 = θ234 − θ2 − θ3.
                 let t14 = a1_inv.mul(&a56_inv);
                 let (x, y) = (t14.p.x, t14.p.y);
-                let rho = x.hypot(y);
+                let rho = norm2(x, y);
                 let c3 = (rho * rho - a2 * a2 - a3 * a3) / (2.0 * a2 * a3);
                 if rho < TINY || c3.abs() > 1.0 + COS_SLACK {
                     continue;
                 }
                 let c3 = c3.clamp(-1.0, 1.0);
                 let s3_abs = (1.0 - c3 * c3).sqrt();
+                let (bx, by_abs) = (a2 + a3 * c3, a3 * s3_abs);
+                if norm2(bx, by_abs) < TINY {
+                    continue;
+                }
                 let t234 = Angle::of_xy(t14.r[(0, 0)], t14.r[(1, 0)]);
                 let toward = Angle::of_xy(x, y);
+                let (v234, v_toward) = (t234.value(), toward.value());
+                let (v3_abs, beta_abs) = (s3_abs.atan2(c3), by_abs.atan2(bx));
+                let v6 = t6.value();
                 for elbow in [1.0, -1.0] {
                     let t3 = Angle {
                         c: c3,
                         s: elbow * s3_abs,
                     };
-                    let (bx, by) = (a2 + a3 * t3.c, a3 * t3.s);
-                    if bx.hypot(by) < TINY {
+                    let t2 = toward.sub(Angle::of_xy(bx, elbow * by_abs));
+                    let t4 = t234.sub(t2.add(t3));
+                    if !self.reproduces(&[t1, t2, t3, t4, t5, t6], &t) {
                         continue;
                     }
-                    let t2 = toward.sub(Angle::of_xy(bx, by));
-                    let t4 = t234.sub(t2.add(t3));
-                    let thetas = [t1, t2, t3, t4, t5, t6];
-                    if self.reproduces(&thetas, &t) {
-                        if let Some(q) = self.joint_values(&thetas, &reference) {
-                            out.push_distinct(q);
-                        }
+                    let v2 = v_toward - elbow * beta_abs;
+                    let v3 = elbow * v3_abs;
+                    let thetas = [v1, v2, v3, v234 - v2 - v3, wrist * v5_abs, v6];
+                    if let Some(q) = self.joint_values(&thetas, &reference) {
+                        out.push_distinct(q);
                     }
                 }
             }
         }
     }
 
-    /// Chain joint values of DH angles `t`, wrapped into the limits closest to `reference`.
-    fn joint_values(&self, t: &[Angle; 6], reference: &[f64; 6]) -> Option<[f64; 6]> {
+    /// Chain joint values of DH angles `theta`, wrapped into the limits closest to `reference`.
+    #[inline]
+    fn joint_values(&self, theta: &[f64; 6], reference: &[f64; 6]) -> Option<[f64; 6]> {
         let mut q = [0.0; 6];
         for i in 0..6 {
-            let v = self.params.signs[i] * (t[i].value() - self.params.offsets[i]);
+            let v = self.params.signs[i] * (theta[i] - self.params.offsets[i]);
             q[i] = wrap_into(v, self.lower[i], self.upper[i], reference[i])?;
         }
         Some(q)
     }
 }
 
-/// `v + 2πk` inside [lo, hi] (with [`LIMIT_EPS`] slack, then clamped) for the integer k
-/// that brings it closest to `reference`; `None` when no k fits.
-fn wrap_into(v: f64, lo: f64, hi: f64, reference: f64) -> Option<f64> {
-    let k_lo = ((lo - LIMIT_EPS - v) / TAU).ceil();
-    let k_hi = ((hi + LIMIT_EPS - v) / TAU).floor();
-    if !(k_lo <= k_hi) {
-        return None;
-    }
-    let k = ((reference - v) / TAU).round().clamp(k_lo, k_hi);
-    Some((v + k * TAU).clamp(lo, hi))
+/// Euclidean norm of (x, y) (the values here are far from overflow, unlike `hypot`'s cases).
+#[inline]
+fn norm2(x: f64, y: f64) -> f64 {
+    (x * x + y * y).sqrt()
 }
 
+/// `v + 2πk` inside [lo, hi] (with [`LIMIT_EPS`] slack, then clamped) for the integer k
+/// that brings it closest to `reference`; `None` when no k fits.
+///
+/// The in-limit variant closest to `reference` is also the one closest to `reference`
+/// clamped into the limits; the variant closest to that is within π of it, so at most one
+/// step of 2π back into the limits remains.
+#[inline]
+fn wrap_into(v: f64, lo: f64, hi: f64, reference: f64) -> Option<f64> {
+    let reference = reference.clamp(lo, hi);
+    let mut x = v + TAU * ((reference - v) / TAU).round();
+    if x > hi + LIMIT_EPS {
+        x -= TAU;
+    } else if x < lo - LIMIT_EPS {
+        x += TAU;
+    }
+    (x >= lo - LIMIT_EPS && x <= hi + LIMIT_EPS).then(|| x.clamp(lo, hi))
+}
 #[cfg(test)]
 mod tests {
     use super::wrap_into;
@@ -679,7 +727,13 @@ mod tests {
     fn wrap_picks_in_limit_variant_closest_to_reference() {
         assert_eq!(wrap_into(0.5, -TAU, TAU, 0.0), Some(0.5));
         assert!((wrap_into(0.5, -TAU, TAU, -5.0).unwrap_or(f64::NAN) - (0.5 - TAU)).abs() < 1e-12);
-        assert!((wrap_into(3.0, -PI, 0.0, 0.0).unwrap_or(f64::NAN) - (3.0 - TAU)).abs() < 1e-12);
+        assert!((wrap_into(4.0, -PI, 0.0, 0.0).unwrap_or(f64::NAN) - (4.0 - TAU)).abs() < 1e-12);
+        assert_eq!(wrap_into(3.0, -PI, 0.0, 0.0), None);
+        assert!(
+            (wrap_into(0.1, -3.0 * TAU, 3.0 * TAU, 100.0).unwrap_or(f64::NAN) - (0.1 + 2.0 * TAU))
+                .abs()
+                < 1e-12
+        );
         assert_eq!(wrap_into(1.0, -PI / 2.0, PI / 2.0, 0.0), Some(1.0));
         assert_eq!(wrap_into(2.0, -PI / 2.0, PI / 2.0, 0.0), None);
         assert_eq!(wrap_into(-1e-12, 0.0, PI, 0.0), Some(0.0));
