@@ -33,7 +33,7 @@ use crate::error::{Error, Result};
 use crate::math::{Iso3, UnitQuat, Vec3};
 use crate::robot::chain::Chain;
 use nalgebra::{Matrix3, Rotation3, Translation3};
-use std::f64::consts::{FRAC_1_SQRT_2, PI, TAU};
+use std::f64::consts::{PI, TAU};
 
 /// Tolerance of the structure checks: |cos| between axes that must be perpendicular or
 /// parallel, and the distance (m) between axes that must intersect.
@@ -170,8 +170,11 @@ impl Angle {
 
     /// The direction of (x, y); callers make sure it is not the zero vector.
     fn of_xy(x: f64, y: f64) -> Self {
-        let n = norm2(x, y);
-        Angle { c: x / n, s: y / n }
+        let inv = 1.0 / norm2(x, y);
+        Angle {
+            c: x * inv,
+            s: y * inv,
+        }
     }
 
     fn add(self, o: Angle) -> Self {
@@ -562,15 +565,29 @@ impl UrIk {
         f
     }
 
-    /// `true` when the DH angles `t` put DH frame 6 at `target` within [`VERIFY_TOL`] (tip
-    /// position and rotation angle).
+    /// `true` when DH angles θ2, θ3, θ4 (`t`) reproduce `t14`, the target's DH frame 4 in DH
+    /// frame 1 (A1⁻¹ · target · (A5 A6)⁻¹ for the branch's θ1, θ5, θ6), within
+    /// [`VERIFY_TOL`] in rotation angle and in the position of the tip (`tip_in_4`, in
+    /// frame 4). Since A1 and A5 A6 are rigid, this is the DH model's full FK check
+    /// A1 · A2 A3 A4 · A5 A6 = target, at a fraction of its cost: A2 A3 A4 is written out
+    /// (rotation Rz(θ2 + θ3 + θ4) · Rx(π/2), origin (a2 c2 + a3 c23, a2 s2 + a3 s23, d4)).
     #[inline]
-    fn reproduces(&self, t: &[Angle; 6], target: &Tf) -> bool {
-        let f = self.dh_fk(t);
-        let dr = f.r - target.r;
-        let dp = dr * self.tip_point + (f.p - target.p);
+    fn reproduces(&self, [t2, t3, t4]: [Angle; 3], t14: &Tf, tip_in_4: &Vec3) -> bool {
+        let t23 = t2.add(t3);
+        let t234 = t23.add(t4);
+        #[rustfmt::skip]
+        let r = Matrix3::new(
+            t234.c, 0.0, t234.s,
+            t234.s, 0.0, -t234.c,
+            0.0, 1.0, 0.0,
+        );
+        let (a2, a3) = (self.a[1], self.a[2]);
+        let p = Vec3::new(a2 * t2.c + a3 * t23.c, a2 * t2.s + a3 * t23.s, self.d[3]);
+        let dr = r - t14.r;
+        let dp = dr * tip_in_4 + (p - t14.p);
         // ‖R1 − R2‖_F = 2√2 |sin(φ/2)| ≈ √2 φ for a rotation angle φ between them.
-        dp.norm() <= VERIFY_TOL && dr.norm() * FRAC_1_SQRT_2 <= VERIFY_TOL
+        const TOL2: f64 = VERIFY_TOL * VERIFY_TOL;
+        dp.norm_squared() <= TOL2 && dr.norm_squared() * 0.5 <= TOL2
     }
 
     /// All solutions with the reference configuration 0 (see [`UrIk::solve_into`]).
@@ -633,18 +650,31 @@ impl UrIk {
             let s5_abs = norm2(vx, vy);
             let v5_abs = s5_abs.atan2(c5);
             let a1_inv = Tf::dh(t1, d1, 0.0, ALPHA[0]).inverse().mul(&t);
+            // θ6 of the flipped wrist (θ5 → −θ5) is θ6 + π; at the singularity it is the reference.
+            let singular = s5_abs <= WRIST_SINGULAR;
+            let t6_first = if singular {
+                theta_ref(5)
+            } else {
+                Angle::of_xy(vx, -vy)
+            };
+            let v6_first = t6_first.value();
             for wrist in [1.0, -1.0] {
                 let t5 = Angle::of_xy(c5, wrist * s5_abs);
-                let t6 = if s5_abs > WRIST_SINGULAR {
-                    Angle::of_xy(wrist * vx, -wrist * vy)
+                let (t6, v6) = if singular || wrist > 0.0 {
+                    (t6_first, v6_first)
                 } else {
-                    theta_ref(5)
+                    (
+                        Angle {
+                            c: -t6_first.c,
+                            s: -t6_first.s,
+                        },
+                        v6_first + PI,
+                    )
                 };
-                let a56_inv = Tf::dh(t5, d5, 0.0, ALPHA[4])
-                    .mul(&Tf::dh(t6, d6, 0.0, ALPHA[5]))
-                    .inverse();
+                let a56 = Tf::dh(t5, d5, 0.0, ALPHA[4]).mul(&Tf::dh(t6, d6, 0.0, ALPHA[5]));
+                let tip_in_4 = a56.r * self.tip_point + a56.p;
                 // Frame 4 in frame 1: a planar 2R problem for θ2, θ3, then θ4 = θ234 − θ2 − θ3.
-                let t14 = a1_inv.mul(&a56_inv);
+                let t14 = a1_inv.mul(&a56.inverse());
                 let (x, y) = (t14.p.x, t14.p.y);
                 let rho = norm2(x, y);
                 let c3 = (rho * rho - a2 * a2 - a3 * a3) / (2.0 * a2 * a3);
@@ -661,7 +691,6 @@ impl UrIk {
                 let toward = Angle::of_xy(x, y);
                 let (v234, v_toward) = (t234.value(), toward.value());
                 let (v3_abs, beta_abs) = (s3_abs.atan2(c3), by_abs.atan2(bx));
-                let v6 = t6.value();
                 for elbow in [1.0, -1.0] {
                     let t3 = Angle {
                         c: c3,
@@ -669,7 +698,7 @@ impl UrIk {
                     };
                     let t2 = toward.sub(Angle::of_xy(bx, elbow * by_abs));
                     let t4 = t234.sub(t2.add(t3));
-                    if !self.reproduces(&[t1, t2, t3, t4, t5, t6], &t) {
+                    if !self.reproduces([t2, t3, t4], &t14, &tip_in_4) {
                         continue;
                     }
                     let v2 = v_toward - elbow * beta_abs;
@@ -709,8 +738,13 @@ fn norm2(x: f64, y: f64) -> f64 {
 /// step of 2π back into the limits remains.
 #[inline]
 fn wrap_into(v: f64, lo: f64, hi: f64, reference: f64) -> Option<f64> {
-    let reference = reference.clamp(lo, hi);
-    let mut x = v + TAU * ((reference - v) / TAU).round();
+    let gap = reference.clamp(lo, hi) - v;
+    // `round` is a library call on baseline x86-64: skip it in the common case.
+    let mut x = if gap.abs() <= PI {
+        v
+    } else {
+        v + TAU * (gap / TAU).round()
+    };
     if x > hi + LIMIT_EPS {
         x -= TAU;
     } else if x < lo - LIMIT_EPS {
