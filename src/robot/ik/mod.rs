@@ -22,6 +22,8 @@ pub enum IkKind {
 }
 
 /// An IK solver for one chain.
+// One solver per arm: the closed form's inline tables are not worth a box.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum Ik {
     /// Closed form, all branches.

@@ -304,7 +304,7 @@ pub(crate) fn check_limits(chain: &Chain) -> Result<()> {
         .iter()
         .zip(chain.lower.iter().zip(&chain.upper))
     {
-        if !(lo <= hi) {
+        if lo.is_nan() || hi.is_nan() || lo > hi {
             return Err(Error::Ik(format!(
                 "chain `{}`: joint `{}` has invalid limits [{lo}, {hi}]",
                 chain.name, j.name
