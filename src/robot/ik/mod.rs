@@ -22,6 +22,8 @@ pub enum IkKind {
 }
 
 /// An IK solver for one chain.
+// One solver per arm: the closed form's inline tables are not worth a box.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum Ik {
     /// Closed form, all branches.
@@ -51,7 +53,9 @@ impl Ik {
     pub fn solve_all(&self, target: &Iso3, reference: &[f64]) -> Result<Vec<Vec<f64>>> {
         let mut out: Vec<Vec<f64>> = match self {
             Ik::Ur(ik) => {
-                let reference: &[f64; 6] = reference.try_into().map_err(|_| self.length_error(reference))?;
+                let reference: &[f64; 6] = reference
+                    .try_into()
+                    .map_err(|_| self.length_error(reference))?;
                 let mut sols = IkSolutions::new();
                 ik.solve_into(target, reference, &mut sols);
                 sols.iter().map(|q| q.to_vec()).collect()
@@ -63,7 +67,12 @@ impl Ik {
                 ik.solve(target, reference).into_iter().collect()
             }
         };
-        let dist = |q: &[f64]| q.iter().zip(reference).map(|(a, b)| (a - b) * (a - b)).sum::<f64>();
+        let dist = |q: &[f64]| {
+            q.iter()
+                .zip(reference)
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum::<f64>()
+        };
         out.sort_by(|a, b| dist(a).total_cmp(&dist(b)));
         Ok(out)
     }

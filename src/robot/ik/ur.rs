@@ -11,8 +11,9 @@
 //!
 //! Conventions of the derivation (any chain that fits the structure gets a valid model;
 //! these rules only pick one of the equivalent ones):
-//! - DH frame 0 sits at the foot of the perpendicular from the chain base origin to axis 1;
-//!   its x axis is x1 at q = 0, so `offsets[0] = 0`.
+//! - DH frame 0 sits at the foot of the perpendicular to axis 1 from the origin of joint 1's
+//!   frame (for a URDF, usually the base link or the shoulder); its x axis is x1 at q = 0,
+//!   so `offsets[0] = 0`.
 //! - The DH z axes are the joint axes with signs chosen so that d1, d4, d5 and d6 are
 //!   non-negative; `signs[i]` is −1 where the DH z axis is opposite to the chain's axis.
 //! - x2 and x3 point along the links with the sign that keeps them closest to x1 at q = 0
@@ -32,7 +33,7 @@ use crate::error::{Error, Result};
 use crate::math::{Iso3, UnitQuat, Vec3};
 use crate::robot::chain::Chain;
 use nalgebra::{Matrix3, Rotation3, Translation3};
-use std::f64::consts::{FRAC_1_SQRT_2, PI, TAU};
+use std::f64::consts::{PI, TAU};
 
 /// Tolerance of the structure checks: |cos| between axes that must be perpendicular or
 /// parallel, and the distance (m) between axes that must intersect.
@@ -50,7 +51,14 @@ const COS_SLACK: f64 = 1e-9;
 const TINY: f64 = 1e-12;
 
 /// Twist angles of the UR DH model as (cos α, sin α).
-const ALPHA: [(f64, f64); 6] = [(0.0, 1.0), (1.0, 0.0), (1.0, 0.0), (0.0, 1.0), (0.0, -1.0), (1.0, 0.0)];
+const ALPHA: [(f64, f64); 6] = [
+    (0.0, 1.0),
+    (1.0, 0.0),
+    (1.0, 0.0),
+    (0.0, 1.0),
+    (0.0, -1.0),
+    (1.0, 0.0),
+];
 
 /// The DH model of a UR-type arm, derived by [`UrIk::new`] (see the module documentation).
 #[derive(Debug, Clone, PartialEq)]
@@ -96,7 +104,10 @@ impl IkSolutions {
 
     /// An empty set.
     pub const fn new() -> Self {
-        IkSolutions { q: [[0.0; 6]; 8], len: 0 }
+        IkSolutions {
+            q: [[0.0; 6]; 8],
+            len: 0,
+        }
     }
 
     /// Number of solutions.
@@ -159,16 +170,25 @@ impl Angle {
 
     /// The direction of (x, y); callers make sure it is not the zero vector.
     fn of_xy(x: f64, y: f64) -> Self {
-        let n = x.hypot(y);
-        Angle { c: x / n, s: y / n }
+        let inv = 1.0 / norm2(x, y);
+        Angle {
+            c: x * inv,
+            s: y * inv,
+        }
     }
 
     fn add(self, o: Angle) -> Self {
-        Angle { c: self.c * o.c - self.s * o.s, s: self.s * o.c + self.c * o.s }
+        Angle {
+            c: self.c * o.c - self.s * o.s,
+            s: self.s * o.c + self.c * o.s,
+        }
     }
 
     fn sub(self, o: Angle) -> Self {
-        Angle { c: self.c * o.c + self.s * o.s, s: self.s * o.c - self.c * o.s }
+        Angle {
+            c: self.c * o.c + self.s * o.s,
+            s: self.s * o.c - self.c * o.s,
+        }
     }
 
     fn value(self) -> f64 {
@@ -185,7 +205,10 @@ struct Tf {
 
 impl Tf {
     fn from_iso(iso: &Iso3) -> Self {
-        Tf { r: iso.rotation.to_rotation_matrix().into_inner(), p: iso.translation.vector }
+        Tf {
+            r: iso.rotation.to_rotation_matrix().into_inner(),
+            p: iso.translation.vector,
+        }
     }
 
     fn to_iso(self) -> Iso3 {
@@ -194,12 +217,18 @@ impl Tf {
     }
 
     fn mul(&self, o: &Tf) -> Tf {
-        Tf { r: self.r * o.r, p: self.r * o.p + self.p }
+        Tf {
+            r: self.r * o.r,
+            p: self.r * o.p + self.p,
+        }
     }
 
     fn inverse(&self) -> Tf {
         let rt = self.r.transpose();
-        Tf { r: rt, p: -(rt * self.p) }
+        Tf {
+            r: rt,
+            p: -(rt * self.p),
+        }
     }
 
     /// Rz(θ) · Tz(d) · Tx(a) · Rx(α), with α given as (cos α, sin α).
@@ -210,7 +239,10 @@ impl Tf {
             t.s, t.c * ca, -t.c * sa,
             0.0, sa, ca,
         );
-        Tf { r, p: Vec3::new(a * t.c, a * t.s, d) }
+        Tf {
+            r,
+            p: Vec3::new(a * t.c, a * t.s, d),
+        }
     }
 }
 
@@ -242,7 +274,10 @@ impl Line {
 }
 
 fn ik_err(chain: &Chain, msg: String) -> Error {
-    Error::Ik(format!("chain `{}` is not a UR-type arm: {msg}", chain.name))
+    Error::Ik(format!(
+        "chain `{}` is not a UR-type arm: {msg}",
+        chain.name
+    ))
 }
 
 fn sign_of(x: f64) -> f64 {
@@ -253,20 +288,52 @@ fn sign_of(x: f64) -> f64 {
     }
 }
 
+/// Checks that `chain` has one ordered, non-NaN pair of limits per joint.
+pub(crate) fn check_limits(chain: &Chain) -> Result<()> {
+    let n = chain.dof();
+    if chain.lower.len() != n || chain.upper.len() != n {
+        return Err(Error::Ik(format!(
+            "chain `{}` has {n} joints but {} lower and {} upper limits",
+            chain.name,
+            chain.lower.len(),
+            chain.upper.len()
+        )));
+    }
+    for (j, (lo, hi)) in chain
+        .joints
+        .iter()
+        .zip(chain.lower.iter().zip(&chain.upper))
+    {
+        if lo.is_nan() || hi.is_nan() || lo > hi {
+            return Err(Error::Ik(format!(
+                "chain `{}`: joint `{}` has invalid limits [{lo}, {hi}]",
+                chain.name, j.name
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// The point where lines `l` and `m` (joint numbers `i`, `j`) intersect.
 fn intersection(chain: &Chain, l: &Line, m: &Line, i: usize, j: usize) -> Result<Vec3> {
     let w = l.p - m.p;
     let b = l.u.dot(&m.u);
     let den = 1.0 - b * b;
     if den < STRUCTURE_TOL {
-        return Err(ik_err(chain, format!("axes of joints {i} and {j} are parallel, they must intersect")));
+        return Err(ik_err(
+            chain,
+            format!("axes of joints {i} and {j} are parallel, they must intersect"),
+        ));
     }
     let (dl, dm) = (l.u.dot(&w), m.u.dot(&w));
     let on_l = l.p + l.u * ((b * dm - dl) / den);
     let on_m = m.p + m.u * ((dm - b * dl) / den);
     let gap = (on_l - on_m).norm();
     if gap > STRUCTURE_TOL {
-        return Err(ik_err(chain, format!("axes of joints {i} and {j} must intersect, they are {gap:e} m apart")));
+        return Err(ik_err(
+            chain,
+            format!("axes of joints {i} and {j} must intersect, they are {gap:e} m apart"),
+        ));
     }
     Ok((on_l + on_m) * 0.5)
 }
@@ -274,7 +341,10 @@ fn intersection(chain: &Chain, l: &Line, m: &Line, i: usize, j: usize) -> Result
 fn check_perpendicular(chain: &Chain, l: &Line, m: &Line, i: usize, j: usize) -> Result<()> {
     let c = l.u.dot(&m.u);
     if c.abs() > STRUCTURE_TOL {
-        return Err(ik_err(chain, format!("axes of joints {i} and {j} must be perpendicular (cos = {c:e})")));
+        return Err(ik_err(
+            chain,
+            format!("axes of joints {i} and {j} must be perpendicular (cos = {c:e})"),
+        ));
     }
     Ok(())
 }
@@ -282,7 +352,10 @@ fn check_perpendicular(chain: &Chain, l: &Line, m: &Line, i: usize, j: usize) ->
 fn check_parallel(chain: &Chain, l: &Line, m: &Line, i: usize, j: usize) -> Result<()> {
     let s = l.u.cross(&m.u).norm();
     if s > STRUCTURE_TOL {
-        return Err(ik_err(chain, format!("axes of joints {i} and {j} must be parallel (sin = {s:e})")));
+        return Err(ik_err(
+            chain,
+            format!("axes of joints {i} and {j} must be parallel (sin = {s:e})"),
+        ));
     }
     Ok(())
 }
@@ -293,11 +366,20 @@ fn angle_about(from: &Vec3, to: &Vec3, axis: &Vec3) -> f64 {
 }
 
 /// The link direction from `from` to `to` (⟂ to the parallel axes), oriented towards `prev`.
-fn link_axis(chain: &Chain, from: &Vec3, to: &Vec3, prev: &Vec3, name: &str) -> Result<(Vec3, f64)> {
+fn link_axis(
+    chain: &Chain,
+    from: &Vec3,
+    to: &Vec3,
+    prev: &Vec3,
+    name: &str,
+) -> Result<(Vec3, f64)> {
     let v = to - from;
     let len = v.norm();
     if len < STRUCTURE_TOL {
-        return Err(ik_err(chain, format!("{name} is zero: the closed form needs two non-degenerate links")));
+        return Err(ik_err(
+            chain,
+            format!("{name} is zero: the closed form needs two non-degenerate links"),
+        ));
     }
     let x = v / len * sign_of(v.dot(prev));
     Ok((x, v.dot(&x)))
@@ -314,16 +396,26 @@ impl UrIk {
     /// [`VERIFY_TOL`].
     pub fn new(chain: &Chain) -> Result<Self> {
         if chain.dof() != 6 {
-            return Err(ik_err(chain, format!("it has {} movable joints, not 6", chain.dof())));
+            return Err(ik_err(
+                chain,
+                format!("it has {} movable joints, not 6", chain.dof()),
+            ));
         }
+        check_limits(chain)?;
         if let Some(j) = chain.joints.iter().find(|j| j.prismatic) {
             return Err(ik_err(chain, format!("joint `{}` is prismatic", j.name)));
         }
-        let mut lines = [Line { p: Vec3::zeros(), u: Vec3::z() }; 6];
+        let mut lines = [Line {
+            p: Vec3::zeros(),
+            u: Vec3::z(),
+        }; 6];
         let mut t = Iso3::identity();
         for (line, joint) in lines.iter_mut().zip(&chain.joints) {
             t *= joint.origin;
-            *line = Line { p: t.translation.vector, u: t.rotation * joint.axis.into_inner() };
+            *line = Line {
+                p: t.translation.vector,
+                u: t.rotation * joint.axis.into_inner(),
+            };
         }
         let [l1, l2, l3, l4, l5, l6] = lines;
         check_perpendicular(chain, &l1, &l2, 1, 2)?;
@@ -335,7 +427,7 @@ impl UrIk {
         let o4 = intersection(chain, &l4, &l5, 4, 5)?;
         let o5 = intersection(chain, &l5, &l6, 5, 6)?;
         let tip0 = chain.fk(&[0.0; 6]);
-        let o0 = l1.project(&Vec3::zeros());
+        let o0 = l1.project(&lines[0].p);
         let o2 = l3.project(&o1);
         let o3 = l4.project(&o2);
         let o6 = l6.project(&tip0.translation.vector);
@@ -344,7 +436,14 @@ impl UrIk {
         let s2 = sign_of((o4 - o3).dot(&l2.u));
         let s5 = sign_of((o5 - o4).dot(&l5.u));
         let s6 = sign_of((o6 - o5).dot(&l6.u));
-        let signs = [s1, s2, s2 * sign_of(l3.u.dot(&l2.u)), s2 * sign_of(l4.u.dot(&l2.u)), s5, s6];
+        let signs = [
+            s1,
+            s2,
+            s2 * sign_of(l3.u.dot(&l2.u)),
+            s2 * sign_of(l4.u.dot(&l2.u)),
+            s5,
+            s6,
+        ];
         let z0 = l1.u * s1;
         let z1 = l2.u * s2;
         let z4 = l5.u * s5;
@@ -362,8 +461,16 @@ impl UrIk {
             angle_about(&x4, &x5, &z4),
             0.0,
         ];
-        let (d1, d4, d5, d6) = ((o1 - o0).dot(&z0), (o4 - o3).dot(&z1), (o5 - o4).dot(&z4), (o6 - o5).dot(&z5));
-        let base = Tf { r: Matrix3::from_columns(&[x1, z0.cross(&x1), z0]), p: o0 };
+        let (d1, d4, d5, d6) = (
+            (o1 - o0).dot(&z0),
+            (o4 - o3).dot(&z1),
+            (o5 - o4).dot(&z4),
+            (o6 - o5).dot(&z5),
+        );
+        let base = Tf {
+            r: Matrix3::from_columns(&[x1, z0.cross(&x1), z0]),
+            p: o0,
+        };
         let mut ik = UrIk {
             params: UrParams {
                 d1,
@@ -385,7 +492,11 @@ impl UrIk {
             lower: [0.0; 6],
             upper: [0.0; 6],
         };
-        let tip = ik.dh_fk(&offsets.map(Angle::of)).inverse().mul(&ik.base_inv).mul(&Tf::from_iso(&tip0));
+        let tip = ik
+            .dh_fk(&offsets.map(Angle::of))
+            .inverse()
+            .mul(&ik.base_inv)
+            .mul(&Tf::from_iso(&tip0));
         ik.params.tip = tip.to_iso();
         ik.tip_inv = tip.inverse();
         ik.tip_point = tip.p;
@@ -428,7 +539,11 @@ impl UrIk {
     /// Tip pose in the chain base frame at `q`, through the DH model (equals [`Chain::fk`]).
     pub fn fk(&self, q: &[f64; 6]) -> Iso3 {
         let angles = self.angles(q);
-        self.base_inv.inverse().mul(&self.dh_fk(&angles)).mul(&self.tip_inv.inverse()).to_iso()
+        self.base_inv
+            .inverse()
+            .mul(&self.dh_fk(&angles))
+            .mul(&self.tip_inv.inverse())
+            .to_iso()
     }
 
     /// DH angles of chain configuration `q`.
@@ -450,15 +565,29 @@ impl UrIk {
         f
     }
 
-    /// `true` when the DH angles `t` put DH frame 6 at `target` within [`VERIFY_TOL`] (tip
-    /// position and rotation angle).
+    /// `true` when DH angles θ2, θ3, θ4 (`t`) reproduce `t14`, the target's DH frame 4 in DH
+    /// frame 1 (A1⁻¹ · target · (A5 A6)⁻¹ for the branch's θ1, θ5, θ6), within
+    /// [`VERIFY_TOL`] in rotation angle and in the position of the tip (`tip_in_4`, in
+    /// frame 4). Since A1 and A5 A6 are rigid, this is the DH model's full FK check
+    /// A1 · A2 A3 A4 · A5 A6 = target, at a fraction of its cost: A2 A3 A4 is written out
+    /// (rotation Rz(θ2 + θ3 + θ4) · Rx(π/2), origin (a2 c2 + a3 c23, a2 s2 + a3 s23, d4)).
     #[inline]
-    fn reproduces(&self, t: &[Angle; 6], target: &Tf) -> bool {
-        let f = self.dh_fk(t);
-        let dr = f.r - target.r;
-        let dp = dr * self.tip_point + (f.p - target.p);
+    fn reproduces(&self, [t2, t3, t4]: [Angle; 3], t14: &Tf, tip_in_4: &Vec3) -> bool {
+        let t23 = t2.add(t3);
+        let t234 = t23.add(t4);
+        #[rustfmt::skip]
+        let r = Matrix3::new(
+            t234.c, 0.0, t234.s,
+            t234.s, 0.0, -t234.c,
+            0.0, 1.0, 0.0,
+        );
+        let (a2, a3) = (self.a[1], self.a[2]);
+        let p = Vec3::new(a2 * t2.c + a3 * t23.c, a2 * t2.s + a3 * t23.s, self.d[3]);
+        let dr = r - t14.r;
+        let dp = dr * tip_in_4 + (p - t14.p);
         // ‖R1 − R2‖_F = 2√2 |sin(φ/2)| ≈ √2 φ for a rotation angle φ between them.
-        dp.norm() <= VERIFY_TOL && dr.norm() * FRAC_1_SQRT_2 <= VERIFY_TOL
+        const TOL2: f64 = VERIFY_TOL * VERIFY_TOL;
+        dp.norm_squared() <= TOL2 && dr.norm_squared() * 0.5 <= TOL2
     }
 
     /// All solutions with the reference configuration 0 (see [`UrIk::solve_into`]).
@@ -480,14 +609,15 @@ impl UrIk {
         out.clear();
         let reference = reference.map(|r| if r.is_finite() { r } else { 0.0 });
         let t = self.base_inv.mul(&Tf::from_iso(target)).mul(&self.tip_inv);
-        let theta_ref = |i: usize| Angle::of(self.params.signs[i] * reference[i] + self.params.offsets[i]);
+        let theta_ref =
+            |i: usize| Angle::of(self.params.signs[i] * reference[i] + self.params.offsets[i]);
         let (r, p) = (&t.r, &t.p);
         let [d1, _, _, d4, d5, d6] = self.d;
         let (a2, a3) = (self.a[1], self.a[2]);
         // Wrist centre (origin of DH frame 5): its distance along z1 from axis 1 is d4.
         let wx = p.x - d6 * r[(0, 2)];
         let wy = p.y - d6 * r[(1, 2)];
-        let rr = wx.hypot(wy);
+        let rr = norm2(wx, wy);
         let shoulder = if rr < TINY {
             if d4.abs() > TINY {
                 return;
@@ -500,77 +630,128 @@ impl UrIk {
             }
             let ratio = ratio.clamp(-1.0, 1.0);
             let c = (1.0 - ratio * ratio).sqrt();
-            let phi = Angle { c: wx / rr, s: wy / rr };
-            [phi.add(Angle { c, s: ratio }), phi.add(Angle { c: -c, s: ratio })]
+            let phi = Angle {
+                c: wx / rr,
+                s: wy / rr,
+            };
+            [
+                phi.add(Angle { c, s: ratio }),
+                phi.add(Angle { c: -c, s: ratio }),
+            ]
         };
         for t1 in shoulder {
-            // z1 = (sin θ1, −cos θ1, 0); cos θ5 = z6 · z1, and (x6 · z1, y6 · z1) = sin θ5 (cos θ6, −sin θ6).
-            let c5 = (r[(0, 2)] * t1.s - r[(1, 2)] * t1.c).clamp(-1.0, 1.0);
+            let v1 = t1.value();
+            // z1 = (sin θ1, −cos θ1, 0); cos θ5 = z6 · z1 and (x6 · z1, y6 · z1) =
+            // sin θ5 (cos θ6, −sin θ6). |sin θ5| from the latter stays accurate near the wrist
+            // singularity, where the square root of 1 − cos² θ5 would not.
+            let c5 = r[(0, 2)] * t1.s - r[(1, 2)] * t1.c;
             let vx = r[(0, 0)] * t1.s - r[(1, 0)] * t1.c;
             let vy = r[(0, 1)] * t1.s - r[(1, 1)] * t1.c;
-            let s5_abs = (1.0 - c5 * c5).sqrt();
+            let s5_abs = norm2(vx, vy);
+            let v5_abs = s5_abs.atan2(c5);
             let a1_inv = Tf::dh(t1, d1, 0.0, ALPHA[0]).inverse().mul(&t);
+            // θ6 of the flipped wrist (θ5 → −θ5) is θ6 + π; at the singularity it is the reference.
+            let singular = s5_abs <= WRIST_SINGULAR;
+            let t6_first = if singular {
+                theta_ref(5)
+            } else {
+                Angle::of_xy(vx, -vy)
+            };
+            let v6_first = t6_first.value();
             for wrist in [1.0, -1.0] {
-                let t5 = Angle { c: c5, s: wrist * s5_abs };
-                let t6 = if vx.hypot(vy) > WRIST_SINGULAR {
-                    Angle::of_xy(wrist * vx, -wrist * vy)
+                let t5 = Angle::of_xy(c5, wrist * s5_abs);
+                let (t6, v6) = if singular || wrist > 0.0 {
+                    (t6_first, v6_first)
                 } else {
-                    theta_ref(5)
+                    (
+                        Angle {
+                            c: -t6_first.c,
+                            s: -t6_first.s,
+                        },
+                        v6_first + PI,
+                    )
                 };
-                let a56_inv = Tf::dh(t5, d5, 0.0, ALPHA[4]).mul(&Tf::dh(t6, d6, 0.0, ALPHA[5])).inverse();
-                let t14 = a1_inv.mul(&a56_inv);
+                let a56 = Tf::dh(t5, d5, 0.0, ALPHA[4]).mul(&Tf::dh(t6, d6, 0.0, ALPHA[5]));
+                let tip_in_4 = a56.r * self.tip_point + a56.p;
+                // Frame 4 in frame 1: a planar 2R problem for θ2, θ3, then θ4 = θ234 − θ2 − θ3.
+                let t14 = a1_inv.mul(&a56.inverse());
                 let (x, y) = (t14.p.x, t14.p.y);
-                let rho = x.hypot(y);
+                let rho = norm2(x, y);
                 let c3 = (rho * rho - a2 * a2 - a3 * a3) / (2.0 * a2 * a3);
                 if rho < TINY || c3.abs() > 1.0 + COS_SLACK {
                     continue;
                 }
                 let c3 = c3.clamp(-1.0, 1.0);
                 let s3_abs = (1.0 - c3 * c3).sqrt();
+                let (bx, by_abs) = (a2 + a3 * c3, a3 * s3_abs);
+                if norm2(bx, by_abs) < TINY {
+                    continue;
+                }
                 let t234 = Angle::of_xy(t14.r[(0, 0)], t14.r[(1, 0)]);
                 let toward = Angle::of_xy(x, y);
+                let (v234, v_toward) = (t234.value(), toward.value());
+                let (v3_abs, beta_abs) = (s3_abs.atan2(c3), by_abs.atan2(bx));
                 for elbow in [1.0, -1.0] {
-                    let t3 = Angle { c: c3, s: elbow * s3_abs };
-                    let (bx, by) = (a2 + a3 * t3.c, a3 * t3.s);
-                    if bx.hypot(by) < TINY {
+                    let t3 = Angle {
+                        c: c3,
+                        s: elbow * s3_abs,
+                    };
+                    let t2 = toward.sub(Angle::of_xy(bx, elbow * by_abs));
+                    let t4 = t234.sub(t2.add(t3));
+                    if !self.reproduces([t2, t3, t4], &t14, &tip_in_4) {
                         continue;
                     }
-                    let t2 = toward.sub(Angle::of_xy(bx, by));
-                    let t4 = t234.sub(t2.add(t3));
-                    let thetas = [t1, t2, t3, t4, t5, t6];
-                    if self.reproduces(&thetas, &t) {
-                        if let Some(q) = self.joint_values(&thetas, &reference) {
-                            out.push_distinct(q);
-                        }
+                    let v2 = v_toward - elbow * beta_abs;
+                    let v3 = elbow * v3_abs;
+                    let thetas = [v1, v2, v3, v234 - v2 - v3, wrist * v5_abs, v6];
+                    if let Some(q) = self.joint_values(&thetas, &reference) {
+                        out.push_distinct(q);
                     }
                 }
             }
         }
     }
 
-    /// Chain joint values of DH angles `t`, wrapped into the limits closest to `reference`.
-    fn joint_values(&self, t: &[Angle; 6], reference: &[f64; 6]) -> Option<[f64; 6]> {
+    /// Chain joint values of DH angles `theta`, wrapped into the limits closest to `reference`.
+    #[inline]
+    fn joint_values(&self, theta: &[f64; 6], reference: &[f64; 6]) -> Option<[f64; 6]> {
         let mut q = [0.0; 6];
         for i in 0..6 {
-            let v = self.params.signs[i] * (t[i].value() - self.params.offsets[i]);
+            let v = self.params.signs[i] * (theta[i] - self.params.offsets[i]);
             q[i] = wrap_into(v, self.lower[i], self.upper[i], reference[i])?;
         }
         Some(q)
     }
 }
 
-/// `v + 2πk` inside [lo, hi] (with [`LIMIT_EPS`] slack, then clamped) for the integer k
-/// that brings it closest to `reference`; `None` when no k fits.
-fn wrap_into(v: f64, lo: f64, hi: f64, reference: f64) -> Option<f64> {
-    let k_lo = ((lo - LIMIT_EPS - v) / TAU).ceil();
-    let k_hi = ((hi + LIMIT_EPS - v) / TAU).floor();
-    if !(k_lo <= k_hi) {
-        return None;
-    }
-    let k = ((reference - v) / TAU).round().clamp(k_lo, k_hi);
-    Some((v + k * TAU).clamp(lo, hi))
+/// Euclidean norm of (x, y) (the values here are far from overflow, unlike `hypot`'s cases).
+#[inline]
+fn norm2(x: f64, y: f64) -> f64 {
+    (x * x + y * y).sqrt()
 }
 
+/// `v + 2πk` inside [lo, hi] (with [`LIMIT_EPS`] slack, then clamped) for the integer k
+/// that brings it closest to `reference`; `None` when no k fits.
+///
+/// The in-limit variant closest to `reference` is also the one closest to `reference`
+/// clamped into the limits; the variant closest to that is within π of it, so at most one
+/// step of 2π back into the limits remains.
+#[inline]
+fn wrap_into(v: f64, lo: f64, hi: f64, reference: f64) -> Option<f64> {
+    let gap = reference.clamp(lo, hi) - v;
+    // `round` is a library call on baseline x86-64: skip it in the common case.
+    let mut x = if gap.abs() <= PI {
+        v
+    } else {
+        v + TAU * (gap / TAU).round()
+    };
+    if x > hi + LIMIT_EPS {
+        x -= TAU;
+    } else if x < lo - LIMIT_EPS {
+        x += TAU;
+    }
+    (x >= lo - LIMIT_EPS && x <= hi + LIMIT_EPS).then(|| x.clamp(lo, hi))
+}
 #[cfg(test)]
 mod tests {
     use super::wrap_into;
@@ -580,7 +761,13 @@ mod tests {
     fn wrap_picks_in_limit_variant_closest_to_reference() {
         assert_eq!(wrap_into(0.5, -TAU, TAU, 0.0), Some(0.5));
         assert!((wrap_into(0.5, -TAU, TAU, -5.0).unwrap_or(f64::NAN) - (0.5 - TAU)).abs() < 1e-12);
-        assert!((wrap_into(3.0, -PI, 0.0, 0.0).unwrap_or(f64::NAN) - (3.0 - TAU)).abs() < 1e-12);
+        assert!((wrap_into(4.0, -PI, 0.0, 0.0).unwrap_or(f64::NAN) - (4.0 - TAU)).abs() < 1e-12);
+        assert_eq!(wrap_into(3.0, -PI, 0.0, 0.0), None);
+        assert!(
+            (wrap_into(0.1, -3.0 * TAU, 3.0 * TAU, 100.0).unwrap_or(f64::NAN) - (0.1 + 2.0 * TAU))
+                .abs()
+                < 1e-12
+        );
         assert_eq!(wrap_into(1.0, -PI / 2.0, PI / 2.0, 0.0), Some(1.0));
         assert_eq!(wrap_into(2.0, -PI / 2.0, PI / 2.0, 0.0), None);
         assert_eq!(wrap_into(-1e-12, 0.0, PI, 0.0), Some(0.0));
