@@ -56,7 +56,10 @@ pub struct Acm {
 impl Acm {
     /// The matrix over `link_count` links with no pair allowed.
     pub fn empty(link_count: usize) -> Self {
-        Acm { n: link_count, entries: vec![None; link_count * link_count] }
+        Acm {
+            n: link_count,
+            entries: vec![None; link_count * link_count],
+        }
     }
 
     /// Pairs that are adjacent in the kinematic tree, as MoveIt's setup assistant finds them.
@@ -133,7 +136,11 @@ impl Acm {
     /// # Panics
     /// If `a` or `b` is not below [`Acm::link_count`].
     pub fn allow_because(&mut self, a: usize, b: usize, reason: AllowReason) {
-        assert!(a < self.n && b < self.n, "link pair ({a}, {b}) out of range for {} links", self.n);
+        assert!(
+            a < self.n && b < self.n,
+            "link pair ({a}, {b}) out of range for {} links",
+            self.n
+        );
         self.entries[a * self.n + b] = Some(reason);
         self.entries[b * self.n + a] = Some(reason);
     }
@@ -166,7 +173,10 @@ impl Acm {
     /// # Panics
     /// If `other` ranges over a different number of links.
     pub fn union_with(&mut self, other: &Acm) {
-        assert_eq!(self.n, other.n, "allowed-collision matrices over different link counts");
+        assert_eq!(
+            self.n, other.n,
+            "allowed-collision matrices over different link counts"
+        );
         for (mine, theirs) in self.entries.iter_mut().zip(&other.entries) {
             if mine.is_none() {
                 *mine = *theirs;
@@ -189,14 +199,22 @@ impl Acm {
     }
 
     fn parse_srdf(robot: &Robot, xml: &str, path: &Path) -> Result<Self> {
-        let srdf_error = |message: String| Error::Srdf { path: path.to_path_buf(), message };
+        let srdf_error = |message: String| Error::Srdf {
+            path: path.to_path_buf(),
+            message,
+        };
         let doc = roxmltree::Document::parse(xml).map_err(|e| srdf_error(e.to_string()))?;
         let mut acm = Acm::empty(robot.links().len());
-        for node in doc.descendants().filter(|n| n.has_tag_name("disable_collisions")) {
+        for node in doc
+            .descendants()
+            .filter(|n| n.has_tag_name("disable_collisions"))
+        {
             let line = doc.text_pos_at(node.range().start).row;
             let link = |attribute: &str| -> Result<usize> {
                 let name = node.attribute(attribute).ok_or_else(|| {
-                    srdf_error(format!("line {line}: <disable_collisions> has no `{attribute}`"))
+                    srdf_error(format!(
+                        "line {line}: <disable_collisions> has no `{attribute}`"
+                    ))
                 })?;
                 robot.link_index(name).ok_or_else(|| {
                     srdf_error(format!(
@@ -217,7 +235,11 @@ impl Acm {
     /// # Panics
     /// If the matrix was not built for `robot` (different link count).
     pub fn to_srdf(&self, robot: &Robot) -> String {
-        assert_eq!(self.n, robot.links().len(), "allowed-collision matrix built for another robot");
+        assert_eq!(
+            self.n,
+            robot.links().len(),
+            "allowed-collision matrix built for another robot"
+        );
         let links = robot.links();
         let mut out = String::from("<?xml version=\"1.0\"?>\n");
         // Writing to a String cannot fail.

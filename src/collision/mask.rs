@@ -12,7 +12,10 @@ pub struct LinkMask {
 impl LinkMask {
     /// The empty set over `link_count` links.
     pub fn new(link_count: usize) -> Self {
-        LinkMask { words: vec![0; link_count.div_ceil(64)], len: link_count }
+        LinkMask {
+            words: vec![0; link_count.div_ceil(64)],
+            len: link_count,
+        }
     }
 
     /// The set of every link of `link_count` links.
@@ -52,14 +55,20 @@ impl LinkMask {
     /// # Panics
     /// If `link` is not below [`LinkMask::link_count`].
     pub fn insert(&mut self, link: usize) {
-        assert!(link < self.len, "link {link} out of range for a mask over {} links", self.len);
+        assert!(
+            link < self.len,
+            "link {link} out of range for a mask over {} links",
+            self.len
+        );
         self.words[link / 64] |= 1 << (link % 64);
     }
 
     /// Whether `link` is in the set (links out of range are not).
     #[inline]
     pub fn contains(&self, link: usize) -> bool {
-        self.words.get(link / 64).is_some_and(|w| w & (1 << (link % 64)) != 0)
+        self.words
+            .get(link / 64)
+            .is_some_and(|w| w & (1 << (link % 64)) != 0)
     }
 
     /// The members, in increasing order.

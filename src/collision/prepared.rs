@@ -34,7 +34,11 @@ impl CollisionModel {
                 format!("{} hits {}", self.link_name(a), self.link_name(b))
             }
             Contact::Obstacle { link, obstacle } => {
-                format!("{} hits {}", self.link_name(link), self.obstacle_geometry()[obstacle].obstacle.name)
+                format!(
+                    "{} hits {}",
+                    self.link_name(link),
+                    self.obstacle_geometry()[obstacle].obstacle.name
+                )
             }
         }
     }
@@ -100,12 +104,16 @@ impl PreparedCheck {
 
     /// A scratch already sized for this check.
     pub fn scratch(&self) -> CheckScratch {
-        CheckScratch { centres: vec![Point3::origin(); self.slot_link.len()] }
+        CheckScratch {
+            centres: vec![Point3::origin(); self.slot_link.len()],
+        }
     }
 
     /// The self-collision pairs this check tests, as link indices `(a, b)`, `a < b`.
     pub fn self_pairs(&self) -> impl ExactSizeIterator<Item = (usize, usize)> + '_ {
-        self.self_pairs.iter().map(|&(a, b)| (self.slot_link[a as usize], self.slot_link[b as usize]))
+        self.self_pairs
+            .iter()
+            .map(|&(a, b)| (self.slot_link[a as usize], self.slot_link[b as usize]))
     }
 
     /// The links this check tests against the static obstacles.
@@ -123,17 +131,25 @@ impl PreparedCheck {
     #[inline]
     pub fn check(&self, poses: &[Iso3], scratch: &mut CheckScratch) -> Option<Contact> {
         if scratch.centres.len() < self.slot_link.len() {
-            scratch.centres.resize(self.slot_link.len(), Point3::origin());
+            scratch
+                .centres
+                .resize(self.slot_link.len(), Point3::origin());
         }
         let centres = &mut scratch.centres[..self.slot_link.len()];
-        for ((centre, &link), geometry) in centres.iter_mut().zip(&self.slot_link).zip(&self.slot_geometry) {
+        for ((centre, &link), geometry) in centres
+            .iter_mut()
+            .zip(&self.slot_link)
+            .zip(&self.slot_geometry)
+        {
             *centre = poses[link] * geometry.centre;
         }
         for &s in &self.env_slots {
             let s = s as usize;
             let (link, geometry) = (self.slot_link[s], &self.slot_geometry[s]);
-            if let Some(obstacle) =
-                self.obstacles.iter().position(|o| o.hits_link(geometry, &poses[link], &centres[s]))
+            if let Some(obstacle) = self
+                .obstacles
+                .iter()
+                .position(|o| o.hits_link(geometry, &poses[link], &centres[s]))
             {
                 return Some(Contact::Obstacle { link, obstacle });
             }

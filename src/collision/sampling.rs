@@ -30,7 +30,12 @@ impl Acm {
     /// collisions, use at least [`DEFAULT_SAMPLES`].
     ///
     /// Fails if a revolute or prismatic joint has an infinite limit.
-    pub fn sample_never_colliding(robot: &Robot, base: Acm, samples: usize, seed: u64) -> Result<Acm> {
+    pub fn sample_never_colliding(
+        robot: &Robot,
+        base: Acm,
+        samples: usize,
+        seed: u64,
+    ) -> Result<Acm> {
         let ranges = sampling_ranges(robot)?;
         let model = CollisionModel::new(robot, &base, Vec::new())?;
         let mut acm = base;
@@ -38,8 +43,11 @@ impl Acm {
             return Ok(acm);
         }
         // Pairs not yet seen both colliding and free: (a, b, ever colliding, ever free).
-        let mut undecided: Vec<(usize, usize, bool, bool)> =
-            model.self_pairs().iter().map(|&(a, b)| (a, b, false, false)).collect();
+        let mut undecided: Vec<(usize, usize, bool, bool)> = model
+            .self_pairs()
+            .iter()
+            .map(|&(a, b)| (a, b, false, false))
+            .collect();
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let mut q = vec![0.0; robot.dof()];
         let mut poses = vec![Iso3::identity(); robot.links().len()];
@@ -108,7 +116,9 @@ fn sampling_ranges(robot: &Robot) -> Result<Vec<(f64, f64)>> {
             let joint = &joints[j];
             match joint.kind {
                 JointKind::Continuous => Ok((-std::f64::consts::PI, std::f64::consts::PI)),
-                _ if joint.lower.is_finite() && joint.upper.is_finite() => Ok((joint.lower, joint.upper)),
+                _ if joint.lower.is_finite() && joint.upper.is_finite() => {
+                    Ok((joint.lower, joint.upper))
+                }
                 _ => Err(Error::Robot(format!(
                     "joint `{}` has an infinite limit [{}, {}]: cannot sample it",
                     joint.name, joint.lower, joint.upper
@@ -121,8 +131,13 @@ fn sampling_ranges(robot: &Robot) -> Result<Vec<(f64, f64)>> {
 /// The cache directory, `$XDG_CACHE_HOME/tetherplan` or `$HOME/.cache/tetherplan`, if one of
 /// the variables is set to an absolute path.
 fn cache_dir() -> Option<PathBuf> {
-    let absolute = |var: &str| std::env::var_os(var).map(PathBuf::from).filter(|p| p.is_absolute());
-    let base = absolute("XDG_CACHE_HOME").or_else(|| absolute("HOME").map(|home| home.join(".cache")))?;
+    let absolute = |var: &str| {
+        std::env::var_os(var)
+            .map(PathBuf::from)
+            .filter(|p| p.is_absolute())
+    };
+    let base =
+        absolute("XDG_CACHE_HOME").or_else(|| absolute("HOME").map(|home| home.join(".cache")))?;
     Some(base.join("tetherplan"))
 }
 
@@ -182,5 +197,7 @@ fn cache_key(robot: &Robot, base: &Acm, samples: usize, seed: u64) -> u64 {
 
 /// 64-bit FNV-1a.
 fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3))
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
 }

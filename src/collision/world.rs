@@ -40,7 +40,11 @@ impl MovingShape {
     /// Wraps `shape`, computing its bounding sphere in its own frame.
     pub fn new(shape: SharedShape) -> Self {
         let sphere = shape.compute_local_bounding_sphere();
-        MovingShape { shape, centre: sphere.center, radius: sphere.radius }
+        MovingShape {
+            shape,
+            centre: sphere.center,
+            radius: sphere.radius,
+        }
     }
 
     /// The shape.
@@ -84,11 +88,18 @@ impl LinkGeometry {
             })
             .collect();
         let first = shapes.first()?;
-        let mut sphere = parry3d_f64::bounding_volume::BoundingSphere::new(first.centre, first.radius);
+        let mut sphere =
+            parry3d_f64::bounding_volume::BoundingSphere::new(first.centre, first.radius);
         for s in &shapes[1..] {
-            sphere.merge(&parry3d_f64::bounding_volume::BoundingSphere::new(s.centre, s.radius));
+            sphere.merge(&parry3d_f64::bounding_volume::BoundingSphere::new(
+                s.centre, s.radius,
+            ));
         }
-        Some(LinkGeometry { shapes, centre: sphere.center, radius: sphere.radius })
+        Some(LinkGeometry {
+            shapes,
+            centre: sphere.center,
+            radius: sphere.radius,
+        })
     }
 
     /// Whether any shape of this link (at `pose`) intersects any shape of `other` (at
@@ -100,7 +111,12 @@ impl LinkGeometry {
             let ca = pose * sa.centre;
             other.shapes.iter().any(|sb| {
                 (single || spheres_overlap(&ca, sa.radius, &(other_pose * sb.centre), sb.radius))
-                    && exact(&(pose * sa.origin), &*sa.shape, &(other_pose * sb.origin), &*sb.shape)
+                    && exact(
+                        &(pose * sa.origin),
+                        &*sa.shape,
+                        &(other_pose * sb.origin),
+                        &*sb.shape,
+                    )
             })
         })
     }
@@ -131,8 +147,11 @@ impl LinkGeometry {
         let single = self.shapes.len() == 1;
         self.shapes.iter().any(|s| {
             let near = single
-                || segment_distance_squared(&(pose * s.centre), &capsule.segment.a, &capsule.segment.b)
-                    <= (s.radius + capsule.radius).powi(2);
+                || segment_distance_squared(
+                    &(pose * s.centre),
+                    &capsule.segment.a,
+                    &capsule.segment.b,
+                ) <= (s.radius + capsule.radius).powi(2);
             near && exact(&(pose * s.origin), &*s.shape, &Iso3::identity(), capsule)
         })
     }
@@ -150,7 +169,11 @@ impl ObstacleGeometry {
     fn new(obstacle: Obstacle) -> Self {
         let inverse = obstacle.pose.inverse();
         let aabb = obstacle.shape.compute_local_aabb();
-        ObstacleGeometry { obstacle, inverse, aabb }
+        ObstacleGeometry {
+            obstacle,
+            inverse,
+            aabb,
+        }
     }
 
     /// Whether the sphere (world `centre`, `radius`) comes within reach of the obstacle's box.
@@ -159,7 +182,9 @@ impl ObstacleGeometry {
         let p = self.inverse * centre;
         let mut d2 = 0.0;
         for i in 0..3 {
-            let excess = (self.aabb.mins[i] - p[i]).max(p[i] - self.aabb.maxs[i]).max(0.0);
+            let excess = (self.aabb.mins[i] - p[i])
+                .max(p[i] - self.aabb.maxs[i])
+                .max(0.0);
             d2 += excess * excess;
         }
         d2 <= radius * radius
@@ -174,7 +199,12 @@ impl ObstacleGeometry {
         let single = link.shapes.len() == 1;
         link.shapes.iter().any(|s| {
             (single || self.sphere_may_touch(&(pose * s.centre), s.radius))
-                && exact(&(pose * s.origin), &*s.shape, &self.obstacle.pose, &*self.obstacle.shape)
+                && exact(
+                    &(pose * s.origin),
+                    &*s.shape,
+                    &self.obstacle.pose,
+                    &*self.obstacle.shape,
+                )
         })
     }
 }
@@ -190,7 +220,11 @@ pub(super) fn spheres_overlap(a: &Point3, ra: f64, b: &Point3, rb: f64) -> bool 
 fn segment_distance_squared(p: &Point3, a: &Point3, b: &Point3) -> f64 {
     let ab = b - a;
     let len2 = ab.norm_squared();
-    let t = if len2 > 0.0 { ((p - a).dot(&ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    let t = if len2 > 0.0 {
+        ((p - a).dot(&ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     (p - (a + ab * t)).norm_squared()
 }
 
@@ -247,7 +281,9 @@ impl CollisionModel {
             )));
         }
         let geometry: Vec<Option<LinkGeometry>> = links.iter().map(LinkGeometry::new).collect();
-        let with_geometry: Vec<usize> = (0..links.len()).filter(|&l| geometry[l].is_some()).collect();
+        let with_geometry: Vec<usize> = (0..links.len())
+            .filter(|&l| geometry[l].is_some())
+            .collect();
         let mut self_pairs = Vec::new();
         for (i, &a) in with_geometry.iter().enumerate() {
             for &b in &with_geometry[i + 1..] {
@@ -260,7 +296,10 @@ impl CollisionModel {
             link_names: links.iter().map(|l| l.name.clone()).collect(),
             geometry,
             self_pairs,
-            obstacles: static_obstacles.into_iter().map(ObstacleGeometry::new).collect(),
+            obstacles: static_obstacles
+                .into_iter()
+                .map(ObstacleGeometry::new)
+                .collect(),
         })
     }
 
@@ -285,7 +324,10 @@ impl CollisionModel {
     /// Bounding sphere `(centre in the link frame, radius)` of link `link`'s shapes, or `None`
     /// if it has no geometry (or is out of range).
     pub fn bounding_sphere(&self, link: usize) -> Option<(Point3, f64)> {
-        self.geometry.get(link)?.as_ref().map(|g| (g.centre, g.radius))
+        self.geometry
+            .get(link)?
+            .as_ref()
+            .map(|g| (g.centre, g.radius))
     }
 
     /// The static obstacles, in the order they were given (their indices in query results).
@@ -345,8 +387,12 @@ impl CollisionModel {
     pub(super) fn links_collide(&self, poses: &[Iso3], a: usize, b: usize) -> bool {
         match (self.geometry(a), self.geometry(b)) {
             (Some(ga), Some(gb)) => {
-                spheres_overlap(&(poses[a] * ga.centre), ga.radius, &(poses[b] * gb.centre), gb.radius)
-                    && ga.intersects(&poses[a], gb, &poses[b])
+                spheres_overlap(
+                    &(poses[a] * ga.centre),
+                    ga.radius,
+                    &(poses[b] * gb.centre),
+                    gb.radius,
+                ) && ga.intersects(&poses[a], gb, &poses[b])
             }
             _ => false,
         }
@@ -361,7 +407,10 @@ impl CollisionModel {
         links.iter().find_map(|&l| {
             let g = self.geometry(l)?;
             let centre = poses[l] * g.centre;
-            let obstacle = self.obstacles.iter().position(|o| o.hits_link(g, &poses[l], &centre))?;
+            let obstacle = self
+                .obstacles
+                .iter()
+                .position(|o| o.hits_link(g, &poses[l], &centre))?;
             Some((l, obstacle))
         })
     }
@@ -382,7 +431,13 @@ impl CollisionModel {
         links.iter().copied().find(|&l| {
             self.geometry(l).is_some_and(|g| {
                 spheres_overlap(&(poses[l] * g.centre), g.radius, &centre, shape.radius)
-                    && g.intersects_shape(&poses[l], &*shape.shape, shape_pose, &centre, shape.radius)
+                    && g.intersects_shape(
+                        &poses[l],
+                        &*shape.shape,
+                        shape_pose,
+                        &centre,
+                        shape.radius,
+                    )
             })
         })
     }
@@ -406,7 +461,8 @@ impl CollisionModel {
         let capsule = Capsule::new(a, b, radius);
         links.iter().copied().find(|&l| {
             self.geometry(l).is_some_and(|g| {
-                segment_distance_squared(&(poses[l] * g.centre), &a, &b) <= (g.radius + radius).powi(2)
+                segment_distance_squared(&(poses[l] * g.centre), &a, &b)
+                    <= (g.radius + radius).powi(2)
                     && g.intersects_capsule(&poses[l], &capsule)
             })
         })
