@@ -550,3 +550,113 @@ fn prepared_check_matches_brute_force_on_dual_arm() {
     }
     assert!(free > 100 && hit > 100, "free {free}, hit {hit}");
 }
+
+/// Whether any shape of `a` at `pa` intersects any shape of `b` at `pb`, by parry alone.
+fn parry_says(
+    a: &tetherplan::robot::Link,
+    pa: &Iso3,
+    b: &[(Iso3, SharedShape)],
+    pb: &Iso3,
+) -> bool {
+    a.collision.iter().any(|sa| {
+        b.iter().any(|(ob, sb)| {
+            parry3d_f64::query::intersection_test(&(pa * sa.origin), &*sa.shape, &(pb * ob), &**sb)
+                .unwrap()
+        })
+    })
+}
+
+fn random_pose(rng: &mut impl Rng, spread: f64) -> Iso3 {
+    let t = [0; 3].map(|_| rng.random_range(-spread..spread));
+    let r = [0; 3].map(|_| rng.random_range(-PI..PI));
+    tetherplan::math::iso_xyz_rpy(t, r)
+}
+
+#[test]
+fn prefilters_and_fast_paths_agree_with_parry() {
+    let shapes = [
+        vec![capsule_x(0.0, 0.3, 0.04)],
+        vec![capsule_x(-0.1, 0.1, 0.05)],
+        vec![cuboid([0.1, 0.0, 0.0], [0.3, 0.05, 0.02])],
+        vec![
+            cuboid([0.0; 3], [0.05, 0.05, 0.05]),
+            capsule_x(0.1, 0.3, 0.02),
+            ball([0.0, 0.2, 0.0], 0.03),
+        ],
+        vec![ball([0.05, 0.0, 0.0], 0.06)],
+    ];
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+    let mut hits = 0;
+    for (i, sa) in shapes.iter().enumerate() {
+        for sb in &shapes[i..] {
+            let robot = Robot::new(
+                "pair",
+                vec![link("a", sa.clone()), link("b", sb.clone())],
+                vec![revolute_z("j", 0, 1, [0.0; 3])],
+            )
+            .unwrap();
+            let b_shapes: Vec<(Iso3, SharedShape)> =
+                sb.iter().map(|s| (s.origin, s.shape.clone())).collect();
+            // `b` also as a static obstacle (one shape at a time) and as a moving shape.
+            let obstacles: Vec<Obstacle> = sb
+                .iter()
+                .map(|s| Obstacle {
+                    name: "o".into(),
+                    pose: s.origin,
+                    shape: s.shape.clone(),
+                })
+                .collect();
+            let model = CollisionModel::new(&robot, &Acm::empty(2), obstacles).unwrap();
+            let all = LinkMask::all(2);
+            for _ in 0..3000 {
+                let (pa, pb) = (random_pose(&mut rng, 0.25), random_pose(&mut rng, 0.25));
+                let expected = parry_says(&robot.links()[0], &pa, &b_shapes, &pb);
+                hits += usize::from(expected);
+                assert_eq!(
+                    model.self_collision(&[pa, pb], &all).is_some(),
+                    expected,
+                    "{i} at {pa} {pb}"
+                );
+                let in_world = parry_says(&robot.links()[0], &pa, &b_shapes, &Iso3::identity());
+                assert_eq!(model.env_collision(&[pa, pb], &[0]).is_some(), in_world);
+                for s in sb {
+                    let tool = MovingShape::new(s.shape.clone());
+                    let expected = parry_says(
+                        &robot.links()[0],
+                        &pa,
+                        &[(Iso3::identity(), s.shape.clone())],
+                        &(pb * s.origin),
+                    );
+                    assert_eq!(
+                        model
+                            .shape_collision(&[pa, pb], &[0], &tool, &(pb * s.origin))
+                            .is_some(),
+                        expected
+                    );
+                }
+                // A cable from a random segment.
+                let (c0, c1) = (
+                    pb * Point3::new(-0.2, 0.0, 0.0),
+                    pb * Point3::new(0.2, 0.0, 0.0),
+                );
+                let cable = parry3d_f64::shape::Capsule::new(c0, c1, 0.02);
+                let expected = robot.links()[0].collision.iter().any(|s| {
+                    parry3d_f64::query::intersection_test(
+                        &(pa * s.origin),
+                        &*s.shape,
+                        &Iso3::identity(),
+                        &cable,
+                    )
+                    .unwrap()
+                });
+                assert_eq!(
+                    model
+                        .capsule_collision(&[pa, pb], &[0], c0, c1, 0.02)
+                        .is_some(),
+                    expected
+                );
+            }
+        }
+    }
+    assert!(hits > 1000, "{hits} hits");
+}

@@ -12,6 +12,7 @@
 //! wanted.
 
 mod acm;
+mod geometry;
 mod mask;
 mod prepared;
 mod sampling;

@@ -1,7 +1,8 @@
 //! [`PreparedCheck`]: the collision check of one motion, with every list it iterates built
 //! once, for the state validity checker's hot path.
 
-use super::world::{spheres_overlap, CollisionModel, LinkGeometry, ObstacleGeometry, PairList};
+use super::geometry::{spheres_overlap, LinkGeometry, ObstacleGeometry};
+use super::world::{CollisionModel, PairList};
 use crate::math::{Iso3, Point3};
 
 /// What a collision check found.
@@ -61,16 +62,16 @@ pub struct PreparedCheck {
     /// Geometry of each slot.
     slot_geometry: Vec<LinkGeometry>,
     /// Self-collision pairs, as slots.
-    self_pairs: Vec<(u32, u32)>,
+    self_pairs: Vec<(usize, usize)>,
     /// Slots tested against every obstacle.
-    env_slots: Vec<u32>,
+    env_slots: Vec<usize>,
     obstacles: Vec<ObstacleGeometry>,
 }
 
 impl PreparedCheck {
     /// The check of `pairs` and of `env_links` (links with geometry) against the obstacles.
     pub(super) fn new(model: &CollisionModel, pairs: &PairList, env_links: &[usize]) -> Self {
-        let mut slot_of = vec![u32::MAX; model.link_count()];
+        let mut slot_of = vec![usize::MAX; model.link_count()];
         let mut check = PreparedCheck {
             slot_link: Vec::new(),
             slot_geometry: Vec::new(),
@@ -78,10 +79,10 @@ impl PreparedCheck {
             env_slots: Vec::with_capacity(env_links.len()),
             obstacles: model.obstacle_geometry().to_vec(),
         };
-        let mut slot = |link: usize, check: &mut PreparedCheck| -> Option<u32> {
-            if slot_of[link] == u32::MAX {
+        let mut slot = |link: usize, check: &mut PreparedCheck| -> Option<usize> {
+            if slot_of[link] == usize::MAX {
                 let geometry = model.geometry(link)?.clone();
-                slot_of[link] = u32::try_from(check.slot_link.len()).ok()?;
+                slot_of[link] = check.slot_link.len();
                 check.slot_link.push(link);
                 check.slot_geometry.push(geometry);
             }
@@ -113,12 +114,12 @@ impl PreparedCheck {
     pub fn self_pairs(&self) -> impl ExactSizeIterator<Item = (usize, usize)> + '_ {
         self.self_pairs
             .iter()
-            .map(|&(a, b)| (self.slot_link[a as usize], self.slot_link[b as usize]))
+            .map(|&(a, b)| (self.slot_link[a], self.slot_link[b]))
     }
 
     /// The links this check tests against the static obstacles.
     pub fn env_links(&self) -> impl ExactSizeIterator<Item = usize> + '_ {
-        self.env_slots.iter().map(|&s| self.slot_link[s as usize])
+        self.env_slots.iter().map(|&s| self.slot_link[s])
     }
 
     /// The first collision at link poses `poses` (world pose of every robot link): moving
@@ -144,7 +145,6 @@ impl PreparedCheck {
             *centre = poses[link] * geometry.centre;
         }
         for &s in &self.env_slots {
-            let s = s as usize;
             let (link, geometry) = (self.slot_link[s], &self.slot_geometry[s]);
             if let Some(obstacle) = self
                 .obstacles
@@ -155,11 +155,10 @@ impl PreparedCheck {
             }
         }
         for &(sa, sb) in &self.self_pairs {
-            let (sa, sb) = (sa as usize, sb as usize);
             let (ga, gb) = (&self.slot_geometry[sa], &self.slot_geometry[sb]);
             if spheres_overlap(&centres[sa], ga.radius, &centres[sb], gb.radius) {
                 let (la, lb) = (self.slot_link[sa], self.slot_link[sb]);
-                if ga.intersects(&poses[la], gb, &poses[lb]) {
+                if ga.intersects(&poses[la], &centres[sa], gb, &poses[lb], &centres[sb]) {
                     return Some(Contact::SelfCollision { a: la, b: lb });
                 }
             }

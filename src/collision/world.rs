@@ -7,14 +7,13 @@
 //! the link's sphere to the obstacle's box in the obstacle frame. No query allocates.
 
 use super::acm::Acm;
+use super::geometry::{spheres_overlap, LinkGeometry, ObstacleGeometry, PlacedShape};
 use super::mask::LinkMask;
 use super::prepared::PreparedCheck;
 use crate::error::{Error, Result};
 use crate::math::{Iso3, Point3};
-use crate::robot::{Link, Robot};
-use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
-use parry3d_f64::query;
-use parry3d_f64::shape::{Capsule, Shape, SharedShape};
+use crate::robot::Robot;
+use parry3d_f64::shape::{Capsule, SharedShape};
 
 /// A static obstacle of the scene (table, wall, fixture), placed in the world.
 #[derive(Debug, Clone)]
@@ -27,212 +26,25 @@ pub struct Obstacle {
     pub shape: SharedShape,
 }
 
-/// A shape that moves with the plan (the tool, an attached object), with its bounding sphere
+/// A shape that moves with the plan (the tool, an attached object), with its bounding volumes
 /// computed once.
 #[derive(Debug, Clone)]
 pub struct MovingShape {
-    shape: SharedShape,
-    centre: Point3,
-    radius: f64,
+    placed: PlacedShape,
 }
 
 impl MovingShape {
-    /// Wraps `shape`, computing its bounding sphere in its own frame.
+    /// Wraps `shape`, computing its bounding sphere and box in its own frame.
     pub fn new(shape: SharedShape) -> Self {
-        let sphere = shape.compute_local_bounding_sphere();
         MovingShape {
-            shape,
-            centre: sphere.center,
-            radius: sphere.radius,
+            placed: PlacedShape::new(Iso3::identity(), shape),
         }
     }
 
     /// The shape.
     pub fn shape(&self) -> &SharedShape {
-        &self.shape
+        self.placed.shape()
     }
-}
-
-/// One shape of a link, with its bounding sphere in the link frame.
-#[derive(Debug, Clone)]
-struct PlacedShape {
-    origin: Iso3,
-    shape: SharedShape,
-    centre: Point3,
-    radius: f64,
-}
-
-/// The collision geometry of one link: its shapes and a sphere bounding all of them, in the
-/// link frame.
-#[derive(Debug, Clone)]
-pub(super) struct LinkGeometry {
-    shapes: Vec<PlacedShape>,
-    pub(super) centre: Point3,
-    pub(super) radius: f64,
-}
-
-impl LinkGeometry {
-    /// The geometry of `link`, or `None` if it has no collision shape.
-    fn new(link: &Link) -> Option<Self> {
-        let shapes: Vec<PlacedShape> = link
-            .collision
-            .iter()
-            .map(|s| {
-                let sphere = s.shape.compute_bounding_sphere(&s.origin);
-                PlacedShape {
-                    origin: s.origin,
-                    shape: s.shape.clone(),
-                    centre: sphere.center,
-                    radius: sphere.radius,
-                }
-            })
-            .collect();
-        let first = shapes.first()?;
-        let mut sphere =
-            parry3d_f64::bounding_volume::BoundingSphere::new(first.centre, first.radius);
-        for s in &shapes[1..] {
-            sphere.merge(&parry3d_f64::bounding_volume::BoundingSphere::new(
-                s.centre, s.radius,
-            ));
-        }
-        Some(LinkGeometry {
-            shapes,
-            centre: sphere.center,
-            radius: sphere.radius,
-        })
-    }
-
-    /// Whether any shape of this link (at `pose`) intersects any shape of `other` (at
-    /// `other_pose`). The link spheres are assumed to overlap already.
-    #[inline]
-    pub(super) fn intersects(&self, pose: &Iso3, other: &LinkGeometry, other_pose: &Iso3) -> bool {
-        let single = self.shapes.len() == 1 && other.shapes.len() == 1;
-        self.shapes.iter().any(|sa| {
-            let ca = pose * sa.centre;
-            other.shapes.iter().any(|sb| {
-                (single || spheres_overlap(&ca, sa.radius, &(other_pose * sb.centre), sb.radius))
-                    && exact(
-                        &(pose * sa.origin),
-                        &*sa.shape,
-                        &(other_pose * sb.origin),
-                        &*sb.shape,
-                    )
-            })
-        })
-    }
-
-    /// Whether any shape of this link (at `pose`) intersects `shape` at `shape_pose`, whose
-    /// bounding sphere has world centre `centre` and `radius`. The link sphere is assumed to
-    /// overlap the shape's already.
-    #[inline]
-    fn intersects_shape(
-        &self,
-        pose: &Iso3,
-        shape: &dyn Shape,
-        shape_pose: &Iso3,
-        centre: &Point3,
-        radius: f64,
-    ) -> bool {
-        let single = self.shapes.len() == 1;
-        self.shapes.iter().any(|s| {
-            (single || spheres_overlap(&(pose * s.centre), s.radius, centre, radius))
-                && exact(&(pose * s.origin), &*s.shape, shape_pose, shape)
-        })
-    }
-
-    /// Whether any shape of this link (at `pose`) intersects the world capsule `capsule`
-    /// (whose bounding sphere the link sphere already overlaps).
-    #[inline]
-    fn intersects_capsule(&self, pose: &Iso3, capsule: &Capsule) -> bool {
-        let single = self.shapes.len() == 1;
-        self.shapes.iter().any(|s| {
-            let near = single
-                || segment_distance_squared(
-                    &(pose * s.centre),
-                    &capsule.segment.a,
-                    &capsule.segment.b,
-                ) <= (s.radius + capsule.radius).powi(2);
-            near && exact(&(pose * s.origin), &*s.shape, &Iso3::identity(), capsule)
-        })
-    }
-}
-
-/// A static obstacle with what its prefilter needs: the inverse pose and the local box.
-#[derive(Debug, Clone)]
-pub(super) struct ObstacleGeometry {
-    pub(super) obstacle: Obstacle,
-    inverse: Iso3,
-    aabb: Aabb,
-}
-
-impl ObstacleGeometry {
-    fn new(obstacle: Obstacle) -> Self {
-        let inverse = obstacle.pose.inverse();
-        let aabb = obstacle.shape.compute_local_aabb();
-        ObstacleGeometry {
-            obstacle,
-            inverse,
-            aabb,
-        }
-    }
-
-    /// Whether the sphere (world `centre`, `radius`) comes within reach of the obstacle's box.
-    #[inline]
-    fn sphere_may_touch(&self, centre: &Point3, radius: f64) -> bool {
-        let p = self.inverse * centre;
-        let mut d2 = 0.0;
-        for i in 0..3 {
-            let excess = (self.aabb.mins[i] - p[i])
-                .max(p[i] - self.aabb.maxs[i])
-                .max(0.0);
-            d2 += excess * excess;
-        }
-        d2 <= radius * radius
-    }
-
-    /// Whether `link` at `pose`, whose world sphere centre is `centre`, intersects the obstacle.
-    #[inline]
-    pub(super) fn hits_link(&self, link: &LinkGeometry, pose: &Iso3, centre: &Point3) -> bool {
-        if !self.sphere_may_touch(centre, link.radius) {
-            return false;
-        }
-        let single = link.shapes.len() == 1;
-        link.shapes.iter().any(|s| {
-            (single || self.sphere_may_touch(&(pose * s.centre), s.radius))
-                && exact(
-                    &(pose * s.origin),
-                    &*s.shape,
-                    &self.obstacle.pose,
-                    &*self.obstacle.shape,
-                )
-        })
-    }
-}
-
-/// Whether two spheres overlap (touching counts).
-#[inline]
-pub(super) fn spheres_overlap(a: &Point3, ra: f64, b: &Point3, rb: f64) -> bool {
-    (a - b).norm_squared() <= (ra + rb) * (ra + rb)
-}
-
-/// Squared distance from `p` to the segment `[a, b]`.
-#[inline]
-fn segment_distance_squared(p: &Point3, a: &Point3, b: &Point3) -> f64 {
-    let ab = b - a;
-    let len2 = ab.norm_squared();
-    let t = if len2 > 0.0 {
-        ((p - a).dot(&ab) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (p - (a + ab * t)).norm_squared()
-}
-
-/// parry's exact intersection test; shape pairs parry cannot test count as colliding, to stay
-/// on the safe side (convex shapes, meshes and compounds are all supported).
-#[inline]
-fn exact(pa: &Iso3, a: &dyn Shape, pb: &Iso3, b: &dyn Shape) -> bool {
-    query::intersection_test(pa, a, pb, b).unwrap_or(true)
 }
 
 /// Self-collision link pairs `(a, b)` with `a < b` to test for one moving set.
@@ -280,7 +92,10 @@ impl CollisionModel {
                 links.len()
             )));
         }
-        let geometry: Vec<Option<LinkGeometry>> = links.iter().map(LinkGeometry::new).collect();
+        let geometry: Vec<Option<LinkGeometry>> = links
+            .iter()
+            .map(|l| LinkGeometry::new(l.collision.iter().map(|s| (s.origin, s.shape.clone()))))
+            .collect();
         let with_geometry: Vec<usize> = (0..links.len())
             .filter(|&l| geometry[l].is_some())
             .collect();
@@ -387,12 +202,9 @@ impl CollisionModel {
     pub(super) fn links_collide(&self, poses: &[Iso3], a: usize, b: usize) -> bool {
         match (self.geometry(a), self.geometry(b)) {
             (Some(ga), Some(gb)) => {
-                spheres_overlap(
-                    &(poses[a] * ga.centre),
-                    ga.radius,
-                    &(poses[b] * gb.centre),
-                    gb.radius,
-                ) && ga.intersects(&poses[a], gb, &poses[b])
+                let (ca, cb) = (poses[a] * ga.centre, poses[b] * gb.centre);
+                spheres_overlap(&ca, ga.radius, &cb, gb.radius)
+                    && ga.intersects(&poses[a], &ca, gb, &poses[b], &cb)
             }
             _ => false,
         }
@@ -427,17 +239,11 @@ impl CollisionModel {
         shape: &MovingShape,
         shape_pose: &Iso3,
     ) -> Option<usize> {
-        let centre = shape_pose * shape.centre;
+        let centre = shape_pose * shape.placed.centre;
         links.iter().copied().find(|&l| {
             self.geometry(l).is_some_and(|g| {
-                spheres_overlap(&(poses[l] * g.centre), g.radius, &centre, shape.radius)
-                    && g.intersects_shape(
-                        &poses[l],
-                        &*shape.shape,
-                        shape_pose,
-                        &centre,
-                        shape.radius,
-                    )
+                let link_centre = poses[l] * g.centre;
+                g.intersects_shape(&poses[l], &link_centre, &shape.placed, shape_pose, &centre)
             })
         })
     }
@@ -445,8 +251,8 @@ impl CollisionModel {
     /// First link of `links` (those without geometry are skipped) that intersects the capsule
     /// of `radius` around the world segment `[a, b]` (the cable).
     ///
-    /// Links are rejected by the distance from their bounding sphere's centre to the segment
-    /// before parry's exact test.
+    /// Links are rejected by the distance from their bounding sphere's centre to the segment;
+    /// capsule links are then tested exactly by segment distance, other shapes by parry.
     ///
     /// # Panics
     /// If `poses` does not hold a pose for every link in `links`.
@@ -460,11 +266,8 @@ impl CollisionModel {
     ) -> Option<usize> {
         let capsule = Capsule::new(a, b, radius);
         links.iter().copied().find(|&l| {
-            self.geometry(l).is_some_and(|g| {
-                segment_distance_squared(&(poses[l] * g.centre), &a, &b)
-                    <= (g.radius + radius).powi(2)
-                    && g.intersects_capsule(&poses[l], &capsule)
-            })
+            self.geometry(l)
+                .is_some_and(|g| g.intersects_capsule(&poses[l], &(poses[l] * g.centre), &capsule))
         })
     }
 }

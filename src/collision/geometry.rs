@@ -1,0 +1,278 @@
+//! Shapes with their cheap bounding volumes, and the pairwise tests the queries share.
+//!
+//! A pair of shapes is rejected, cheapest first, by: their bounding spheres; for two capsules,
+//! the exact distance between their segments (no further test); each one's bounding sphere
+//! against the other's box (its local AABB, placed in the world: an oriented box); and only
+//! then parry's exact intersection test.
+
+use super::world::Obstacle;
+use crate::math::{Iso3, Point3};
+use parry3d_f64::bounding_volume::{Aabb, BoundingSphere, BoundingVolume};
+use parry3d_f64::query;
+use parry3d_f64::query::details::closest_points_segment_segment_with_locations_nD;
+use parry3d_f64::shape::{Capsule, Segment, Shape, SharedShape};
+
+/// The axis segment and radius of a capsule, in the frame it is placed in.
+#[derive(Debug, Clone, Copy)]
+struct SweptSegment {
+    a: Point3,
+    b: Point3,
+    radius: f64,
+}
+
+/// A shape placed in a frame (a link's, or its own for a moving shape), with its bounding
+/// sphere in that frame and its box in its own frame.
+#[derive(Debug, Clone)]
+pub(super) struct PlacedShape {
+    origin: Iso3,
+    shape: SharedShape,
+    pub(super) centre: Point3,
+    pub(super) radius: f64,
+    aabb: Aabb,
+    capsule: Option<SweptSegment>,
+}
+
+impl PlacedShape {
+    pub(super) fn new(origin: Iso3, shape: SharedShape) -> Self {
+        let sphere = shape.compute_bounding_sphere(&origin);
+        let capsule = shape.as_capsule().map(|c| SweptSegment {
+            a: origin * c.segment.a,
+            b: origin * c.segment.b,
+            radius: c.radius,
+        });
+        PlacedShape {
+            origin,
+            aabb: shape.compute_local_aabb(),
+            shape,
+            centre: sphere.center,
+            radius: sphere.radius,
+            capsule,
+        }
+    }
+
+    pub(super) fn shape(&self) -> &SharedShape {
+        &self.shape
+    }
+}
+
+/// Whether shape `a` in frame `pa` (world bounding-sphere centre `ca`) intersects shape `b`
+/// in frame `pb` (centre `cb`).
+#[inline]
+pub(super) fn shapes_intersect(
+    a: &PlacedShape,
+    pa: &Iso3,
+    ca: &Point3,
+    b: &PlacedShape,
+    pb: &Iso3,
+    cb: &Point3,
+) -> bool {
+    if !spheres_overlap(ca, a.radius, cb, b.radius) {
+        return false;
+    }
+    if let (Some(sa), Some(sb)) = (&a.capsule, &b.capsule) {
+        let r = sa.radius + sb.radius;
+        return segments_distance_squared(&(pa * sa.a), &(pa * sa.b), &(pb * sb.a), &(pb * sb.b))
+            <= r * r;
+    }
+    let (wa, wb) = (pa * a.origin, pb * b.origin);
+    sphere_near_box(cb, b.radius, &wa, &a.aabb)
+        && sphere_near_box(ca, a.radius, &wb, &b.aabb)
+        && exact(&wa, &*a.shape, &wb, &*b.shape)
+}
+
+/// Whether shape `a` in frame `pa` intersects the world capsule `capsule`, given the squared
+/// distance `d2` from `a`'s world bounding-sphere centre to the capsule's segment.
+#[inline]
+fn shape_intersects_capsule(a: &PlacedShape, pa: &Iso3, d2: f64, capsule: &Capsule) -> bool {
+    let reach = a.radius + capsule.radius;
+    if d2 > reach * reach {
+        return false;
+    }
+    let (ca, cb) = (&capsule.segment.a, &capsule.segment.b);
+    match &a.capsule {
+        Some(s) => {
+            let r = s.radius + capsule.radius;
+            segments_distance_squared(&(pa * s.a), &(pa * s.b), ca, cb) <= r * r
+        }
+        None => exact(&(pa * a.origin), &*a.shape, &Iso3::identity(), capsule),
+    }
+}
+
+/// The collision geometry of one link: its shapes and a sphere bounding all of them, in the
+/// link frame.
+#[derive(Debug, Clone)]
+pub(super) struct LinkGeometry {
+    shapes: Vec<PlacedShape>,
+    pub(super) centre: Point3,
+    pub(super) radius: f64,
+}
+
+impl LinkGeometry {
+    /// The geometry of a link with `shapes` (`(origin in the link frame, shape)`), or `None`
+    /// if it has none.
+    pub(super) fn new(shapes: impl IntoIterator<Item = (Iso3, SharedShape)>) -> Option<Self> {
+        let shapes: Vec<PlacedShape> = shapes
+            .into_iter()
+            .map(|(origin, shape)| PlacedShape::new(origin, shape))
+            .collect();
+        let first = shapes.first()?;
+        let mut sphere = BoundingSphere::new(first.centre, first.radius);
+        for s in &shapes[1..] {
+            sphere.merge(&BoundingSphere::new(s.centre, s.radius));
+        }
+        Some(LinkGeometry {
+            shapes,
+            centre: sphere.center,
+            radius: sphere.radius,
+        })
+    }
+
+    /// World bounding-sphere centre of shape `s` of this link at `pose`, given the link's
+    /// world centre `centre` (which it is, for a link of one shape).
+    #[inline]
+    fn shape_centre(&self, s: &PlacedShape, pose: &Iso3, centre: &Point3) -> Point3 {
+        if self.shapes.len() == 1 {
+            *centre
+        } else {
+            pose * s.centre
+        }
+    }
+
+    /// Whether this link at `pose` (world sphere centre `centre`) intersects link `other` at
+    /// `other_pose` (centre `other_centre`). The link spheres are assumed to overlap already.
+    #[inline]
+    pub(super) fn intersects(
+        &self,
+        pose: &Iso3,
+        centre: &Point3,
+        other: &LinkGeometry,
+        other_pose: &Iso3,
+        other_centre: &Point3,
+    ) -> bool {
+        self.shapes.iter().any(|a| {
+            let ca = self.shape_centre(a, pose, centre);
+            other.shapes.iter().any(|b| {
+                let cb = other.shape_centre(b, other_pose, other_centre);
+                shapes_intersect(a, pose, &ca, b, other_pose, &cb)
+            })
+        })
+    }
+
+    /// Whether this link at `pose` (world sphere centre `centre`) intersects `shape` placed
+    /// at `shape_pose` (world sphere centre `shape_centre`).
+    #[inline]
+    pub(super) fn intersects_shape(
+        &self,
+        pose: &Iso3,
+        centre: &Point3,
+        shape: &PlacedShape,
+        shape_pose: &Iso3,
+        shape_centre: &Point3,
+    ) -> bool {
+        spheres_overlap(centre, self.radius, shape_centre, shape.radius)
+            && self.shapes.iter().any(|a| {
+                let ca = self.shape_centre(a, pose, centre);
+                shapes_intersect(a, pose, &ca, shape, shape_pose, shape_centre)
+            })
+    }
+
+    /// Whether this link at `pose` (world sphere centre `centre`) intersects the world
+    /// `capsule`.
+    #[inline]
+    pub(super) fn intersects_capsule(
+        &self,
+        pose: &Iso3,
+        centre: &Point3,
+        capsule: &Capsule,
+    ) -> bool {
+        let (a, b) = (&capsule.segment.a, &capsule.segment.b);
+        let d2 = segment_distance_squared(centre, a, b);
+        let reach = self.radius + capsule.radius;
+        if d2 > reach * reach {
+            return false;
+        }
+        let single = self.shapes.len() == 1;
+        self.shapes.iter().any(|s| {
+            let d2 = if single {
+                d2
+            } else {
+                segment_distance_squared(&(pose * s.centre), a, b)
+            };
+            shape_intersects_capsule(s, pose, d2, capsule)
+        })
+    }
+}
+
+/// A static obstacle with what its prefilter needs: the local box.
+#[derive(Debug, Clone)]
+pub(super) struct ObstacleGeometry {
+    pub(super) obstacle: Obstacle,
+    aabb: Aabb,
+}
+
+impl ObstacleGeometry {
+    pub(super) fn new(obstacle: Obstacle) -> Self {
+        let aabb = obstacle.shape.compute_local_aabb();
+        ObstacleGeometry { obstacle, aabb }
+    }
+
+    /// Whether `link` at `pose`, whose world sphere centre is `centre`, intersects the obstacle.
+    #[inline]
+    pub(super) fn hits_link(&self, link: &LinkGeometry, pose: &Iso3, centre: &Point3) -> bool {
+        let (op, oshape) = (&self.obstacle.pose, &*self.obstacle.shape);
+        sphere_near_box(centre, link.radius, op, &self.aabb)
+            && link.shapes.iter().any(|s| {
+                let cs = link.shape_centre(s, pose, centre);
+                let ws = pose * s.origin;
+                (link.shapes.len() == 1 || sphere_near_box(&cs, s.radius, op, &self.aabb))
+                    && exact(&ws, &*s.shape, op, oshape)
+            })
+    }
+}
+
+/// Whether two spheres overlap (touching counts).
+#[inline]
+pub(super) fn spheres_overlap(a: &Point3, ra: f64, b: &Point3, rb: f64) -> bool {
+    (a - b).norm_squared() <= (ra + rb) * (ra + rb)
+}
+
+/// Whether the sphere (world `centre`, `radius`) reaches the box `aabb` placed at `box_pose`.
+#[inline]
+fn sphere_near_box(centre: &Point3, radius: f64, box_pose: &Iso3, aabb: &Aabb) -> bool {
+    let p = box_pose.inverse_transform_point(centre);
+    let mut d2 = 0.0;
+    for i in 0..3 {
+        let excess = (aabb.mins[i] - p[i]).max(p[i] - aabb.maxs[i]).max(0.0);
+        d2 += excess * excess;
+    }
+    d2 <= radius * radius
+}
+
+/// Squared distance from `p` to the segment `[a, b]`.
+#[inline]
+pub(super) fn segment_distance_squared(p: &Point3, a: &Point3, b: &Point3) -> f64 {
+    let ab = b - a;
+    let len2 = ab.norm_squared();
+    let t = if len2 > 0.0 {
+        ((p - a).dot(&ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (p - (a + ab * t)).norm_squared()
+}
+
+/// Squared distance between the segments `[a0, a1]` and `[b0, b1]`.
+#[inline]
+fn segments_distance_squared(a0: &Point3, a1: &Point3, b0: &Point3, b1: &Point3) -> f64 {
+    let (la, lb) = closest_points_segment_segment_with_locations_nD((a0, a1), (b0, b1));
+    let pa = Segment::new(*a0, *a1).point_at(&la);
+    let pb = Segment::new(*b0, *b1).point_at(&lb);
+    (pa - pb).norm_squared()
+}
+
+/// parry's exact intersection test; shape pairs parry cannot test count as colliding, to stay
+/// on the safe side (convex shapes, meshes and compounds are all supported).
+#[inline]
+fn exact(pa: &Iso3, a: &dyn Shape, pb: &Iso3, b: &dyn Shape) -> bool {
+    query::intersection_test(pa, a, pb, b).unwrap_or(true)
+}
