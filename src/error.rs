@@ -98,12 +98,23 @@ pub enum Error {
 
 impl Error {
     /// Shorthand for an [`Error::Scene`].
-    pub fn scene(file: impl Into<PathBuf>, field: impl Into<String>, message: impl Into<String>) -> Self {
-        Error::Scene { file: file.into(), field: field.into(), message: message.into() }
+    pub fn scene(
+        file: impl Into<PathBuf>,
+        field: impl Into<String>,
+        message: impl Into<String>,
+    ) -> Self {
+        Error::Scene {
+            file: file.into(),
+            field: field.into(),
+            message: message.into(),
+        }
     }
 
     /// Shorthand for an [`Error::Io`].
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
-        Error::Io { path: path.into(), source }
+        Error::Io {
+            path: path.into(),
+            source,
+        }
     }
 }

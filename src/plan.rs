@@ -128,12 +128,18 @@ pub struct Plan {
 impl Plan {
     /// Total duration (s) of the time-parameterized plan.
     pub fn duration(&self) -> f64 {
-        self.segments.last().and_then(|s| s.times.last().copied()).unwrap_or(0.0)
+        self.segments
+            .last()
+            .and_then(|s| s.times.last().copied())
+            .unwrap_or(0.0)
     }
 
     /// Largest θ (degrees) over all segments in which the tool moves.
     pub fn max_theta_deg(&self) -> f64 {
-        self.segments.iter().map(|s| s.certificate.max_theta_deg).fold(0.0, f64::max)
+        self.segments
+            .iter()
+            .map(|s| s.certificate.max_theta_deg)
+            .fold(0.0, f64::max)
     }
 }
 
@@ -152,6 +158,10 @@ pub mod pose_json {
     pub fn serialize<S: Serializer>(pose: &Iso3, serializer: S) -> Result<S::Ok, S::Error> {
         let t = pose.translation.vector;
         let q = pose.rotation.quaternion();
-        PoseJson { xyz: [t.x, t.y, t.z], quat_xyzw: [q.i, q.j, q.k, q.w] }.serialize(serializer)
+        PoseJson {
+            xyz: [t.x, t.y, t.z],
+            quat_xyzw: [q.i, q.j, q.k, q.w],
+        }
+        .serialize(serializer)
     }
 }

@@ -30,7 +30,14 @@ pub struct Group {
 
 impl Group {
     /// Builds the group `name` of `robot` from `base` to `tip`.
-    pub fn new(robot: &Robot, name: &str, base: &str, tip: &str, ik_kind: IkKind, home: Vec<f64>) -> Result<Self> {
+    pub fn new(
+        robot: &Robot,
+        name: &str,
+        base: &str,
+        tip: &str,
+        ik_kind: IkKind,
+        home: Vec<f64>,
+    ) -> Result<Self> {
         let chain = Chain::new(robot, name, base, tip)?;
         if home.len() != chain.dof() {
             return Err(Error::Robot(format!(
@@ -41,14 +48,31 @@ impl Group {
             )));
         }
         if !chain.within_limits(&home) {
-            return Err(Error::Robot(format!("group `{name}`: home configuration is outside the joint limits")));
+            return Err(Error::Robot(format!(
+                "group `{name}`: home configuration is outside the joint limits"
+            )));
         }
-        let ik = ik::for_chain(&chain, ik_kind).map_err(|e| Error::Ik(format!("group `{name}`: {e}")))?;
-        let last_joint = *chain.robot_joints.last().ok_or_else(|| Error::Robot(format!("group `{name}` has no joints")))?;
+        let ik = ik::for_chain(&chain, ik_kind)
+            .map_err(|e| Error::Ik(format!("group `{name}`: {e}")))?;
+        let last_joint = *chain
+            .robot_joints
+            .last()
+            .ok_or_else(|| Error::Robot(format!("group `{name}` has no joints")))?;
         let gripper_links = robot.links_moved_by(&[last_joint]);
         let moving_joints = robot.descendant_joints(&chain.robot_joints);
-        let moving_links = moving_joints.iter().map(|&j| robot.joints()[j].child_link).collect();
-        Ok(Group { name: name.to_string(), chain, ik, home, gripper_links, moving_links, moving_joints })
+        let moving_links = moving_joints
+            .iter()
+            .map(|&j| robot.joints()[j].child_link)
+            .collect();
+        Ok(Group {
+            name: name.to_string(),
+            chain,
+            ik,
+            home,
+            gripper_links,
+            moving_links,
+            moving_joints,
+        })
     }
 }
 
@@ -86,9 +110,25 @@ pub struct World {
 
 impl World {
     /// Assembles a world; builds the collision model from the parts.
-    pub fn new(robot: Robot, groups: Vec<Group>, acm: Acm, obstacles: Vec<Obstacle>, tool: Tool, tether: Tether) -> Result<Self> {
+    pub fn new(
+        robot: Robot,
+        groups: Vec<Group>,
+        acm: Acm,
+        obstacles: Vec<Obstacle>,
+        tool: Tool,
+        tether: Tether,
+    ) -> Result<Self> {
         let collision = CollisionModel::new(&robot, &acm, obstacles.clone())?;
-        Ok(World { robot, root_pose: Iso3::identity(), groups, acm, obstacles, collision, tool, tether })
+        Ok(World {
+            robot,
+            root_pose: Iso3::identity(),
+            groups,
+            acm,
+            obstacles,
+            collision,
+            tool,
+            tether,
+        })
     }
 
     /// The group called `name`.

@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use tetherplan::scene::{
-    load_scene, parse_scene, CableReference, IkKind, SceneConfig, Shape, TaskMode,
+    load_scene, parse_scene, IkKind, ReferenceDirection, SceneConfig, Shape, TaskMode,
 };
 use tetherplan::Error;
 
@@ -160,7 +160,7 @@ fn minimal_scene_parses_with_defaults() {
     assert_eq!(scene.tool.start.rpy_deg, [0.0; 3]);
 
     let b = &scene.balancer;
-    assert_eq!(b.reference, CableReference::WorldZ);
+    assert_eq!(b.reference, ReferenceDirection::WorldZ);
     assert_eq!(b.threshold_deg, 95.0);
     assert!((b.threshold_rad() - 95f64.to_radians()).abs() < 1e-15);
     assert_eq!(b.tension_n, 3.0);
@@ -271,7 +271,7 @@ max_joint_step_deg = 0.25
         }
     );
     let b = &scene.balancer;
-    assert_eq!(b.reference, CableReference::Cable);
+    assert_eq!(b.reference, ReferenceDirection::Cable);
     assert_eq!(
         (
             b.threshold_deg,
@@ -285,7 +285,7 @@ max_joint_step_deg = 0.25
     assert_eq!(scene.task.mode, TaskMode::Unconstrained);
     assert_eq!(scene.task.approach_distance, 0.1);
     assert_eq!(scene.task.grasps.len(), 2);
-    assert_eq!(scene.task.grasps[0].name, "side_x");
+    assert_eq!(scene.task.grasps[0].name, "front");
     assert_eq!(scene.task.grasps[0].pose.xyz, [0.0, 0.0, 0.01]);
     assert_eq!(scene.task.grasps[1].pose.rpy_deg, [0.0; 3]);
     assert_eq!(scene.environment.len(), 2);
@@ -694,7 +694,7 @@ fn paper_scene_parses() {
     assert_eq!(scene.tool.connection_point, [0.0, 0.0, 0.075]);
     assert_eq!(scene.tool.shapes.len(), 2);
     assert_eq!(scene.balancer.threshold_deg, 95.0);
-    assert_eq!(scene.task.grasps[0].name, "side_x");
+    assert_eq!(scene.task.grasps[0].name, "front");
     assert_eq!(
         scene.planner.params.get("range").map(String::as_str),
         Some("0.5")

@@ -8,7 +8,11 @@ use tetherplan::scene::Scene;
 use tetherplan::task::single_arm;
 
 #[derive(Parser)]
-#[command(name = "tetherplan", version, about = "Plans the pick of a tool hanging from a tool balancer, keeping its cable safe")]
+#[command(
+    name = "tetherplan",
+    version,
+    about = "Plans the pick of a tool hanging from a tool balancer, keeping its cable safe"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -49,7 +53,8 @@ enum Mode {
 fn main() -> ExitCode {
     tracing_subscriber::fmt()
         .with_env_filter(
-            tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn")),
+            tracing_subscriber::EnvFilter::try_from_default_env()
+                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn")),
         )
         .with_writer(std::io::stderr)
         .init();
@@ -64,7 +69,14 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
     match cli.command {
-        Command::Plan { scene, out, arm, mode, planner, seed } => {
+        Command::Plan {
+            scene,
+            out,
+            arm,
+            mode,
+            planner,
+            seed,
+        } => {
             let mut scene = Scene::load(&scene)?;
             if let Some(arm) = arm {
                 scene.task.arm = arm;
@@ -84,7 +96,11 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
                 write_plan_json(&plan, &out)?;
                 println!("plan written to {}", out.display());
             }
-            Ok(if plan.certified { ExitCode::SUCCESS } else { ExitCode::from(1) })
+            Ok(if plan.certified {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            })
         }
         Command::Planners => {
             for name in tetherplan::motion::ompl::planner_names() {

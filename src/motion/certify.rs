@@ -30,21 +30,29 @@ impl Default for CertifySettings {
     /// assert!((s.max_joint_step.to_degrees() - 0.5).abs() < 1e-12);
     /// ```
     fn default() -> Self {
-        CertifySettings { max_joint_step: 0.5f64.to_radians() }
+        CertifySettings {
+            max_joint_step: 0.5f64.to_radians(),
+        }
     }
 }
 
 /// Certifies every segment of a plan in order. The whole cable is an obstacle until the
 /// first transfer (the grasp); after it, all but the grasp clearance. A segment that does
 /// not start where the previous one ended fails with [`CheckKind::Continuity`].
-pub fn certify_segments(world: &World, segments: &[Segment], settings: &CertifySettings) -> Vec<Certificate> {
+pub fn certify_segments(
+    world: &World,
+    segments: &[Segment],
+    settings: &CertifySettings,
+) -> Vec<Certificate> {
     let mut grasped = false;
     segments
         .iter()
         .enumerate()
         .map(|(index, segment)| {
             grasped |= segment.kind == SegmentKind::Transfer;
-            let previous_end = index.checked_sub(1).and_then(|i| segments[i].waypoints.last());
+            let previous_end = index
+                .checked_sub(1)
+                .and_then(|i| segments[i].waypoints.last());
             if let (Some(end), Some(start)) = (previous_end, segment.waypoints.first()) {
                 let gap = max_abs_difference(end, start);
                 if !(gap <= 1e-9) {
@@ -54,7 +62,10 @@ pub fn certify_segments(world: &World, segments: &[Segment], settings: &CertifyS
                             check: CheckKind::Continuity,
                             segment: index,
                             waypoint: 0.0,
-                            detail: format!("starts {gap:.3e} rad away from where segment {} ended", index - 1),
+                            detail: format!(
+                                "starts {gap:.3e} rad away from where segment {} ended",
+                                index - 1
+                            ),
                         }),
                         max_theta_deg: 0.0,
                         states_checked: 0,
@@ -80,12 +91,23 @@ pub fn certify_segment(
     let mut states = 0;
     let fail = |check, waypoint, detail: String, max_theta: f64, states| Certificate {
         certified: false,
-        failure: Some(Violation { check, segment: index, waypoint, detail }),
+        failure: Some(Violation {
+            check,
+            segment: index,
+            waypoint,
+            detail,
+        }),
         max_theta_deg: max_theta.to_degrees(),
         states_checked: states,
     };
     if segment.waypoints.is_empty() {
-        return fail(CheckKind::Continuity, 0.0, "segment has no waypoints".into(), 0.0, 0);
+        return fail(
+            CheckKind::Continuity,
+            0.0,
+            "segment has no waypoints".into(),
+            0.0,
+            0,
+        );
     }
     let last = segment.waypoints.len() - 1;
     for k in 0..=last {
@@ -100,23 +122,37 @@ pub fn certify_segment(
             let q: Vec<f64> = if k == last {
                 segment.waypoints[k].clone()
             } else {
-                segment.waypoints[k].iter().zip(&segment.waypoints[k + 1]).map(|(a, b)| a + (b - a) * t).collect()
+                segment.waypoints[k]
+                    .iter()
+                    .zip(&segment.waypoints[k + 1])
+                    .map(|(a, b)| a + (b - a) * t)
+                    .collect()
             };
             states += 1;
             match checker.check(&q) {
                 Ok(theta) => max_theta = max_theta.max(theta),
-                Err((check, detail)) => return fail(check, k as f64 + t, detail, max_theta, states),
+                Err((check, detail)) => {
+                    return fail(check, k as f64 + t, detail, max_theta, states)
+                }
             }
         }
     }
-    Certificate { certified: true, failure: None, max_theta_deg: max_theta.to_degrees(), states_checked: states }
+    Certificate {
+        certified: true,
+        failure: None,
+        max_theta_deg: max_theta.to_degrees(),
+        states_checked: states,
+    }
 }
 
 fn max_abs_difference(a: &[f64], b: &[f64]) -> f64 {
     if a.len() != b.len() {
         return f64::INFINITY;
     }
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 /// θ from the raw vectors, computed differently from [`crate::tether::Tether::theta`].
@@ -140,7 +176,9 @@ struct DenseChecker<'a> {
 impl<'a> DenseChecker<'a> {
     fn new(world: &'a World, segment: &'a Segment, tool_was_grasped: bool) -> Self {
         let gripper_links: &[usize] = match &segment.tool {
-            ToolState::Held { arm, .. } => world.group(arm).map_or(&[], |g| g.gripper_links.as_slice()),
+            ToolState::Held { arm, .. } => {
+                world.group(arm).map_or(&[], |g| g.gripper_links.as_slice())
+            }
             ToolState::Resting { .. } => &[],
         };
         DenseChecker {
@@ -163,12 +201,25 @@ impl<'a> DenseChecker<'a> {
     fn check(&mut self, q: &[f64]) -> Result<f64, (CheckKind, String)> {
         let robot = &self.world.robot;
         if q.len() != robot.dof() || q.iter().any(|v| !v.is_finite()) {
-            return Err((CheckKind::JointLimits, format!("configuration has {} finite values, robot has {} joints", q.len(), robot.dof())));
+            return Err((
+                CheckKind::JointLimits,
+                format!(
+                    "configuration has {} finite values, robot has {} joints",
+                    q.len(),
+                    robot.dof()
+                ),
+            ));
         }
         for (i, &j) in robot.dof_joints().iter().enumerate() {
             let joint = &robot.joints()[j];
             if q[i] < joint.lower - 1e-9 || q[i] > joint.upper + 1e-9 {
-                return Err((CheckKind::JointLimits, format!("{} = {:.4} outside [{:.4}, {:.4}]", joint.name, q[i], joint.lower, joint.upper)));
+                return Err((
+                    CheckKind::JointLimits,
+                    format!(
+                        "{} = {:.4} outside [{:.4}, {:.4}]",
+                        joint.name, q[i], joint.lower, joint.upper
+                    ),
+                ));
             }
         }
         robot.link_poses(q, &self.world.root_pose, &mut self.poses);
@@ -176,15 +227,28 @@ impl<'a> DenseChecker<'a> {
         // Robot against itself and against the static obstacles.
         for a in 0..links.len() {
             for b in a + 1..links.len() {
-                if !self.structurally_allowed(a, b) && shapes_touch(&links[a].collision, &self.poses[a], &links[b].collision, &self.poses[b]) {
-                    return Err((CheckKind::Collision, format!("{} hits {}", links[a].name, links[b].name)));
+                if !self.structurally_allowed(a, b)
+                    && shapes_touch(
+                        &links[a].collision,
+                        &self.poses[a],
+                        &links[b].collision,
+                        &self.poses[b],
+                    )
+                {
+                    return Err((
+                        CheckKind::Collision,
+                        format!("{} hits {}", links[a].name, links[b].name),
+                    ));
                 }
             }
             for obstacle in &self.world.obstacles {
                 for shape in &links[a].collision {
                     let pose = self.poses[a] * shape.origin;
                     if intersects(&pose, &*shape.shape, &obstacle.pose, &*obstacle.shape) {
-                        return Err((CheckKind::Collision, format!("{} hits {}", links[a].name, obstacle.name)));
+                        return Err((
+                            CheckKind::Collision,
+                            format!("{} hits {}", links[a].name, obstacle.name),
+                        ));
                     }
                 }
             }
@@ -193,19 +257,29 @@ impl<'a> DenseChecker<'a> {
         let tool_pose = match &self.segment.tool {
             ToolState::Resting { pose } => *pose,
             ToolState::Held { arm, grasp } => {
-                let group = self.world.group(arm).ok_or((CheckKind::Collision, format!("unknown arm `{arm}`")))?;
+                let group = self
+                    .world
+                    .group(arm)
+                    .ok_or((CheckKind::Collision, format!("unknown arm `{arm}`")))?;
                 self.poses[group.chain.tip_link] * grasp.inverse()
             }
         };
         let tool_shapes = &self.world.tool.shapes;
         for (l, link) in links.iter().enumerate() {
-            if !self.gripper_links.contains(&l) && shapes_touch(tool_shapes, &tool_pose, &link.collision, &self.poses[l]) {
+            if !self.gripper_links.contains(&l)
+                && shapes_touch(tool_shapes, &tool_pose, &link.collision, &self.poses[l])
+            {
                 return Err((CheckKind::Collision, format!("tool hits {}", link.name)));
             }
         }
         for obstacle in &self.world.obstacles {
             for shape in tool_shapes {
-                if intersects(&(tool_pose * shape.origin), &*shape.shape, &obstacle.pose, &*obstacle.shape) {
+                if intersects(
+                    &(tool_pose * shape.origin),
+                    &*shape.shape,
+                    &obstacle.pose,
+                    &*obstacle.shape,
+                ) {
                     return Err((CheckKind::Collision, format!("tool hits {}", obstacle.name)));
                 }
             }
@@ -221,7 +295,10 @@ impl<'a> DenseChecker<'a> {
             if length <= tether.grasp_clearance {
                 (None, CheckKind::CableAfterGrasp)
             } else {
-                (Some(connection + along * (tether.grasp_clearance / length)), CheckKind::CableAfterGrasp)
+                (
+                    Some(connection + along * (tether.grasp_clearance / length)),
+                    CheckKind::CableAfterGrasp,
+                )
             }
         } else {
             (Some(connection), CheckKind::CableBeforeGrasp)
@@ -246,19 +323,43 @@ impl<'a> DenseChecker<'a> {
             ReferenceDirection::WorldZ => Vec3::z(),
             ReferenceDirection::Cable => anchor - connection,
         };
-        let theta = angle_between(&a, &b).ok_or((CheckKind::Theta, "cable direction undefined (zero-length cable)".to_string()))?;
+        let theta = angle_between(&a, &b).ok_or((
+            CheckKind::Theta,
+            "cable direction undefined (zero-length cable)".to_string(),
+        ))?;
         if theta > tether.threshold {
-            return Err((CheckKind::Theta, format!("θ = {:.2}° above the {:.2}° threshold", theta.to_degrees(), tether.threshold.to_degrees())));
+            return Err((
+                CheckKind::Theta,
+                format!(
+                    "θ = {:.2}° above the {:.2}° threshold",
+                    theta.to_degrees(),
+                    tether.threshold.to_degrees()
+                ),
+            ));
         }
         Ok(theta)
     }
 }
 
 fn shapes_touch(a: &[LinkShape], pose_a: &Iso3, b: &[LinkShape], pose_b: &Iso3) -> bool {
-    a.iter().any(|sa| b.iter().any(|sb| intersects(&(pose_a * sa.origin), &*sa.shape, &(pose_b * sb.origin), &*sb.shape)))
+    a.iter().any(|sa| {
+        b.iter().any(|sb| {
+            intersects(
+                &(pose_a * sa.origin),
+                &*sa.shape,
+                &(pose_b * sb.origin),
+                &*sb.shape,
+            )
+        })
+    })
 }
 
-fn intersects(pose_a: &Iso3, a: &dyn parry3d_f64::shape::Shape, pose_b: &Iso3, b: &dyn parry3d_f64::shape::Shape) -> bool {
+fn intersects(
+    pose_a: &Iso3,
+    a: &dyn parry3d_f64::shape::Shape,
+    pose_b: &Iso3,
+    b: &dyn parry3d_f64::shape::Shape,
+) -> bool {
     // An unsupported shape pair is treated as touching: the certifier never passes what it
     // cannot check.
     query::intersection_test(pose_a, a, pose_b, b).unwrap_or(true)

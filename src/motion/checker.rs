@@ -87,7 +87,12 @@ static NEXT_ID: AtomicU64 = AtomicU64::new(0);
 
 impl<'w> ArmChecker<'w> {
     /// The checker of a motion of `group` with every other joint at `full_q`.
-    pub fn new(world: &'w World, group: &'w Group, full_q: &[f64], spec: MotionSpec) -> Result<Self> {
+    pub fn new(
+        world: &'w World,
+        group: &'w Group,
+        full_q: &[f64],
+        spec: MotionSpec,
+    ) -> Result<Self> {
         if full_q.len() != world.robot.dof() {
             return Err(Error::Query(format!(
                 "configuration has {} values, the robot has {} joints",
@@ -100,15 +105,32 @@ impl<'w> ArmChecker<'w> {
         let base_poses = world.link_poses(full_q);
         let with_geometry = |l: &usize| world.collision.has_geometry(*l);
         let tool_links: Vec<usize> = match spec.carry {
-            Carry::Resting(_) => group.moving_links.iter().copied().filter(with_geometry).collect(),
-            Carry::Held(_) => (0..links).filter(|l| with_geometry(l) && !group.gripper_links.contains(l)).collect(),
+            Carry::Resting(_) => group
+                .moving_links
+                .iter()
+                .copied()
+                .filter(with_geometry)
+                .collect(),
+            Carry::Held(_) => (0..links)
+                .filter(|l| with_geometry(l) && !group.gripper_links.contains(l))
+                .collect(),
         };
         let cable_links: Vec<usize> = match (spec.cable, spec.carry) {
             (CableRule::Ignore, _) => Vec::new(),
-            (_, Carry::Resting(_)) => group.moving_links.iter().copied().filter(with_geometry).collect(),
+            (_, Carry::Resting(_)) => group
+                .moving_links
+                .iter()
+                .copied()
+                .filter(with_geometry)
+                .collect(),
             (_, Carry::Held(_)) => (0..links).filter(with_geometry).collect(),
         };
-        let shapes: Vec<(Iso3, SharedShape)> = world.tool.shapes.iter().map(|s| (s.origin, s.shape.clone())).collect();
+        let shapes: Vec<(Iso3, SharedShape)> = world
+            .tool
+            .shapes
+            .iter()
+            .map(|s| (s.origin, s.shape.clone()))
+            .collect();
         let tool_shape = MovingShape::new(SharedShape::compound(shapes));
         let mut checker = ArmChecker {
             world,
@@ -134,16 +156,32 @@ impl<'w> ArmChecker<'w> {
     }
 
     fn static_contacts(&self, moving: &LinkMask) -> Option<String> {
-        let Carry::Resting(tool_pose) = self.spec.carry else { return None };
+        let Carry::Resting(tool_pose) = self.spec.carry else {
+            return None;
+        };
         let world = self.world;
-        let still: Vec<usize> =
-            (0..world.robot.links().len()).filter(|&l| !moving.contains(l) && world.collision.has_geometry(l)).collect();
-        if let Some(l) = world.collision.shape_collision(&self.base_poses, &still, &self.tool_shape, &tool_pose) {
-            return Some(format!("the resting tool hits {}", world.robot.links()[l].name));
+        let still: Vec<usize> = (0..world.robot.links().len())
+            .filter(|&l| !moving.contains(l) && world.collision.has_geometry(l))
+            .collect();
+        if let Some(l) =
+            world
+                .collision
+                .shape_collision(&self.base_poses, &still, &self.tool_shape, &tool_pose)
+        {
+            return Some(format!(
+                "the resting tool hits {}",
+                world.robot.links()[l].name
+            ));
         }
         if self.spec.cable != CableRule::Ignore {
             if let Some((a, b)) = self.cable_segment(&tool_pose) {
-                if let Some(l) = world.collision.capsule_collision(&self.base_poses, &still, a, b, world.tether.cable_radius) {
+                if let Some(l) = world.collision.capsule_collision(
+                    &self.base_poses,
+                    &still,
+                    a,
+                    b,
+                    world.tether.cable_radius,
+                ) {
                     return Some(format!("{} touches the cable", world.robot.links()[l].name));
                 }
             }
@@ -169,7 +207,11 @@ impl<'w> ArmChecker<'w> {
         let names = |l: usize| self.world.robot.links()[l].name.as_str();
         Some(match self.rejection(arm_q)? {
             Rejection::Static => self.static_contact.clone().unwrap_or_default(),
-            Rejection::Dimension => format!("{} values for {} joints", arm_q.len(), self.group.chain.dof()),
+            Rejection::Dimension => format!(
+                "{} values for {} joints",
+                arm_q.len(),
+                self.group.chain.dof()
+            ),
             Rejection::Theta => format!("θ above {:.1}°", self.world.tether.threshold.to_degrees()),
             Rejection::Robot(contact) => self.world.collision.describe(&contact),
             Rejection::Tool(l) => format!("the tool hits {}", names(l)),
@@ -194,7 +236,11 @@ impl<'w> ArmChecker<'w> {
                 scratch.owner = self.id;
             }
             set_arm(&mut scratch.q, &self.group.chain, arm_q);
-            self.world.robot.update_link_poses(&scratch.q, &self.group.moving_joints, &mut scratch.poses);
+            self.world.robot.update_link_poses(
+                &scratch.q,
+                &self.group.moving_joints,
+                &mut scratch.poses,
+            );
             self.state_rejection(&scratch.poses, &mut scratch.collision)
         })
     }
@@ -212,21 +258,27 @@ impl<'w> ArmChecker<'w> {
         if let Some(contact) = self.robot_check.check(poses, scratch) {
             return Some(Rejection::Robot(contact));
         }
-        if let Some(l) = world.collision.shape_collision(poses, &self.tool_links, &self.tool_shape, &tool_pose) {
+        if let Some(l) =
+            world
+                .collision
+                .shape_collision(poses, &self.tool_links, &self.tool_shape, &tool_pose)
+        {
             return Some(Rejection::Tool(l));
         }
         if held {
             let shape = self.tool_shape.shape();
-            let hit = world
-                .collision
-                .obstacles()
-                .find(|o| query::intersection_test(&tool_pose, &**shape, &o.pose, &*o.shape).unwrap_or(true));
+            let hit = world.collision.obstacles().find(|o| {
+                query::intersection_test(&tool_pose, &**shape, &o.pose, &*o.shape).unwrap_or(true)
+            });
             if let Some(obstacle) = hit {
                 return Some(Rejection::ToolObstacle(obstacle.name.clone()));
             }
         }
         let (a, b) = self.cable_segment(&tool_pose)?;
-        world.collision.capsule_collision(poses, &self.cable_links, a, b, world.tether.cable_radius).map(Rejection::Cable)
+        world
+            .collision
+            .capsule_collision(poses, &self.cable_links, a, b, world.tether.cable_radius)
+            .map(Rejection::Cable)
     }
 }
 

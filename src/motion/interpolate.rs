@@ -6,11 +6,21 @@ pub fn densify(path: &[Vec<f64>], max_step: f64) -> Vec<Vec<f64>> {
     let mut out = Vec::with_capacity(path.len());
     for (k, q) in path.iter().enumerate() {
         if let Some(previous) = k.checked_sub(1).map(|i| &path[i]) {
-            let gap = q.iter().zip(previous).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            let gap = q
+                .iter()
+                .zip(previous)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
             let steps = (gap / max_step).ceil().max(1.0) as usize;
             for s in 1..steps {
                 let t = s as f64 / steps as f64;
-                out.push(previous.iter().zip(q).map(|(a, b)| a + (b - a) * t).collect());
+                out.push(
+                    previous
+                        .iter()
+                        .zip(q)
+                        .map(|(a, b)| a + (b - a) * t)
+                        .collect(),
+                );
             }
         }
         out.push(q.clone());

@@ -28,7 +28,11 @@ pub fn straight_line(
         let pose = start_pose * Translation3::from(displacement * fraction);
         let previous = path.last()?;
         let q = nearest_ik(&pose, previous)?;
-        let jump = q.iter().zip(previous).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let jump = q
+            .iter()
+            .zip(previous)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
         if jump > MAX_JOINT_JUMP {
             return None;
         }
@@ -38,10 +42,21 @@ pub fn straight_line(
 }
 
 /// Configuration among `candidates` closest (largest joint difference) to `reference`.
-pub fn nearest<'a>(candidates: impl IntoIterator<Item = &'a [f64]>, reference: &[f64]) -> Option<&'a [f64]> {
+pub fn nearest<'a>(
+    candidates: impl IntoIterator<Item = &'a [f64]>,
+    reference: &[f64],
+) -> Option<&'a [f64]> {
     candidates
         .into_iter()
-        .map(|q| (q, q.iter().zip(reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)))
+        .map(|q| {
+            (
+                q,
+                q.iter()
+                    .zip(reference)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max),
+            )
+        })
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(q, _)| q)
 }
@@ -54,21 +69,37 @@ mod tests {
     fn line_of_a_point_robot() {
         // A "robot" whose configuration is its tip position: IK is the identity.
         let start = Iso3::translation(0.0, 0.0, 0.0);
-        let path = straight_line(&start, &[0.0, 0.0, 0.0], &Vec3::new(0.0, 0.0, 0.1), 0.01, |pose, _| {
-            Some(pose.translation.vector.as_slice().to_vec())
-        })
+        let path = straight_line(
+            &start,
+            &[0.0, 0.0, 0.0],
+            &Vec3::new(0.0, 0.0, 0.1),
+            0.01,
+            |pose, _| Some(pose.translation.vector.as_slice().to_vec()),
+        )
         .expect("identity IK always solves");
         assert_eq!(path.len(), 11);
         assert!((path[10][2] - 0.1).abs() < 1e-12);
-        assert!(path.windows(2).all(|w| (w[1][2] - w[0][2] - 0.01).abs() < 1e-12));
+        assert!(path
+            .windows(2)
+            .all(|w| (w[1][2] - w[0][2] - 0.01).abs() < 1e-12));
     }
 
     #[test]
     fn a_jump_breaks_the_line() {
         let start = Iso3::identity();
-        let result = straight_line(&start, &[0.0], &Vec3::new(0.0, 0.0, 0.1), 0.01, |pose, _| {
-            Some(vec![if pose.translation.vector.z > 0.05 { 1.0 } else { 0.0 }])
-        });
+        let result = straight_line(
+            &start,
+            &[0.0],
+            &Vec3::new(0.0, 0.0, 0.1),
+            0.01,
+            |pose, _| {
+                Some(vec![if pose.translation.vector.z > 0.05 {
+                    1.0
+                } else {
+                    0.0
+                }])
+            },
+        );
         assert!(result.is_none());
     }
 

@@ -61,7 +61,8 @@ impl Chain {
         let mut joints = Vec::new();
         let mut dof_indices = Vec::new();
         let mut robot_joints = Vec::new();
-        let (mut lower, mut upper, mut max_velocity, mut max_effort) = (vec![], vec![], vec![], vec![]);
+        let (mut lower, mut upper, mut max_velocity, mut max_effort) =
+            (vec![], vec![], vec![], vec![]);
         let mut pending = Iso3::identity();
         for &j in &path {
             let joint = &robot.joints()[j];
@@ -89,7 +90,9 @@ impl Chain {
             max_effort.push(joint.max_effort);
         }
         if joints.is_empty() {
-            return Err(Error::Robot(format!("group `{name}`: no movable joint between `{base}` and `{tip}`")));
+            return Err(Error::Robot(format!(
+                "group `{name}`: no movable joint between `{base}` and `{tip}`"
+            )));
         }
         Ok(Chain {
             name: name.to_string(),
@@ -118,7 +121,10 @@ impl Chain {
 
     /// `true` when every value of `q` lies within the joint limits.
     pub fn within_limits(&self, q: &[f64]) -> bool {
-        q.len() == self.dof() && q.iter().zip(self.lower.iter().zip(&self.upper)).all(|(&v, (&lo, &hi))| v >= lo && v <= hi)
+        q.len() == self.dof()
+            && q.iter()
+                .zip(self.lower.iter().zip(&self.upper))
+                .all(|(&v, (&lo, &hi))| v >= lo && v <= hi)
     }
 
     #[inline]
@@ -149,7 +155,11 @@ impl Chain {
         let mut t = Iso3::identity();
         for (joint, &qi) in self.joints.iter().zip(q) {
             let frame = t * joint.origin;
-            frames.push((frame.translation.vector, frame.rotation * joint.axis.into_inner(), joint.prismatic));
+            frames.push((
+                frame.translation.vector,
+                frame.rotation * joint.axis.into_inner(),
+                joint.prismatic,
+            ));
             t *= Self::joint_motion(joint, qi);
         }
         let tip = (t * self.tip_offset).translation.vector;
@@ -158,7 +168,8 @@ impl Chain {
             if prismatic {
                 jac.fixed_view_mut::<3, 1>(0, c).copy_from(&axis);
             } else {
-                jac.fixed_view_mut::<3, 1>(0, c).copy_from(&axis.cross(&(tip - origin)));
+                jac.fixed_view_mut::<3, 1>(0, c)
+                    .copy_from(&axis.cross(&(tip - origin)));
                 jac.fixed_view_mut::<3, 1>(3, c).copy_from(&axis);
             }
         }

@@ -118,18 +118,31 @@ impl LinkShape {
     /// Fails with [`Error::Mesh`] for an unusable mesh and [`Error::Robot`] for a dimension
     /// that is not finite and positive (the caller adds where the shape came from).
     pub fn from_source(source: ShapeSource, frame: Iso3) -> Result<Self> {
-        let positive = |dims: &[(&str, f64)]| match dims.iter().find(|(_, v)| !(v.is_finite() && *v > 0.0)) {
-            Some((field, v)) => Err(Error::Robot(format!("{field} {v} must be finite and positive"))),
-            None => Ok(()),
-        };
+        let positive =
+            |dims: &[(&str, f64)]| match dims.iter().find(|(_, v)| !(v.is_finite() && *v > 0.0)) {
+                Some((field, v)) => Err(Error::Robot(format!(
+                    "{field} {v} must be finite and positive"
+                ))),
+                None => Ok(()),
+            };
         let (origin, shape) = match &source {
             ShapeSource::Box { size } => {
-                positive(&[("box size x", size[0]), ("box size y", size[1]), ("box size z", size[2])])?;
-                (frame, SharedShape::cuboid(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0))
+                positive(&[
+                    ("box size x", size[0]),
+                    ("box size y", size[1]),
+                    ("box size z", size[2]),
+                ])?;
+                (
+                    frame,
+                    SharedShape::cuboid(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0),
+                )
             }
             &ShapeSource::Cylinder { radius, length } => {
                 positive(&[("cylinder radius", radius), ("cylinder length", length)])?;
-                (frame * cylinder_turn(), SharedShape::cylinder(length / 2.0, radius))
+                (
+                    frame * cylinder_turn(),
+                    SharedShape::cylinder(length / 2.0, radius),
+                )
             }
             &ShapeSource::Sphere { radius } => {
                 positive(&[("sphere radius", radius)])?;
@@ -139,9 +152,15 @@ impl LinkShape {
                 positive(&[("capsule radius", radius), ("capsule length", length)])?;
                 (frame, SharedShape::capsule_z(length / 2.0, radius))
             }
-            ShapeSource::Mesh { path, scale } => (frame, super::mesh::load_convex_mesh(path, *scale)?),
+            ShapeSource::Mesh { path, scale } => {
+                (frame, super::mesh::load_convex_mesh(path, *scale)?)
+            }
         };
-        Ok(LinkShape { origin, shape, source })
+        Ok(LinkShape {
+            origin,
+            shape,
+            source,
+        })
     }
 
     /// The frame in which [`LinkShape::source`] is described (cylinders along z): the
@@ -161,7 +180,10 @@ fn cylinder_turn() -> UnitQuat {
 
 impl std::fmt::Debug for LinkShape {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("LinkShape").field("origin", &self.origin).field("source", &self.source).finish()
+        f.debug_struct("LinkShape")
+            .field("origin", &self.origin)
+            .field("source", &self.source)
+            .finish()
     }
 }
 
@@ -204,7 +226,10 @@ impl Robot {
         let mut parent_of: Vec<Option<usize>> = vec![None; n];
         for (j, joint) in joints.iter().enumerate() {
             if joint.parent_link >= n || joint.child_link >= n {
-                return Err(Error::Robot(format!("joint `{}` refers to a missing link", joint.name)));
+                return Err(Error::Robot(format!(
+                    "joint `{}` refers to a missing link",
+                    joint.name
+                )));
             }
             if let Some(other) = parent_of[joint.child_link] {
                 return Err(Error::Robot(format!(
@@ -260,7 +285,13 @@ impl Robot {
         for (j, joint) in sorted.iter().enumerate() {
             links[joint.child_link].parent_joint = Some(j);
         }
-        Ok(Robot { name, links, joints: sorted, root, dof_joints })
+        Ok(Robot {
+            name,
+            links,
+            joints: sorted,
+            root,
+            dof_joints,
+        })
     }
 
     /// All links; a link's index is its position here.
@@ -347,7 +378,10 @@ impl Robot {
 
     /// Links whose pose depends on any joint in `joints`.
     pub fn links_moved_by(&self, joints: &[usize]) -> Vec<usize> {
-        self.descendant_joints(joints).iter().map(|&j| self.joints[j].child_link).collect()
+        self.descendant_joints(joints)
+            .iter()
+            .map(|&j| self.joints[j].child_link)
+            .collect()
     }
 
     /// Updates in `out` only the link poses that `descendants` (from
@@ -365,6 +399,9 @@ impl Robot {
     pub fn joint_axis_world(&self, joint: usize, poses: &[Iso3]) -> (Vec3, Vec3) {
         let j = &self.joints[joint];
         let frame = poses[j.parent_link] * j.origin;
-        (frame.translation.vector, frame.rotation * j.axis.into_inner())
+        (
+            frame.translation.vector,
+            frame.rotation * j.axis.into_inner(),
+        )
     }
 }

@@ -1,18 +1,17 @@
 //! From a validated [`SceneConfig`] to the runtime [`Scene`]: the [`World`], the [`Task`]
 //! and the [`PlanSettings`].
 
-use super::schema::{CableReference, IkKind as ConfigIk, SceneConfig, TaskMode};
+use super::schema::{SceneConfig, TaskMode};
 use super::shape::Shape;
 use crate::collision::{Acm, Obstacle};
 use crate::error::{Error, Result};
 use crate::math::{Iso3, Vec3};
 use crate::motion::certify::CertifySettings;
 use crate::motion::ompl::PlannerSettings;
-use crate::robot::ik::IkKind;
 use crate::robot::urdf::load_urdf;
 use crate::robot::{LinkShape, ShapeSource};
 use crate::task::{Grasp, PlanSettings, Task};
-use crate::tether::{ReferenceDirection, Tether, ToolMass};
+use crate::tether::{Tether, ToolMass};
 use crate::world::{Group, Tool, World};
 use std::path::Path;
 
@@ -52,38 +51,49 @@ impl Scene {
         }
         let mut groups = Vec::new();
         for (i, g) in config.robot.groups.iter().enumerate() {
-            let kind = match g.ik {
-                ConfigIk::Ur => IkKind::Ur,
-                ConfigIk::Numeric => IkKind::Numeric,
-            };
-            let group = Group::new(&robot, &g.name, &g.base_link, &g.tip_link, kind, g.home_rad())
-                .map_err(|e| Error::scene(&file, format!("robot.groups[{i}]"), e.to_string()))?;
+            let group = Group::new(
+                &robot,
+                &g.name,
+                &g.base_link,
+                &g.tip_link,
+                g.ik,
+                g.home_rad(),
+            )
+            .map_err(|e| Error::scene(&file, format!("robot.groups[{i}]"), e.to_string()))?;
             groups.push(group);
         }
         let mut obstacles = Vec::new();
         for (i, o) in config.environment.iter().enumerate() {
             let field = format!("environment[{i}]");
-            let placed = link_shape(&o.shape, o.pose.to_iso()).map_err(|e| Error::scene(&file, &field, e.to_string()))?;
-            obstacles.push(Obstacle { name: o.name.clone(), pose: placed.origin, shape: placed.shape });
+            let placed = link_shape(&o.shape, o.pose.to_iso())
+                .map_err(|e| Error::scene(&file, &field, e.to_string()))?;
+            obstacles.push(Obstacle {
+                name: o.name.clone(),
+                pose: placed.origin,
+                shape: placed.shape,
+            });
         }
         let mut shapes = Vec::new();
         for (i, s) in config.tool.shapes.iter().enumerate() {
             let field = format!("tool.shapes[{i}]");
-            shapes.push(link_shape(&s.shape, s.pose.to_iso()).map_err(|e| Error::scene(&file, &field, e.to_string()))?);
+            shapes.push(
+                link_shape(&s.shape, s.pose.to_iso())
+                    .map_err(|e| Error::scene(&file, &field, e.to_string()))?,
+            );
         }
         let tool = Tool {
             name: config.tool.name.clone(),
             shapes,
-            mass: ToolMass { mass: config.tool.mass_kg, center_of_mass: Vec3::from(config.tool.center_of_mass) },
+            mass: ToolMass {
+                mass: config.tool.mass_kg,
+                center_of_mass: Vec3::from(config.tool.center_of_mass),
+            },
         };
         let b = &config.balancer;
         let tether = Tether {
             anchor: Vec3::from(b.anchor),
             connection_point: Vec3::from(config.tool.connection_point),
-            reference: match b.reference {
-                CableReference::WorldZ => ReferenceDirection::WorldZ,
-                CableReference::Cable => ReferenceDirection::Cable,
-            },
+            reference: b.reference,
             threshold: b.threshold_rad(),
             tension: b.tension_n,
             cable_radius: b.cable_radius,
@@ -98,23 +108,42 @@ impl Scene {
             approach_distance: config.task.approach_distance,
             start,
             goal: config.task.goal.to_iso(),
-            grasps: config.task.grasps.iter().map(|g| Grasp { name: g.name.clone(), pose: g.pose.to_iso() }).collect(),
+            grasps: config
+                .task
+                .grasps
+                .iter()
+                .map(|g| Grasp {
+                    name: g.name.clone(),
+                    pose: g.pose.to_iso(),
+                })
+                .collect(),
         };
         let p = &config.planner;
         let settings = PlanSettings {
             planner: PlannerSettings {
                 planner: p.name.clone(),
-                params: p.params.iter().map(|(k, v)| (k.clone(), v.clone())).collect(),
+                params: p
+                    .params
+                    .iter()
+                    .map(|(k, v)| (k.clone(), v.clone()))
+                    .collect(),
                 time_limit_s: p.time_limit_s,
                 simplify: p.simplify,
                 resolution: p.resolution,
                 seed: p.seed,
                 ..PlannerSettings::default()
             },
-            certify: CertifySettings { max_joint_step: config.certify.max_joint_step_rad() },
+            certify: CertifySettings {
+                max_joint_step: config.certify.max_joint_step_rad(),
+            },
             ..PlanSettings::default()
         };
-        Ok(Scene { config, world, task, settings })
+        Ok(Scene {
+            config,
+            world,
+            task,
+            settings,
+        })
     }
 }
 
@@ -125,7 +154,10 @@ fn link_shape(shape: &Shape, pose: Iso3) -> Result<LinkShape> {
         &Shape::Cylinder { radius, length } => ShapeSource::Cylinder { radius, length },
         &Shape::Sphere { radius } => ShapeSource::Sphere { radius },
         &Shape::Capsule { radius, length } => ShapeSource::Capsule { radius, length },
-        Shape::Mesh { file, scale } => ShapeSource::Mesh { path: file.clone(), scale: *scale },
+        Shape::Mesh { file, scale } => ShapeSource::Mesh {
+            path: file.clone(),
+            scale: *scale,
+        },
     };
     LinkShape::from_source(source, pose)
 }

@@ -26,11 +26,11 @@ mod validate;
 
 use std::path::Path;
 
+pub use build::{Scene, ACM_SAMPLES};
 pub use schema::{
-    BalancerConfig, CableReference, CertifyConfig, Grasp, GroupConfig, IkKind, PlannerConfig,
+    BalancerConfig, CertifyConfig, Grasp, GroupConfig, IkKind, PlannerConfig, ReferenceDirection,
     RobotConfig, SceneConfig, TaskConfig, TaskMode, ToolConfig,
 };
-pub use build::{Scene, ACM_SAMPLES};
 pub use shape::{Obstacle, Pose, Shape, ToolShape};
 
 use crate::error::{Error, Result};

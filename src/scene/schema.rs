@@ -10,6 +10,8 @@ use std::path::PathBuf;
 use serde::{Deserialize, Deserializer, Serialize};
 
 use super::shape::{Obstacle, Pose, ToolShape};
+pub use crate::robot::ik::IkKind;
+pub use crate::tether::ReferenceDirection;
 
 /// A whole scene: robot, tool, balancer, obstacles, task and planner settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -82,16 +84,6 @@ impl GroupConfig {
     }
 }
 
-/// The inverse kinematics solver of a group.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum IkKind {
-    /// `"ur"`: the closed-form solver for UR-like arms.
-    Ur,
-    /// `"numeric"`: a numeric (Jacobian-based) solver for any chain.
-    Numeric,
-}
-
 /// `[tool]`: the tethered tool, in its own tool frame.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -119,7 +111,7 @@ pub struct BalancerConfig {
     pub anchor: [f64; 3],
     /// The reference direction of the cable angle θ (default: `world_z`).
     #[serde(default)]
-    pub reference: CableReference,
+    pub reference: ReferenceDirection,
     /// The largest allowed cable angle θ (degrees), in (0, 180] (default: 95).
     #[serde(default = "default_threshold_deg")]
     pub threshold_deg: f64,
@@ -153,17 +145,6 @@ fn default_cable_radius() -> f64 {
 }
 fn default_grasp_clearance() -> f64 {
     0.04
-}
-
-/// The reference direction `a` the cable angle θ = ∠(a, R_tool · t_b) is measured against.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum CableReference {
-    /// `"world_z"`: `a` is the world z axis (the paper).
-    #[default]
-    WorldZ,
-    /// `"cable"`: `a` is the real cable direction, from the connection point to the anchor.
-    Cable,
 }
 
 /// `[task]`: the single-arm pick-and-move task.

@@ -29,9 +29,12 @@ use std::time::Instant;
 /// why no grasp can work (θ above the threshold at the goal in constrained mode).
 pub fn plan(world: &World, task: &Task, settings: &PlanSettings) -> Result<Plan> {
     let started = Instant::now();
-    let group = world
-        .group(&task.arm)
-        .ok_or_else(|| Error::Query(format!("task arm `{}` is not a group of the robot", task.arm)))?;
+    let group = world.group(&task.arm).ok_or_else(|| {
+        Error::Query(format!(
+            "task arm `{}` is not a group of the robot",
+            task.arm
+        ))
+    })?;
     if task.grasps.is_empty() {
         return Err(Error::NoPlan("the task has no grasps".into()));
     }
@@ -71,14 +74,32 @@ struct Draft {
     arm_path: Vec<Vec<f64>>,
 }
 
-fn plan_with_grasp(world: &World, group: &Group, task: &Task, grasp: &Grasp, settings: &PlanSettings) -> Result<Vec<Draft>> {
+fn plan_with_grasp(
+    world: &World,
+    group: &Group,
+    task: &Task,
+    grasp: &Grasp,
+    settings: &PlanSettings,
+) -> Result<Vec<Draft>> {
     let home = world.home_configuration();
     let home_arm = arm_values(&home, &group.chain);
     let base_inverse = world.arm_base_pose(group, &home).inverse();
     let (before, after) = cable_rules(task);
-    let reach = MotionSpec { carry: Carry::Resting(task.start), cable: before, check_theta: false };
-    let carry = MotionSpec { carry: Carry::Held(grasp.pose), cable: after, check_theta: task.constrained };
-    let leave = MotionSpec { carry: Carry::Resting(task.goal), cable: after, check_theta: false };
+    let reach = MotionSpec {
+        carry: Carry::Resting(task.start),
+        cable: before,
+        check_theta: false,
+    };
+    let carry = MotionSpec {
+        carry: Carry::Held(grasp.pose),
+        cable: after,
+        check_theta: task.constrained,
+    };
+    let leave = MotionSpec {
+        carry: Carry::Resting(task.goal),
+        cable: after,
+        check_theta: false,
+    };
     let reach_checker = ArmChecker::new(world, group, &home, reach)?;
     let carry_checker = ArmChecker::new(world, group, &home, carry)?;
     let leave_checker = ArmChecker::new(world, group, &home, leave)?;
@@ -86,15 +107,26 @@ fn plan_with_grasp(world: &World, group: &Group, task: &Task, grasp: &Grasp, set
         return Err(Error::NoPlan(format!("before the arm moves, {contact}")));
     }
     if !reach_checker.check(&home_arm) {
-        return Err(Error::NoPlan(format!("the home configuration of {} is in collision", group.name)));
+        return Err(Error::NoPlan(format!(
+            "the home configuration of {} is in collision",
+            group.name
+        )));
     }
     let d = task.approach_distance;
     let step = settings.certify.max_joint_step;
     // A straight move of the gripper along its axis from `q`, valid in every dense state.
-    let linear = |from: &Iso3, q: &[f64], along: f64, checker: &ArmChecker| -> std::result::Result<Vec<Vec<f64>>, String> {
-        let path = straight_line(from, q, &Vec3::new(0.0, 0.0, along), settings.linear_step, |pose, reference| {
-            group.ik.solve_nearest(pose, reference).ok().flatten()
-        })
+    let linear = |from: &Iso3,
+                  q: &[f64],
+                  along: f64,
+                  checker: &ArmChecker|
+     -> std::result::Result<Vec<Vec<f64>>, String> {
+        let path = straight_line(
+            from,
+            q,
+            &Vec3::new(0.0, 0.0, along),
+            settings.linear_step,
+            |pose, reference| group.ik.solve_nearest(pose, reference).ok().flatten(),
+        )
         .ok_or_else(|| "the IK branch breaks along the straight line".to_string())?;
         match densify(&path, step).iter().find_map(|q| checker.explain(q)) {
             Some(why) => Err(why),
@@ -107,44 +139,114 @@ fn plan_with_grasp(world: &World, group: &Group, task: &Task, grasp: &Grasp, set
     let tcp_pregrasp = tcp_grasp * Translation3::new(0.0, 0.0, -d);
     let pregrasps = group.ik.solve_all(&tcp_pregrasp, &home_arm)?;
     if pregrasps.is_empty() {
-        return Err(Error::NoPlan(format!("no IK for {} at the pre-grasp pose", group.name)));
+        return Err(Error::NoPlan(format!(
+            "no IK for {} at the pre-grasp pose",
+            group.name
+        )));
     }
-    let approaches = usable(pregrasps.iter().map(|q| linear(&tcp_pregrasp, q, d, &reach_checker)))
-        .map_err(|why| Error::NoPlan(format!("no pre-grasp IK branch has a valid straight approach ({why})")))?;
+    let approaches = usable(
+        pregrasps
+            .iter()
+            .map(|q| linear(&tcp_pregrasp, q, d, &reach_checker)),
+    )
+    .map_err(|why| {
+        Error::NoPlan(format!(
+            "no pre-grasp IK branch has a valid straight approach ({why})"
+        ))
+    })?;
 
     // Goal: branches valid with the tool held and with a valid straight retreat.
     let tcp_goal = base_inverse * task.goal * grasp.pose;
     let goal_branches = group.ik.solve_all(&tcp_goal, &home_arm)?;
     if goal_branches.is_empty() {
-        return Err(Error::NoPlan(format!("no IK for {} at the goal pose", group.name)));
+        return Err(Error::NoPlan(format!(
+            "no IK for {} at the goal pose",
+            group.name
+        )));
     }
-    let retreats = usable(goal_branches.iter().map(|q| match carry_checker.explain(q) {
-        Some(why) => Err(format!("holding the tool at the goal: {why}")),
-        None => linear(&tcp_goal, q, -d, &leave_checker),
-    }))
-    .map_err(|why| Error::NoPlan(format!("no goal IK branch is valid with the tool held and a straight retreat ({why})")))?;
+    let retreats = usable(
+        goal_branches
+            .iter()
+            .map(|q| match carry_checker.explain(q) {
+                Some(why) => Err(format!("holding the tool at the goal: {why}")),
+                None => linear(&tcp_goal, q, -d, &leave_checker),
+            }),
+    )
+    .map_err(|why| {
+        Error::NoPlan(format!(
+            "no goal IK branch is valid with the tool held and a straight retreat ({why})"
+        ))
+    })?;
 
-    let planner = planner_settings(&settings.planner, &group.chain.lower, &group.chain.upper, step);
+    let planner = planner_settings(
+        &settings.planner,
+        &group.chain.lower,
+        &group.chain.upper,
+        step,
+    );
     let transit_goals: Vec<Vec<f64>> = approaches.iter().map(|p| p[0].clone()).collect();
-    let transit = motion(group, &home_arm, &transit_goals, &reach_checker, &planner, "transit to the pre-grasp")?;
+    let transit = motion(
+        group,
+        &home_arm,
+        &transit_goals,
+        &reach_checker,
+        &planner,
+        "transit to the pre-grasp",
+    )?;
     let approach = approaches[closest(&transit_goals, transit.last())].clone();
     let grasp_q = approach.last().cloned().unwrap_or_default();
     let transfer_goals: Vec<Vec<f64>> = retreats.iter().map(|p| p[0].clone()).collect();
-    let transfer = motion(group, &grasp_q, &transfer_goals, &carry_checker, &planner, "transfer to the goal")?;
+    let transfer = motion(
+        group,
+        &grasp_q,
+        &transfer_goals,
+        &carry_checker,
+        &planner,
+        "transfer to the goal",
+    )?;
     let retreat = retreats[closest(&transfer_goals, transfer.last())].clone();
 
     let arm = group.name.clone();
-    let held = ToolState::Held { arm: arm.clone(), grasp: grasp.pose };
+    let held = ToolState::Held {
+        arm: arm.clone(),
+        grasp: grasp.pose,
+    };
     Ok(vec![
-        Draft { name: format!("{arm} transit to the pre-grasp"), kind: SegmentKind::Transit, tool: ToolState::Resting { pose: task.start }, gripper_closed: false, arm_path: densify(&transit, settings.output_step) },
-        Draft { name: format!("{arm} approach and grasp"), kind: SegmentKind::Approach, tool: ToolState::Resting { pose: task.start }, gripper_closed: false, arm_path: approach },
-        Draft { name: format!("{arm} transfer to the goal"), kind: SegmentKind::Transfer, tool: held, gripper_closed: true, arm_path: densify(&transfer, settings.output_step) },
-        Draft { name: format!("{arm} release and retreat"), kind: SegmentKind::Retreat, tool: ToolState::Resting { pose: task.goal }, gripper_closed: false, arm_path: retreat },
+        Draft {
+            name: format!("{arm} transit to the pre-grasp"),
+            kind: SegmentKind::Transit,
+            tool: ToolState::Resting { pose: task.start },
+            gripper_closed: false,
+            arm_path: densify(&transit, settings.output_step),
+        },
+        Draft {
+            name: format!("{arm} approach and grasp"),
+            kind: SegmentKind::Approach,
+            tool: ToolState::Resting { pose: task.start },
+            gripper_closed: false,
+            arm_path: approach,
+        },
+        Draft {
+            name: format!("{arm} transfer to the goal"),
+            kind: SegmentKind::Transfer,
+            tool: held,
+            gripper_closed: true,
+            arm_path: densify(&transfer, settings.output_step),
+        },
+        Draft {
+            name: format!("{arm} release and retreat"),
+            kind: SegmentKind::Retreat,
+            tool: ToolState::Resting { pose: task.goal },
+            gripper_closed: false,
+            arm_path: retreat,
+        },
     ])
 }
 
 /// The successful results, or (when there is none) the distinct reasons of the failures.
-fn usable<T>(results: impl Iterator<Item = std::result::Result<T, String>>) -> std::result::Result<Vec<T>, String> {
+fn usable<T>(
+    results: impl Iterator<Item = std::result::Result<T, String>>,
+) -> std::result::Result<Vec<T>, String> {
     let mut ok = Vec::new();
     let mut reasons: Vec<String> = Vec::new();
     for result in results {
@@ -163,8 +265,18 @@ fn usable<T>(results: impl Iterator<Item = std::result::Result<T, String>>) -> s
 
 /// The planner settings for one arm: the configured ones, checking motions no coarser than
 /// the certifier's joint step (OMPL's resolution is a fraction of the space's extent).
-fn planner_settings(configured: &PlannerSettings, lower: &[f64], upper: &[f64], max_joint_step: f64) -> PlannerSettings {
-    let extent = lower.iter().zip(upper).map(|(l, u)| (u - l).powi(2)).sum::<f64>().sqrt();
+fn planner_settings(
+    configured: &PlannerSettings,
+    lower: &[f64],
+    upper: &[f64],
+    max_joint_step: f64,
+) -> PlannerSettings {
+    let extent = lower
+        .iter()
+        .zip(upper)
+        .map(|(l, u)| (u - l).powi(2))
+        .sum::<f64>()
+        .sqrt();
     let mut settings = configured.clone();
     if extent > 0.0 {
         settings.resolution = settings.resolution.min(max_joint_step / extent);
@@ -181,7 +293,12 @@ fn motion(
     planner: &PlannerSettings,
     what: &str,
 ) -> Result<Vec<Vec<f64>>> {
-    let query = MotionQuery { lower: &group.chain.lower, upper: &group.chain.upper, start, goals };
+    let query = MotionQuery {
+        lower: &group.chain.lower,
+        upper: &group.chain.upper,
+        start,
+        goals,
+    };
     let mut path = ompl::plan(&query, checker, planner).map_err(|e| match e {
         Error::NoPlan(why) => Error::NoPlan(format!("{} {what}: {why}", group.name)),
         other => other,
@@ -198,13 +315,27 @@ fn motion(
 fn closest(candidates: &[Vec<f64>], q: Option<&Vec<f64>>) -> usize {
     let Some(q) = q else { return 0 };
     let distance = |c: &Vec<f64>| c.iter().zip(q).map(|(a, b)| (a - b).powi(2)).sum::<f64>();
-    (0..candidates.len()).min_by(|&a, &b| distance(&candidates[a]).total_cmp(&distance(&candidates[b]))).unwrap_or(0)
+    (0..candidates.len())
+        .min_by(|&a, &b| distance(&candidates[a]).total_cmp(&distance(&candidates[b])))
+        .unwrap_or(0)
 }
 
 /// Turns drafts into certified, time-parameterized segments with θ and torques.
-fn finish(world: &World, group: &Group, task: &Task, drafts: Vec<Draft>, settings: &PlanSettings, started: Instant) -> Plan {
+fn finish(
+    world: &World,
+    group: &Group,
+    task: &Task,
+    drafts: Vec<Draft>,
+    settings: &PlanSettings,
+    started: Instant,
+) -> Plan {
     let home = world.home_configuration();
-    let velocity: Vec<f64> = world.robot.dof_joints().iter().map(|&j| world.robot.joints()[j].max_velocity).collect();
+    let velocity: Vec<f64> = world
+        .robot
+        .dof_joints()
+        .iter()
+        .map(|&j| world.robot.joints()[j].max_velocity)
+        .collect();
     let mut t0 = 0.0;
     let mut segments: Vec<Segment> = drafts
         .into_iter()
@@ -231,7 +362,12 @@ fn finish(world: &World, group: &Group, task: &Task, drafts: Vec<Draft>, setting
                 times,
                 theta_deg,
                 torques,
-                certificate: Certificate { certified: false, failure: None, max_theta_deg: 0.0, states_checked: 0 },
+                certificate: Certificate {
+                    certified: false,
+                    failure: None,
+                    max_theta_deg: 0.0,
+                    states_checked: 0,
+                },
             }
         })
         .collect();
@@ -241,7 +377,12 @@ fn finish(world: &World, group: &Group, task: &Task, drafts: Vec<Draft>, setting
     }
     let failure = segments.iter().find_map(|s| s.certificate.failure.clone());
     Plan {
-        joint_names: world.robot.dof_joints().iter().map(|&j| world.robot.joints()[j].name.clone()).collect(),
+        joint_names: world
+            .robot
+            .dof_joints()
+            .iter()
+            .map(|&j| world.robot.joints()[j].name.clone())
+            .collect(),
         constrained: task.constrained,
         certified: failure.is_none(),
         failure,
@@ -251,7 +392,12 @@ fn finish(world: &World, group: &Group, task: &Task, drafts: Vec<Draft>, setting
 }
 
 /// θ (degrees) and the moving arm's cable-induced joint torques at every waypoint.
-fn profiles(world: &World, group: &Group, tool: &ToolState, waypoints: &[Vec<f64>]) -> (Vec<f64>, Vec<Vec<f64>>) {
+fn profiles(
+    world: &World,
+    group: &Group,
+    tool: &ToolState,
+    waypoints: &[Vec<f64>],
+) -> (Vec<f64>, Vec<Vec<f64>>) {
     let mut theta = Vec::with_capacity(waypoints.len());
     let mut torques = Vec::with_capacity(waypoints.len());
     for q in waypoints {
@@ -265,9 +411,16 @@ fn profiles(world: &World, group: &Group, tool: &ToolState, waypoints: &[Vec<f64
                 let tcp = poses[group.chain.tip_link];
                 let tool_pose = tcp * grasp.inverse();
                 theta.push(world.tether.theta(&tool_pose).to_degrees());
-                let wrench = world.tether.gripper_wrench(&world.tool.mass, &tool_pose, &tcp.translation.vector);
+                let wrench = world.tether.gripper_wrench(
+                    &world.tool.mass,
+                    &tool_pose,
+                    &tcp.translation.vector,
+                );
                 let to_base = poses[group.chain.base_link].rotation.inverse();
-                let in_base = Wrench { force: to_base * wrench.force, moment: to_base * wrench.moment };
+                let in_base = Wrench {
+                    force: to_base * wrench.force,
+                    moment: to_base * wrench.moment,
+                };
                 let jacobian = group.chain.jacobian(&arm_values(q, &group.chain));
                 torques.push(joint_torques(&jacobian, &in_base).iter().copied().collect());
             }

@@ -66,7 +66,14 @@ pub struct Wrench {
 impl Wrench {
     /// The wrench as `[force; moment]`, the row order of [`crate::robot::Chain::jacobian`].
     pub fn to_vector(&self) -> Vector6<f64> {
-        Vector6::new(self.force.x, self.force.y, self.force.z, self.moment.x, self.moment.y, self.moment.z)
+        Vector6::new(
+            self.force.x,
+            self.force.y,
+            self.force.z,
+            self.moment.x,
+            self.moment.y,
+            self.moment.z,
+        )
     }
 }
 
@@ -74,7 +81,9 @@ impl Tether {
     /// Where the cable is attached, in the world, with the tool at `tool_pose`.
     #[inline]
     pub fn connection_world(&self, tool_pose: &Iso3) -> Vec3 {
-        tool_pose.transform_point(&Point3::from(self.connection_point)).coords
+        tool_pose
+            .transform_point(&Point3::from(self.connection_point))
+            .coords
     }
 
     /// The reference direction `a` (not normalized) for the tool at `tool_pose`.
@@ -116,7 +125,10 @@ impl Tether {
     /// The cable as a segment from the anchor to the connection point, in the world.
     #[inline]
     pub fn cable_segment(&self, tool_pose: &Iso3) -> (Point3, Point3) {
-        (Point3::from(self.anchor), Point3::from(self.connection_world(tool_pose)))
+        (
+            Point3::from(self.anchor),
+            Point3::from(self.connection_world(tool_pose)),
+        )
     }
 
     /// The part of the cable that must stay clear of the robot once the tool is held: the
@@ -147,7 +159,9 @@ impl Tether {
     pub fn gripper_wrench(&self, tool: &ToolMass, tool_pose: &Iso3, grip_point: &Vec3) -> Wrench {
         let cable = self.cable_force(tool_pose);
         let weight = Vec3::new(0.0, 0.0, -tool.mass * GRAVITY);
-        let com = tool_pose.transform_point(&Point3::from(tool.center_of_mass)).coords;
+        let com = tool_pose
+            .transform_point(&Point3::from(tool.center_of_mass))
+            .coords;
         let connection = self.connection_world(tool_pose);
         Wrench {
             force: cable + weight,
@@ -220,7 +234,10 @@ mod tests {
     #[test]
     fn wrench_of_a_hanging_tool_held_at_its_axis() {
         let t = tether();
-        let tool = ToolMass { mass: 1.0, center_of_mass: Vec3::new(0.0, 0.0, -0.1) };
+        let tool = ToolMass {
+            mass: 1.0,
+            center_of_mass: Vec3::new(0.0, 0.0, -0.1),
+        };
         let pose = iso_xyz_rpy([0.0, 0.0, 1.0], [0.0, 0.0, 0.0]);
         let grip = Vec3::new(0.0, 0.0, 1.0);
         let w = t.gripper_wrench(&tool, &pose, &grip);
@@ -241,9 +258,15 @@ mod tests {
         let mut jac = Matrix6xX::zeros(1);
         jac[(1, 0)] = 1.0;
         jac[(5, 0)] = 1.0;
-        let w = Wrench { force: Vec3::new(0.0, 2.0, 0.0), moment: Vec3::zeros() };
+        let w = Wrench {
+            force: Vec3::new(0.0, 2.0, 0.0),
+            moment: Vec3::zeros(),
+        };
         assert!((joint_torques(&jac, &w)[0] - 2.0).abs() < 1e-12);
-        let w = Wrench { force: Vec3::zeros(), moment: Vec3::new(0.0, 0.0, 3.0) };
+        let w = Wrench {
+            force: Vec3::zeros(),
+            moment: Vec3::new(0.0, 0.0, 3.0),
+        };
         assert!((joint_torques(&jac, &w)[0] - 3.0).abs() < 1e-12);
     }
 
@@ -251,7 +274,9 @@ mod tests {
     fn grasp_clearance_shortens_the_cable_obstacle() {
         let t = tether();
         let pose = iso_xyz_rpy([0.0, 0.0, 1.0], [0.0, 0.0, 0.0]);
-        let (a, b) = t.cable_segment_after_grasp(&pose).expect("cable longer than clearance");
+        let (a, b) = t
+            .cable_segment_after_grasp(&pose)
+            .expect("cable longer than clearance");
         assert!((a.z - 2.0).abs() < 1e-12);
         assert!((b.z - 1.15).abs() < 1e-12);
     }
