@@ -135,7 +135,8 @@ fn transfer(
 #[test]
 fn unconstrained_transfer_rolls_the_tool_past_the_threshold() {
     let setup = setup();
-    let path = transfer(&setup, false, &[setup.goal_a.clone()]).expect("unconstrained plans");
+    let path =
+        transfer(&setup, false, std::slice::from_ref(&setup.goal_a)).expect("unconstrained plans");
     let certificate = certify(&setup, &path);
     assert!(!certificate.certified);
     let failure = certificate.failure.expect("a failed check");
@@ -146,7 +147,7 @@ fn unconstrained_transfer_rolls_the_tool_past_the_threshold() {
 fn constrained_transfer_never_bends_the_cable() {
     let setup = setup();
     // To the same goal it either finds a path that keeps θ in bounds, or none at all.
-    match transfer(&setup, true, &[setup.goal_a.clone()]) {
+    match transfer(&setup, true, std::slice::from_ref(&setup.goal_a)) {
         Ok(path) => {
             let certificate = certify(&setup, &path);
             assert!(certificate.certified, "{:?}", certificate.failure);

@@ -55,7 +55,7 @@ pub fn certify_segments(
                 .and_then(|i| segments[i].waypoints.last());
             if let (Some(end), Some(start)) = (previous_end, segment.waypoints.first()) {
                 let gap = max_abs_difference(end, start);
-                if !(gap <= 1e-9) {
+                if gap.is_nan() || gap > 1e-9 {
                     return Certificate {
                         certified: false,
                         failure: Some(Violation {

@@ -272,7 +272,7 @@ impl Robot {
                 dof_joints.push(j);
                 Some(dof_joints.len() - 1)
             };
-            if !(joint.lower <= joint.upper) {
+            if joint.lower.is_nan() || joint.upper.is_nan() || joint.lower > joint.upper {
                 return Err(Error::Robot(format!(
                     "joint `{}` has lower limit {} above upper limit {}",
                     joint.name, joint.lower, joint.upper

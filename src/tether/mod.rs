@@ -107,7 +107,7 @@ impl Tether {
         let a = self.reference_vector(tool_pose);
         let b = self.connection_vector(tool_pose);
         let denom = a.norm() * b.norm();
-        if !(denom > f64::EPSILON) {
+        if denom.is_nan() || denom <= f64::EPSILON {
             return std::f64::consts::PI;
         }
         (a.dot(&b) / denom).clamp(-1.0, 1.0).acos()
