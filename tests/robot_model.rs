@@ -8,7 +8,7 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, PI};
 use std::path::{Path, PathBuf};
 use tetherplan::math::{iso_xyz_rpy, Iso3, UnitQuat, Vec3};
 use tetherplan::robot::mesh::{load_convex_mesh, resolve_mesh_path};
-use tetherplan::robot::urdf::{load_urdf, parse_urdf, source_frame};
+use tetherplan::robot::urdf::{load_urdf, parse_urdf};
 use tetherplan::robot::{Chain, JointKind, Robot, ShapeSource};
 use tetherplan::Error;
 
@@ -566,7 +566,7 @@ fn primitive_shapes_in_link_frame() {
             length: 0.4
         }
     );
-    let frame = source_frame(&shapes[0]);
+    let frame = shapes[0].source_frame();
     assert!(
         max_abs_diff(
             &frame.to_homogeneous(),

@@ -15,16 +15,15 @@
 //!   z; meshes the convex hull of the file ([`super::mesh`]).
 //! - **Cylinders**: URDF cylinders lie along their local z axis, parry's along local y, so
 //!   a cylinder's [`LinkShape::origin`] is the URDF origin times `Rx(π/2)`. The URDF frame
-//!   (in which [`ShapeSource::Cylinder`] is along z) is [`source_frame`]`(shape)`.
+//!   (in which [`ShapeSource::Cylinder`] is along z) is [`LinkShape::source_frame`].
 
-use super::mesh::{load_convex_mesh, resolve_mesh_path};
+use super::mesh::resolve_mesh_path;
 use super::model::{Joint, JointKind, Link, LinkShape, Robot, ShapeSource};
 use crate::error::{Error, Result};
-use crate::math::{iso_xyz_rpy, Iso3, UnitQuat, UnitVec3, Vec3};
-use parry3d_f64::shape::SharedShape;
+use crate::math::{iso_xyz_rpy, Iso3, UnitVec3, Vec3};
 use std::collections::HashMap;
-use std::f64::consts::{FRAC_PI_2, PI};
-use std::path::{Path, PathBuf};
+use std::f64::consts::PI;
+use std::path::Path;
 
 /// Name used as the file of errors from [`parse_urdf`].
 const FROM_STRING: &str = "<string>";
@@ -50,20 +49,6 @@ pub fn load_urdf(path: &Path) -> Result<Robot> {
 /// As [`load_urdf`], with `<string>` as the URDF file name.
 pub fn parse_urdf(xml: &str, base_dir: &Path) -> Result<Robot> {
     parse(xml, base_dir, Path::new(FROM_STRING))
-}
-
-/// The frame in which a link shape's [`ShapeSource`] is described: [`LinkShape::origin`]
-/// except for cylinders, whose parry shape is turned by `Rx(π/2)` (see the module docs).
-pub fn source_frame(shape: &LinkShape) -> Iso3 {
-    match shape.source {
-        ShapeSource::Cylinder { .. } => shape.origin * cylinder_turn().inverse(),
-        _ => shape.origin,
-    }
-}
-
-/// Turns parry's y-axis cylinder onto URDF's z axis.
-fn cylinder_turn() -> UnitQuat {
-    UnitQuat::from_axis_angle(&Vec3::x_axis(), FRAC_PI_2)
 }
 
 fn parse(xml: &str, base_dir: &Path, file: &Path) -> Result<Robot> {
@@ -175,17 +160,8 @@ fn joint(j: &urdf_rs::Joint, index: &HashMap<&str, usize>) -> std::result::Resul
     })
 }
 
-/// Checks that every named dimension is finite and positive.
-fn positive(what: &str, file: &Path, dims: &[(&str, f64)]) -> Result<()> {
-    match dims.iter().find(|(_, v)| !(v.is_finite() && *v > 0.0)) {
-        Some((field, v)) => Err(Error::Urdf {
-            path: file.to_path_buf(),
-            message: format!("{what}: {field} {v} must be finite and positive"),
-        }),
-        None => Ok(()),
-    }
-}
-
+/// The link shape of one URDF `<collision>` geometry at `origin` ([`LinkShape::from_source`]
+/// builds it); errors name the URDF `file` and `what` (the link and collision index).
 fn shape(
     geometry: &urdf_rs::Geometry,
     origin: Iso3,
@@ -194,68 +170,30 @@ fn shape(
     what: &str,
 ) -> Result<LinkShape> {
     use urdf_rs::Geometry as G;
-    Ok(match geometry {
-        G::Box { size } => {
-            let [x, y, z] = size.0;
-            positive(
-                what,
-                file,
-                &[("box size x", x), ("box size y", y), ("box size z", z)],
-            )?;
-            LinkShape {
-                origin,
-                shape: SharedShape::cuboid(x / 2.0, y / 2.0, z / 2.0),
-                source: ShapeSource::Box { size: size.0 },
-            }
-        }
-        &G::Cylinder { radius, length } => {
-            positive(
-                what,
-                file,
-                &[("cylinder radius", radius), ("cylinder length", length)],
-            )?;
-            LinkShape {
-                origin: origin * cylinder_turn(),
-                shape: SharedShape::cylinder(length / 2.0, radius),
-                source: ShapeSource::Cylinder { radius, length },
-            }
-        }
-        &G::Sphere { radius } => {
-            positive(what, file, &[("sphere radius", radius)])?;
-            LinkShape {
-                origin,
-                shape: SharedShape::ball(radius),
-                source: ShapeSource::Sphere { radius },
-            }
-        }
-        &G::Capsule { radius, length } => {
-            positive(
-                what,
-                file,
-                &[("capsule radius", radius), ("capsule length", length)],
-            )?;
-            LinkShape {
-                origin,
-                shape: SharedShape::capsule_z(length / 2.0, radius),
-                source: ShapeSource::Capsule { radius, length },
-            }
-        }
-        G::Mesh { filename, scale } => {
-            let scale = scale.as_ref().map_or([1.0; 3], |s| s.0);
-            let in_context = |e: Error| match e {
-                Error::Mesh { path, message } => Error::Mesh {
-                    path,
-                    message: format!("{what} in {}: {message}", file.display()),
-                },
-                other => other,
-            };
-            let path: PathBuf = resolve_mesh_path(filename, base_dir).map_err(in_context)?;
-            let shape = load_convex_mesh(&path, scale).map_err(in_context)?;
-            LinkShape {
-                origin,
-                shape,
-                source: ShapeSource::Mesh { path, scale },
-            }
-        }
-    })
+    let source = match geometry {
+        G::Box { size } => ShapeSource::Box { size: size.0 },
+        &G::Cylinder { radius, length } => ShapeSource::Cylinder { radius, length },
+        &G::Sphere { radius } => ShapeSource::Sphere { radius },
+        &G::Capsule { radius, length } => ShapeSource::Capsule { radius, length },
+        G::Mesh { filename, scale } => ShapeSource::Mesh {
+            path: resolve_mesh_path(filename, base_dir).map_err(|e| in_context(e, what, file))?,
+            scale: scale.as_ref().map_or([1.0; 3], |s| s.0),
+        },
+    };
+    LinkShape::from_source(source, origin).map_err(|e| in_context(e, what, file))
+}
+
+/// Adds the URDF file and the link to an error about one of its shapes.
+fn in_context(e: Error, what: &str, file: &Path) -> Error {
+    match e {
+        Error::Mesh { path, message } => Error::Mesh {
+            path,
+            message: format!("{what} in {}: {message}", file.display()),
+        },
+        Error::Robot(message) => Error::Urdf {
+            path: file.to_path_buf(),
+            message: format!("{what}: {message}"),
+        },
+        other => other,
+    }
 }
