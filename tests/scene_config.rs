@@ -285,7 +285,7 @@ max_joint_step_deg = 0.25
     assert_eq!(scene.task.mode, TaskMode::Unconstrained);
     assert_eq!(scene.task.approach_distance, 0.1);
     assert_eq!(scene.task.grasps.len(), 2);
-    assert_eq!(scene.task.grasps[0].name, "front");
+    assert_eq!(scene.task.grasps[0].name, "side_x");
     assert_eq!(scene.task.grasps[0].pose.xyz, [0.0, 0.0, 0.01]);
     assert_eq!(scene.task.grasps[1].pose.rpy_deg, [0.0; 3]);
     assert_eq!(scene.environment.len(), 2);
