@@ -24,6 +24,24 @@ pub enum Carry {
     Resting(Iso3),
     /// The moving arm holds the tool with this grasp (TCP pose in the tool frame).
     Held(Iso3),
+    /// Another arm holds the tool still at `pose` (a handover): the moving arm's gripper is
+    /// open, and the holder's gripper may touch the tool.
+    HeldByOther {
+        /// The tool's world pose.
+        pose: Iso3,
+        /// Index in [`World::groups`] of the arm that holds it.
+        holder: usize,
+    },
+}
+
+impl Carry {
+    /// The tool's pose when it does not move with the arm.
+    fn still_pose(&self) -> Option<Iso3> {
+        match *self {
+            Carry::Resting(pose) | Carry::HeldByOther { pose, .. } => Some(pose),
+            Carry::Held(_) => None,
+        }
+    }
 }
 
 /// Which part of the cable is an obstacle.
@@ -105,7 +123,7 @@ impl<'w> ArmChecker<'w> {
         let base_poses = world.link_poses(full_q);
         let with_geometry = |l: &usize| world.collision.has_geometry(*l);
         let tool_links: Vec<usize> = match spec.carry {
-            Carry::Resting(_) => group
+            Carry::Resting(_) | Carry::HeldByOther { .. } => group
                 .moving_links
                 .iter()
                 .copied()
@@ -117,7 +135,7 @@ impl<'w> ArmChecker<'w> {
         };
         let cable_links: Vec<usize> = match (spec.cable, spec.carry) {
             (CableRule::Ignore, _) => Vec::new(),
-            (_, Carry::Resting(_)) => group
+            (_, Carry::Resting(_) | Carry::HeldByOther { .. }) => group
                 .moving_links
                 .iter()
                 .copied()
@@ -156,17 +174,20 @@ impl<'w> ArmChecker<'w> {
     }
 
     fn static_contacts(&self, moving: &LinkMask) -> Option<String> {
-        let Carry::Resting(tool_pose) = self.spec.carry else {
-            return None;
-        };
+        let tool_pose = self.spec.carry.still_pose()?;
         let world = self.world;
         let still: Vec<usize> = (0..world.robot.links().len())
             .filter(|&l| !moving.contains(l) && world.collision.has_geometry(l))
             .collect();
+        let holder_gripper: &[usize] = match self.spec.carry {
+            Carry::HeldByOther { holder, .. } => world.groups.get(holder).map_or(&[], |g| &g.gripper_links),
+            _ => &[],
+        };
+        let touchable: Vec<usize> = still.iter().copied().filter(|l| !holder_gripper.contains(l)).collect();
         if let Some(l) =
             world
                 .collision
-                .shape_collision(&self.base_poses, &still, &self.tool_shape, &tool_pose)
+                .shape_collision(&self.base_poses, &touchable, &self.tool_shape, &tool_pose)
         {
             return Some(format!(
                 "the resting tool hits {}",
@@ -249,8 +270,8 @@ impl<'w> ArmChecker<'w> {
         let world = self.world;
         let held = matches!(self.spec.carry, Carry::Held(_));
         let tool_pose = match self.spec.carry {
-            Carry::Resting(pose) => pose,
             Carry::Held(grasp) => poses[self.group.chain.tip_link] * grasp.inverse(),
+            Carry::Resting(pose) | Carry::HeldByOther { pose, .. } => pose,
         };
         if self.spec.check_theta && held && !world.tether.within_threshold(&tool_pose) {
             return Some(Rejection::Theta);
