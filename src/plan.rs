@@ -101,8 +101,9 @@ pub struct Segment {
     pub times: Vec<f64>,
     /// θ (degrees) of the tool at each waypoint.
     pub theta_deg: Vec<f64>,
-    /// Joint torques (N·m) that the cable and the tool's weight put on the moving arm at
-    /// each waypoint, in the arm's joint order; zeros while the arm does not hold the tool.
+    /// Joint torques (N·m) that the cable and the tool's weight put on the arm holding the
+    /// tool (the arm of [`ToolState::Held`]) at each waypoint, in that arm's joint order;
+    /// empty while the tool rests.
     pub torques: Vec<Vec<f64>>,
     /// The independent checker's verdict on this segment.
     pub certificate: Certificate,

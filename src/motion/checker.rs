@@ -180,15 +180,22 @@ impl<'w> ArmChecker<'w> {
             .filter(|&l| !moving.contains(l) && world.collision.has_geometry(l))
             .collect();
         let holder_gripper: &[usize] = match self.spec.carry {
-            Carry::HeldByOther { holder, .. } => world.groups.get(holder).map_or(&[], |g| &g.gripper_links),
+            Carry::HeldByOther { holder, .. } => {
+                world.groups.get(holder).map_or(&[], |g| &g.gripper_links)
+            }
             _ => &[],
         };
-        let touchable: Vec<usize> = still.iter().copied().filter(|l| !holder_gripper.contains(l)).collect();
-        if let Some(l) =
-            world
-                .collision
-                .shape_collision(&self.base_poses, &touchable, &self.tool_shape, &tool_pose)
-        {
+        let touchable: Vec<usize> = still
+            .iter()
+            .copied()
+            .filter(|l| !holder_gripper.contains(l))
+            .collect();
+        if let Some(l) = world.collision.shape_collision(
+            &self.base_poses,
+            &touchable,
+            &self.tool_shape,
+            &tool_pose,
+        ) {
             return Some(format!(
                 "the resting tool hits {}",
                 world.robot.links()[l].name

@@ -6,6 +6,7 @@
 //! [`Plan`]: crate::plan::Plan
 
 pub mod single_arm;
+pub mod steps;
 
 use crate::math::Iso3;
 use crate::motion::certify::CertifySettings;

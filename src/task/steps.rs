@@ -1,0 +1,606 @@
+//! The motion steps every task is made of — reach (transit and straight approach), carry
+//! (transfer), release (straight retreat) and return home — planned one after the other from
+//! the robot's current configuration, and turned into a certified [`Plan`].
+//!
+//! Each step picks its IK branch through OMPL's goal set: the reach's goals are the pre-grasp
+//! branches whose straight approach is valid, a carry that ends in a release takes the goal
+//! branches whose straight retreat is valid.
+
+use super::{Grasp, PlanSettings};
+use crate::error::{Error, Result};
+use crate::math::{Iso3, Vec3};
+use crate::motion::certify::certify_segments;
+use crate::motion::checker::{ArmChecker, CableRule, Carry, MotionSpec};
+use crate::motion::interpolate::densify;
+use crate::motion::linear::straight_line;
+use crate::motion::ompl::{self, MotionQuery, PlannerSettings};
+use crate::motion::timing::waypoint_times;
+use crate::plan::{Certificate, Plan, Segment, SegmentKind, ToolState};
+use crate::tether::{joint_torques, Wrench};
+use crate::world::{arm_values, set_arm, Group, World};
+use nalgebra::Translation3;
+use std::time::Instant;
+
+/// Where the tool is when a step starts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ToolAt {
+    /// Resting (hanging from the balancer, or left at the goal) at this world pose.
+    Free(Iso3),
+    /// Held by the arm `group` (index in [`World::groups`]) with `grasp`.
+    HeldBy {
+        /// The holding arm.
+        group: usize,
+        /// Its grasp: TCP pose in the tool frame.
+        grasp: Iso3,
+    },
+}
+
+/// One free motion ready for OMPL: start, goal set, validity checker and settings.
+pub struct FreeMotion<'w> {
+    /// The moving arm.
+    pub group: &'w Group,
+    /// Start configuration of the arm.
+    pub start: Vec<f64>,
+    /// Goal configurations of the arm (the path ends exactly on one of them).
+    pub goals: Vec<Vec<f64>>,
+    /// Validity of the motion's states.
+    pub checker: ArmChecker<'w>,
+    /// Planner settings, checking motions no coarser than the certifier's joint step.
+    pub planner: PlannerSettings,
+    /// What the motion is, for failure reports (for example `left_arm transfer`).
+    pub what: String,
+}
+
+impl FreeMotion<'_> {
+    /// Plans the motion; the path ends exactly on one of the goals.
+    pub fn plan(&self) -> Result<Vec<Vec<f64>>> {
+        let chain = &self.group.chain;
+        let query = MotionQuery {
+            lower: &chain.lower,
+            upper: &chain.upper,
+            start: &self.start,
+            goals: &self.goals,
+        };
+        let mut path = ompl::plan(&query, &self.checker, &self.planner).map_err(|e| match e {
+            Error::NoPlan(why) => Error::NoPlan(format!("{}: {why}", self.what)),
+            other => other,
+        })?;
+        let end = self.goals[closest(&self.goals, path.last())].clone();
+        match path.last_mut() {
+            Some(last) => *last = end,
+            None => path.push(end),
+        }
+        Ok(path)
+    }
+}
+
+/// A segment before certification.
+#[derive(Debug, Clone)]
+struct Draft {
+    name: String,
+    kind: SegmentKind,
+    arm: String,
+    tool: ToolState,
+    gripper_closed: bool,
+    waypoints: Vec<Vec<f64>>,
+}
+
+/// Plans steps one after the other from the robot's current configuration.
+pub struct Stepper<'w> {
+    world: &'w World,
+    settings: &'w PlanSettings,
+    constrained: bool,
+    approach_distance: f64,
+    q: Vec<f64>,
+    grasped: bool,
+    drafts: Vec<Draft>,
+}
+
+impl<'w> Stepper<'w> {
+    /// A stepper with every arm at home and the tool not yet grasped.
+    pub fn new(
+        world: &'w World,
+        settings: &'w PlanSettings,
+        constrained: bool,
+        approach_distance: f64,
+    ) -> Self {
+        Stepper {
+            world,
+            settings,
+            constrained,
+            approach_distance,
+            q: world.home_configuration(),
+            grasped: false,
+            drafts: Vec::new(),
+        }
+    }
+
+    /// The robot's configuration after the steps so far.
+    pub fn configuration(&self) -> &[f64] {
+        &self.q
+    }
+
+    fn cable(&self) -> CableRule {
+        match (self.constrained, self.grasped) {
+            (false, _) => CableRule::Ignore,
+            (true, false) => CableRule::Whole,
+            (true, true) => CableRule::AfterGrasp,
+        }
+    }
+
+    fn checker(&self, group: &'w Group, carry: Carry) -> Result<ArmChecker<'w>> {
+        let spec = MotionSpec {
+            carry,
+            cable: self.cable(),
+            check_theta: self.constrained,
+        };
+        ArmChecker::new(self.world, group, &self.q, spec)
+    }
+
+    fn group(&self, index: usize) -> Result<&'w Group> {
+        self.world
+            .groups
+            .get(index)
+            .ok_or_else(|| Error::Query(format!("no arm with index {index}")))
+    }
+
+    /// The tool's world pose and the checker's view of it, for an arm that does not hold it.
+    fn still_tool(&self, tool: ToolAt) -> Result<(Iso3, Carry, ToolState)> {
+        Ok(match tool {
+            ToolAt::Free(pose) => (pose, Carry::Resting(pose), ToolState::Resting { pose }),
+            ToolAt::HeldBy { group, grasp } => {
+                let holder = self.group(group)?;
+                let pose = self.world.link_poses(&self.q)[holder.chain.tip_link] * grasp.inverse();
+                (
+                    pose,
+                    Carry::HeldByOther {
+                        pose,
+                        holder: group,
+                    },
+                    ToolState::Held {
+                        arm: holder.name.clone(),
+                        grasp,
+                    },
+                )
+            }
+        })
+    }
+
+    /// `target` (world) in the frame of `group`'s chain base.
+    fn in_arm_base(&self, group: &Group, target: &Iso3) -> Iso3 {
+        self.world.arm_base_pose(group, &self.q).inverse() * target
+    }
+
+    /// A straight move of the gripper along its axis by `along` (m) from arm configuration
+    /// `q` at TCP pose `from` (arm base frame), valid in every dense state.
+    fn straight(
+        &self,
+        group: &Group,
+        from: &Iso3,
+        q: &[f64],
+        along: f64,
+        checker: &ArmChecker,
+    ) -> std::result::Result<Vec<Vec<f64>>, String> {
+        let path = straight_line(
+            from,
+            q,
+            &Vec3::new(0.0, 0.0, along),
+            self.settings.linear_step,
+            |pose, reference| group.ik.solve_nearest(pose, reference).ok().flatten(),
+        )
+        .ok_or_else(|| "the IK branch breaks along the straight line".to_string())?;
+        match densify(&path, self.settings.certify.max_joint_step)
+            .iter()
+            .find_map(|q| checker.explain(q))
+        {
+            Some(why) => Err(why),
+            None => Ok(path),
+        }
+    }
+
+    fn free_motion(
+        &self,
+        group: &'w Group,
+        goals: Vec<Vec<f64>>,
+        checker: ArmChecker<'w>,
+        what: &str,
+    ) -> FreeMotion<'w> {
+        FreeMotion {
+            group,
+            start: arm_values(&self.q, &group.chain),
+            goals,
+            checker,
+            planner: planner_settings(
+                &self.settings.planner,
+                &group.chain.lower,
+                &group.chain.upper,
+                self.settings.certify.max_joint_step,
+            ),
+            what: format!("{} {what}", group.name),
+        }
+    }
+
+    /// The transit of `group` to a pre-grasp configuration of `grasp` on the tool at `tool`,
+    /// and for each of its goals the straight approach to the grasp.
+    pub fn reach_motion(
+        &self,
+        group: &'w Group,
+        tool: ToolAt,
+        grasp: &Grasp,
+    ) -> Result<(FreeMotion<'w>, Vec<Vec<Vec<f64>>>)> {
+        let (pose, carry, _) = self.still_tool(tool)?;
+        let checker = self.checker(group, carry)?;
+        if let Some(contact) = checker.static_contact() {
+            return Err(Error::NoPlan(format!(
+                "before {} moves, {contact}",
+                group.name
+            )));
+        }
+        let start = arm_values(&self.q, &group.chain);
+        if let Some(why) = checker.explain(&start) {
+            return Err(Error::NoPlan(format!(
+                "{} cannot start its reach: {why}",
+                group.name
+            )));
+        }
+        let d = self.approach_distance;
+        let pregrasp =
+            self.in_arm_base(group, &(pose * grasp.pose)) * Translation3::new(0.0, 0.0, -d);
+        let branches = group.ik.solve_all(&pregrasp, &start)?;
+        if branches.is_empty() {
+            return Err(Error::NoPlan(format!(
+                "no IK for {} at the pre-grasp of `{}`",
+                group.name, grasp.name
+            )));
+        }
+        let approaches = usable(
+            branches
+                .iter()
+                .map(|q| self.straight(group, &pregrasp, q, d, &checker)),
+        )
+        .map_err(|why| {
+            Error::NoPlan(format!(
+                "no pre-grasp IK branch of {} has a valid straight approach ({why})",
+                group.name
+            ))
+        })?;
+        let goals = approaches.iter().map(|p| p[0].clone()).collect();
+        Ok((
+            self.free_motion(group, goals, checker, "transit to the pre-grasp"),
+            approaches,
+        ))
+    }
+
+    /// Transit and straight approach of `group` to `grasp` on the tool at `tool`; the
+    /// gripper closes at the end.
+    pub fn reach(&mut self, group: &'w Group, tool: ToolAt, grasp: &Grasp) -> Result<()> {
+        let (_, _, tool_state) = self.still_tool(tool)?;
+        let (motion, approaches) = self.reach_motion(group, tool, grasp)?;
+        let transit = motion.plan()?;
+        let approach = approaches[closest(&motion.goals, transit.last())].clone();
+        self.push(
+            group,
+            format!("{} transit to the pre-grasp", group.name),
+            SegmentKind::Transit,
+            tool_state.clone(),
+            false,
+            &densify(&transit, self.settings.output_step),
+        );
+        self.push(
+            group,
+            format!("{} approach and grasp", group.name),
+            SegmentKind::Approach,
+            tool_state,
+            false,
+            &approach,
+        );
+        self.grasped = true;
+        Ok(())
+    }
+
+    /// The transfer of `group`, holding the tool with `grasp`, to tool pose `to`; with
+    /// `then_release`, only goal branches whose straight retreat (tool left at `to`) is valid,
+    /// each with that retreat.
+    pub fn carry_motion(
+        &self,
+        group: &'w Group,
+        grasp: &Grasp,
+        to: &Iso3,
+        then_release: bool,
+    ) -> Result<(FreeMotion<'w>, Vec<Vec<Vec<f64>>>)> {
+        let checker = self.checker(group, Carry::Held(grasp.pose))?;
+        let start = arm_values(&self.q, &group.chain);
+        if let Some(why) = checker.explain(&start) {
+            return Err(Error::NoPlan(format!(
+                "{} cannot start its transfer: {why}",
+                group.name
+            )));
+        }
+        let target = self.in_arm_base(group, &(to * grasp.pose));
+        let branches = group.ik.solve_all(&target, &start)?;
+        if branches.is_empty() {
+            return Err(Error::NoPlan(format!(
+                "no IK for {} holding `{}` at the target pose",
+                group.name, grasp.name
+            )));
+        }
+        let leave = if then_release {
+            Some(self.checker(group, Carry::Resting(*to))?)
+        } else {
+            None
+        };
+        let retreats = usable(branches.iter().map(|q| match (checker.explain(q), &leave) {
+            (Some(why), _) => Err(format!("holding the tool there: {why}")),
+            (None, Some(leave)) => self.straight(group, &target, q, -self.approach_distance, leave),
+            (None, None) => Ok(vec![q.clone()]),
+        }))
+        .map_err(|why| {
+            Error::NoPlan(format!(
+                "no IK branch of {} is usable at the target ({why})",
+                group.name
+            ))
+        })?;
+        let goals = retreats.iter().map(|p| p[0].clone()).collect();
+        Ok((
+            self.free_motion(group, goals, checker, "transfer"),
+            retreats,
+        ))
+    }
+
+    /// Transfer of the tool held by `group` with `grasp` to tool pose `to`; with
+    /// `then_release`, the gripper then opens and retreats straight, leaving the tool there.
+    pub fn carry(
+        &mut self,
+        group: &'w Group,
+        grasp: &Grasp,
+        to: &Iso3,
+        then_release: bool,
+    ) -> Result<()> {
+        let (motion, retreats) = self.carry_motion(group, grasp, to, then_release)?;
+        let transfer = motion.plan()?;
+        let held = ToolState::Held {
+            arm: group.name.clone(),
+            grasp: grasp.pose,
+        };
+        self.push(
+            group,
+            format!("{} transfer", group.name),
+            SegmentKind::Transfer,
+            held,
+            true,
+            &densify(&transfer, self.settings.output_step),
+        );
+        if then_release {
+            let retreat = retreats[closest(&motion.goals, transfer.last())].clone();
+            self.push(
+                group,
+                format!("{} release and retreat", group.name),
+                SegmentKind::Retreat,
+                ToolState::Resting { pose: *to },
+                false,
+                &retreat,
+            );
+        }
+        Ok(())
+    }
+
+    /// `group` opens its gripper and retreats straight along its axis, leaving the tool
+    /// at `tool` (held by the other arm in a handover).
+    pub fn release(&mut self, group: &'w Group, tool: ToolAt) -> Result<()> {
+        let (_, carry, tool_state) = self.still_tool(tool)?;
+        let checker = self.checker(group, carry)?;
+        let q = arm_values(&self.q, &group.chain);
+        let tcp = self.world.link_poses(&self.q)[group.chain.tip_link];
+        let from = self.in_arm_base(group, &tcp);
+        let retreat = self
+            .straight(group, &from, &q, -self.approach_distance, &checker)
+            .map_err(|why| {
+                Error::NoPlan(format!(
+                    "{} cannot retreat after releasing the tool: {why}",
+                    group.name
+                ))
+            })?;
+        self.push(
+            group,
+            format!("{} release and retreat", group.name),
+            SegmentKind::Retreat,
+            tool_state,
+            false,
+            &retreat,
+        );
+        Ok(())
+    }
+
+    /// Transit of `group`, gripper open, back to its home configuration.
+    pub fn go_home(&mut self, group: &'w Group, tool: ToolAt) -> Result<()> {
+        let (_, carry, tool_state) = self.still_tool(tool)?;
+        let checker = self.checker(group, carry)?;
+        let motion = self.free_motion(group, vec![group.home.clone()], checker, "return home");
+        let path = motion.plan()?;
+        self.push(
+            group,
+            format!("{} return home", group.name),
+            SegmentKind::Transit,
+            tool_state,
+            false,
+            &densify(&path, self.settings.output_step),
+        );
+        Ok(())
+    }
+
+    fn push(
+        &mut self,
+        group: &Group,
+        name: String,
+        kind: SegmentKind,
+        tool: ToolState,
+        gripper_closed: bool,
+        arm_path: &[Vec<f64>],
+    ) {
+        let waypoints: Vec<Vec<f64>> = arm_path
+            .iter()
+            .map(|arm_q| {
+                let mut q = self.q.clone();
+                set_arm(&mut q, &group.chain, arm_q);
+                q
+            })
+            .collect();
+        if let Some(last) = waypoints.last() {
+            self.q.clone_from(last);
+        }
+        self.drafts.push(Draft {
+            name,
+            kind,
+            arm: group.name.clone(),
+            tool,
+            gripper_closed,
+            waypoints,
+        });
+    }
+
+    /// The plan of the steps so far: time-parameterized, with θ and torques, certified by
+    /// the independent checker.
+    pub fn finish(self, started: Instant) -> Plan {
+        let world = self.world;
+        let velocity: Vec<f64> = world
+            .robot
+            .dof_joints()
+            .iter()
+            .map(|&j| world.robot.joints()[j].max_velocity)
+            .collect();
+        let mut t0 = 0.0;
+        let mut segments: Vec<Segment> = self
+            .drafts
+            .into_iter()
+            .map(|draft| {
+                let times = waypoint_times(&draft.waypoints, &velocity, t0);
+                t0 = times.last().copied().unwrap_or(t0);
+                let (theta_deg, torques) = profiles(world, &draft.tool, &draft.waypoints);
+                Segment {
+                    name: draft.name,
+                    kind: draft.kind,
+                    arm: draft.arm,
+                    tool: draft.tool,
+                    gripper_closed: draft.gripper_closed,
+                    waypoints: draft.waypoints,
+                    times,
+                    theta_deg,
+                    torques,
+                    certificate: Certificate {
+                        certified: false,
+                        failure: None,
+                        max_theta_deg: 0.0,
+                        states_checked: 0,
+                    },
+                }
+            })
+            .collect();
+        let certificates = certify_segments(world, &segments, &self.settings.certify);
+        for (segment, certificate) in segments.iter_mut().zip(certificates) {
+            segment.certificate = certificate;
+        }
+        let failure = segments.iter().find_map(|s| s.certificate.failure.clone());
+        Plan {
+            joint_names: world
+                .robot
+                .dof_joints()
+                .iter()
+                .map(|&j| world.robot.joints()[j].name.clone())
+                .collect(),
+            constrained: self.constrained,
+            certified: failure.is_none() && !segments.is_empty(),
+            failure,
+            segments,
+            planning_time_s: started.elapsed().as_secs_f64(),
+        }
+    }
+}
+
+/// The successful results, or (when there is none) the distinct reasons of the failures.
+fn usable<T>(
+    results: impl Iterator<Item = std::result::Result<T, String>>,
+) -> std::result::Result<Vec<T>, String> {
+    let mut ok = Vec::new();
+    let mut reasons: Vec<String> = Vec::new();
+    for result in results {
+        match result {
+            Ok(value) => ok.push(value),
+            Err(why) if !reasons.contains(&why) => reasons.push(why),
+            Err(_) => {}
+        }
+    }
+    if ok.is_empty() {
+        Err(reasons.join("; "))
+    } else {
+        Ok(ok)
+    }
+}
+
+/// The configured planner settings, checking motions no coarser than the certifier's joint
+/// step (OMPL's resolution is a fraction of the space's extent).
+fn planner_settings(
+    configured: &PlannerSettings,
+    lower: &[f64],
+    upper: &[f64],
+    max_joint_step: f64,
+) -> PlannerSettings {
+    let extent = lower
+        .iter()
+        .zip(upper)
+        .map(|(l, u)| (u - l).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    let mut settings = configured.clone();
+    if extent > 0.0 {
+        settings.resolution = settings.resolution.min(max_joint_step / extent);
+    }
+    settings
+}
+
+/// Index of the configuration in `candidates` nearest to `q` (0 when `q` is `None`).
+fn closest(candidates: &[Vec<f64>], q: Option<&Vec<f64>>) -> usize {
+    let Some(q) = q else { return 0 };
+    let distance = |c: &Vec<f64>| c.iter().zip(q).map(|(a, b)| (a - b).powi(2)).sum::<f64>();
+    (0..candidates.len())
+        .min_by(|&a, &b| distance(&candidates[a]).total_cmp(&distance(&candidates[b])))
+        .unwrap_or(0)
+}
+
+/// θ (degrees) at every waypoint, and the joint torques that the cable and the tool's weight
+/// put on the arm holding the tool (empty while no arm holds it).
+fn profiles(world: &World, tool: &ToolState, waypoints: &[Vec<f64>]) -> (Vec<f64>, Vec<Vec<f64>>) {
+    let mut theta = Vec::with_capacity(waypoints.len());
+    let mut torques = Vec::with_capacity(waypoints.len());
+    for q in waypoints {
+        match tool {
+            ToolState::Resting { pose } => {
+                theta.push(world.tether.theta(pose).to_degrees());
+                torques.push(Vec::new());
+            }
+            ToolState::Held { arm, grasp } => {
+                let Some(group) = world.group(arm) else {
+                    theta.push(f64::NAN);
+                    torques.push(Vec::new());
+                    continue;
+                };
+                let poses = world.link_poses(q);
+                let tcp = poses[group.chain.tip_link];
+                let tool_pose = tcp * grasp.inverse();
+                theta.push(world.tether.theta(&tool_pose).to_degrees());
+                let wrench = world.tether.gripper_wrench(
+                    &world.tool.mass,
+                    &tool_pose,
+                    &tcp.translation.vector,
+                );
+                let to_base = poses[group.chain.base_link].rotation.inverse();
+                let in_base = Wrench {
+                    force: to_base * wrench.force,
+                    moment: to_base * wrench.moment,
+                };
+                let jacobian = group.chain.jacobian(&arm_values(q, &group.chain));
+                torques.push(joint_torques(&jacobian, &in_base).iter().copied().collect());
+            }
+        }
+    }
+    (theta, torques)
+}
