@@ -10,6 +10,7 @@ pub mod error;
 pub mod math;
 pub mod motion;
 pub mod plan;
+pub mod regrasp;
 pub mod report;
 pub mod robot;
 pub mod scene;

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use tetherplan::report::{summary::plan_summary, write_plan_json};
 use tetherplan::scene::Scene;
+use tetherplan::regrasp::{self, RegraspSettings};
 use tetherplan::task::single_arm;
 
 #[derive(Parser)]
@@ -20,16 +21,20 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Plans the scene's task and prints a summary; exits 0 only for a certified plan.
+    /// Plans the scene's task with both arms (handovers where needed) and prints a summary;
+    /// exits 0 only for a certified plan.
     Plan {
         /// The scene file (TOML).
         scene: PathBuf,
         /// Write the plan as JSON here.
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Override the scene's arm.
+        /// Plan with this arm alone (no handover).
         #[arg(long)]
         arm: Option<String>,
+        /// Plan with the scene's `task.arm` alone (no handover).
+        #[arg(long)]
+        single_arm: bool,
         /// Override the scene's mode.
         #[arg(long, value_enum)]
         mode: Option<Mode>,
@@ -73,11 +78,13 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
             scene,
             out,
             arm,
+            single_arm: alone,
             mode,
             planner,
             seed,
         } => {
             let mut scene = Scene::load(&scene)?;
+            let alone = alone || arm.is_some();
             if let Some(arm) = arm {
                 scene.task.arm = arm;
             }
@@ -90,7 +97,11 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
             if let Some(seed) = seed {
                 scene.settings.planner.seed = seed;
             }
-            let plan = single_arm::plan(&scene.world, &scene.task, &scene.settings)?;
+            let plan = if alone {
+                single_arm::plan(&scene.world, &scene.task, &scene.settings)?
+            } else {
+                regrasp::plan(&scene.world, &scene.task, &scene.settings, &RegraspSettings::default())?
+            };
             print!("{}", plan_summary(&plan));
             if let Some(out) = out {
                 write_plan_json(&plan, &out)?;

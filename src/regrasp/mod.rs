@@ -1,0 +1,222 @@
+//! The dual-arm regrasp planner (Wan et al.) with the tether constraints.
+//!
+//! 1. Places: the start pose, the goal pose and the candidate handover poses, the latter
+//!    pruned by θ before any IK (constrained mode).
+//! 2. Nodes (arm, grasp, place) that have an IK branch passing collision and θ
+//!    ([`graph::Graph`]); handover edges only between grasps whose grippers keep clear of
+//!    each other and of the cable.
+//! 3. Search the cheapest route, plan its motions one by one with the [`Stepper`]; when a
+//!    motion fails, remove its edge and search again, until a plan is found or
+//!    [`RegraspSettings::max_motion_failures`] is spent.
+//!
+//! Either arm may pick; single-arm routes are found where they exist (they are cheaper),
+//! routes with handovers where they are needed.
+
+pub mod graph;
+pub mod handover;
+
+use crate::error::{Error, Result};
+use crate::math::Iso3;
+use crate::motion::checker::{ArmChecker, CableRule, Carry, MotionSpec};
+use crate::plan::Plan;
+use crate::task::single_arm::check_goal;
+use crate::task::steps::{Stepper, ToolAt};
+use crate::task::{Grasp, PlanSettings, Task};
+use crate::world::World;
+use graph::{Costs, Edge, Graph, Node, Place};
+use handover::{GripperShapes, HandoverSettings};
+use std::collections::HashSet;
+use std::time::Instant;
+
+/// Settings of the regrasp planner.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RegraspSettings {
+    /// Candidate handover poses.
+    pub handover: HandoverSettings,
+    /// Edge costs of the graph.
+    pub costs: Costs,
+    /// Motion planning failures allowed before giving up (default: 24).
+    pub max_motion_failures: usize,
+}
+
+impl Default for RegraspSettings {
+    /// ```
+    /// assert_eq!(tetherplan::regrasp::RegraspSettings::default().max_motion_failures, 24);
+    /// ```
+    fn default() -> Self {
+        RegraspSettings { handover: HandoverSettings::default(), costs: Costs::default(), max_motion_failures: 24 }
+    }
+}
+
+/// The regrasp graph of a task, with the tool pose of every place.
+pub struct TaskGraph {
+    /// The graph.
+    pub graph: Graph,
+    /// Tool pose of each handover place kept after θ pruning.
+    pub handovers: Vec<Iso3>,
+    /// How many candidate handover poses θ pruned.
+    pub pruned_by_theta: usize,
+}
+
+impl TaskGraph {
+    /// The tool pose at `place`.
+    pub fn pose(&self, task: &Task, place: Place) -> Iso3 {
+        place_pose(task, &self.handovers, place)
+    }
+}
+
+fn place_pose(task: &Task, handovers: &[Iso3], place: Place) -> Iso3 {
+    match place {
+        Place::Start => task.start,
+        Place::Goal => task.goal,
+        Place::Handover(k) => handovers[k],
+    }
+}
+
+/// Builds the regrasp graph of `task` (all arms of the world, the task's grasps).
+pub fn build_graph(world: &World, task: &Task, settings: &RegraspSettings) -> Result<TaskGraph> {
+    let candidates = settings.handover.poses();
+    let handovers: Vec<Iso3> =
+        candidates.iter().copied().filter(|p| !task.constrained || world.tether.within_threshold(p)).collect();
+    let pruned_by_theta = candidates.len() - handovers.len();
+    let home = world.home_configuration();
+    let (before, after) = if task.constrained { (CableRule::Whole, CableRule::AfterGrasp) } else { (CableRule::Ignore, CableRule::Ignore) };
+    let mut places = vec![Place::Start, Place::Goal];
+    places.extend((0..handovers.len()).map(Place::Handover));
+    let mut nodes = Vec::new();
+    for (arm, group) in world.groups.iter().enumerate() {
+        let base_inverse = world.arm_base_pose(group, &home).inverse();
+        let resting = MotionSpec { carry: Carry::Resting(task.start), cable: before, check_theta: false };
+        let reach = ArmChecker::new(world, group, &home, resting)?;
+        for (g, grasp) in task.grasps.iter().enumerate() {
+            let held = MotionSpec { carry: Carry::Held(grasp.pose), cable: after, check_theta: task.constrained };
+            let hold = ArmChecker::new(world, group, &home, held)?;
+            for &place in &places {
+                let checker = if place == Place::Start { &reach } else { &hold };
+                let tcp = base_inverse * place_pose(task, &handovers, place) * grasp.pose;
+                let branches = group.ik.solve_all(&tcp, &group.home)?;
+                if branches.iter().any(|q| checker.check(q)) {
+                    nodes.push(Node { arm, grasp: g, place });
+                }
+            }
+        }
+    }
+    let grippers: Vec<GripperShapes> = world.groups.iter().map(|g| GripperShapes::of(world, g)).collect();
+    let tether = &world.tether;
+    let can_hand_over = |giver: &Node, receiver: &Node| {
+        let pose = place_pose(task, &handovers, giver.place);
+        let (tcp_a, tcp_b) = (pose * task.grasps[giver.grasp].pose, pose * task.grasps[receiver.grasp].pose);
+        let clear_of_cable = |gripper: &GripperShapes, tcp: &Iso3| {
+            !task.constrained
+                || tether
+                    .cable_segment_after_grasp(&pose)
+                    .is_none_or(|(a, b)| !gripper.touches_cable(tcp, a, b, tether.cable_radius))
+        };
+        !grippers[giver.arm].touches(&tcp_a, &grippers[receiver.arm], &tcp_b)
+            && clear_of_cable(&grippers[giver.arm], &tcp_a)
+            && clear_of_cable(&grippers[receiver.arm], &tcp_b)
+    };
+    let graph = Graph::new(nodes, |p| place_pose(task, &handovers, p), can_hand_over, &settings.costs);
+    Ok(TaskGraph { graph, handovers, pruned_by_theta })
+}
+
+/// Plans `task` with both arms and handovers where needed.
+///
+/// Fails with [`Error::NoPlan`] saying why: θ above the threshold at the goal, no node at the
+/// start or the goal, every handover pose pruned, or motion planning failed on named edges
+/// after the allowed number of tries.
+pub fn plan(world: &World, task: &Task, settings: &PlanSettings, regrasp: &RegraspSettings) -> Result<Plan> {
+    let started = Instant::now();
+    check_goal(world, task)?;
+    let task_graph = build_graph(world, task, regrasp)?;
+    let graph = &task_graph.graph;
+    let count = |place: fn(&Place) -> bool| graph.nodes.iter().filter(|n| place(&n.place)).count();
+    if count(|p| *p == Place::Start) == 0 {
+        return Err(Error::NoPlan("no arm has a collision-free IK branch at the start for any grasp".into()));
+    }
+    if count(|p| *p == Place::Goal) == 0 {
+        return Err(Error::NoPlan("no arm has an IK branch at the goal for any grasp that passes collision and θ".into()));
+    }
+    let mut removed = HashSet::new();
+    let mut failures: Vec<String> = Vec::new();
+    while failures.len() < regrasp.max_motion_failures {
+        let Some(route) = graph.shortest_path(&removed) else {
+            return Err(no_route(&task_graph, regrasp, &failures));
+        };
+        let mut stepper = Stepper::new(world, settings, task.constrained, task.approach_distance);
+        match follow(&mut stepper, world, task, &task_graph, &route) {
+            Ok(()) => return Ok(stepper.finish(started)),
+            Err((edge, Error::NoPlan(why))) => {
+                failures.push(format!("{}: {why}", describe(world, task, &edge)));
+                removed.insert(edge);
+            }
+            Err((_, other)) => return Err(other),
+        }
+    }
+    Err(Error::NoPlan(format!(
+        "motion planning failed {} times, the budget: {}",
+        failures.len(),
+        failures.join("; ")
+    )))
+}
+
+/// Why no route is left.
+fn no_route(task_graph: &TaskGraph, regrasp: &RegraspSettings, failures: &[String]) -> Error {
+    let handover_nodes = task_graph.graph.nodes.iter().filter(|n| matches!(n.place, Place::Handover(_))).count();
+    let candidates = regrasp.handover.poses().len();
+    let mut why = format!(
+        "no route from the start to the goal: {} of {candidates} handover poses pruned by θ, {handover_nodes} handover nodes",
+        task_graph.pruned_by_theta
+    );
+    if !failures.is_empty() {
+        why.push_str(&format!("; motions that failed: {}", failures.join("; ")));
+    }
+    Error::NoPlan(why)
+}
+
+/// Plans the motions of `route` one by one; on failure returns the edge whose motion failed.
+fn follow<'w>(
+    stepper: &mut Stepper<'w>,
+    world: &'w World,
+    task: &Task,
+    task_graph: &TaskGraph,
+    route: &[Edge],
+) -> std::result::Result<(), (Edge, Error)> {
+    let group = |n: &Node| &world.groups[n.arm];
+    let grasp = |n: &Node| -> &Grasp { &task.grasps[n.grasp] };
+    for edge in route {
+        let fail = |e: Error| (*edge, e);
+        match *edge {
+            Edge::Pick(n) => stepper.reach(group(&n), ToolAt::Free(task.start), grasp(&n)).map_err(fail)?,
+            Edge::Transfer(_, to) => {
+                let pose = task_graph.pose(task, to.place);
+                stepper.carry(group(&to), grasp(&to), &pose, to.place == Place::Goal).map_err(fail)?;
+            }
+            Edge::Handover(giver, receiver) => {
+                let held_by_giver = ToolAt::HeldBy { group: giver.arm, grasp: grasp(&giver).pose };
+                let held_by_receiver = ToolAt::HeldBy { group: receiver.arm, grasp: grasp(&receiver).pose };
+                stepper.reach(group(&receiver), held_by_giver, grasp(&receiver)).map_err(fail)?;
+                stepper.release(group(&giver), held_by_receiver).map_err(fail)?;
+                stepper.go_home(group(&giver), held_by_receiver).map_err(fail)?;
+            }
+            Edge::Place(_) => {}
+        }
+    }
+    Ok(())
+}
+
+/// An edge in words, for failure reports.
+fn describe(world: &World, task: &Task, edge: &Edge) -> String {
+    let place = |p: Place| match p {
+        Place::Start => "the start".to_string(),
+        Place::Goal => "the goal".to_string(),
+        Place::Handover(k) => format!("handover pose {k}"),
+    };
+    let hold = |n: &Node| format!("{} with `{}`", world.groups[n.arm].name, task.grasps[n.grasp].name);
+    match edge {
+        Edge::Pick(n) => format!("pick by {}", hold(n)),
+        Edge::Transfer(a, b) => format!("transfer by {} from {} to {}", hold(a), place(a.place), place(b.place)),
+        Edge::Handover(a, b) => format!("handover at {} from {} to {}", place(a.place), hold(a), hold(b)),
+        Edge::Place(n) => format!("place by {}", hold(n)),
+    }
+}
