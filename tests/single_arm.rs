@@ -104,7 +104,12 @@ fn an_unreachable_goal_names_the_missing_ik() {
     scene.task.goal = iso_xyz_rpy([1.5, 0.0, 1.3], [0.0, 0.0, 0.0]);
     match single_arm::plan(&scene.world, &scene.task, &scene.settings) {
         Err(Error::NoPlan(why)) => {
-            assert!(why.contains("grasp `from_left`: no IK for left_arm holding `from_left` at the target pose"), "{why}");
+            assert!(
+                why.contains(
+                    "grasp `from_left`: no IK for left_arm holding `from_left` at the target pose"
+                ),
+                "{why}"
+            );
             assert!(why.contains("grasp `front`"), "{why}");
         }
         other => panic!("expected no plan, got {other:?}"),

@@ -3,9 +3,9 @@
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use tetherplan::regrasp::{self, RegraspSettings};
 use tetherplan::report::{summary::plan_summary, write_plan_json};
 use tetherplan::scene::Scene;
-use tetherplan::regrasp::{self, RegraspSettings};
 use tetherplan::task::single_arm;
 
 #[derive(Parser)]
@@ -100,7 +100,12 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
             let plan = if alone {
                 single_arm::plan(&scene.world, &scene.task, &scene.settings)?
             } else {
-                regrasp::plan(&scene.world, &scene.task, &scene.settings, &RegraspSettings::default())?
+                regrasp::plan(
+                    &scene.world,
+                    &scene.task,
+                    &scene.settings,
+                    &RegraspSettings::default(),
+                )?
             };
             print!("{}", plan_summary(&plan));
             if let Some(out) = out {

@@ -61,7 +61,12 @@ impl Default for Costs {
     /// assert!(c.handover > c.transfer);
     /// ```
     fn default() -> Self {
-        Costs { pick: 1.0, transfer: 1.0, handover: 2.0, per_radian: 0.1 }
+        Costs {
+            pick: 1.0,
+            transfer: 1.0,
+            handover: 2.0,
+            per_radian: 0.1,
+        }
     }
 }
 
@@ -100,9 +105,16 @@ impl Graph {
                 let same_hold = n.arm == m.arm && n.grasp == m.grasp;
                 if same_hold && m.place != Place::Start && n.place != Place::Goal {
                     let turn = pose(n.place).rotation.angle_to(&pose(m.place).rotation);
-                    edges.push((Edge::Transfer(n, m), costs.transfer + costs.per_radian * turn));
+                    edges.push((
+                        Edge::Transfer(n, m),
+                        costs.transfer + costs.per_radian * turn,
+                    ));
                 }
-                if n.arm != m.arm && n.place == m.place && matches!(n.place, Place::Handover(_)) && can_hand_over(&n, &m) {
+                if n.arm != m.arm
+                    && n.place == m.place
+                    && matches!(n.place, Place::Handover(_))
+                    && can_hand_over(&n, &m)
+                {
                     edges.push((Edge::Handover(n, m), costs.handover));
                 }
             }
@@ -114,13 +126,22 @@ impl Graph {
     /// goal (a [`Edge::Place`]) that uses none of `removed`; `None` when there is none.
     /// Ties are broken by the nodes' order, so the search is deterministic.
     pub fn shortest_path(&self, removed: &HashSet<Edge>) -> Option<Vec<Edge>> {
+        self.shortest_path_with(|edge, cost| (!removed.contains(edge)).then_some(cost))
+    }
+
+    /// As [`Graph::shortest_path`], with each edge's cost given by `cost(edge, its cost in
+    /// the graph)`: `None` leaves the edge out.
+    pub fn shortest_path_with(
+        &self,
+        cost: impl Fn(&Edge, f64) -> Option<f64>,
+    ) -> Option<Vec<Edge>> {
         // Vertex 0 is the virtual start, 1 the virtual goal, 2 + i node i.
         let index = |n: &Node| self.nodes.binary_search(n).ok().map(|i| i + 2);
         let mut out: Vec<Vec<(usize, f64, Edge)>> = vec![Vec::new(); self.nodes.len() + 2];
-        for &(edge, cost) in &self.edges {
-            if removed.contains(&edge) {
+        for &(edge, base) in &self.edges {
+            let Some(cost) = cost(&edge, base) else {
                 continue;
-            }
+            };
             let (from, to) = match edge {
                 Edge::Pick(n) => (Some(0), index(&n)),
                 Edge::Place(n) => (index(&n), Some(1)),
@@ -134,7 +155,10 @@ impl Graph {
         let mut via: Vec<Option<(usize, Edge)>> = vec![None; out.len()];
         let mut queue = BinaryHeap::new();
         best[0] = 0.0;
-        queue.push(Entry { cost: 0.0, vertex: 0 });
+        queue.push(Entry {
+            cost: 0.0,
+            vertex: 0,
+        });
         while let Some(Entry { cost, vertex }) = queue.pop() {
             if cost > best[vertex] {
                 continue;
@@ -147,7 +171,10 @@ impl Graph {
                 if next < best[to] {
                     best[to] = next;
                     via[to] = Some((vertex, edge));
-                    queue.push(Entry { cost: next, vertex: to });
+                    queue.push(Entry {
+                        cost: next,
+                        vertex: to,
+                    });
                 }
             }
         }
@@ -174,7 +201,10 @@ impl Eq for Entry {}
 
 impl Ord for Entry {
     fn cmp(&self, other: &Self) -> Ordering {
-        other.cost.total_cmp(&self.cost).then_with(|| other.vertex.cmp(&self.vertex))
+        other
+            .cost
+            .total_cmp(&self.cost)
+            .then_with(|| other.vertex.cmp(&self.vertex))
     }
 }
 
@@ -213,7 +243,10 @@ mod tests {
             vec![
                 Edge::Pick(node(0, 0, Place::Start)),
                 Edge::Transfer(node(0, 0, Place::Start), node(0, 0, Place::Handover(0))),
-                Edge::Handover(node(0, 0, Place::Handover(0)), node(1, 1, Place::Handover(0))),
+                Edge::Handover(
+                    node(0, 0, Place::Handover(0)),
+                    node(1, 1, Place::Handover(0))
+                ),
                 Edge::Transfer(node(1, 1, Place::Handover(0)), node(1, 1, Place::Goal)),
                 Edge::Place(node(1, 1, Place::Goal)),
             ]
@@ -232,7 +265,10 @@ mod tests {
         let mut removed = HashSet::from([direct]);
         let detour = graph.shortest_path(&removed).expect("the handover route");
         assert!(detour.iter().any(|e| matches!(e, Edge::Handover(..))));
-        removed.insert(Edge::Handover(node(0, 0, Place::Handover(0)), node(1, 1, Place::Handover(0))));
+        removed.insert(Edge::Handover(
+            node(0, 0, Place::Handover(0)),
+            node(1, 1, Place::Handover(0)),
+        ));
         assert!(graph.shortest_path(&removed).is_none());
     }
 
@@ -241,6 +277,9 @@ mod tests {
         let nodes = handover_case().nodes;
         let graph = Graph::new(nodes, |_| Iso3::identity(), |_, _| false, &Costs::default());
         assert!(graph.shortest_path(&HashSet::new()).is_none());
-        assert!(!graph.edges.iter().any(|(e, _)| matches!(e, Edge::Handover(..))));
+        assert!(!graph
+            .edges
+            .iter()
+            .any(|(e, _)| matches!(e, Edge::Handover(..))));
     }
 }

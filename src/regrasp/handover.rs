@@ -41,7 +41,10 @@ impl Default for HandoverSettings {
             [0.0, 30.0, 0.0],
             [0.0, -30.0, 0.0],
         ];
-        HandoverSettings { positions, orientations_rpy_deg }
+        HandoverSettings {
+            positions,
+            orientations_rpy_deg,
+        }
     }
 }
 
@@ -50,7 +53,11 @@ impl HandoverSettings {
     pub fn poses(&self) -> Vec<Iso3> {
         self.positions
             .iter()
-            .flat_map(|&p| self.orientations_rpy_deg.iter().map(move |r| iso_xyz_rpy(p, r.map(f64::to_radians))))
+            .flat_map(|&p| {
+                self.orientations_rpy_deg
+                    .iter()
+                    .map(move |r| iso_xyz_rpy(p, r.map(f64::to_radians)))
+            })
             .collect()
     }
 }
@@ -73,7 +80,10 @@ impl GripperShapes {
             .iter()
             .flat_map(|&l| {
                 let in_tcp = tcp_inverse * poses[l];
-                links[l].collision.iter().map(move |s| LinkShape { origin: in_tcp * s.origin, ..s.clone() })
+                links[l].collision.iter().map(move |s| LinkShape {
+                    origin: in_tcp * s.origin,
+                    ..s.clone()
+                })
             })
             .collect();
         GripperShapes { shapes }
@@ -83,7 +93,13 @@ impl GripperShapes {
     pub fn touches(&self, tcp: &Iso3, other: &GripperShapes, other_tcp: &Iso3) -> bool {
         self.shapes.iter().any(|a| {
             other.shapes.iter().any(|b| {
-                query::intersection_test(&(tcp * a.origin), &*a.shape, &(other_tcp * b.origin), &*b.shape).unwrap_or(true)
+                query::intersection_test(
+                    &(tcp * a.origin),
+                    &*a.shape,
+                    &(other_tcp * b.origin),
+                    &*b.shape,
+                )
+                .unwrap_or(true)
             })
         })
     }
@@ -92,8 +108,9 @@ impl GripperShapes {
     /// `radius`.
     pub fn touches_cable(&self, tcp: &Iso3, a: Point3, b: Point3, radius: f64) -> bool {
         let cable = Capsule::new(a, b, radius);
-        self.shapes
-            .iter()
-            .any(|s| query::intersection_test(&Iso3::identity(), &cable, &(tcp * s.origin), &*s.shape).unwrap_or(true))
+        self.shapes.iter().any(|s| {
+            query::intersection_test(&Iso3::identity(), &cable, &(tcp * s.origin), &*s.shape)
+                .unwrap_or(true)
+        })
     }
 }

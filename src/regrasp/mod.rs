@@ -17,7 +17,6 @@ pub mod handover;
 
 use crate::error::{Error, Result};
 use crate::math::Iso3;
-use crate::motion::checker::{ArmChecker, CableRule, Carry, MotionSpec};
 use crate::plan::Plan;
 use crate::task::single_arm::check_goal;
 use crate::task::steps::{Stepper, ToolAt};
@@ -25,7 +24,7 @@ use crate::task::{Grasp, PlanSettings, Task};
 use crate::world::World;
 use graph::{Costs, Edge, Graph, Node, Place};
 use handover::{GripperShapes, HandoverSettings};
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 use std::time::Instant;
 
 /// Settings of the regrasp planner.
@@ -44,7 +43,11 @@ impl Default for RegraspSettings {
     /// assert_eq!(tetherplan::regrasp::RegraspSettings::default().max_motion_failures, 24);
     /// ```
     fn default() -> Self {
-        RegraspSettings { handover: HandoverSettings::default(), costs: Costs::default(), max_motion_failures: 24 }
+        RegraspSettings {
+            handover: HandoverSettings::default(),
+            costs: Costs::default(),
+            max_motion_failures: 24,
+        }
     }
 }
 
@@ -73,51 +76,107 @@ fn place_pose(task: &Task, handovers: &[Iso3], place: Place) -> Iso3 {
     }
 }
 
-/// Builds the regrasp graph of `task` (all arms of the world, the task's grasps).
-pub fn build_graph(world: &World, task: &Task, settings: &RegraspSettings) -> Result<TaskGraph> {
+/// Builds the regrasp graph of `task` (all arms of the world, the task's grasps): a node
+/// is kept when, with the other arm at home, its arm can reach the grasp with a valid
+/// straight approach (start), hold the tool there validly (handover), or hold it and
+/// retreat straight (goal); a handover edge needs the receiver to reach its grasp there with
+/// a straight approach, and the two grippers clear of each other and of the cable.
+pub fn build_graph(
+    world: &World,
+    task: &Task,
+    settings_plan: &PlanSettings,
+    settings: &RegraspSettings,
+) -> Result<TaskGraph> {
     let candidates = settings.handover.poses();
-    let handovers: Vec<Iso3> =
-        candidates.iter().copied().filter(|p| !task.constrained || world.tether.within_threshold(p)).collect();
+    let handovers: Vec<Iso3> = candidates
+        .iter()
+        .copied()
+        .filter(|p| !task.constrained || world.tether.within_threshold(p))
+        .collect();
     let pruned_by_theta = candidates.len() - handovers.len();
-    let home = world.home_configuration();
-    let (before, after) = if task.constrained { (CableRule::Whole, CableRule::AfterGrasp) } else { (CableRule::Ignore, CableRule::Ignore) };
-    let mut places = vec![Place::Start, Place::Goal];
-    places.extend((0..handovers.len()).map(Place::Handover));
+    let at_home = Stepper::new(
+        world,
+        settings_plan,
+        task.constrained,
+        task.approach_distance,
+    );
     let mut nodes = Vec::new();
+    // Handover nodes whose arm can also reach the grasp there with a straight approach.
+    let mut receivers = HashSet::new();
     for (arm, group) in world.groups.iter().enumerate() {
-        let base_inverse = world.arm_base_pose(group, &home).inverse();
-        let resting = MotionSpec { carry: Carry::Resting(task.start), cable: before, check_theta: false };
-        let reach = ArmChecker::new(world, group, &home, resting)?;
         for (g, grasp) in task.grasps.iter().enumerate() {
-            let held = MotionSpec { carry: Carry::Held(grasp.pose), cable: after, check_theta: task.constrained };
-            let hold = ArmChecker::new(world, group, &home, held)?;
-            for &place in &places {
-                let checker = if place == Place::Start { &reach } else { &hold };
-                let tcp = base_inverse * place_pose(task, &handovers, place) * grasp.pose;
-                let branches = group.ik.solve_all(&tcp, &group.home)?;
-                if branches.iter().any(|q| checker.check(q)) {
-                    nodes.push(Node { arm, grasp: g, place });
+            let mut add = |place, usable: bool| {
+                if usable {
+                    nodes.push(Node {
+                        arm,
+                        grasp: g,
+                        place,
+                    });
+                }
+            };
+            add(
+                Place::Start,
+                at_home
+                    .reach_motion(group, ToolAt::Free(task.start), grasp)
+                    .is_ok(),
+            );
+            add(
+                Place::Goal,
+                at_home
+                    .target_branches(group, grasp, &task.goal, true)
+                    .is_ok(),
+            );
+            for (k, pose) in handovers.iter().enumerate() {
+                let holds = at_home.target_branches(group, grasp, pose, false).is_ok();
+                add(Place::Handover(k), holds);
+                if holds
+                    && at_home
+                        .reach_motion(group, ToolAt::Free(*pose), grasp)
+                        .is_ok()
+                {
+                    receivers.insert(Node {
+                        arm,
+                        grasp: g,
+                        place: Place::Handover(k),
+                    });
                 }
             }
         }
     }
-    let grippers: Vec<GripperShapes> = world.groups.iter().map(|g| GripperShapes::of(world, g)).collect();
+    let grippers: Vec<GripperShapes> = world
+        .groups
+        .iter()
+        .map(|g| GripperShapes::of(world, g))
+        .collect();
     let tether = &world.tether;
     let can_hand_over = |giver: &Node, receiver: &Node| {
         let pose = place_pose(task, &handovers, giver.place);
-        let (tcp_a, tcp_b) = (pose * task.grasps[giver.grasp].pose, pose * task.grasps[receiver.grasp].pose);
+        let (tcp_a, tcp_b) = (
+            pose * task.grasps[giver.grasp].pose,
+            pose * task.grasps[receiver.grasp].pose,
+        );
         let clear_of_cable = |gripper: &GripperShapes, tcp: &Iso3| {
             !task.constrained
                 || tether
                     .cable_segment_after_grasp(&pose)
                     .is_none_or(|(a, b)| !gripper.touches_cable(tcp, a, b, tether.cable_radius))
         };
-        !grippers[giver.arm].touches(&tcp_a, &grippers[receiver.arm], &tcp_b)
+        receivers.contains(receiver)
+            && !grippers[giver.arm].touches(&tcp_a, &grippers[receiver.arm], &tcp_b)
             && clear_of_cable(&grippers[giver.arm], &tcp_a)
             && clear_of_cable(&grippers[receiver.arm], &tcp_b)
     };
-    let graph = Graph::new(nodes, |p| place_pose(task, &handovers, p), can_hand_over, &settings.costs);
-    Ok(TaskGraph { graph, handovers, pruned_by_theta })
+    let graph = Graph::new(
+        nodes,
+        |p| place_pose(task, &handovers, p),
+        can_hand_over,
+        &settings.costs,
+    );
+    Ok(TaskGraph {
+        graph,
+        handovers,
+        pruned_by_theta,
+    })
 }
 
 /// Plans `task` with both arms and handovers where needed.
@@ -125,29 +184,66 @@ pub fn build_graph(world: &World, task: &Task, settings: &RegraspSettings) -> Re
 /// Fails with [`Error::NoPlan`] saying why: θ above the threshold at the goal, no node at the
 /// start or the goal, every handover pose pruned, or motion planning failed on named edges
 /// after the allowed number of tries.
-pub fn plan(world: &World, task: &Task, settings: &PlanSettings, regrasp: &RegraspSettings) -> Result<Plan> {
+pub fn plan(
+    world: &World,
+    task: &Task,
+    settings: &PlanSettings,
+    regrasp: &RegraspSettings,
+) -> Result<Plan> {
     let started = Instant::now();
     check_goal(world, task)?;
-    let task_graph = build_graph(world, task, regrasp)?;
+    let task_graph = build_graph(world, task, settings, regrasp)?;
     let graph = &task_graph.graph;
     let count = |place: fn(&Place) -> bool| graph.nodes.iter().filter(|n| place(&n.place)).count();
     if count(|p| *p == Place::Start) == 0 {
-        return Err(Error::NoPlan("no arm has a collision-free IK branch at the start for any grasp".into()));
+        return Err(Error::NoPlan(
+            "no arm has a collision-free IK branch at the start for any grasp".into(),
+        ));
     }
     if count(|p| *p == Place::Goal) == 0 {
-        return Err(Error::NoPlan("no arm has an IK branch at the goal for any grasp that passes collision and θ".into()));
+        return Err(Error::NoPlan(
+            "no arm has an IK branch at the goal for any grasp that passes collision and θ".into(),
+        ));
     }
     let mut removed = HashSet::new();
+    // Handovers between a pair of grasps that already failed somewhere cost more: the
+    // receiver's motion is much alike at the other handover poses.
+    let mut pair_failures: HashMap<(Node, Node), f64> = HashMap::new();
+    let pair = |a: &Node, b: &Node| {
+        (
+            Node {
+                place: Place::Start,
+                ..*a
+            },
+            Node {
+                place: Place::Start,
+                ..*b
+            },
+        )
+    };
     let mut failures: Vec<String> = Vec::new();
     while failures.len() < regrasp.max_motion_failures {
-        let Some(route) = graph.shortest_path(&removed) else {
+        let cost = |edge: &Edge, base: f64| match edge {
+            _ if removed.contains(edge) => None,
+            Edge::Handover(a, b) => Some(
+                base + regrasp.costs.handover
+                    * pair_failures.get(&pair(a, b)).copied().unwrap_or(0.0),
+            ),
+            _ => Some(base),
+        };
+        let Some(route) = graph.shortest_path_with(cost) else {
             return Err(no_route(&task_graph, regrasp, &failures));
         };
         let mut stepper = Stepper::new(world, settings, task.constrained, task.approach_distance);
         match follow(&mut stepper, world, task, &task_graph, &route) {
             Ok(()) => return Ok(stepper.finish(started)),
             Err((edge, Error::NoPlan(why))) => {
-                failures.push(format!("{}: {why}", describe(world, task, &edge)));
+                let failure = format!("{}: {why}", describe(world, task, &edge));
+                tracing::debug!(after_s = started.elapsed().as_secs_f64(), "{failure}");
+                failures.push(failure);
+                if let Edge::Handover(a, b) = edge {
+                    *pair_failures.entry(pair(&a, &b)).or_default() += 1.0;
+                }
                 removed.insert(edge);
             }
             Err((_, other)) => return Err(other),
@@ -162,7 +258,12 @@ pub fn plan(world: &World, task: &Task, settings: &PlanSettings, regrasp: &Regra
 
 /// Why no route is left.
 fn no_route(task_graph: &TaskGraph, regrasp: &RegraspSettings, failures: &[String]) -> Error {
-    let handover_nodes = task_graph.graph.nodes.iter().filter(|n| matches!(n.place, Place::Handover(_))).count();
+    let handover_nodes = task_graph
+        .graph
+        .nodes
+        .iter()
+        .filter(|n| matches!(n.place, Place::Handover(_)))
+        .count();
     let candidates = regrasp.handover.poses().len();
     let mut why = format!(
         "no route from the start to the goal: {} of {candidates} handover poses pruned by θ, {handover_nodes} handover nodes",
@@ -187,17 +288,33 @@ fn follow<'w>(
     for edge in route {
         let fail = |e: Error| (*edge, e);
         match *edge {
-            Edge::Pick(n) => stepper.reach(group(&n), ToolAt::Free(task.start), grasp(&n)).map_err(fail)?,
+            Edge::Pick(n) => stepper
+                .reach(group(&n), ToolAt::Free(task.start), grasp(&n))
+                .map_err(fail)?,
             Edge::Transfer(_, to) => {
                 let pose = task_graph.pose(task, to.place);
-                stepper.carry(group(&to), grasp(&to), &pose, to.place == Place::Goal).map_err(fail)?;
+                stepper
+                    .carry(group(&to), grasp(&to), &pose, to.place == Place::Goal)
+                    .map_err(fail)?;
             }
             Edge::Handover(giver, receiver) => {
-                let held_by_giver = ToolAt::HeldBy { group: giver.arm, grasp: grasp(&giver).pose };
-                let held_by_receiver = ToolAt::HeldBy { group: receiver.arm, grasp: grasp(&receiver).pose };
-                stepper.reach(group(&receiver), held_by_giver, grasp(&receiver)).map_err(fail)?;
-                stepper.release(group(&giver), held_by_receiver).map_err(fail)?;
-                stepper.go_home(group(&giver), held_by_receiver).map_err(fail)?;
+                let held_by_giver = ToolAt::HeldBy {
+                    group: giver.arm,
+                    grasp: grasp(&giver).pose,
+                };
+                let held_by_receiver = ToolAt::HeldBy {
+                    group: receiver.arm,
+                    grasp: grasp(&receiver).pose,
+                };
+                stepper
+                    .reach(group(&receiver), held_by_giver, grasp(&receiver))
+                    .map_err(fail)?;
+                stepper
+                    .release(group(&giver), held_by_receiver)
+                    .map_err(fail)?;
+                stepper
+                    .go_home(group(&giver), held_by_receiver)
+                    .map_err(fail)?;
             }
             Edge::Place(_) => {}
         }
@@ -212,11 +329,26 @@ fn describe(world: &World, task: &Task, edge: &Edge) -> String {
         Place::Goal => "the goal".to_string(),
         Place::Handover(k) => format!("handover pose {k}"),
     };
-    let hold = |n: &Node| format!("{} with `{}`", world.groups[n.arm].name, task.grasps[n.grasp].name);
+    let hold = |n: &Node| {
+        format!(
+            "{} with `{}`",
+            world.groups[n.arm].name, task.grasps[n.grasp].name
+        )
+    };
     match edge {
         Edge::Pick(n) => format!("pick by {}", hold(n)),
-        Edge::Transfer(a, b) => format!("transfer by {} from {} to {}", hold(a), place(a.place), place(b.place)),
-        Edge::Handover(a, b) => format!("handover at {} from {} to {}", place(a.place), hold(a), hold(b)),
+        Edge::Transfer(a, b) => format!(
+            "transfer by {} from {} to {}",
+            hold(a),
+            place(a.place),
+            place(b.place)
+        ),
+        Edge::Handover(a, b) => format!(
+            "handover at {} from {} to {}",
+            place(a.place),
+            hold(a),
+            hold(b)
+        ),
         Edge::Place(n) => format!("place by {}", hold(n)),
     }
 }

@@ -298,26 +298,22 @@ impl<'w> Stepper<'w> {
         Ok(())
     }
 
-    /// The transfer of `group`, holding the tool with `grasp`, to tool pose `to`; with
-    /// `then_release`, only goal branches whose straight retreat (tool left at `to`) is valid,
-    /// each with that retreat.
-    pub fn carry_motion(
+    /// The IK branches of `group` holding the tool with `grasp` at tool pose `to` that are
+    /// valid there (with the other arms where they are now); with `then_release`, only those
+    /// whose straight retreat (tool left at `to`) is valid, each with that retreat (else each
+    /// as a one-state path).
+    pub fn target_branches(
         &self,
         group: &'w Group,
         grasp: &Grasp,
         to: &Iso3,
         then_release: bool,
-    ) -> Result<(FreeMotion<'w>, Vec<Vec<Vec<f64>>>)> {
+    ) -> Result<Vec<Vec<Vec<f64>>>> {
         let checker = self.checker(group, Carry::Held(grasp.pose))?;
-        let start = arm_values(&self.q, &group.chain);
-        if let Some(why) = checker.explain(&start) {
-            return Err(Error::NoPlan(format!(
-                "{} cannot start its transfer: {why}",
-                group.name
-            )));
-        }
         let target = self.in_arm_base(group, &(to * grasp.pose));
-        let branches = group.ik.solve_all(&target, &start)?;
+        let branches = group
+            .ik
+            .solve_all(&target, &arm_values(&self.q, &group.chain))?;
         if branches.is_empty() {
             return Err(Error::NoPlan(format!(
                 "no IK for {} holding `{}` at the target pose",
@@ -329,7 +325,7 @@ impl<'w> Stepper<'w> {
         } else {
             None
         };
-        let retreats = usable(branches.iter().map(|q| match (checker.explain(q), &leave) {
+        usable(branches.iter().map(|q| match (checker.explain(q), &leave) {
             (Some(why), _) => Err(format!("holding the tool there: {why}")),
             (None, Some(leave)) => self.straight(group, &target, q, -self.approach_distance, leave),
             (None, None) => Ok(vec![q.clone()]),
@@ -339,7 +335,26 @@ impl<'w> Stepper<'w> {
                 "no IK branch of {} is usable at the target ({why})",
                 group.name
             ))
-        })?;
+        })
+    }
+
+    /// The transfer of `group`, holding the tool with `grasp`, to tool pose `to`, with the
+    /// goal branches of [`Stepper::target_branches`].
+    pub fn carry_motion(
+        &self,
+        group: &'w Group,
+        grasp: &Grasp,
+        to: &Iso3,
+        then_release: bool,
+    ) -> Result<(FreeMotion<'w>, Vec<Vec<Vec<f64>>>)> {
+        let checker = self.checker(group, Carry::Held(grasp.pose))?;
+        if let Some(why) = checker.explain(&arm_values(&self.q, &group.chain)) {
+            return Err(Error::NoPlan(format!(
+                "{} cannot start its transfer: {why}",
+                group.name
+            )));
+        }
+        let retreats = self.target_branches(group, grasp, to, then_release)?;
         let goals = retreats.iter().map(|p| p[0].clone()).collect();
         Ok((
             self.free_motion(group, goals, checker, "transfer"),
