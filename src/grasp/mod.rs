@@ -1,0 +1,220 @@
+//! Antipodal grasp sampling for the parallel gripper on the tool's collision geometry.
+//!
+//! [`sample_grasps`] casts rays at the tool from random directions to find surface points,
+//! closes the fingers along each point's normal to find the opposite contact and keeps the
+//! antipodal pairs that fit in the stroke, turns the approach
+//! direction about the closing axis ([`GraspSamplerSettings::rolls`]), drops the poses where
+//! the open gripper ([`Gripper`]) intersects the tool, then ranks, deduplicates and caps
+//! them. [`combine`] merges the result with the grasps written in the scene.
+
+mod antipodal;
+mod gripper;
+mod surface;
+
+pub use gripper::Gripper;
+
+use crate::error::{Error, Result};
+use crate::math::{Iso3, Vec3};
+use crate::robot::LinkShape;
+use crate::task::Grasp;
+use antipodal::{contact_pair, roll_frames, PairLimits};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use surface::Surface;
+
+/// Parameters of [`sample_grasps`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct GraspSamplerSettings {
+    /// Rays cast at the tool to find surface points (default 200).
+    pub samples: usize,
+    /// Approach directions about the closing axis per contact pair, evenly spaced from a
+    /// random phase (default 8).
+    pub rolls: usize,
+    /// Largest finger opening (m; default 0.085, the 2F-85's stroke).
+    pub stroke: f64,
+    /// Margin (m) kept between the grasped width and the stroke (default 0.005).
+    pub clearance: f64,
+    /// Smallest grasped width (m; default 0).
+    pub min_width: f64,
+    /// Half-angle (degrees) of the friction cone about the contact line in which the
+    /// opposite contact's normal must lie (default 15°).
+    pub friction_cone_deg: f64,
+    /// Seed of the random generator: the same seed gives the same grasps (default 0).
+    pub seed: u64,
+    /// Most grasps returned (default 64).
+    pub max_grasps: usize,
+    /// Two grasps whose centres are closer than this (m; default 0.01) and whose
+    /// orientations differ by less than [`GraspSamplerSettings::dedup_angle_deg`] are
+    /// duplicates: only the better one is kept.
+    pub dedup_distance: f64,
+    /// Angle (degrees) below which two close grasps are duplicates (default 10°).
+    pub dedup_angle_deg: f64,
+    /// Point (tool frame) that grasps are preferred close to, for example the centre of mass;
+    /// `None` (default) for the centre of the tool's bounding box.
+    pub reference: Option<Vec3>,
+}
+
+impl Default for GraspSamplerSettings {
+    /// ```
+    /// let s = tetherplan::grasp::GraspSamplerSettings::default();
+    /// assert_eq!((s.samples, s.rolls, s.max_grasps, s.seed), (200, 8, 64, 0));
+    /// assert!((s.stroke - 0.085).abs() < 1e-12 && (s.clearance - 0.005).abs() < 1e-12);
+    /// assert_eq!((s.min_width, s.friction_cone_deg), (0.0, 15.0));
+    /// assert_eq!((s.dedup_distance, s.dedup_angle_deg, s.reference), (0.01, 10.0, None));
+    /// ```
+    fn default() -> Self {
+        GraspSamplerSettings {
+            samples: 200,
+            rolls: 8,
+            stroke: 0.085,
+            clearance: 0.005,
+            min_width: 0.0,
+            friction_cone_deg: 15.0,
+            seed: 0,
+            max_grasps: 64,
+            dedup_distance: 0.01,
+            dedup_angle_deg: 10.0,
+            reference: None,
+        }
+    }
+}
+
+impl GraspSamplerSettings {
+    /// Checks that every value is usable; [`Error::Query`] names the first that is not.
+    pub fn validate(&self) -> Result<()> {
+        let bad = |field: &str, why: &str| {
+            Err(Error::Query(format!(
+                "grasp sampler settings: `{field}` {why}"
+            )))
+        };
+        let counts = [
+            ("samples", self.samples),
+            ("rolls", self.rolls),
+            ("max_grasps", self.max_grasps),
+        ];
+        if let Some((field, _)) = counts.iter().find(|(_, v)| *v == 0) {
+            return bad(field, "must be at least 1");
+        }
+        let lengths = [
+            ("stroke", self.stroke),
+            ("clearance", self.clearance),
+            ("min_width", self.min_width),
+            ("dedup_distance", self.dedup_distance),
+            ("dedup_angle_deg", self.dedup_angle_deg),
+        ];
+        if let Some((field, v)) = lengths.iter().find(|(_, v)| !(v.is_finite() && *v >= 0.0)) {
+            return bad(field, &format!("is {v}; must be finite and not negative"));
+        }
+        if self.stroke - self.clearance <= self.min_width {
+            return bad(
+                "stroke",
+                &format!(
+                    "{} minus clearance {} must exceed min_width {}",
+                    self.stroke, self.clearance, self.min_width
+                ),
+            );
+        }
+        if !(self.friction_cone_deg > 0.0 && self.friction_cone_deg < 90.0) {
+            return bad(
+                "friction_cone_deg",
+                &format!("is {}; must lie in (0, 90)", self.friction_cone_deg),
+            );
+        }
+        if self
+            .reference
+            .is_some_and(|r| !r.iter().all(|c| c.is_finite()))
+        {
+            return bad("reference", "must be finite");
+        }
+        Ok(())
+    }
+}
+
+/// Antipodal grasps of the tool made of `tool_shapes` (tool frame) by `gripper`, named
+/// `sampled_000`, `sampled_001`, ... best first; empty when none fits.
+///
+/// Grasps are ranked by `misalignment / friction_cone + distance / radius` (lower is
+/// better): the angle between the opposite contact's normal and the contact line, and the
+/// distance of the grasp centre from [`GraspSamplerSettings::reference`], the latter
+/// relative to the radius of the tool's bounding sphere. Equal scores keep sampling order,
+/// so the result depends only on the inputs and the seed.
+///
+/// # Errors
+///
+/// [`Error::Query`] for a tool without shapes, unusable settings, or shapes parry cannot
+/// test against each other.
+pub fn sample_grasps(
+    tool_shapes: &[LinkShape],
+    gripper: &Gripper,
+    settings: &GraspSamplerSettings,
+) -> Result<Vec<Grasp>> {
+    settings.validate()?;
+    let surface = Surface::new(tool_shapes)?;
+    let reference = settings.reference.unwrap_or(surface.centre().coords);
+    let cone = settings.friction_cone_deg.to_radians();
+    let limits = PairLimits {
+        min_width: settings.min_width,
+        max_width: settings.stroke - settings.clearance,
+        cos_cone: cone.cos(),
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
+    let mut candidates: Vec<(f64, Iso3)> = Vec::new();
+    for _ in 0..settings.samples {
+        let Some(point) = surface.random_point(&mut rng) else {
+            continue;
+        };
+        let phase = rng.random_range(0.0..std::f64::consts::TAU);
+        let Some(pair) = contact_pair(&surface, &point, &limits) else {
+            continue;
+        };
+        let score =
+            pair.misalignment / cone + (pair.centre.coords - reference).norm() / surface.radius;
+        for pose in roll_frames(&pair, settings.rolls, phase) {
+            if !gripper.collides(&pose, tool_shapes)? {
+                candidates.push((score, pose));
+            }
+        }
+    }
+    candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let angle = settings.dedup_angle_deg.to_radians();
+    let mut kept: Vec<Iso3> = Vec::new();
+    for (_, pose) in candidates {
+        if kept.len() == settings.max_grasps {
+            break;
+        }
+        let duplicate = kept.iter().any(|k| {
+            (k.translation.vector - pose.translation.vector).norm() < settings.dedup_distance
+                && k.rotation.angle_to(&pose.rotation) < angle
+        });
+        if !duplicate {
+            kept.push(pose);
+        }
+    }
+    Ok(kept
+        .into_iter()
+        .enumerate()
+        .map(|(i, pose)| Grasp {
+            name: format!("sampled_{i:03}"),
+            pose,
+        })
+        .collect())
+}
+
+/// How the grasps written in the scene combine with sampled ones.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SceneGrasps {
+    /// The scene's grasps first, then the sampled ones.
+    Add,
+    /// Only the scene's grasps (sampled ones are used only when the scene has none).
+    Replace,
+}
+
+/// The candidate grasps, tried in order: the scene's `scene` grasps and `sampled` ones,
+/// combined as `mode` says.
+pub fn combine(scene: &[Grasp], sampled: Vec<Grasp>, mode: SceneGrasps) -> Vec<Grasp> {
+    match mode {
+        SceneGrasps::Replace if !scene.is_empty() => scene.to_vec(),
+        _ => scene.iter().cloned().chain(sampled).collect(),
+    }
+}
