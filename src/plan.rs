@@ -124,6 +124,9 @@ pub struct Plan {
     pub failure: Option<Violation>,
     /// Wall-clock planning time (s), certification included.
     pub planning_time_s: f64,
+    /// What failed before this plan was found (a grasp that did not work, a motion whose
+    /// graph edge was removed), in order.
+    pub repairs: Vec<String>,
 }
 
 impl Plan {

@@ -1,9 +1,10 @@
 //! The parallel gripper's collision geometry in its TCP frame, taken from the robot model.
 
 use crate::error::{Error, Result};
-use crate::math::Iso3;
+use crate::math::{Iso3, Point3};
 use crate::robot::{JointKind, LinkShape, Robot};
 use parry3d_f64::query;
+use parry3d_f64::shape::Capsule;
 
 /// A parallel gripper: the collision shapes of its links, placed in the TCP frame (z =
 /// approach direction, x = finger-closing direction, origin = grasp centre).
@@ -82,6 +83,27 @@ impl Gripper {
             }
         }
         Ok(false)
+    }
+}
+
+impl Gripper {
+    /// Whether this gripper with its TCP at `tcp` touches `other` with its TCP at
+    /// `other_tcp` (both in one frame); a pair parry cannot test counts as touching.
+    pub fn touches(&self, tcp: &Iso3, other: &Gripper, other_tcp: &Iso3) -> bool {
+        self.shapes.iter().any(|a| {
+            other.shapes.iter().any(|b| {
+                query::intersection_test(&(tcp * a.origin), &*a.shape, &(other_tcp * b.origin), &*b.shape).unwrap_or(true)
+            })
+        })
+    }
+
+    /// Whether this gripper with its TCP at `tcp` touches the capsule of `radius` around the
+    /// segment `a`–`b` (the cable); a pair parry cannot test counts as touching.
+    pub fn touches_capsule(&self, tcp: &Iso3, a: Point3, b: Point3, radius: f64) -> bool {
+        let capsule = Capsule::new(a, b, radius);
+        self.shapes
+            .iter()
+            .any(|s| query::intersection_test(&Iso3::identity(), &capsule, &(tcp * s.origin), &*s.shape).unwrap_or(true))
     }
 }
 

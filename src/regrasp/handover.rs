@@ -1,10 +1,6 @@
 //! Candidate tool poses for handing the tool from one arm to the other.
 
-use crate::math::{iso_xyz_rpy, Iso3, Point3};
-use crate::robot::LinkShape;
-use crate::world::{Group, World};
-use parry3d_f64::query;
-use parry3d_f64::shape::Capsule;
+use crate::math::{iso_xyz_rpy, Iso3};
 
 /// The grid of candidate handover poses: every position with every orientation.
 #[derive(Debug, Clone, PartialEq)]
@@ -59,58 +55,5 @@ impl HandoverSettings {
                     .map(move |r| iso_xyz_rpy(p, r.map(f64::to_radians)))
             })
             .collect()
-    }
-}
-
-/// A gripper's collision shapes in its TCP frame: the links carried by the arm's last joint.
-#[derive(Debug, Clone)]
-pub struct GripperShapes {
-    shapes: Vec<LinkShape>,
-}
-
-impl GripperShapes {
-    /// The shapes of `group`'s gripper links, placed in its TCP frame (they are rigidly
-    /// attached to it, so any configuration gives the same placement).
-    pub fn of(world: &World, group: &Group) -> Self {
-        let poses = world.link_poses(&world.home_configuration());
-        let tcp_inverse = poses[group.chain.tip_link].inverse();
-        let links = world.robot.links();
-        let shapes = group
-            .gripper_links
-            .iter()
-            .flat_map(|&l| {
-                let in_tcp = tcp_inverse * poses[l];
-                links[l].collision.iter().map(move |s| LinkShape {
-                    origin: in_tcp * s.origin,
-                    ..s.clone()
-                })
-            })
-            .collect();
-        GripperShapes { shapes }
-    }
-
-    /// Whether this gripper with its TCP at `tcp` touches `other` with its TCP at `other_tcp`.
-    pub fn touches(&self, tcp: &Iso3, other: &GripperShapes, other_tcp: &Iso3) -> bool {
-        self.shapes.iter().any(|a| {
-            other.shapes.iter().any(|b| {
-                query::intersection_test(
-                    &(tcp * a.origin),
-                    &*a.shape,
-                    &(other_tcp * b.origin),
-                    &*b.shape,
-                )
-                .unwrap_or(true)
-            })
-        })
-    }
-
-    /// Whether this gripper with its TCP at `tcp` touches the cable segment `a`–`b` of
-    /// `radius`.
-    pub fn touches_cable(&self, tcp: &Iso3, a: Point3, b: Point3, radius: f64) -> bool {
-        let cable = Capsule::new(a, b, radius);
-        self.shapes.iter().any(|s| {
-            query::intersection_test(&Iso3::identity(), &cable, &(tcp * s.origin), &*s.shape)
-                .unwrap_or(true)
-        })
     }
 }

@@ -23,7 +23,8 @@ use crate::task::steps::{Stepper, ToolAt};
 use crate::task::{Grasp, PlanSettings, Task};
 use crate::world::World;
 use graph::{Costs, Edge, Graph, Node, Place};
-use handover::{GripperShapes, HandoverSettings};
+use crate::grasp::Gripper;
+use handover::HandoverSettings;
 use std::collections::{HashMap, HashSet};
 use std::time::Instant;
 
@@ -143,11 +144,11 @@ pub fn build_graph(
             }
         }
     }
-    let grippers: Vec<GripperShapes> = world
+    let grippers = world
         .groups
         .iter()
-        .map(|g| GripperShapes::of(world, g))
-        .collect();
+        .map(|g| Gripper::from_robot(&world.robot, g.chain.tip_link, &g.gripper_links))
+        .collect::<Result<Vec<Gripper>>>()?;
     let tether = &world.tether;
     let can_hand_over = |giver: &Node, receiver: &Node| {
         let pose = place_pose(task, &handovers, giver.place);
@@ -155,11 +156,11 @@ pub fn build_graph(
             pose * task.grasps[giver.grasp].pose,
             pose * task.grasps[receiver.grasp].pose,
         );
-        let clear_of_cable = |gripper: &GripperShapes, tcp: &Iso3| {
+        let clear_of_cable = |gripper: &Gripper, tcp: &Iso3| {
             !task.constrained
                 || tether
                     .cable_segment_after_grasp(&pose)
-                    .is_none_or(|(a, b)| !gripper.touches_cable(tcp, a, b, tether.cable_radius))
+                    .is_none_or(|(a, b)| !gripper.touches_capsule(tcp, a, b, tether.cable_radius))
         };
         receivers.contains(receiver)
             && !grippers[giver.arm].touches(&tcp_a, &grippers[receiver.arm], &tcp_b)
@@ -236,7 +237,7 @@ pub fn plan(
         };
         let mut stepper = Stepper::new(world, settings, task.constrained, task.approach_distance);
         match follow(&mut stepper, world, task, &task_graph, &route) {
-            Ok(()) => return Ok(stepper.finish(started)),
+            Ok(()) => return Ok(Plan { repairs: failures, ..stepper.finish(started) }),
             Err((edge, Error::NoPlan(why))) => {
                 let failure = format!("{}: {why}", describe(world, task, &edge));
                 tracing::debug!(after_s = started.elapsed().as_secs_f64(), "{failure}");

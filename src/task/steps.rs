@@ -527,6 +527,7 @@ impl<'w> Stepper<'w> {
             failure,
             segments,
             planning_time_s: started.elapsed().as_secs_f64(),
+            repairs: Vec::new(),
         }
     }
 }
