@@ -7,6 +7,7 @@
 
 pub mod collision;
 pub mod error;
+pub mod experiment;
 pub mod grasp;
 pub mod math;
 pub mod motion;

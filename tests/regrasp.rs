@@ -8,7 +8,8 @@ use tetherplan::scene::Scene;
 use tetherplan::Error;
 
 fn paper() -> Scene {
-    Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/paper.toml")).expect("paper scene")
+    Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/paper.toml"))
+        .expect("paper scene")
 }
 
 /// The tool hangs on the left, where only the left arm reaches; the goal is on the right,
@@ -37,7 +38,13 @@ fn holders(plan: &Plan) -> Vec<String> {
 #[test]
 fn a_task_one_arm_can_do_needs_no_handover() {
     let scene = paper();
-    let plan = regrasp::plan(&scene.world, &scene.task, &scene.settings, &RegraspSettings::default()).expect("plans");
+    let plan = regrasp::plan(
+        &scene.world,
+        &scene.task,
+        &scene.settings,
+        &RegraspSettings::default(),
+    )
+    .expect("plans");
     assert!(plan.certified, "{:?}", plan.failure);
     assert_eq!(holders(&plan).len(), 1);
 }
@@ -48,21 +55,43 @@ fn a_goal_out_of_the_picking_arms_reach_is_handed_over_once() {
     for arm in ["left_arm", "right_arm"] {
         let mut task = scene.task.clone();
         task.arm = arm.into();
-        assert!(tetherplan::task::single_arm::plan(&scene.world, &task, &scene.settings).is_err(), "{arm} alone");
+        assert!(
+            tetherplan::task::single_arm::plan(&scene.world, &task, &scene.settings).is_err(),
+            "{arm} alone"
+        );
     }
-    let plan = regrasp::plan(&scene.world, &scene.task, &scene.settings, &RegraspSettings::default()).expect("plans");
+    let plan = regrasp::plan(
+        &scene.world,
+        &scene.task,
+        &scene.settings,
+        &RegraspSettings::default(),
+    )
+    .expect("plans");
     assert!(plan.certified, "{:?}", plan.failure);
     assert_eq!(holders(&plan), ["left_arm", "right_arm"]);
     // The plan ends with the tool at the goal, left there by the right arm.
     let last = plan.segments.last().expect("segments");
     assert_eq!(last.arm, "right_arm");
-    let ToolState::Resting { pose } = last.tool else { panic!("the tool is left at the goal") };
+    let ToolState::Resting { pose } = last.tool else {
+        panic!("the tool is left at the goal")
+    };
     assert!((pose.translation.vector - scene.task.goal.translation.vector).norm() < 1e-9);
     // Both arms bear the cable's load at some point; θ stays within the threshold.
     assert!(plan.max_theta_deg() <= 95.0);
     // The same seed gives the same plan.
-    let again = regrasp::plan(&scene.world, &scene.task, &scene.settings, &RegraspSettings::default()).expect("plans");
-    let paths = |p: &Plan| p.segments.iter().map(|s| s.waypoints.clone()).collect::<Vec<_>>();
+    let again = regrasp::plan(
+        &scene.world,
+        &scene.task,
+        &scene.settings,
+        &RegraspSettings::default(),
+    )
+    .expect("plans");
+    let paths = |p: &Plan| {
+        p.segments
+            .iter()
+            .map(|s| s.waypoints.clone())
+            .collect::<Vec<_>>()
+    };
     assert_eq!(paths(&plan), paths(&again));
     assert_eq!(plan.repairs, again.repairs);
 }
@@ -72,15 +101,30 @@ fn every_failed_motion_is_repaired_or_reported() {
     // With a budget of one failure the across task either plans at once or reports the
     // failed edge by name.
     let scene = across();
-    let settings = RegraspSettings { max_motion_failures: 1, ..RegraspSettings::default() };
+    let settings = RegraspSettings {
+        max_motion_failures: 1,
+        ..RegraspSettings::default()
+    };
     match regrasp::plan(&scene.world, &scene.task, &scene.settings, &settings) {
         Ok(plan) => assert!(plan.repairs.is_empty() && plan.certified),
-        Err(Error::NoPlan(why)) => assert!(why.contains("motion planning failed 1 times") && why.contains(" by "), "{why}"),
+        Err(Error::NoPlan(why)) => assert!(
+            why.contains("motion planning failed 1 times") && why.contains(" by "),
+            "{why}"
+        ),
         Err(other) => panic!("{other}"),
     }
     // With the default budget, whatever failed on the way is listed in the plan.
-    let plan = regrasp::plan(&scene.world, &scene.task, &scene.settings, &RegraspSettings::default()).expect("plans");
-    assert!(plan.repairs.iter().all(|r| r.contains("handover") || r.contains("transfer") || r.contains("pick")));
+    let plan = regrasp::plan(
+        &scene.world,
+        &scene.task,
+        &scene.settings,
+        &RegraspSettings::default(),
+    )
+    .expect("plans");
+    assert!(plan
+        .repairs
+        .iter()
+        .all(|r| r.contains("handover") || r.contains("transfer") || r.contains("pick")));
 }
 
 #[test]
@@ -89,12 +133,22 @@ fn a_goal_that_bends_the_cable_is_no_plan_constrained_and_a_bend_unconstrained()
     let t = scene.task.goal.translation.vector;
     // Upside down at the goal: θ = 180°.
     scene.task.goal = iso_xyz_rpy([t.x, t.y, t.z], [std::f64::consts::PI, 0.0, 0.0]);
-    match regrasp::plan(&scene.world, &scene.task, &scene.settings, &RegraspSettings::default()) {
+    match regrasp::plan(
+        &scene.world,
+        &scene.task,
+        &scene.settings,
+        &RegraspSettings::default(),
+    ) {
         Err(Error::NoPlan(why)) => assert!(why.contains("θ at the goal"), "{why}"),
         other => panic!("expected no plan, got {other:?}"),
     }
     scene.task.constrained = false;
-    match regrasp::plan(&scene.world, &scene.task, &scene.settings, &RegraspSettings::default()) {
+    match regrasp::plan(
+        &scene.world,
+        &scene.task,
+        &scene.settings,
+        &RegraspSettings::default(),
+    ) {
         Ok(plan) => {
             assert!(!plan.certified);
             assert_eq!(plan.failure.expect("a failure").check, CheckKind::Theta);
@@ -111,7 +165,12 @@ fn no_node_at_the_start_is_reported() {
     let mut scene = paper();
     scene.task.start = iso_xyz_rpy([1.2, 0.0, 1.3], [0.0; 3]);
     scene.world.tether.anchor = Vec3::new(1.2, 0.0, 1.85);
-    match regrasp::plan(&scene.world, &scene.task, &scene.settings, &RegraspSettings::default()) {
+    match regrasp::plan(
+        &scene.world,
+        &scene.task,
+        &scene.settings,
+        &RegraspSettings::default(),
+    ) {
         Err(Error::NoPlan(why)) => assert!(why.contains("at the start"), "{why}"),
         other => panic!("expected no plan, got {other:?}"),
     }

@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use tetherplan::experiment::{self, table};
 use tetherplan::regrasp::{self, RegraspSettings};
 use tetherplan::report::{summary::plan_summary, write_plan_json};
 use tetherplan::scene::Scene;
@@ -44,6 +45,16 @@ enum Command {
         /// Override the scene's seed.
         #[arg(long)]
         seed: Option<u64>,
+    },
+    /// Runs the paper's experiment (5 goal pitches × 8 start rolls × constrained and
+    /// unconstrained) and prints its tables beside the paper's.
+    Paper {
+        /// The scene whose start, goal, grasps and settings the experiment varies.
+        #[arg(long, default_value = "assets/scenes/paper.toml")]
+        scene: PathBuf,
+        /// Write `experiment.csv` and `experiment.json` (with the plans) into this folder.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Lists the OMPL planners tetherplan can use, with their parameters.
     Planners,
@@ -117,6 +128,23 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
             } else {
                 ExitCode::from(1)
             })
+        }
+        Command::Paper { scene, out } => {
+            let scene = Scene::load(&scene)?;
+            let cells = experiment::run(&scene, &RegraspSettings::default())?;
+            let arms: Vec<&str> = scene.world.groups.iter().map(|g| g.name.as_str()).collect();
+            print!("{}", table::render(&cells, &arms));
+            if let Some(dir) = out {
+                std::fs::create_dir_all(&dir).map_err(|e| tetherplan::Error::io(&dir, e))?;
+                table::write_csv(&cells, &arms, &dir.join("experiment.csv"))?;
+                let json = dir.join("experiment.json");
+                let text = serde_json::to_string(&cells).map_err(|e| {
+                    tetherplan::Error::io(&json, std::io::Error::other(e.to_string()))
+                })?;
+                std::fs::write(&json, text).map_err(|e| tetherplan::Error::io(&json, e))?;
+                println!("results written to {}", dir.display());
+            }
+            Ok(ExitCode::SUCCESS)
         }
         Command::Planners => {
             for name in tetherplan::motion::ompl::planner_names() {

@@ -92,7 +92,13 @@ impl Gripper {
     pub fn touches(&self, tcp: &Iso3, other: &Gripper, other_tcp: &Iso3) -> bool {
         self.shapes.iter().any(|a| {
             other.shapes.iter().any(|b| {
-                query::intersection_test(&(tcp * a.origin), &*a.shape, &(other_tcp * b.origin), &*b.shape).unwrap_or(true)
+                query::intersection_test(
+                    &(tcp * a.origin),
+                    &*a.shape,
+                    &(other_tcp * b.origin),
+                    &*b.shape,
+                )
+                .unwrap_or(true)
             })
         })
     }
@@ -101,9 +107,10 @@ impl Gripper {
     /// segment `a`–`b` (the cable); a pair parry cannot test counts as touching.
     pub fn touches_capsule(&self, tcp: &Iso3, a: Point3, b: Point3, radius: f64) -> bool {
         let capsule = Capsule::new(a, b, radius);
-        self.shapes
-            .iter()
-            .any(|s| query::intersection_test(&Iso3::identity(), &capsule, &(tcp * s.origin), &*s.shape).unwrap_or(true))
+        self.shapes.iter().any(|s| {
+            query::intersection_test(&Iso3::identity(), &capsule, &(tcp * s.origin), &*s.shape)
+                .unwrap_or(true)
+        })
     }
 }
 

@@ -16,6 +16,7 @@ pub mod graph;
 pub mod handover;
 
 use crate::error::{Error, Result};
+use crate::grasp::Gripper;
 use crate::math::Iso3;
 use crate::plan::Plan;
 use crate::task::single_arm::check_goal;
@@ -23,7 +24,6 @@ use crate::task::steps::{Stepper, ToolAt};
 use crate::task::{Grasp, PlanSettings, Task};
 use crate::world::World;
 use graph::{Costs, Edge, Graph, Node, Place};
-use crate::grasp::Gripper;
 use handover::HandoverSettings;
 use std::collections::{HashMap, HashSet};
 use std::time::Instant;
@@ -237,7 +237,12 @@ pub fn plan(
         };
         let mut stepper = Stepper::new(world, settings, task.constrained, task.approach_distance);
         match follow(&mut stepper, world, task, &task_graph, &route) {
-            Ok(()) => return Ok(Plan { repairs: failures, ..stepper.finish(started) }),
+            Ok(()) => {
+                return Ok(Plan {
+                    repairs: failures,
+                    ..stepper.finish(started)
+                })
+            }
             Err((edge, Error::NoPlan(why))) => {
                 let failure = format!("{}: {why}", describe(world, task, &edge));
                 tracing::debug!(after_s = started.elapsed().as_secs_f64(), "{failure}");

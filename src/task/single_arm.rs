@@ -34,7 +34,12 @@ pub fn plan(world: &World, task: &Task, settings: &PlanSettings) -> Result<Plan>
             .reach(group, ToolAt::Free(task.start), grasp)
             .and_then(|()| stepper.carry(group, grasp, &task.goal, true));
         match steps {
-            Ok(()) => return Ok(Plan { repairs: reasons, ..stepper.finish(started) }),
+            Ok(()) => {
+                return Ok(Plan {
+                    repairs: reasons,
+                    ..stepper.finish(started)
+                })
+            }
             Err(Error::NoPlan(reason)) => reasons.push(format!("grasp `{}`: {reason}", grasp.name)),
             Err(other) => return Err(other),
         }
