@@ -95,51 +95,63 @@ pub fn build_graph(
         .filter(|p| !task.constrained || world.tether.within_threshold(p))
         .collect();
     let pruned_by_theta = candidates.len() - handovers.len();
-    let at_home = Stepper::new(
+    // Every arm at home; before the grasp for picking, after it for the other places.
+    let before = Stepper::new(
         world,
         settings_plan,
         task.constrained,
         task.approach_distance,
     );
+    let after = Stepper::new(
+        world,
+        settings_plan,
+        task.constrained,
+        task.approach_distance,
+    )
+    .after_grasp();
     let mut nodes = Vec::new();
     // Handover nodes whose arm can also reach the grasp there with a straight approach.
     let mut receivers = HashSet::new();
     for (arm, group) in world.groups.iter().enumerate() {
+        let at_start = before.resting_checker(group, &task.start)?;
+        let at_goal = after.resting_checker(group, &task.goal)?;
+        let at_handover = handovers
+            .iter()
+            .map(|pose| after.resting_checker(group, pose))
+            .collect::<Result<Vec<_>>>()?;
+        let pickable = at_start.static_contact().is_none();
         for (g, grasp) in task.grasps.iter().enumerate() {
-            let mut add = |place, usable: bool| {
-                if usable {
-                    nodes.push(Node {
-                        arm,
-                        grasp: g,
-                        place,
-                    });
-                }
+            let hold = after.holding_checker(group, grasp)?;
+            let node = |place| Node {
+                arm,
+                grasp: g,
+                place,
             };
-            add(
-                Place::Start,
-                at_home
-                    .reach_motion(group, ToolAt::Free(task.start), grasp)
-                    .is_ok(),
-            );
-            add(
-                Place::Goal,
-                at_home
-                    .target_branches(group, grasp, &task.goal, true)
-                    .is_ok(),
-            );
+            if pickable
+                && before
+                    .approaches(group, &task.start, grasp, &at_start)
+                    .is_ok()
+            {
+                nodes.push(node(Place::Start));
+            }
+            if after
+                .target_branches_with(group, grasp, &task.goal, &hold, Some(&at_goal))
+                .is_ok()
+            {
+                nodes.push(node(Place::Goal));
+            }
             for (k, pose) in handovers.iter().enumerate() {
-                let holds = at_home.target_branches(group, grasp, pose, false).is_ok();
-                add(Place::Handover(k), holds);
-                if holds
-                    && at_home
-                        .reach_motion(group, ToolAt::Free(*pose), grasp)
-                        .is_ok()
+                if after
+                    .target_branches_with(group, grasp, pose, &hold, None)
+                    .is_ok()
                 {
-                    receivers.insert(Node {
-                        arm,
-                        grasp: g,
-                        place: Place::Handover(k),
-                    });
+                    nodes.push(node(Place::Handover(k)));
+                    if after
+                        .approaches(group, pose, grasp, &at_handover[k])
+                        .is_ok()
+                    {
+                        receivers.insert(node(Place::Handover(k)));
+                    }
                 }
             }
         }
@@ -195,6 +207,12 @@ pub fn plan(
     check_goal(world, task)?;
     let task_graph = build_graph(world, task, settings, regrasp)?;
     let graph = &task_graph.graph;
+    tracing::debug!(
+        nodes = graph.nodes.len(),
+        edges = graph.edges.len(),
+        after_s = started.elapsed().as_secs_f64(),
+        "regrasp graph built"
+    );
     let count = |place: fn(&Place) -> bool| graph.nodes.iter().filter(|n| place(&n.place)).count();
     if count(|p| *p == Place::Start) == 0 {
         return Err(Error::NoPlan(

@@ -236,39 +236,52 @@ impl<'w> Stepper<'w> {
                 group.name
             )));
         }
-        let start = arm_values(&self.q, &group.chain);
-        if let Some(why) = checker.explain(&start) {
+        if let Some(why) = checker.explain(&arm_values(&self.q, &group.chain)) {
             return Err(Error::NoPlan(format!(
                 "{} cannot start its reach: {why}",
                 group.name
             )));
         }
+        let approaches = self.approaches(group, &pose, grasp, &checker)?;
+        let goals = approaches.iter().map(|p| p[0].clone()).collect();
+        Ok((
+            self.free_motion(group, goals, checker, "transit to the pre-grasp"),
+            approaches,
+        ))
+    }
+
+    /// The straight approaches of `group` to `grasp` on the tool at world pose `pose`, one per
+    /// pre-grasp IK branch whose approach is valid under `checker` (pre-grasp first).
+    pub fn approaches(
+        &self,
+        group: &Group,
+        pose: &Iso3,
+        grasp: &Grasp,
+        checker: &ArmChecker,
+    ) -> Result<Vec<Vec<Vec<f64>>>> {
         let d = self.approach_distance;
         let pregrasp =
             self.in_arm_base(group, &(pose * grasp.pose)) * Translation3::new(0.0, 0.0, -d);
-        let branches = group.ik.solve_all(&pregrasp, &start)?;
+        let branches = group
+            .ik
+            .solve_all(&pregrasp, &arm_values(&self.q, &group.chain))?;
         if branches.is_empty() {
             return Err(Error::NoPlan(format!(
                 "no IK for {} at the pre-grasp of `{}`",
                 group.name, grasp.name
             )));
         }
-        let approaches = usable(
+        usable(
             branches
                 .iter()
-                .map(|q| self.straight(group, &pregrasp, q, d, &checker)),
+                .map(|q| self.straight(group, &pregrasp, q, d, checker)),
         )
         .map_err(|why| {
             Error::NoPlan(format!(
                 "no pre-grasp IK branch of {} has a valid straight approach ({why})",
                 group.name
             ))
-        })?;
-        let goals = approaches.iter().map(|p| p[0].clone()).collect();
-        Ok((
-            self.free_motion(group, goals, checker, "transit to the pre-grasp"),
-            approaches,
-        ))
+        })
     }
 
     /// Transit and straight approach of `group` to `grasp` on the tool at `tool`; the
@@ -309,7 +322,25 @@ impl<'w> Stepper<'w> {
         to: &Iso3,
         then_release: bool,
     ) -> Result<Vec<Vec<Vec<f64>>>> {
-        let checker = self.checker(group, Carry::Held(grasp.pose))?;
+        let hold = self.holding_checker(group, grasp)?;
+        let leave = if then_release {
+            Some(self.resting_checker(group, to)?)
+        } else {
+            None
+        };
+        self.target_branches_with(group, grasp, to, &hold, leave.as_ref())
+    }
+
+    /// [`Stepper::target_branches`] with the checkers given: `hold` from
+    /// [`Stepper::holding_checker`], `leave` (the retreat) from [`Stepper::resting_checker`].
+    pub fn target_branches_with(
+        &self,
+        group: &Group,
+        grasp: &Grasp,
+        to: &Iso3,
+        hold: &ArmChecker,
+        leave: Option<&ArmChecker>,
+    ) -> Result<Vec<Vec<Vec<f64>>>> {
         let target = self.in_arm_base(group, &(to * grasp.pose));
         let branches = group
             .ik
@@ -320,12 +351,7 @@ impl<'w> Stepper<'w> {
                 group.name, grasp.name
             )));
         }
-        let leave = if then_release {
-            Some(self.checker(group, Carry::Resting(*to))?)
-        } else {
-            None
-        };
-        usable(branches.iter().map(|q| match (checker.explain(q), &leave) {
+        usable(branches.iter().map(|q| match (hold.explain(q), leave) {
             (Some(why), _) => Err(format!("holding the tool there: {why}")),
             (None, Some(leave)) => self.straight(group, &target, q, -self.approach_distance, leave),
             (None, None) => Ok(vec![q.clone()]),
@@ -336,6 +362,23 @@ impl<'w> Stepper<'w> {
                 group.name
             ))
         })
+    }
+
+    /// The checker of `group` moving while it holds the tool with `grasp`.
+    pub fn holding_checker(&self, group: &'w Group, grasp: &Grasp) -> Result<ArmChecker<'w>> {
+        self.checker(group, Carry::Held(grasp.pose))
+    }
+
+    /// The checker of `group` moving with an open gripper while the tool rests at `pose`.
+    pub fn resting_checker(&self, group: &'w Group, pose: &Iso3) -> Result<ArmChecker<'w>> {
+        self.checker(group, Carry::Resting(*pose))
+    }
+
+    /// The same stepper as if the tool had been grasped already (the cable rule after the
+    /// grasp applies): to evaluate later steps of a plan.
+    pub fn after_grasp(mut self) -> Self {
+        self.grasped = true;
+        self
     }
 
     /// The transfer of `group`, holding the tool with `grasp`, to tool pose `to`, with the
