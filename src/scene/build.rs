@@ -5,6 +5,7 @@ use super::schema::{SceneConfig, TaskMode};
 use super::shape::Shape;
 use crate::collision::{Acm, Obstacle};
 use crate::error::{Error, Result};
+use crate::grasp::{combine, sample_grasps, GraspSamplerSettings, Gripper};
 use crate::math::{Iso3, Vec3};
 use crate::motion::certify::CertifySettings;
 use crate::motion::ompl::PlannerSettings;
@@ -102,21 +103,24 @@ impl Scene {
         let start = config.tool.start.to_iso();
         check_cable(&file, &tether, &start)?;
         let world = World::new(robot, groups, acm, obstacles, tool, tether)?;
+        let scene_grasps: Vec<Grasp> = config
+            .task
+            .grasps
+            .iter()
+            .map(|g| Grasp {
+                name: g.name.clone(),
+                pose: g.pose.to_iso(),
+            })
+            .collect();
+        let sampled = sampled_grasps(&world, config.task.sampled_grasps, config.planner.seed)
+            .map_err(|e| Error::scene(&file, "task.sampled_grasps", e.to_string()))?;
         let task = Task {
             arm: config.task.arm.clone(),
             constrained: config.task.mode == TaskMode::Constrained,
             approach_distance: config.task.approach_distance,
             start,
             goal: config.task.goal.to_iso(),
-            grasps: config
-                .task
-                .grasps
-                .iter()
-                .map(|g| Grasp {
-                    name: g.name.clone(),
-                    pose: g.pose.to_iso(),
-                })
-                .collect(),
+            grasps: combine(&scene_grasps, sampled, config.task.scene_grasps),
         };
         let p = &config.planner;
         let settings = PlanSettings {
@@ -145,6 +149,22 @@ impl Scene {
             settings,
         })
     }
+}
+
+/// `count` antipodal grasps on the world's tool for the first arm's gripper (the arms carry
+/// the same gripper model), sampled with `seed`.
+fn sampled_grasps(world: &World, count: usize, seed: u64) -> Result<Vec<Grasp>> {
+    let Some(group) = world.groups.first().filter(|_| count > 0) else {
+        return Ok(Vec::new());
+    };
+    let gripper = Gripper::from_robot(&world.robot, group.chain.tip_link, &group.gripper_links)?;
+    let settings = GraspSamplerSettings {
+        max_grasps: count,
+        seed,
+        reference: Some(world.tool.mass.center_of_mass),
+        ..GraspSamplerSettings::default()
+    };
+    sample_grasps(&world.tool.shapes, &gripper, &settings)
 }
 
 /// The collision shape of a scene [`Shape`] placed at `pose`.

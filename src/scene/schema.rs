@@ -165,6 +165,18 @@ pub struct TaskConfig {
     /// `[[task.grasps]]`: candidate grasps, names unique (default: none).
     #[serde(default)]
     pub grasps: Vec<Grasp>,
+    /// How many antipodal grasps to sample on the tool's geometry, with the first group's
+    /// gripper and the planner's seed (default: 0, none).
+    #[serde(default)]
+    pub sampled_grasps: usize,
+    /// How the scene's grasps combine with the sampled ones: `add` (scene first) or
+    /// `replace` (only the scene's, when it has any) (default: `add`).
+    #[serde(default = "default_scene_grasps")]
+    pub scene_grasps: crate::grasp::SceneGrasps,
+}
+
+fn default_scene_grasps() -> crate::grasp::SceneGrasps {
+    crate::grasp::SceneGrasps::Add
 }
 
 fn default_approach_distance() -> f64 {
