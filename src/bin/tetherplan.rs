@@ -45,6 +45,9 @@ enum Command {
         /// Override the scene's seed.
         #[arg(long)]
         seed: Option<u64>,
+        /// Override the scene's number of sampled grasps (`task.sampled_grasps`).
+        #[arg(long)]
+        sampled_grasps: Option<usize>,
     },
     /// Runs the paper's experiment (5 goal pitches × 8 start rolls × constrained and
     /// unconstrained) and prints its tables beside the paper's.
@@ -55,6 +58,9 @@ enum Command {
         /// Write `experiment.csv` and `experiment.json` (with the plans) into this folder.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Override the scene's number of sampled grasps (`task.sampled_grasps`).
+        #[arg(long)]
+        sampled_grasps: Option<usize>,
     },
     /// Lists the OMPL planners tetherplan can use, with their parameters.
     Planners,
@@ -83,6 +89,15 @@ fn main() -> ExitCode {
     }
 }
 
+/// Loads a scene file, with the number of sampled grasps overridden when given.
+fn load(path: &std::path::Path, sampled_grasps: Option<usize>) -> tetherplan::Result<Scene> {
+    let mut config = tetherplan::scene::load_scene(path)?;
+    if let Some(count) = sampled_grasps {
+        config.task.sampled_grasps = count;
+    }
+    Scene::from_config(config)
+}
+
 fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
     match cli.command {
         Command::Plan {
@@ -93,8 +108,9 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
             mode,
             planner,
             seed,
+            sampled_grasps,
         } => {
-            let mut scene = Scene::load(&scene)?;
+            let mut scene = load(&scene, sampled_grasps)?;
             let alone = alone || arm.is_some();
             if let Some(arm) = arm {
                 scene.task.arm = arm;
@@ -129,8 +145,12 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
                 ExitCode::from(1)
             })
         }
-        Command::Paper { scene, out } => {
-            let scene = Scene::load(&scene)?;
+        Command::Paper {
+            scene,
+            out,
+            sampled_grasps,
+        } => {
+            let scene = load(&scene, sampled_grasps)?;
             let cells = experiment::run(&scene, &RegraspSettings::default())?;
             let arms: Vec<&str> = scene.world.groups.iter().map(|g| g.name.as_str()).collect();
             print!("{}", table::render(&cells, &arms));
