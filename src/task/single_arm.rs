@@ -74,13 +74,61 @@ struct Draft {
     arm_path: Vec<Vec<f64>>,
 }
 
-fn plan_with_grasp(
-    world: &World,
-    group: &Group,
+/// The free motions of one grasp before planning: the transit from home to a pre-grasp
+/// configuration and the transfer from the grasp configuration to a goal configuration,
+/// with their validity checkers and the arm's planner settings.
+pub struct GraspMotions<'w> {
+    /// The arm's home configuration: the transit's start.
+    pub home: Vec<f64>,
+    /// Every pre-grasp IK branch whose straight approach is valid: the approach's arm
+    /// path, pre-grasp configuration first, grasp configuration last.
+    pub approaches: Vec<Vec<Vec<f64>>>,
+    /// Every goal IK branch valid with the tool held and with a valid straight retreat:
+    /// the retreat's arm path, goal configuration first.
+    pub retreats: Vec<Vec<Vec<f64>>>,
+    /// Validity of transit states (tool resting at its start pose).
+    pub transit_checker: ArmChecker<'w>,
+    /// Validity of transfer states (tool held with the grasp).
+    pub transfer_checker: ArmChecker<'w>,
+    /// The planner settings for this arm (see [`PlanSettings::planner`]), checking motions
+    /// no coarser than the certifier's joint step.
+    pub planner: PlannerSettings,
+}
+
+impl GraspMotions<'_> {
+    /// The transit's goal set: the first configuration of every approach.
+    pub fn transit_goals(&self) -> Vec<Vec<f64>> {
+        self.approaches.iter().map(|p| p[0].clone()).collect()
+    }
+
+    /// The transfer's goal set: the first configuration of every retreat.
+    pub fn transfer_goals(&self) -> Vec<Vec<f64>> {
+        self.retreats.iter().map(|p| p[0].clone()).collect()
+    }
+
+    /// The transfer's start after approach `approach`: its grasp configuration (empty if
+    /// there is no such approach).
+    pub fn transfer_start(&self, approach: usize) -> Vec<f64> {
+        self.approaches
+            .get(approach)
+            .and_then(|p| p.last())
+            .cloned()
+            .unwrap_or_default()
+    }
+}
+
+/// The motions of `grasp` for `task` with the arm `group`: computes the pre-grasp and goal
+/// IK branches and keeps those whose straight approach or retreat is valid.
+///
+/// Fails with [`Error::NoPlan`] when something static already collides, home is in
+/// collision, or no branch is usable at the pre-grasp or the goal.
+pub fn grasp_motions<'w>(
+    world: &'w World,
+    group: &'w Group,
     task: &Task,
     grasp: &Grasp,
     settings: &PlanSettings,
-) -> Result<Vec<Draft>> {
+) -> Result<GraspMotions<'w>> {
     let home = world.home_configuration();
     let home_arm = arm_values(&home, &group.chain);
     let base_inverse = world.arm_base_pose(group, &home).inverse();
@@ -184,27 +232,46 @@ fn plan_with_grasp(
         &group.chain.upper,
         step,
     );
-    let transit_goals: Vec<Vec<f64>> = approaches.iter().map(|p| p[0].clone()).collect();
+    Ok(GraspMotions {
+        home: home_arm,
+        approaches,
+        retreats,
+        transit_checker: reach_checker,
+        transfer_checker: carry_checker,
+        planner,
+    })
+}
+
+fn plan_with_grasp(
+    world: &World,
+    group: &Group,
+    task: &Task,
+    grasp: &Grasp,
+    settings: &PlanSettings,
+) -> Result<Vec<Draft>> {
+    let motions = grasp_motions(world, group, task, grasp, settings)?;
+    let transit_goals = motions.transit_goals();
     let transit = motion(
         group,
-        &home_arm,
+        &motions.home,
         &transit_goals,
-        &reach_checker,
-        &planner,
+        &motions.transit_checker,
+        &motions.planner,
         "transit to the pre-grasp",
     )?;
-    let approach = approaches[closest(&transit_goals, transit.last())].clone();
-    let grasp_q = approach.last().cloned().unwrap_or_default();
-    let transfer_goals: Vec<Vec<f64>> = retreats.iter().map(|p| p[0].clone()).collect();
+    let chosen = closest(&transit_goals, transit.last());
+    let approach = motions.approaches[chosen].clone();
+    let grasp_q = motions.transfer_start(chosen);
+    let transfer_goals = motions.transfer_goals();
     let transfer = motion(
         group,
         &grasp_q,
         &transfer_goals,
-        &carry_checker,
-        &planner,
+        &motions.transfer_checker,
+        &motions.planner,
         "transfer to the goal",
     )?;
-    let retreat = retreats[closest(&transfer_goals, transfer.last())].clone();
+    let retreat = motions.retreats[closest(&transfer_goals, transfer.last())].clone();
 
     let arm = group.name.clone();
     let held = ToolState::Held {

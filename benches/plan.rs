@@ -1,0 +1,96 @@
+//! Planning time of the paper scene: one transit (home → pre-grasp set) and one transfer
+//! (grasp → goal set) of the first grasp with RRTConnect and PRM, and the whole single-arm
+//! task. Start and goal configurations are computed once, as `single_arm::plan` does.
+//!
+//! RRTConnect is deterministic for a given seed, so each iteration uses the next of
+//! `SEEDS` seeds: the median is over different (reproducible) planning runs, not one run.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::hint::black_box;
+use std::path::Path;
+use std::time::Duration;
+use tetherplan::motion::checker::ArmChecker;
+use tetherplan::motion::ompl::{self, MotionQuery, PlannerSettings};
+use tetherplan::scene::Scene;
+use tetherplan::task::single_arm::{self, grasp_motions};
+
+/// Number of distinct seeds cycled through.
+const SEEDS: u64 = 32;
+
+fn bench_motion(
+    c: &mut Criterion,
+    name: &str,
+    query: &MotionQuery,
+    checker: &ArmChecker,
+    settings: &PlannerSettings,
+) {
+    let mut settings = settings.clone();
+    let mut seed = 0;
+    let mut failures = 0;
+    c.bench_function(name, |b| {
+        b.iter(|| {
+            seed = seed % SEEDS + 1;
+            settings.seed = seed;
+            let path = ompl::plan(black_box(query), checker, &settings);
+            failures += usize::from(path.is_err());
+            black_box(path)
+        })
+    });
+    println!("{name}: {failures} failed plans");
+}
+
+fn bench_plan(c: &mut Criterion) {
+    let scene = Scene::load(Path::new("assets/scenes/paper.toml")).expect("paper scene loads");
+    let (world, task) = (&scene.world, &scene.task);
+    let group = world.group(&task.arm).expect("the task arm is a group");
+    let motions = grasp_motions(world, group, task, &task.grasps[0], &scene.settings)
+        .expect("first grasp usable");
+    let (lower, upper) = (&group.chain.lower[..], &group.chain.upper[..]);
+    let transit_goals = motions.transit_goals();
+    let transit = MotionQuery {
+        lower,
+        upper,
+        start: &motions.home,
+        goals: &transit_goals,
+    };
+    let transfer_start = motions.transfer_start(0);
+    let transfer_goals = motions.transfer_goals();
+    let transfer = MotionQuery {
+        lower,
+        upper,
+        start: &transfer_start,
+        goals: &transfer_goals,
+    };
+    println!(
+        "transit: {} goal configurations; transfer: {} goal configurations",
+        transit_goals.len(),
+        transfer_goals.len()
+    );
+    let rrt = motions.planner.clone();
+    // PRM has no `range`; stop at its first solution, within a time limit.
+    let prm = PlannerSettings {
+        planner: "PRM".into(),
+        params: Vec::new(),
+        time_limit_s: 2.0,
+        stop_at_first_solution: true,
+        ..rrt.clone()
+    };
+    let (tc, fc) = (&motions.transit_checker, &motions.transfer_checker);
+    bench_motion(c, "transit plan, RRTConnect", &transit, tc, &rrt);
+    bench_motion(c, "transfer plan, RRTConnect", &transfer, fc, &rrt);
+    bench_motion(c, "transit plan, PRM", &transit, tc, &prm);
+    bench_motion(c, "transfer plan, PRM", &transfer, fc, &prm);
+    c.bench_function("single-arm task (paper scene)", |b| {
+        b.iter(|| black_box(single_arm::plan(world, task, &scene.settings)))
+    });
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default()
+        .sample_size(20)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3));
+    targets = bench_plan
+}
+criterion_main!(benches);

@@ -1,0 +1,75 @@
+//! Cost of one state validity check of the paper scene (dual-arm UR3, left arm moving): the
+//! transit checker (tool resting, whole cable) and the transfer checker (tool held, θ and
+//! the cable after the grasp), on random configurations and on valid ones only.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::hint::black_box;
+use std::path::Path;
+use tetherplan::motion::checker::ArmChecker;
+use tetherplan::scene::Scene;
+use tetherplan::task::single_arm::grasp_motions;
+
+/// `count` configurations drawn uniformly within the joint limits, seeded.
+fn random_states(lower: &[f64], upper: &[f64], count: usize, seed: u64) -> Vec<Vec<f64>> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..count)
+        .map(|_| {
+            lower
+                .iter()
+                .zip(upper)
+                .map(|(&l, &u)| rng.random_range(l..u))
+                .collect()
+        })
+        .collect()
+}
+
+/// 256 valid configurations of `checker`: random ones within the limits, kept if valid.
+fn valid_states(checker: &ArmChecker, lower: &[f64], upper: &[f64]) -> Vec<Vec<f64>> {
+    random_states(lower, upper, 200_000, 7)
+        .into_iter()
+        .filter(|q| checker.check(q))
+        .take(256)
+        .collect()
+}
+
+fn bench_checker(c: &mut Criterion, name: &str, checker: &ArmChecker, states: &[Vec<f64>]) {
+    assert!(!states.is_empty(), "{name}: no states to check");
+    let mut i = 0;
+    c.bench_function(name, |b| {
+        b.iter(|| {
+            i = (i + 1) % states.len();
+            black_box(checker.check(black_box(&states[i])))
+        })
+    });
+}
+
+fn bench_validity(c: &mut Criterion) {
+    let scene = Scene::load(Path::new("assets/scenes/paper.toml")).expect("paper scene loads");
+    let (world, task) = (&scene.world, &scene.task);
+    let group = world.group(&task.arm).expect("the task arm is a group");
+    let grasp = &task.grasps[0];
+    let motions =
+        grasp_motions(world, group, task, grasp, &scene.settings).expect("first grasp usable");
+    let (lower, upper) = (&group.chain.lower, &group.chain.upper);
+    let mixed = random_states(lower, upper, 256, 3);
+    for (label, checker) in [
+        ("transit", &motions.transit_checker),
+        ("transfer", &motions.transfer_checker),
+    ] {
+        let valid = valid_states(checker, lower, upper);
+        let valid_mixed = mixed.iter().filter(|q| checker.check(q)).count();
+        println!(
+            "{label} checker (grasp `{}`): {valid_mixed} of {} random states valid; {} valid states",
+            grasp.name,
+            mixed.len(),
+            valid.len()
+        );
+        bench_checker(c, &format!("{label} check, random states"), checker, &mixed);
+        bench_checker(c, &format!("{label} check, valid states"), checker, &valid);
+    }
+}
+
+criterion_group!(benches, bench_validity);
+criterion_main!(benches);
