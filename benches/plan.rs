@@ -1,5 +1,5 @@
 //! Planning time of the paper scene: one transit (home → pre-grasp set) and one transfer
-//! (grasp → goal set) of the first grasp with RRTConnect and PRM, and the whole single-arm
+//! (grasp → goal set) of the first usable grasp with RRTConnect and PRM, and the whole single-arm
 //! task. Start and goal configurations are computed once, as `single_arm::plan` does.
 //!
 //! RRTConnect is deterministic for a given seed, so each iteration uses the next of
@@ -8,6 +8,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Duration;
 use tetherplan::motion::checker::ArmChecker;
 use tetherplan::motion::ompl::{self, MotionQuery, PlannerSettings};
@@ -25,6 +26,28 @@ fn bench_motion(
     settings: &PlannerSettings,
 ) {
     let mut settings = settings.clone();
+    // Outside the timed loop: how many states one plan checks, for each seed.
+    let checks: Vec<usize> = (1..=SEEDS)
+        .map(|seed| {
+            let count = AtomicUsize::new(0);
+            let counting = |q: &[f64]| {
+                count.fetch_add(1, Ordering::Relaxed);
+                checker.check(q)
+            };
+            settings.seed = seed;
+            // The count matters, not the path.
+            let _ = ompl::plan(query, &counting, &settings);
+            count.into_inner()
+        })
+        .collect();
+    let mut sorted = checks.clone();
+    sorted.sort_unstable();
+    println!(
+        "{name}: states checked per plan over {SEEDS} seeds: median {}, min {}, max {}",
+        sorted[sorted.len() / 2],
+        sorted[0],
+        sorted[sorted.len() - 1]
+    );
     let mut seed = 0;
     let mut failures = 0;
     c.bench_function(name, |b| {
@@ -43,8 +66,17 @@ fn bench_plan(c: &mut Criterion) {
     let scene = Scene::load(Path::new("assets/scenes/paper.toml")).expect("paper scene loads");
     let (world, task) = (&scene.world, &scene.task);
     let group = world.group(&task.arm).expect("the task arm is a group");
-    let motions = grasp_motions(world, group, task, &task.grasps[0], &scene.settings)
-        .expect("first grasp usable");
+    // The first grasp with usable motions, as `single_arm::plan` tries them.
+    let (grasp, motions) = task
+        .grasps
+        .iter()
+        .find_map(|g| {
+            Some((
+                g,
+                grasp_motions(world, group, task, g, &scene.settings).ok()?,
+            ))
+        })
+        .expect("a grasp of the paper scene is usable");
     let (lower, upper) = (&group.chain.lower[..], &group.chain.upper[..]);
     let transit_goals = motions.transit_goals();
     let transit = MotionQuery {
@@ -62,7 +94,8 @@ fn bench_plan(c: &mut Criterion) {
         goals: &transfer_goals,
     };
     println!(
-        "transit: {} goal configurations; transfer: {} goal configurations",
+        "grasp `{}`: transit: {} goal configurations; transfer: {} goal configurations",
+        grasp.name,
         transit_goals.len(),
         transfer_goals.len()
     );

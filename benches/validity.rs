@@ -11,24 +11,27 @@ use tetherplan::motion::checker::ArmChecker;
 use tetherplan::scene::Scene;
 use tetherplan::task::single_arm::grasp_motions;
 
-/// `count` configurations drawn uniformly within the joint limits, seeded.
-fn random_states(lower: &[f64], upper: &[f64], count: usize, seed: u64) -> Vec<Vec<f64>> {
+/// Configurations drawn uniformly within the joint limits, seeded: an endless stream.
+fn random_states<'a>(
+    lower: &'a [f64],
+    upper: &'a [f64],
+    seed: u64,
+) -> impl Iterator<Item = Vec<f64>> + 'a {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    (0..count)
-        .map(|_| {
-            lower
-                .iter()
-                .zip(upper)
-                .map(|(&l, &u)| rng.random_range(l..u))
-                .collect()
-        })
-        .collect()
+    std::iter::repeat_with(move || {
+        lower
+            .iter()
+            .zip(upper)
+            .map(|(&l, &u)| rng.random_range(l..u))
+            .collect()
+    })
 }
 
-/// 256 valid configurations of `checker`: random ones within the limits, kept if valid.
+/// 256 valid configurations of `checker`: random ones within the limits, kept if valid
+/// (at most 200 000 tried).
 fn valid_states(checker: &ArmChecker, lower: &[f64], upper: &[f64]) -> Vec<Vec<f64>> {
-    random_states(lower, upper, 200_000, 7)
-        .into_iter()
+    random_states(lower, upper, 7)
+        .take(200_000)
         .filter(|q| checker.check(q))
         .take(256)
         .collect()
@@ -49,11 +52,19 @@ fn bench_validity(c: &mut Criterion) {
     let scene = Scene::load(Path::new("assets/scenes/paper.toml")).expect("paper scene loads");
     let (world, task) = (&scene.world, &scene.task);
     let group = world.group(&task.arm).expect("the task arm is a group");
-    let grasp = &task.grasps[0];
-    let motions =
-        grasp_motions(world, group, task, grasp, &scene.settings).expect("first grasp usable");
+    // The first grasp with usable motions, as `single_arm::plan` tries them.
+    let (grasp, motions) = task
+        .grasps
+        .iter()
+        .find_map(|g| {
+            Some((
+                g,
+                grasp_motions(world, group, task, g, &scene.settings).ok()?,
+            ))
+        })
+        .expect("a grasp of the paper scene is usable");
     let (lower, upper) = (&group.chain.lower, &group.chain.upper);
-    let mixed = random_states(lower, upper, 256, 3);
+    let mixed: Vec<Vec<f64>> = random_states(lower, upper, 3).take(256).collect();
     for (label, checker) in [
         ("transit", &motions.transit_checker),
         ("transfer", &motions.transfer_checker),
