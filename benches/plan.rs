@@ -99,6 +99,10 @@ fn bench_plan(c: &mut Criterion) {
         transit_goals.len(),
         transfer_goals.len()
     );
+    println!(
+        "motion-check resolution {:.2e} of the joint space's extent",
+        motions.planner.resolution
+    );
     let rrt = motions.planner.clone();
     // PRM has no `range`; stop at its first solution, within a time limit.
     let prm = PlannerSettings {

@@ -3,7 +3,9 @@
 //! A pair of shapes is rejected, cheapest first, by: their bounding spheres; for two capsules,
 //! the exact distance between their segments (no further test); each one's bounding sphere
 //! against the other's box (its local AABB, placed in the world: an oriented box); and only
-//! then parry's exact intersection test.
+//! then parry's exact intersection test. A shape and the cable's capsule are rejected by the
+//! sphere, then (unless the shape is a capsule: exact segment distance) by the capsule's box
+//! in the shape's frame against the shape's box, before parry.
 
 use super::world::Obstacle;
 use crate::math::{Iso3, Point3};
@@ -74,10 +76,12 @@ pub(super) fn shapes_intersect(
         return segments_distance_squared(&(pa * sa.a), &(pa * sa.b), &(pb * sb.a), &(pb * sb.b))
             <= r * r;
     }
-    let (wa, wb) = (pa * a.origin, pb * b.origin);
-    sphere_near_box(cb, b.radius, &wa, &a.aabb)
-        && sphere_near_box(ca, a.radius, &wb, &b.aabb)
-        && exact(&wa, &*a.shape, &wb, &*b.shape)
+    let wa = pa * a.origin;
+    if !sphere_near_box(cb, b.radius, &wa, &a.aabb) {
+        return false;
+    }
+    let wb = pb * b.origin;
+    sphere_near_box(ca, a.radius, &wb, &b.aabb) && exact(&wa, &*a.shape, &wb, &*b.shape)
 }
 
 /// Whether shape `a` in frame `pa` intersects the world capsule `capsule`, given the squared
@@ -94,7 +98,11 @@ fn shape_intersects_capsule(a: &PlacedShape, pa: &Iso3, d2: f64, capsule: &Capsu
             let r = s.radius + capsule.radius;
             segments_distance_squared(&(pa * s.a), &(pa * s.b), ca, cb) <= r * r
         }
-        None => exact(&(pa * a.origin), &*a.shape, &Iso3::identity(), capsule),
+        None => {
+            let placed = pa * a.origin;
+            capsule_near_box(ca, cb, capsule.radius, &placed, &a.aabb)
+                && exact(&placed, &*a.shape, &Iso3::identity(), capsule)
+        }
     }
 }
 
@@ -246,6 +254,20 @@ fn sphere_near_box(centre: &Point3, radius: f64, box_pose: &Iso3, aabb: &Aabb) -
         d2 += excess * excess;
     }
     d2 <= radius * radius
+}
+
+/// Whether the capsule of `radius` around the world segment `[a, b]` may reach the box `aabb`
+/// placed at `box_pose`: the segment's box in the box frame, grown by `radius`, overlaps
+/// `aabb`. Conservative: it holds whenever the capsule intersects the box.
+#[inline]
+fn capsule_near_box(a: &Point3, b: &Point3, radius: f64, box_pose: &Iso3, aabb: &Aabb) -> bool {
+    let (pa, pb) = (
+        box_pose.inverse_transform_point(a),
+        box_pose.inverse_transform_point(b),
+    );
+    (0..3).all(|i| {
+        pa[i].min(pb[i]) - radius <= aabb.maxs[i] && pa[i].max(pb[i]) + radius >= aabb.mins[i]
+    })
 }
 
 /// Squared distance from `p` to the segment `[a, b]`.
