@@ -1,0 +1,145 @@
+//! Planning time of the paper scene: one transit (home → pre-grasp set) and one transfer
+//! (grasp → goal set) of the first usable grasp with RRTConnect and PRM, and the whole single-arm
+//! task. Start and goal configurations are computed once, as `single_arm::plan` does.
+//!
+//! RRTConnect is deterministic for a given seed, so each iteration uses the next of
+//! `SEEDS` seeds: the median is over different (reproducible) planning runs, not one run.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::hint::black_box;
+use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Duration;
+use tetherplan::motion::checker::ArmChecker;
+use tetherplan::motion::ompl::{self, MotionQuery, PlannerSettings};
+use tetherplan::scene::Scene;
+use tetherplan::task::single_arm;
+use tetherplan::task::steps::{Stepper, ToolAt};
+
+/// Number of distinct seeds cycled through.
+const SEEDS: u64 = 32;
+
+fn bench_motion(
+    c: &mut Criterion,
+    name: &str,
+    query: &MotionQuery,
+    checker: &ArmChecker,
+    settings: &PlannerSettings,
+) {
+    let mut settings = settings.clone();
+    // Outside the timed loop: how many states one plan checks, for each seed.
+    let checks: Vec<usize> = (1..=SEEDS)
+        .map(|seed| {
+            let count = AtomicUsize::new(0);
+            let counting = |q: &[f64]| {
+                count.fetch_add(1, Ordering::Relaxed);
+                checker.check(q)
+            };
+            settings.seed = seed;
+            // The count matters, not the path.
+            let _ = ompl::plan(query, &counting, &settings);
+            count.into_inner()
+        })
+        .collect();
+    let mut sorted = checks.clone();
+    sorted.sort_unstable();
+    println!(
+        "{name}: states checked per plan over {SEEDS} seeds: median {}, min {}, max {}",
+        sorted[sorted.len() / 2],
+        sorted[0],
+        sorted[sorted.len() - 1]
+    );
+    let mut seed = 0;
+    let mut failures = 0;
+    c.bench_function(name, |b| {
+        b.iter(|| {
+            seed = seed % SEEDS + 1;
+            settings.seed = seed;
+            let path = ompl::plan(black_box(query), checker, &settings);
+            failures += usize::from(path.is_err());
+            black_box(path)
+        })
+    });
+    println!("{name}: {failures} failed plans");
+}
+
+fn bench_plan(c: &mut Criterion) {
+    let scene = Scene::load(Path::new("assets/scenes/paper.toml")).expect("paper scene loads");
+    let (world, task) = (&scene.world, &scene.task);
+    let group = world.group(&task.arm).expect("the task arm is a group");
+    // The first grasp with usable motions, as `single_arm::plan` tries them.
+    let mut stepper = Stepper::new(
+        world,
+        &scene.settings,
+        task.constrained,
+        task.approach_distance,
+    );
+    let (grasp, (transit_motion, _)) = task
+        .grasps
+        .iter()
+        .find_map(|g| {
+            Some((
+                g,
+                stepper
+                    .reach_motion(group, ToolAt::Free(task.start), g)
+                    .ok()?,
+            ))
+        })
+        .expect("a grasp of the paper scene is usable");
+    stepper
+        .reach(group, ToolAt::Free(task.start), grasp)
+        .expect("the reach plans");
+    let (transfer_motion, _) = stepper
+        .carry_motion(group, grasp, &task.goal, true)
+        .expect("the transfer is usable");
+    let (lower, upper) = (&group.chain.lower[..], &group.chain.upper[..]);
+    let transit = MotionQuery {
+        lower,
+        upper,
+        start: &transit_motion.start,
+        goals: &transit_motion.goals,
+    };
+    let transfer = MotionQuery {
+        lower,
+        upper,
+        start: &transfer_motion.start,
+        goals: &transfer_motion.goals,
+    };
+    println!(
+        "grasp `{}`: transit: {} goal configurations; transfer: {} goal configurations",
+        grasp.name,
+        transit.goals.len(),
+        transfer.goals.len()
+    );
+    println!(
+        "motion-check resolution {:.2e} of the joint space's extent",
+        transit_motion.planner.resolution
+    );
+    let rrt = transit_motion.planner.clone();
+    // PRM has no `range`; stop at its first solution, within a time limit.
+    let prm = PlannerSettings {
+        planner: "PRM".into(),
+        params: Vec::new(),
+        time_limit_s: 2.0,
+        stop_at_first_solution: true,
+        ..rrt.clone()
+    };
+    let (tc, fc) = (&transit_motion.checker, &transfer_motion.checker);
+    bench_motion(c, "transit plan, RRTConnect", &transit, tc, &rrt);
+    bench_motion(c, "transfer plan, RRTConnect", &transfer, fc, &rrt);
+    bench_motion(c, "transit plan, PRM", &transit, tc, &prm);
+    bench_motion(c, "transfer plan, PRM", &transfer, fc, &prm);
+    c.bench_function("single-arm task (paper scene)", |b| {
+        b.iter(|| black_box(single_arm::plan(world, task, &scene.settings)))
+    });
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default()
+        .sample_size(20)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3));
+    targets = bench_plan
+}
+criterion_main!(benches);

@@ -1,0 +1,101 @@
+//! Cost of one state validity check of the paper scene (dual-arm UR3, left arm moving): the
+//! transit checker (tool resting, whole cable) and the transfer checker (tool held, θ and
+//! the cable after the grasp), on random configurations and on valid ones only.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::hint::black_box;
+use std::path::Path;
+use tetherplan::motion::checker::ArmChecker;
+use tetherplan::scene::Scene;
+use tetherplan::task::steps::{Stepper, ToolAt};
+
+/// Configurations drawn uniformly within the joint limits, seeded: an endless stream.
+fn random_states<'a>(
+    lower: &'a [f64],
+    upper: &'a [f64],
+    seed: u64,
+) -> impl Iterator<Item = Vec<f64>> + 'a {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    std::iter::repeat_with(move || {
+        lower
+            .iter()
+            .zip(upper)
+            .map(|(&l, &u)| rng.random_range(l..u))
+            .collect()
+    })
+}
+
+/// 256 valid configurations of `checker`: random ones within the limits, kept if valid
+/// (at most 200 000 tried).
+fn valid_states(checker: &ArmChecker, lower: &[f64], upper: &[f64]) -> Vec<Vec<f64>> {
+    random_states(lower, upper, 7)
+        .take(200_000)
+        .filter(|q| checker.check(q))
+        .take(256)
+        .collect()
+}
+
+fn bench_checker(c: &mut Criterion, name: &str, checker: &ArmChecker, states: &[Vec<f64>]) {
+    assert!(!states.is_empty(), "{name}: no states to check");
+    let mut i = 0;
+    c.bench_function(name, |b| {
+        b.iter(|| {
+            i = (i + 1) % states.len();
+            black_box(checker.check(black_box(&states[i])))
+        })
+    });
+}
+
+fn bench_validity(c: &mut Criterion) {
+    let scene = Scene::load(Path::new("assets/scenes/paper.toml")).expect("paper scene loads");
+    let (world, task) = (&scene.world, &scene.task);
+    let group = world.group(&task.arm).expect("the task arm is a group");
+    // The first grasp with usable motions, as `single_arm::plan` tries them, and the
+    // checkers of its transit (tool hanging) and transfer (tool held).
+    let mut stepper = Stepper::new(
+        world,
+        &scene.settings,
+        task.constrained,
+        task.approach_distance,
+    );
+    let (grasp, (transit, _)) = task
+        .grasps
+        .iter()
+        .find_map(|g| {
+            Some((
+                g,
+                stepper
+                    .reach_motion(group, ToolAt::Free(task.start), g)
+                    .ok()?,
+            ))
+        })
+        .expect("a grasp of the paper scene is usable");
+    stepper
+        .reach(group, ToolAt::Free(task.start), grasp)
+        .expect("the reach plans");
+    let (transfer, _) = stepper
+        .carry_motion(group, grasp, &task.goal, true)
+        .expect("the transfer is usable");
+    let (lower, upper) = (&group.chain.lower, &group.chain.upper);
+    let mixed: Vec<Vec<f64>> = random_states(lower, upper, 3).take(256).collect();
+    for (label, checker) in [
+        ("transit", &transit.checker),
+        ("transfer", &transfer.checker),
+    ] {
+        let valid = valid_states(checker, lower, upper);
+        let valid_mixed = mixed.iter().filter(|q| checker.check(q)).count();
+        println!(
+            "{label} checker (grasp `{}`): {valid_mixed} of {} random states valid; {} valid states",
+            grasp.name,
+            mixed.len(),
+            valid.len()
+        );
+        bench_checker(c, &format!("{label} check, random states"), checker, &mixed);
+        bench_checker(c, &format!("{label} check, valid states"), checker, &valid);
+    }
+}
+
+criterion_group!(benches, bench_validity);
+criterion_main!(benches);
