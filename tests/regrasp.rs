@@ -47,6 +47,23 @@ fn a_task_one_arm_can_do_needs_no_handover() {
     .expect("plans");
     assert!(plan.certified, "{:?}", plan.failure);
     assert_eq!(holders(&plan).len(), 1);
+    // The same seed gives the same plan (no motion here ends on the time limit, whose
+    // outcome could depend on the machine's load).
+    let again = regrasp::plan(
+        &scene.world,
+        &scene.task,
+        &scene.settings,
+        &RegraspSettings::default(),
+    )
+    .expect("plans");
+    let paths = |p: &Plan| {
+        p.segments
+            .iter()
+            .map(|s| s.waypoints.clone())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(paths(&plan), paths(&again));
+    assert!(plan.repairs.is_empty());
 }
 
 #[test]
@@ -78,22 +95,6 @@ fn a_goal_out_of_the_picking_arms_reach_is_handed_over_once() {
     assert!((pose.translation.vector - scene.task.goal.translation.vector).norm() < 1e-9);
     // Both arms bear the cable's load at some point; θ stays within the threshold.
     assert!(plan.max_theta_deg() <= 95.0);
-    // The same seed gives the same plan.
-    let again = regrasp::plan(
-        &scene.world,
-        &scene.task,
-        &scene.settings,
-        &RegraspSettings::default(),
-    )
-    .expect("plans");
-    let paths = |p: &Plan| {
-        p.segments
-            .iter()
-            .map(|s| s.waypoints.clone())
-            .collect::<Vec<_>>()
-    };
-    assert_eq!(paths(&plan), paths(&again));
-    assert_eq!(plan.repairs, again.repairs);
 }
 
 #[test]
@@ -174,4 +175,31 @@ fn no_node_at_the_start_is_reported() {
         Err(Error::NoPlan(why)) => assert!(why.contains("at the start"), "{why}"),
         other => panic!("expected no plan, got {other:?}"),
     }
+}
+
+#[test]
+fn a_cable_across_the_direct_route_is_hit_unconstrained_and_avoided_constrained() {
+    // The cable leaves the tool sideways, towards the left arm, across its way to the tool.
+    let mut scene = paper();
+    scene.world.tether.anchor = Vec3::new(0.30, 0.45, 1.42);
+    scene.task.constrained = false;
+    let baseline = regrasp::plan(
+        &scene.world,
+        &scene.task,
+        &scene.settings,
+        &RegraspSettings::default(),
+    )
+    .expect("plans");
+    assert!(!baseline.certified);
+    let failure = baseline.failure.expect("a failure");
+    assert_eq!(failure.check, CheckKind::CableBeforeGrasp, "{failure:?}");
+    scene.task.constrained = true;
+    let detour = regrasp::plan(
+        &scene.world,
+        &scene.task,
+        &scene.settings,
+        &RegraspSettings::default(),
+    )
+    .expect("plans");
+    assert!(detour.certified, "{:?}", detour.failure);
 }

@@ -262,9 +262,22 @@ mod tests {
         let path = graph.shortest_path(&HashSet::new()).expect("a route");
         assert_eq!(path.len(), 3);
         assert_eq!(path[1], direct);
+        // Without it, arm 0 carries the tool through the handover pose and on to the goal
+        // itself (two transfers are cheaper than a handover).
         let mut removed = HashSet::from([direct]);
-        let detour = graph.shortest_path(&removed).expect("the handover route");
-        assert!(detour.iter().any(|e| matches!(e, Edge::Handover(..))));
+        let detour = graph.shortest_path(&removed).expect("a detour");
+        assert_eq!(
+            detour[1],
+            Edge::Transfer(node(0, 0, Place::Start), node(0, 0, Place::Handover(0)))
+        );
+        assert_eq!(
+            detour[2],
+            Edge::Transfer(node(0, 0, Place::Handover(0)), node(0, 0, Place::Goal))
+        );
+        // Without that too, the handover; without the handover, nothing.
+        removed.insert(detour[2]);
+        let handover = graph.shortest_path(&removed).expect("the handover route");
+        assert!(handover.iter().any(|e| matches!(e, Edge::Handover(..))));
         removed.insert(Edge::Handover(
             node(0, 0, Place::Handover(0)),
             node(1, 1, Place::Handover(0)),
