@@ -12,6 +12,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Duration;
 use tetherplan::motion::checker::ArmChecker;
 use tetherplan::motion::ompl::{self, MotionQuery, PlannerSettings};
+use tetherplan::regrasp::{self, RegraspSettings};
 use tetherplan::scene::Scene;
 use tetherplan::task::single_arm;
 use tetherplan::task::steps::{Stepper, ToolAt};
@@ -129,6 +130,23 @@ fn bench_plan(c: &mut Criterion) {
     bench_motion(c, "transfer plan, RRTConnect", &transfer, fc, &rrt);
     bench_motion(c, "transit plan, PRM", &transit, tc, &prm);
     bench_motion(c, "transfer plan, PRM", &transfer, fc, &prm);
+    let regrasp_settings = RegraspSettings::default();
+    let mut group_of_tasks = c.benchmark_group("task");
+    group_of_tasks.sample_size(10);
+    group_of_tasks.bench_function(
+        "regrasp task (paper scene): graph, motions, certification",
+        |b| {
+            b.iter(|| {
+                black_box(regrasp::plan(
+                    world,
+                    task,
+                    &scene.settings,
+                    &regrasp_settings,
+                ))
+            })
+        },
+    );
+    group_of_tasks.finish();
     c.bench_function("single-arm task (paper scene)", |b| {
         b.iter(|| black_box(single_arm::plan(world, task, &scene.settings)))
     });

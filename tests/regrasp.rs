@@ -130,10 +130,14 @@ fn every_failed_motion_is_repaired_or_reported() {
 
 #[test]
 fn a_goal_that_bends_the_cable_is_no_plan_constrained_and_a_bend_unconstrained() {
-    let mut scene = paper();
+    // The tool lies tilted 110° at the goal: θ = 110° there, whatever the route. Sampled
+    // grasps give the arms a way to hold it that way.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/paper.toml");
+    let mut config = tetherplan::scene::load_scene(&path).expect("paper scene");
+    config.task.sampled_grasps = 16;
+    let mut scene = Scene::from_config(config).expect("builds");
     let t = scene.task.goal.translation.vector;
-    // Upside down at the goal: θ = 180°.
-    scene.task.goal = iso_xyz_rpy([t.x, t.y, t.z], [std::f64::consts::PI, 0.0, 0.0]);
+    scene.task.goal = iso_xyz_rpy([t.x, t.y, t.z], [110f64.to_radians(), 0.0, 0.0]);
     match regrasp::plan(
         &scene.world,
         &scene.task,
@@ -144,21 +148,15 @@ fn a_goal_that_bends_the_cable_is_no_plan_constrained_and_a_bend_unconstrained()
         other => panic!("expected no plan, got {other:?}"),
     }
     scene.task.constrained = false;
-    match regrasp::plan(
+    let plan = regrasp::plan(
         &scene.world,
         &scene.task,
         &scene.settings,
         &RegraspSettings::default(),
-    ) {
-        Ok(plan) => {
-            assert!(!plan.certified);
-            assert_eq!(plan.failure.expect("a failure").check, CheckKind::Theta);
-        }
-        // The unconstrained planner may also find no motion at all; it must never claim a
-        // certified plan.
-        Err(Error::NoPlan(_)) => {}
-        Err(other) => panic!("{other}"),
-    }
+    )
+    .expect("plans");
+    assert!(!plan.certified);
+    assert_eq!(plan.failure.expect("a failure").check, CheckKind::Theta);
 }
 
 #[test]
