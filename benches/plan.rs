@@ -5,6 +5,8 @@
 //! RRTConnect is deterministic for a given seed, so each iteration uses the next of
 //! `SEEDS` seeds: the median is over different (reproducible) planning runs, not one run.
 
+mod support;
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use std::path::Path;
@@ -15,7 +17,6 @@ use tetherplan::motion::ompl::{self, MotionQuery, PlannerSettings};
 use tetherplan::regrasp::{self, RegraspSettings};
 use tetherplan::scene::Scene;
 use tetherplan::task::single_arm;
-use tetherplan::task::steps::{Stepper, ToolAt};
 
 /// Number of distinct seeds cycled through.
 const SEEDS: u64 = 32;
@@ -68,31 +69,9 @@ fn bench_plan(c: &mut Criterion) {
     let scene = Scene::load(Path::new("assets/scenes/paper.toml")).expect("paper scene loads");
     let (world, task) = (&scene.world, &scene.task);
     let group = world.group(&task.arm).expect("the task arm is a group");
-    // The first grasp with usable motions, as `single_arm::plan` tries them.
-    let mut stepper = Stepper::new(
-        world,
-        &scene.settings,
-        task.constrained,
-        task.approach_distance,
-    );
-    let (grasp, (transit_motion, _)) = task
-        .grasps
-        .iter()
-        .find_map(|g| {
-            Some((
-                g,
-                stepper
-                    .reach_motion(group, ToolAt::Free(task.start), g)
-                    .ok()?,
-            ))
-        })
-        .expect("a grasp of the paper scene is usable");
-    stepper
-        .reach(group, ToolAt::Free(task.start), grasp)
-        .expect("the reach plans");
-    let (transfer_motion, _) = stepper
-        .carry_motion(group, grasp, &task.goal, true)
-        .expect("the transfer is usable");
+    let motions = support::paper_motions(&scene);
+    let (grasp, transit_motion, transfer_motion) =
+        (&motions.grasp, &motions.transit, &motions.transfer);
     let (lower, upper) = (&group.chain.lower[..], &group.chain.upper[..]);
     let transit = MotionQuery {
         lower,
@@ -108,7 +87,7 @@ fn bench_plan(c: &mut Criterion) {
     };
     println!(
         "grasp `{}`: transit: {} goal configurations; transfer: {} goal configurations",
-        grasp.name,
+        grasp,
         transit.goals.len(),
         transfer.goals.len()
     );

@@ -2,6 +2,8 @@
 //! transit checker (tool resting, whole cable) and the transfer checker (tool held, θ and
 //! the cable after the grasp), on random configurations and on valid ones only.
 
+mod support;
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -9,7 +11,6 @@ use std::hint::black_box;
 use std::path::Path;
 use tetherplan::motion::checker::ArmChecker;
 use tetherplan::scene::Scene;
-use tetherplan::task::steps::{Stepper, ToolAt};
 
 /// Configurations drawn uniformly within the joint limits, seeded: an endless stream.
 fn random_states<'a>(
@@ -52,32 +53,8 @@ fn bench_validity(c: &mut Criterion) {
     let scene = Scene::load(Path::new("assets/scenes/paper.toml")).expect("paper scene loads");
     let (world, task) = (&scene.world, &scene.task);
     let group = world.group(&task.arm).expect("the task arm is a group");
-    // The first grasp with usable motions, as `single_arm::plan` tries them, and the
-    // checkers of its transit (tool hanging) and transfer (tool held).
-    let mut stepper = Stepper::new(
-        world,
-        &scene.settings,
-        task.constrained,
-        task.approach_distance,
-    );
-    let (grasp, (transit, _)) = task
-        .grasps
-        .iter()
-        .find_map(|g| {
-            Some((
-                g,
-                stepper
-                    .reach_motion(group, ToolAt::Free(task.start), g)
-                    .ok()?,
-            ))
-        })
-        .expect("a grasp of the paper scene is usable");
-    stepper
-        .reach(group, ToolAt::Free(task.start), grasp)
-        .expect("the reach plans");
-    let (transfer, _) = stepper
-        .carry_motion(group, grasp, &task.goal, true)
-        .expect("the transfer is usable");
+    let motions = support::paper_motions(&scene);
+    let (grasp, transit, transfer) = (&motions.grasp, &motions.transit, &motions.transfer);
     let (lower, upper) = (&group.chain.lower, &group.chain.upper);
     let mixed: Vec<Vec<f64>> = random_states(lower, upper, 3).take(256).collect();
     for (label, checker) in [
@@ -88,7 +65,7 @@ fn bench_validity(c: &mut Criterion) {
         let valid_mixed = mixed.iter().filter(|q| checker.check(q)).count();
         println!(
             "{label} checker (grasp `{}`): {valid_mixed} of {} random states valid; {} valid states",
-            grasp.name,
+            grasp,
             mixed.len(),
             valid.len()
         );
