@@ -136,11 +136,6 @@ impl World {
         self.groups.iter().find(|g| g.name == name)
     }
 
-    /// Index of the group called `name` in [`World::groups`].
-    pub fn group_index(&self, name: &str) -> Option<usize> {
-        self.groups.iter().position(|g| g.name == name)
-    }
-
     /// The full robot configuration with every arm at home and other joints at 0 (clamped
     /// into their limits).
     pub fn home_configuration(&self) -> Vec<f64> {

@@ -41,26 +41,6 @@ pub fn straight_line(
     Some(path)
 }
 
-/// Configuration among `candidates` closest (largest joint difference) to `reference`.
-pub fn nearest<'a>(
-    candidates: impl IntoIterator<Item = &'a [f64]>,
-    reference: &[f64],
-) -> Option<&'a [f64]> {
-    candidates
-        .into_iter()
-        .map(|q| {
-            (
-                q,
-                q.iter()
-                    .zip(reference)
-                    .map(|(a, b)| (a - b).abs())
-                    .fold(0.0, f64::max),
-            )
-        })
-        .min_by(|a, b| a.1.total_cmp(&b.1))
-        .map(|(q, _)| q)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -101,13 +81,5 @@ mod tests {
             },
         );
         assert!(result.is_none());
-    }
-
-    #[test]
-    fn nearest_picks_the_closest_branch() {
-        let a = [0.0, 3.0];
-        let b = [0.5, 0.5];
-        let chosen = nearest([&a[..], &b[..]], &[0.0, 0.0]).expect("two candidates");
-        assert_eq!(chosen, &b[..]);
     }
 }

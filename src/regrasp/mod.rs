@@ -19,7 +19,6 @@ use crate::error::{Error, Result};
 use crate::grasp::Gripper;
 use crate::math::Iso3;
 use crate::plan::Plan;
-use crate::task::single_arm::check_goal;
 use crate::task::steps::{Stepper, ToolAt};
 use crate::task::{Grasp, PlanSettings, Task};
 use crate::world::World;
@@ -204,7 +203,7 @@ pub fn plan(
     regrasp: &RegraspSettings,
 ) -> Result<Plan> {
     let started = Instant::now();
-    check_goal(world, task)?;
+    task.check_goal(world)?;
     let task_graph = build_graph(world, task, settings, regrasp)?;
     let graph = &task_graph.graph;
     tracing::debug!(

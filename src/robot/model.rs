@@ -394,14 +394,4 @@ impl Robot {
             out[joint.child_link] = out[joint.parent_link] * joint.transform(qi);
         }
     }
-
-    /// Axis of a joint in the world, given link poses from [`Robot::link_poses`].
-    pub fn joint_axis_world(&self, joint: usize, poses: &[Iso3]) -> (Vec3, Vec3) {
-        let j = &self.joints[joint];
-        let frame = poses[j.parent_link] * j.origin;
-        (
-            frame.translation.vector,
-            frame.rotation * j.axis.into_inner(),
-        )
-    }
 }

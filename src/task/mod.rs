@@ -8,9 +8,11 @@
 pub mod single_arm;
 pub mod steps;
 
+use crate::error::{Error, Result};
 use crate::math::Iso3;
 use crate::motion::certify::CertifySettings;
 use crate::motion::ompl::PlannerSettings;
+use crate::world::World;
 
 /// A named grasp: the gripper's centre frame (TCP) in the tool frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -36,6 +38,24 @@ pub struct Task {
     pub goal: Iso3,
     /// Candidate grasps, tried in order.
     pub grasps: Vec<Grasp>,
+}
+
+impl Task {
+    /// Fails with [`Error::NoPlan`] when no plan can exist whatever the grasp or the arm: no
+    /// grasps, or (constrained) θ above the threshold at the goal.
+    pub fn check_goal(&self, world: &World) -> Result<()> {
+        if self.grasps.is_empty() {
+            return Err(Error::NoPlan("the task has no grasps".into()));
+        }
+        if self.constrained && !world.tether.within_threshold(&self.goal) {
+            return Err(Error::NoPlan(format!(
+                "θ at the goal pose is {:.1}°, above the {:.1}° threshold: no grasp can place the tool there",
+                world.tether.theta(&self.goal).to_degrees(),
+                world.tether.threshold.to_degrees()
+            )));
+        }
+        Ok(())
+    }
 }
 
 /// How to plan: the OMPL planner, the certifier and the resolution of output paths.

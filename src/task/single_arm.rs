@@ -26,7 +26,7 @@ pub fn plan(world: &World, task: &Task, settings: &PlanSettings) -> Result<Plan>
             task.arm
         ))
     })?;
-    check_goal(world, task)?;
+    task.check_goal(world)?;
     let mut reasons = Vec::new();
     for grasp in &task.grasps {
         let mut stepper = Stepper::new(world, settings, task.constrained, task.approach_distance);
@@ -45,20 +45,4 @@ pub fn plan(world: &World, task: &Task, settings: &PlanSettings) -> Result<Plan>
         }
     }
     Err(Error::NoPlan(reasons.join("; ")))
-}
-
-/// Fails when no plan can exist whatever the grasp: no grasps, or (constrained) θ above the
-/// threshold at the goal.
-pub fn check_goal(world: &World, task: &Task) -> Result<()> {
-    if task.grasps.is_empty() {
-        return Err(Error::NoPlan("the task has no grasps".into()));
-    }
-    if task.constrained && !world.tether.within_threshold(&task.goal) {
-        return Err(Error::NoPlan(format!(
-            "θ at the goal pose is {:.1}°, above the {:.1}° threshold: no grasp can place the tool there",
-            world.tether.theta(&task.goal).to_degrees(),
-            world.tether.threshold.to_degrees()
-        )));
-    }
-    Ok(())
 }
