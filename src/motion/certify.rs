@@ -1,7 +1,7 @@
 //! The independent certifier: re-checks a finished plan densely, with code of its own.
 //!
 //! It shares no code path with the planner's validity checker ([`super::checker`]): link
-//! poses come from a full-tree [`Robot::link_poses`] (not the incremental update), every
+//! poses come from a full-tree [`crate::robot::Robot::link_poses`] (not the incremental update), every
 //! shape pair goes straight to parry's exact test (no bounding-sphere prefilter, no prepared
 //! pair lists), and θ is computed here as `atan2(|a×b|, a·b)` from the raw tether fields.
 //! Only the model data (shapes, tether parameters) is shared; of the allowed-collision
