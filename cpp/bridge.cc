@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/terminationconditions/IterationTerminationCondition.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateValidityChecker.h>
@@ -325,6 +326,10 @@ PlanOutcome plan(const CheckerHandle &checker, const PlanRequest &request) {
       ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(request.time_limit_s), aborted);
   if (request.stop_at_first_solution)
     ptc = ob::plannerOrTerminationCondition(ptc, ob::exactSolnPlannerTerminationCondition(pdef));
+  // The condition's conversion to a PTC captures `this`: it must outlive the solve.
+  ob::IterationTerminationCondition iterations(request.max_iterations);
+  if (request.max_iterations > 0)
+    ptc = ob::plannerOrTerminationCondition(ptc, iterations);
 
   const auto t0 = std::chrono::steady_clock::now();
   const ob::PlannerStatus status = planner->solve(ptc);

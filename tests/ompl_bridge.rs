@@ -566,3 +566,30 @@ fn ompl_log_goes_to_tracing() {
     assert!(line.contains("INFO") || line.contains("DEBUG"), "{line}");
     assert!(line.contains(".cpp"), "file field missing: {line}");
 }
+
+/// An iteration limit ends a hopeless search on its own, long before the time limit.
+#[test]
+fn an_iteration_limit_ends_the_search_whatever_the_time() {
+    // A wall across the whole square: the goal cannot be reached.
+    let walled_in = |q: &[f64]| !(q[0] > 0.8 && q[0] < 0.9);
+    let goals = vec![vec![0.95, 0.5]];
+    let query = MotionQuery {
+        lower: &LOWER,
+        upper: &UPPER,
+        start: &[0.1, 0.5],
+        goals: &goals,
+    };
+    let settings = PlannerSettings {
+        time_limit_s: 30.0,
+        max_iterations: 2_000,
+        ..PlannerSettings::default()
+    };
+    let started = std::time::Instant::now();
+    let first = plan(&query, &walled_in, &settings);
+    assert!(matches!(first, Err(Error::NoPlan(_))), "{first:?}");
+    assert!(
+        started.elapsed().as_secs_f64() < 10.0,
+        "took {:?}",
+        started.elapsed()
+    );
+}

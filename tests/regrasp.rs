@@ -23,7 +23,7 @@ fn across() -> Scene {
 }
 
 /// The scene's task planned with both arms and the default regrasp settings.
-fn plan(scene: &Scene) -> tetherplan::Result<Plan> {
+fn plan_both_arms(scene: &Scene) -> tetherplan::Result<Plan> {
     regrasp::plan(
         &scene.world,
         &scene.task,
@@ -48,12 +48,12 @@ fn holders(plan: &Plan) -> Vec<String> {
 #[test]
 fn a_task_one_arm_can_do_needs_no_handover() {
     let scene = paper();
-    let plan = plan(&scene).expect("plans");
+    let plan = plan_both_arms(&scene).expect("plans");
     assert!(plan.certified, "{:?}", plan.failure);
     assert_eq!(holders(&plan).len(), 1);
     // The same seed gives the same plan (no motion here ends on the time limit, whose
     // outcome could depend on the machine's load).
-    let again = plan(&scene).expect("plans");
+    let again = plan_both_arms(&scene).expect("plans");
     let paths = |p: &Plan| {
         p.segments
             .iter()
@@ -75,7 +75,7 @@ fn a_goal_out_of_the_picking_arms_reach_is_handed_over_once() {
             "{arm} alone"
         );
     }
-    let plan = plan(&scene).expect("plans");
+    let plan = plan_both_arms(&scene).expect("plans");
     assert!(plan.certified, "{:?}", plan.failure);
     assert_eq!(holders(&plan), ["left_arm", "right_arm"]);
     // The plan ends with the tool at the goal, left there by the right arm.
@@ -87,6 +87,17 @@ fn a_goal_out_of_the_picking_arms_reach_is_handed_over_once() {
     assert!((pose.translation.vector - scene.task.goal.translation.vector).norm() < 1e-9);
     // Both arms bear the cable's load at some point; θ stays within the threshold.
     assert!(plan.max_theta_deg() <= 95.0);
+    // The scene's planner gives up on an iteration limit, not on time, so even the motions
+    // that fail on the way fail the same way: the same seed gives the same plan.
+    let again = plan_both_arms(&scene).expect("plans");
+    let paths = |p: &Plan| {
+        p.segments
+            .iter()
+            .map(|s| s.waypoints.clone())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(paths(&plan), paths(&again));
+    assert_eq!(plan.repairs.len(), again.repairs.len());
 }
 
 #[test]
@@ -107,7 +118,7 @@ fn every_failed_motion_is_repaired_or_reported() {
         Err(other) => panic!("{other}"),
     }
     // With the default budget, whatever failed on the way is listed in the plan.
-    let plan = plan(&scene).expect("plans");
+    let plan = plan_both_arms(&scene).expect("plans");
     assert!(plan
         .repairs
         .iter()
@@ -124,12 +135,12 @@ fn a_goal_that_bends_the_cable_is_no_plan_constrained_and_a_bend_unconstrained()
     let mut scene = Scene::from_config(config).expect("builds");
     let t = scene.task.goal.translation.vector;
     scene.task.goal = iso_xyz_rpy([t.x, t.y, t.z], [110f64.to_radians(), 0.0, 0.0]);
-    match plan(&scene) {
+    match plan_both_arms(&scene) {
         Err(Error::NoPlan(why)) => assert!(why.contains("θ at the goal"), "{why}"),
         other => panic!("expected no plan, got {other:?}"),
     }
     scene.task.constrained = false;
-    let plan = plan(&scene).expect("plans");
+    let plan = plan_both_arms(&scene).expect("plans");
     assert!(!plan.certified);
     assert_eq!(plan.failure.expect("a failure").check, CheckKind::Theta);
 }
@@ -139,7 +150,7 @@ fn no_node_at_the_start_is_reported() {
     let mut scene = paper();
     scene.task.start = iso_xyz_rpy([1.2, 0.0, 1.3], [0.0; 3]);
     scene.world.tether.anchor = Vec3::new(1.2, 0.0, 1.85);
-    match plan(&scene) {
+    match plan_both_arms(&scene) {
         Err(Error::NoPlan(why)) => assert!(why.contains("at the start"), "{why}"),
         other => panic!("expected no plan, got {other:?}"),
     }
@@ -151,11 +162,11 @@ fn a_cable_across_the_direct_route_is_hit_unconstrained_and_avoided_constrained(
     let mut scene = paper();
     scene.world.tether.anchor = Vec3::new(0.30, 0.45, 1.42);
     scene.task.constrained = false;
-    let baseline = plan(&scene).expect("plans");
+    let baseline = plan_both_arms(&scene).expect("plans");
     assert!(!baseline.certified);
     let failure = baseline.failure.expect("a failure");
     assert_eq!(failure.check, CheckKind::CableBeforeGrasp, "{failure:?}");
     scene.task.constrained = true;
-    let detour = plan(&scene).expect("plans");
+    let detour = plan_both_arms(&scene).expect("plans");
     assert!(detour.certified, "{:?}", detour.failure);
 }

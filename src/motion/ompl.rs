@@ -75,6 +75,7 @@ mod ffi {
         resolution: f64,
         seed: u64,
         stop_at_first_solution: bool,
+        max_iterations: u32,
     }
 
     /// What planning gave: the path's states row by row when `solved`.
@@ -169,6 +170,11 @@ pub struct PlannerSettings {
     /// Stop as soon as an exact solution exists, instead of optimizing until the time
     /// limit (default: true).
     pub stop_at_first_solution: bool,
+    /// Stop after this many evaluations of the termination condition (about one per planner
+    /// iteration), whatever the time; 0 for no limit (default: 0). A failure on this limit
+    /// does not depend on the machine's speed, so results stay reproducible under load when
+    /// it ends the search before `time_limit_s` does.
+    pub max_iterations: u32,
 }
 
 impl Default for PlannerSettings {
@@ -181,6 +187,7 @@ impl Default for PlannerSettings {
             resolution: 0.005,
             seed: 1,
             stop_at_first_solution: true,
+            max_iterations: 0,
         }
     }
 }
@@ -232,6 +239,7 @@ pub fn plan(
         resolution: settings.resolution,
         seed: settings.seed,
         stop_at_first_solution: settings.stop_at_first_solution,
+        max_iterations: settings.max_iterations,
     };
     let handle = CheckerHandle {
         checker,

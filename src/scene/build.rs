@@ -135,6 +135,7 @@ impl Scene {
                 simplify: p.simplify,
                 resolution: p.resolution,
                 seed: p.seed,
+                max_iterations: p.max_iterations,
                 ..PlannerSettings::default()
             },
             certify: CertifySettings {

@@ -220,6 +220,9 @@ pub struct PlannerConfig {
     pub resolution: f64,
     /// Random seed (default: 1).
     pub seed: u64,
+    /// Planner iterations of one query before it gives up, whatever the time (0: no limit);
+    /// with it, a failure does not depend on the machine's load (default: 0).
+    pub max_iterations: u32,
     /// `[planner.params]`: planner parameters for OMPL's `ParamSet`, sorted by key. TOML
     /// strings are kept, integers and floats are written in Rust's shortest form, booleans
     /// become `"1"`/`"0"` (default: none).
@@ -235,6 +238,7 @@ impl Default for PlannerConfig {
             simplify: true,
             resolution: 0.005,
             seed: 1,
+            max_iterations: 0,
             params: BTreeMap::new(),
         }
     }
