@@ -1,5 +1,6 @@
 //! Output for people and programs: the plan as JSON and a readable terminal summary.
 
+pub mod plots;
 pub mod summary;
 
 use crate::error::{Error, Result};
