@@ -1,11 +1,11 @@
 //! The `tetherplan` command-line tool.
 
 use clap::{Parser, Subcommand, ValueEnum};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use tetherplan::experiment::{self, table};
 use tetherplan::regrasp::{self, RegraspSettings};
-use tetherplan::report::{summary::plan_summary, write_plan_json};
+use tetherplan::report::{plots, summary::plan_summary, write_plan_json};
 use tetherplan::scene::Scene;
 use tetherplan::task::single_arm;
 
@@ -48,6 +48,10 @@ enum Command {
         /// Override the scene's number of sampled grasps (`task.sampled_grasps`).
         #[arg(long)]
         sampled_grasps: Option<usize>,
+        /// Write `theta.png`/`.svg` here, and for a constrained plan `torques.png`/`.svg`
+        /// beside the unconstrained plan of the same task.
+        #[arg(long)]
+        plots: Option<PathBuf>,
     },
     /// Runs the paper's experiment (5 goal pitches × 8 start rolls × constrained and
     /// unconstrained) and prints its tables beside the paper's.
@@ -61,6 +65,10 @@ enum Command {
         /// Override the scene's number of sampled grasps (`task.sampled_grasps`).
         #[arg(long)]
         sampled_grasps: Option<usize>,
+        /// Write `experiment.png`/`.svg` and `theta.png`/`.svg` of the constrained task at
+        /// roll 0°, pitch 0° here.
+        #[arg(long)]
+        plots: Option<PathBuf>,
     },
     /// Lists the OMPL planners tetherplan can use, with their parameters.
     Planners,
@@ -98,6 +106,19 @@ fn load(path: &std::path::Path, sampled_grasps: Option<usize>) -> tetherplan::Re
     Scene::from_config(config)
 }
 
+/// Writes one plot as `DIR/NAME.png` and `DIR/NAME.svg`.
+fn plot_both(
+    dir: &Path,
+    name: &str,
+    plot: impl Fn(&Path) -> tetherplan::Result<()>,
+) -> tetherplan::Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| tetherplan::Error::io(dir, e))?;
+    for extension in ["png", "svg"] {
+        plot(&dir.join(format!("{name}.{extension}")))?;
+    }
+    Ok(())
+}
+
 fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
     match cli.command {
         Command::Plan {
@@ -109,6 +130,7 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
             planner,
             seed,
             sampled_grasps,
+            plots: plot_dir,
         } => {
             let mut scene = load(&scene, sampled_grasps)?;
             let alone = alone || arm.is_some();
@@ -124,20 +146,44 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
             if let Some(seed) = seed {
                 scene.settings.planner.seed = seed;
             }
-            let plan = if alone {
-                single_arm::plan(&scene.world, &scene.task, &scene.settings)?
-            } else {
-                regrasp::plan(
-                    &scene.world,
-                    &scene.task,
-                    &scene.settings,
-                    &RegraspSettings::default(),
-                )?
+            let plan_task = |task: &tetherplan::task::Task| {
+                if alone {
+                    single_arm::plan(&scene.world, task, &scene.settings)
+                } else {
+                    regrasp::plan(
+                        &scene.world,
+                        task,
+                        &scene.settings,
+                        &RegraspSettings::default(),
+                    )
+                }
             };
+            let plan = plan_task(&scene.task)?;
             print!("{}", plan_summary(&plan));
             if let Some(out) = out {
                 write_plan_json(&plan, &out)?;
                 println!("plan written to {}", out.display());
+            }
+            if let Some(dir) = plot_dir {
+                let threshold = scene.world.tether.threshold.to_degrees();
+                plot_both(&dir, "theta", |path| {
+                    plots::theta_plot(&plan, threshold, path)
+                })?;
+                if plan.constrained {
+                    let mut task = scene.task.clone();
+                    task.constrained = false;
+                    match plan_task(&task) {
+                        Ok(baseline) => {
+                            let arms: Vec<&str> =
+                                scene.world.groups.iter().map(|g| g.name.as_str()).collect();
+                            plot_both(&dir, "torques", |path| {
+                                plots::torque_plot(&plan, &baseline, &arms, path)
+                            })?;
+                        }
+                        Err(e) => eprintln!("no torque plot: the unconstrained task: {e}"),
+                    }
+                }
+                println!("plots written to {}", dir.display());
             }
             Ok(if plan.certified {
                 ExitCode::SUCCESS
@@ -149,6 +195,7 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
             scene,
             out,
             sampled_grasps,
+            plots: plot_dir,
         } => {
             let scene = load(&scene, sampled_grasps)?;
             let cells = experiment::run(&scene, &RegraspSettings::default())?;
@@ -163,6 +210,24 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
                 })?;
                 std::fs::write(&json, text).map_err(|e| tetherplan::Error::io(&json, e))?;
                 println!("results written to {}", dir.display());
+            }
+            if let Some(dir) = plot_dir {
+                plot_both(&dir, "experiment", |path| {
+                    plots::experiment_figure(&cells, path)
+                })?;
+                let first = cells
+                    .iter()
+                    .find(|c| c.constrained && c.start_roll_deg == 0.0 && c.goal_pitch_deg == 0.0);
+                match first.and_then(|c| c.plan.as_ref()) {
+                    Some(plan) => {
+                        let threshold = scene.world.tether.threshold.to_degrees();
+                        plot_both(&dir, "theta", |path| {
+                            plots::theta_plot(plan, threshold, path)
+                        })?;
+                    }
+                    None => eprintln!("no θ plot: the constrained task at 0°, 0° has no plan"),
+                }
+                println!("plots written to {}", dir.display());
             }
             Ok(ExitCode::SUCCESS)
         }
