@@ -266,7 +266,7 @@ max_joint_step_deg = 0.25
     assert_eq!(
         scene.tool.shapes[2].shape,
         Shape::Mesh {
-            file: fixture.dir.path().join("handle.stl"),
+            path: fixture.dir.path().join("handle.stl"),
             scale: [0.001; 3]
         }
     );

@@ -92,7 +92,9 @@ pub enum ShapeSource {
     },
     /// A mesh file, used as its convex hull.
     Mesh {
-        /// Resolved path of the mesh file.
+        /// The mesh file (in files: key `file`; resolved against the file's folder when
+        /// loaded).
+        #[serde(rename = "file")]
         path: PathBuf,
         /// Scale applied to the mesh.
         scale: [f64; 3],
@@ -108,6 +110,19 @@ pub struct LinkShape {
     pub shape: SharedShape,
     /// What the shape was built from.
     pub source: ShapeSource,
+}
+
+impl ShapeSource {
+    /// The shape's `type` in files (`box`, `cylinder`, `sphere`, `capsule`, `mesh`).
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            ShapeSource::Box { .. } => "box",
+            ShapeSource::Cylinder { .. } => "cylinder",
+            ShapeSource::Sphere { .. } => "sphere",
+            ShapeSource::Capsule { .. } => "capsule",
+            ShapeSource::Mesh { .. } => "mesh",
+        }
+    }
 }
 
 impl LinkShape {

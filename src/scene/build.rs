@@ -2,7 +2,6 @@
 //! and the [`PlanSettings`].
 
 use super::schema::{SceneConfig, TaskMode};
-use super::shape::Shape;
 use crate::collision::{Acm, Obstacle};
 use crate::error::{Error, Result};
 use crate::grasp::{combine, sample_grasps, GraspSamplerSettings, Gripper};
@@ -10,7 +9,7 @@ use crate::math::{Iso3, Vec3};
 use crate::motion::certify::CertifySettings;
 use crate::motion::ompl::PlannerSettings;
 use crate::robot::urdf::load_urdf;
-use crate::robot::{LinkShape, ShapeSource};
+use crate::robot::LinkShape;
 use crate::task::{Grasp, PlanSettings, Task};
 use crate::tether::{Tether, ToolMass};
 use crate::world::{Group, Tool, World};
@@ -66,7 +65,7 @@ impl Scene {
         let mut obstacles = Vec::new();
         for (i, o) in config.environment.iter().enumerate() {
             let field = format!("environment[{i}]");
-            let placed = link_shape(&o.shape, o.pose.to_iso())
+            let placed = LinkShape::from_source(o.shape.clone(), o.pose.to_iso())
                 .map_err(|e| Error::scene(&file, &field, e.to_string()))?;
             obstacles.push(Obstacle {
                 name: o.name.clone(),
@@ -78,7 +77,7 @@ impl Scene {
         for (i, s) in config.tool.shapes.iter().enumerate() {
             let field = format!("tool.shapes[{i}]");
             shapes.push(
-                link_shape(&s.shape, s.pose.to_iso())
+                LinkShape::from_source(s.shape.clone(), s.pose.to_iso())
                     .map_err(|e| Error::scene(&file, &field, e.to_string()))?,
             );
         }
@@ -166,21 +165,6 @@ fn sampled_grasps(world: &World, count: usize, seed: u64) -> Result<Vec<Grasp>> 
         ..GraspSamplerSettings::default()
     };
     sample_grasps(&world.tool.shapes, &gripper, &settings)
-}
-
-/// The collision shape of a scene [`Shape`] placed at `pose`.
-fn link_shape(shape: &Shape, pose: Iso3) -> Result<LinkShape> {
-    let source = match shape {
-        Shape::Box { size } => ShapeSource::Box { size: *size },
-        &Shape::Cylinder { radius, length } => ShapeSource::Cylinder { radius, length },
-        &Shape::Sphere { radius } => ShapeSource::Sphere { radius },
-        &Shape::Capsule { radius, length } => ShapeSource::Capsule { radius, length },
-        Shape::Mesh { file, scale } => ShapeSource::Mesh {
-            path: file.clone(),
-            scale: *scale,
-        },
-    };
-    LinkShape::from_source(source, pose)
 }
 
 /// The cable must hang: the anchor strictly above the tool's connection point at the start.

@@ -27,12 +27,12 @@ pub fn resolve(scene: &mut SceneConfig, file: &Path) -> Result<()> {
         existing("robot.srdf", srdf)?;
     }
     for (i, s) in scene.tool.shapes.iter_mut().enumerate() {
-        if let Shape::Mesh { file, .. } = &mut s.shape {
+        if let Shape::Mesh { path: file, .. } = &mut s.shape {
             existing(&format!("tool.shapes[{i}].file"), file)?;
         }
     }
     for (i, o) in scene.environment.iter_mut().enumerate() {
-        if let Shape::Mesh { file, .. } = &mut o.shape {
+        if let Shape::Mesh { path: file, .. } = &mut o.shape {
             existing(&format!("environment[{i}].file"), file)?;
         }
     }

@@ -36,56 +36,8 @@ impl Pose {
     }
 }
 
-/// A collision primitive or mesh, in its own frame.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
-pub enum Shape {
-    /// A box centred on its frame.
-    Box {
-        /// Full side lengths x, y, z (m).
-        size: [f64; 3],
-    },
-    /// A cylinder along its local z axis, centred on its frame.
-    Cylinder {
-        /// Radius (m).
-        radius: f64,
-        /// Full length along z (m).
-        length: f64,
-    },
-    /// A sphere centred on its frame.
-    Sphere {
-        /// Radius (m).
-        radius: f64,
-    },
-    /// A capsule along its local z axis, centred on its frame.
-    Capsule {
-        /// Radius (m).
-        radius: f64,
-        /// Length of the segment between the two hemisphere centres (m).
-        length: f64,
-    },
-    /// A mesh file (the collision module decides how to use it, e.g. its convex hull).
-    Mesh {
-        /// The mesh file; relative to the scene file in the TOML, resolved after loading.
-        file: PathBuf,
-        /// Scale per axis (default: `[1, 1, 1]`).
-        #[serde(default = "unit_scale")]
-        scale: [f64; 3],
-    },
-}
-
-impl Shape {
-    /// This shape's `type` value in a scene file (`box`, `cylinder`, ...).
-    pub fn type_name(&self) -> &'static str {
-        match self {
-            Shape::Box { .. } => "box",
-            Shape::Cylinder { .. } => "cylinder",
-            Shape::Sphere { .. } => "sphere",
-            Shape::Capsule { .. } => "capsule",
-            Shape::Mesh { .. } => "mesh",
-        }
-    }
-}
+/// A collision primitive or mesh, in its own frame: the robot model's own shape type.
+pub use crate::robot::ShapeSource as Shape;
 
 fn unit_scale() -> [f64; 3] {
     [1.0; 3]
@@ -212,7 +164,7 @@ impl RawShape {
                 length: self.length.ok_or_else(|| missing("length", kind.name()))?,
             },
             ShapeKind::Mesh => Shape::Mesh {
-                file: self.file.ok_or_else(|| missing("file", kind.name()))?,
+                path: self.file.ok_or_else(|| missing("file", kind.name()))?,
                 scale: self.scale.unwrap_or_else(unit_scale),
             },
         };
