@@ -32,6 +32,11 @@ fn plan_both_arms(scene: &Scene) -> tetherplan::Result<Plan> {
     )
 }
 
+/// Every segment's waypoints.
+fn paths(plan: &Plan) -> Vec<Vec<Vec<f64>>> {
+    plan.segments.iter().map(|s| s.waypoints.clone()).collect()
+}
+
 /// The arms that hold the tool, in order.
 fn holders(plan: &Plan) -> Vec<String> {
     let mut out: Vec<String> = Vec::new();
@@ -51,15 +56,8 @@ fn a_task_one_arm_can_do_needs_no_handover() {
     let plan = plan_both_arms(&scene).expect("plans");
     assert!(plan.certified, "{:?}", plan.failure);
     assert_eq!(holders(&plan).len(), 1);
-    // The same seed gives the same plan (no motion here ends on the time limit, whose
-    // outcome could depend on the machine's load).
+    // The same seed gives the same plan.
     let again = plan_both_arms(&scene).expect("plans");
-    let paths = |p: &Plan| {
-        p.segments
-            .iter()
-            .map(|s| s.waypoints.clone())
-            .collect::<Vec<_>>()
-    };
     assert_eq!(paths(&plan), paths(&again));
     assert!(plan.repairs.is_empty());
 }
@@ -90,12 +88,6 @@ fn a_goal_out_of_the_picking_arms_reach_is_handed_over_once() {
     // The scene's planner gives up on an iteration limit, not on time, so even the motions
     // that fail on the way fail the same way: the same seed gives the same plan.
     let again = plan_both_arms(&scene).expect("plans");
-    let paths = |p: &Plan| {
-        p.segments
-            .iter()
-            .map(|s| s.waypoints.clone())
-            .collect::<Vec<_>>()
-    };
     assert_eq!(paths(&plan), paths(&again));
     assert_eq!(plan.repairs.len(), again.repairs.len());
 }
