@@ -70,6 +70,19 @@ enum Command {
         #[arg(long)]
         plots: Option<PathBuf>,
     },
+    /// Plans random constrained tasks and re-checks every returned plan with the independent
+    /// checker; the last line reads `plans: P/N, violations: V`. Exits 1 on any violation.
+    Soak {
+        /// The scene whose robot, tool and balancer the tasks use.
+        #[arg(long, default_value = "assets/scenes/paper.toml")]
+        scene: PathBuf,
+        /// Number of random tasks.
+        #[arg(long, default_value_t = 100)]
+        tasks: usize,
+        /// Seed of the random tasks (task i uses seed + i).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
     /// Lists the OMPL planners tetherplan can use, with their parameters.
     Planners,
 }
@@ -230,6 +243,19 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
                 println!("plots written to {}", dir.display());
             }
             Ok(ExitCode::SUCCESS)
+        }
+        Command::Soak { scene, tasks, seed } => {
+            let scene = Scene::load(&scene)?;
+            let counts = experiment::soak::soak(&scene, tasks, seed)?;
+            println!(
+                "plans: {}/{}, violations: {}",
+                counts.plans, counts.tasks, counts.violations
+            );
+            Ok(if counts.violations == 0 {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            })
         }
         Command::Planners => {
             for name in tetherplan::motion::ompl::planner_names() {
