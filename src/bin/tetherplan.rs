@@ -247,6 +247,9 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
         Command::Soak { scene, tasks, seed } => {
             let scene = Scene::load(&scene)?;
             let counts = experiment::soak::soak(&scene, tasks, seed)?;
+            for (task_seed, why) in &counts.violating {
+                println!("violation in the task of seed {task_seed}: {why}");
+            }
             println!(
                 "plans: {}/{}, violations: {}",
                 counts.plans, counts.tasks, counts.violations

@@ -12,7 +12,7 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
 /// What the soak found.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct SoakCounts {
     /// Tasks run.
     pub tasks: usize,
@@ -21,6 +21,8 @@ pub struct SoakCounts {
     /// Returned plans that the re-check (or their own certificate) found unsafe: θ above the
     /// threshold, the cable touched, or a collision.
     pub violations: usize,
+    /// The seed of each task with a violation and what the checker found.
+    pub violating: Vec<(u64, String)>,
 }
 
 /// Plans `tasks` random constrained tasks on `scene`: the tool hangs under the balancer at a
@@ -28,19 +30,28 @@ pub struct SoakCounts {
 /// planner's seed is random; task `i` draws everything from `seed + i`, so a run is
 /// reproducible. Each returned plan is re-certified with half the scene's joint step.
 pub fn soak(scene: &Scene, tasks: usize, seed: u64) -> Result<SoakCounts> {
-    let outcomes: Vec<Option<bool>> = (0..tasks)
+    let outcomes: Vec<(u64, Option<Option<String>>)> = (0..tasks)
         .into_par_iter()
-        .map(|i| soak_task(scene, seed.wrapping_add(i as u64)))
+        .map(|i| {
+            let task_seed = seed.wrapping_add(i as u64);
+            soak_task(scene, task_seed).map(|outcome| (task_seed, outcome))
+        })
         .collect::<Result<_>>()?;
+    let violating: Vec<(u64, String)> = outcomes
+        .iter()
+        .filter_map(|(s, o)| o.clone().flatten().map(|why| (*s, why)))
+        .collect();
     Ok(SoakCounts {
         tasks,
-        plans: outcomes.iter().filter(|o| o.is_some()).count(),
-        violations: outcomes.iter().filter(|o| **o == Some(false)).count(),
+        plans: outcomes.iter().filter(|(_, o)| o.is_some()).count(),
+        violations: violating.len(),
+        violating,
     })
 }
 
-/// One random task: `None` when no plan was found, else whether the plan is safe.
-fn soak_task(scene: &Scene, seed: u64) -> Result<Option<bool>> {
+/// One random task: `None` when no plan was found, else the violation found in the plan
+/// (`None` when it is safe).
+fn soak_task(scene: &Scene, seed: u64) -> Result<Option<Option<String>>> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut world = scene.world.clone();
     let mut task = scene.task.clone();
@@ -73,19 +84,34 @@ fn soak_task(scene: &Scene, seed: u64) -> Result<Option<bool>> {
     );
     settings.planner.seed = rng.random();
     match regrasp::plan(&world, &task, &settings, &RegraspSettings::default()) {
-        Ok(plan) => Ok(Some(safe(&world, &plan, &settings.certify))),
+        Ok(plan) => Ok(Some(violation(&world, &plan, &settings.certify))),
         Err(Error::NoPlan(_)) => Ok(None),
         Err(other) => Err(other),
     }
 }
 
-/// The plan's own certificate passed, and so does a re-check at half its joint step.
-fn safe(world: &crate::world::World, plan: &Plan, certify: &CertifySettings) -> bool {
+/// The first failure of the plan's own certificate or of a re-check at half its joint step.
+fn violation(
+    world: &crate::world::World,
+    plan: &Plan,
+    certify: &CertifySettings,
+) -> Option<String> {
     let finer = CertifySettings {
         max_joint_step: certify.max_joint_step / 2.0,
     };
-    plan.certified
-        && certify_segments(world, &plan.segments, &finer)
-            .iter()
-            .all(|c| c.certified)
+    let recheck = certify_segments(world, &plan.segments, &finer);
+    plan.failure
+        .iter()
+        .chain(recheck.iter().filter_map(|c| c.failure.as_ref()))
+        .next()
+        .map(|f| {
+            let name = plan
+                .segments
+                .get(f.segment)
+                .map_or("?", |s| s.name.as_str());
+            format!(
+                "{:?} in segment {} ({name}) at waypoint {:.2}: {}",
+                f.check, f.segment, f.waypoint, f.detail
+            )
+        })
 }
