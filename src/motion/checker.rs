@@ -82,6 +82,8 @@ pub struct ArmChecker<'w> {
     cable_links: Vec<usize>,
     /// Set when something that does not move already collides: no state is valid.
     static_contact: Option<String>,
+    /// The tool's pose in the TCP frame (the grasp's inverse), when the moving arm holds it.
+    tool_in_tcp: Iso3,
     id: u64,
 }
 
@@ -161,6 +163,10 @@ impl<'w> ArmChecker<'w> {
             tool_links,
             cable_links,
             static_contact: None,
+            tool_in_tcp: match spec.carry {
+                Carry::Held(grasp) => grasp.inverse(),
+                _ => Iso3::identity(),
+            },
             id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
         };
         checker.static_contact = checker.static_contacts(&moving);
@@ -277,7 +283,7 @@ impl<'w> ArmChecker<'w> {
         let world = self.world;
         let held = matches!(self.spec.carry, Carry::Held(_));
         let tool_pose = match self.spec.carry {
-            Carry::Held(grasp) => poses[self.group.chain.tip_link] * grasp.inverse(),
+            Carry::Held(_) => poses[self.group.chain.tip_link] * self.tool_in_tcp,
             Carry::Resting(pose) | Carry::HeldByOther { pose, .. } => pose,
         };
         if self.spec.check_theta && held && !world.tether.within_threshold(&tool_pose) {
