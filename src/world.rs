@@ -1,12 +1,20 @@
 //! The physical model a plan is made in: the robot and its arms, the allowed-collision
 //! matrix and collision model, the static obstacles, the tool and the balancer's cable.
 
-use crate::collision::{Acm, CollisionModel, Obstacle};
+use crate::collision::{grown_shape, Acm, CollisionModel, Obstacle};
 use crate::error::{Error, Result};
 use crate::math::Iso3;
 use crate::robot::ik::{self, Ik, IkKind};
 use crate::robot::{Chain, LinkShape, Robot};
 use crate::tether::{Tether, ToolMass};
+
+/// How much (m) the planner's checker grows the static scene (the obstacles and the robot's
+/// links that no joint moves, such as the table) and the cable: its plans clear the exact
+/// geometry that the independent certifier checks by this much, so that the certifier's dense
+/// re-check does not find a grazing contact between two planned states. The moving arms and
+/// the tool get no margin against each other: at a handover the receiver's fingers close
+/// around the tool right next to the giver's gripper.
+pub const PLANNING_MARGIN: f64 = 0.005;
 
 /// One arm (planning group): its chain, IK and home configuration.
 #[derive(Debug, Clone)]
@@ -100,8 +108,11 @@ pub struct World {
     pub acm: Acm,
     /// Static obstacles besides the robot's own links.
     pub obstacles: Vec<Obstacle>,
-    /// The planner's collision model (robot geometry, pairs, obstacles).
+    /// The planner's collision model (robot geometry, pairs, obstacles), with the static
+    /// scene grown by the planning margin.
     pub collision: CollisionModel,
+    /// The planning margin (m) `collision` was built with.
+    planning_margin: f64,
     /// The tool.
     pub tool: Tool,
     /// The balancer and its cable.
@@ -109,7 +120,8 @@ pub struct World {
 }
 
 impl World {
-    /// Assembles a world; builds the collision model from the parts.
+    /// Assembles a world; builds the planner's collision model from the parts, with the
+    /// static scene grown by [`PLANNING_MARGIN`].
     pub fn new(
         robot: Robot,
         groups: Vec<Group>,
@@ -118,7 +130,7 @@ impl World {
         tool: Tool,
         tether: Tether,
     ) -> Result<Self> {
-        let collision = CollisionModel::new(&robot, &acm, obstacles.clone())?;
+        let collision = planning_collision(&robot, &acm, &obstacles, PLANNING_MARGIN)?;
         Ok(World {
             robot,
             root_pose: Iso3::identity(),
@@ -126,9 +138,33 @@ impl World {
             acm,
             obstacles,
             collision,
+            planning_margin: PLANNING_MARGIN,
             tool,
             tether,
         })
+    }
+
+    /// The same world with the planner's checker using `margin` (m) instead of
+    /// [`PLANNING_MARGIN`]; 0 makes the checker see the exact geometry the certifier sees.
+    pub fn with_planning_margin(mut self, margin: f64) -> Result<Self> {
+        if !(margin.is_finite() && margin >= 0.0) {
+            return Err(Error::Robot(format!(
+                "planning margin {margin} m is not a finite length ≥ 0"
+            )));
+        }
+        self.collision = planning_collision(&self.robot, &self.acm, &self.obstacles, margin)?;
+        self.planning_margin = margin;
+        Ok(self)
+    }
+
+    /// How much (m) the planner's checker grows the static scene and the cable.
+    pub fn planning_margin(&self) -> f64 {
+        self.planning_margin
+    }
+
+    /// The cable's radius as the planner's checker sees it: grown by the planning margin.
+    pub fn planning_cable_radius(&self) -> f64 {
+        self.tether.cable_radius + self.planning_margin
     }
 
     /// The group called `name`.
@@ -165,6 +201,34 @@ impl World {
     pub fn arm_base_pose(&self, group: &Group, q: &[f64]) -> Iso3 {
         self.link_poses(q)[group.chain.base_link]
     }
+}
+
+/// The planner's collision model: the obstacles and the robot's static links grown by
+/// `margin`, the moving links exact.
+fn planning_collision(
+    robot: &Robot,
+    acm: &Acm,
+    obstacles: &[Obstacle],
+    margin: f64,
+) -> Result<CollisionModel> {
+    let grown = obstacles
+        .iter()
+        .map(|o| o.grown(margin))
+        .collect::<Result<Vec<_>>>()?;
+    let planning_robot =
+        robot.with_link_shapes_replaced(&robot.static_links(), |link, shape| {
+            let grown = grown_shape(&shape.shape, margin).map_err(|kind| {
+                Error::Robot(format!(
+                    "link `{}`: cannot grow a {kind} shape by a planning margin",
+                    link.name
+                ))
+            })?;
+            Ok(LinkShape {
+                shape: grown,
+                ..shape.clone()
+            })
+        })?;
+    CollisionModel::new(&planning_robot, acm, grown)
 }
 
 /// The arm's joint values within a full configuration.

@@ -17,6 +17,7 @@ use tetherplan::robot::ik::{self, Ik, IkKind};
 use tetherplan::scene::{parse_scene, Scene};
 use tetherplan::task::single_arm;
 use tetherplan::tether::{ReferenceDirection, Tether};
+use tetherplan::world::World;
 use tetherplan::Error;
 
 fn asset(path: &str) -> PathBuf {
@@ -219,9 +220,9 @@ fn first_transfer(plan: &Plan) -> usize {
 }
 
 /// The planner's checker of segment `index` of the (constrained) plan.
-fn planner_checker<'w>(scene: &'w Scene, plan: &Plan, index: usize) -> ArmChecker<'w> {
+fn planner_checker<'w>(world: &'w World, plan: &Plan, index: usize) -> ArmChecker<'w> {
     let segment = &plan.segments[index];
-    let group = scene.world.group(&segment.arm).expect("group");
+    let group = world.group(&segment.arm).expect("group");
     let carry = match &segment.tool {
         ToolState::Resting { pose } => Carry::Resting(*pose),
         ToolState::Held { grasp, .. } => Carry::Held(*grasp),
@@ -236,7 +237,7 @@ fn planner_checker<'w>(scene: &'w Scene, plan: &Plan, index: usize) -> ArmChecke
         cable,
         check_theta: true,
     };
-    ArmChecker::new(&scene.world, group, &segment.waypoints[0], spec).expect("checker")
+    ArmChecker::new(world, group, &segment.waypoints[0], spec).expect("checker")
 }
 
 /// A runner outside the `proptest!` macro (no source file to persist failures next to).
@@ -280,8 +281,15 @@ fn certifier_fails_every_waypoint_the_planners_checker_rejects() {
         max_joint_step: scene.settings.certify.max_joint_step,
     };
     let grasp_index = first_transfer(plan);
+    // The planner's checker keeps a margin from the static scene that the certifier does
+    // not; without it, the two judge the same geometry.
+    let exact = scene
+        .world
+        .clone()
+        .with_planning_margin(0.0)
+        .expect("margin 0");
     let checkers: Vec<ArmChecker> = (0..plan.segments.len())
-        .map(|i| planner_checker(scene, plan, i))
+        .map(|i| planner_checker(&exact, plan, i))
         .collect();
     // The unperturbed plan passes both.
     for (i, segment) in plan.segments.iter().enumerate() {

@@ -15,3 +15,18 @@ fn random_tasks_return_only_safe_plans_and_are_reproducible() {
     assert!(counts.plans <= counts.tasks);
     assert_eq!(soak(&scene, 4, 11).expect("runs"), counts);
 }
+
+/// Tasks in which the soak once found a grazing contact with the table (the tool in a
+/// transfer, the left wrist returning home) that the certifier's 0.5° check had missed;
+/// the planner's margin around the static scene keeps their plans clear of it.
+#[test]
+fn the_tasks_that_once_grazed_the_table_now_plan_clear_of_it() {
+    let scene =
+        Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/paper.toml"))
+            .expect("paper scene");
+    for seed in [47, 308] {
+        let counts = soak(&scene, 1, seed).expect("runs");
+        assert_eq!(counts.plans, 1, "seed {seed}: {counts:?}");
+        assert_eq!(counts.violations, 0, "seed {seed}: {counts:?}");
+    }
+}

@@ -22,4 +22,4 @@ pub use acm::{Acm, AllowReason};
 pub use mask::LinkMask;
 pub use prepared::{CheckScratch, Contact, PreparedCheck};
 pub use sampling::DEFAULT_SAMPLES;
-pub use world::{CollisionModel, MovingShape, Obstacle, PairList};
+pub use world::{grown_shape, CollisionModel, MovingShape, Obstacle, PairList};

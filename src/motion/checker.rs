@@ -214,7 +214,7 @@ impl<'w> ArmChecker<'w> {
                     &still,
                     a,
                     b,
-                    world.tether.cable_radius,
+                    world.planning_cable_radius(),
                 ) {
                     return Some(format!("{} touches the cable", world.robot.links()[l].name));
                 }
@@ -311,7 +311,13 @@ impl<'w> ArmChecker<'w> {
         let (a, b) = self.cable_segment(&tool_pose)?;
         world
             .collision
-            .capsule_collision(poses, &self.cable_links, a, b, world.tether.cable_radius)
+            .capsule_collision(
+                poses,
+                &self.cable_links,
+                a,
+                b,
+                world.planning_cable_radius(),
+            )
             .map(Rejection::Cable)
     }
 }

@@ -171,7 +171,9 @@ pub fn build_graph(
             !task.constrained
                 || tether
                     .cable_segment_after_grasp(&pose)
-                    .is_none_or(|(a, b)| !gripper.touches_capsule(tcp, a, b, tether.cable_radius))
+                    .is_none_or(|(a, b)| {
+                        !gripper.touches_capsule(tcp, a, b, world.planning_cable_radius())
+                    })
         };
         receivers.contains(receiver)
             && !grippers[giver.arm].touches(&tcp_a, &grippers[receiver.arm], &tcp_b)

@@ -309,6 +309,33 @@ impl Robot {
         })
     }
 
+    /// The same robot with each collision shape of the links in `links` replaced by
+    /// `replace` of it.
+    pub fn with_link_shapes_replaced(
+        &self,
+        links: &[usize],
+        mut replace: impl FnMut(&Link, &LinkShape) -> Result<LinkShape>,
+    ) -> Result<Robot> {
+        let mut robot = self.clone();
+        for &l in links {
+            let link = &self.links[l];
+            robot.links[l].collision = link
+                .collision
+                .iter()
+                .map(|shape| replace(link, shape))
+                .collect::<Result<_>>()?;
+        }
+        Ok(robot)
+    }
+
+    /// Links whose pose no joint with a degree of freedom changes (tables, stands, bases).
+    pub fn static_links(&self) -> Vec<usize> {
+        let moved = self.links_moved_by(&self.dof_joints);
+        (0..self.links.len())
+            .filter(|l| !moved.contains(l))
+            .collect()
+    }
+
     /// All links; a link's index is its position here.
     pub fn links(&self) -> &[Link] {
         &self.links
