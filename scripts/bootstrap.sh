@@ -1,13 +1,18 @@
 #!/usr/bin/env bash
 # Installs what tetherplan needs on a Debian 12 machine with Rust and is missing:
-# pkg-config and OMPL (Debian's libompl-dev). Safe to run again: it installs nothing that
-# is already there.
+# pkg-config and OMPL (Debian's libompl-dev); Node.js and npm, which install three.js (pinned
+# by viewer/package-lock.json) for the HTML viewer; and Chromium, in which the viewer's test
+# runs. Safe to run again: it installs nothing that is already there.
 set -euo pipefail
+cd "$(dirname "$0")/.."
 
 need=()
 command -v pkg-config >/dev/null 2>&1 || need+=(pkg-config)
 if ! pkg-config --exists ompl 2>/dev/null; then need+=(libompl-dev); fi
 command -v c++ >/dev/null 2>&1 || need+=(g++)
+command -v node >/dev/null 2>&1 || need+=(nodejs)
+command -v npm >/dev/null 2>&1 || need+=(npm)
+[ -x /usr/bin/chromium ] || need+=(chromium)
 
 if [ "${#need[@]}" -gt 0 ]; then
   echo "bootstrap: installing ${need[*]}" >&2
@@ -15,4 +20,12 @@ if [ "${#need[@]}" -gt 0 ]; then
   [ "$(id -u)" -eq 0 ] || sudo="sudo"
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${need[@]}" >&2
+fi
+
+# three.js for the viewer, exactly as the lock file pins it; again only when the lock file
+# changed since the last install.
+installed=viewer/node_modules/.package-lock.json
+if [ ! -f "$installed" ] || [ viewer/package-lock.json -nt "$installed" ]; then
+  echo "bootstrap: npm ci in viewer/" >&2
+  (cd viewer && npm ci --no-audit --no-fund >&2)
 fi

@@ -91,6 +91,10 @@ pub enum Error {
     /// The Rust state validity checker panicked while OMPL was planning; planning was stopped.
     #[error("state validity checker panicked: {0}")]
     CheckerPanic(String),
+    /// A plan (read from a file, or given to a report) is malformed or does not fit the
+    /// world it is shown in.
+    #[error("plan: {0}")]
+    Plan(String),
     /// Planning ran but found no motion; `what` says which motion and why.
     #[error("no plan: {0}")]
     NoPlan(String),

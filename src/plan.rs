@@ -2,10 +2,10 @@
 //! independent checker's verdict on every segment.
 
 use crate::math::Iso3;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// What a motion segment does.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SegmentKind {
     /// The arm moves with an empty gripper; the tool rests (hanging) where it is.
@@ -19,7 +19,7 @@ pub enum SegmentKind {
 }
 
 /// Where the tool is during a segment.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "state", rename_all = "snake_case")]
 pub enum ToolState {
     /// The tool rests at a fixed pose (hanging from the balancer, or placed at the goal).
@@ -39,7 +39,7 @@ pub enum ToolState {
 }
 
 /// Which check of the independent checker failed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum CheckKind {
     /// A joint value outside its limits.
@@ -57,7 +57,7 @@ pub enum CheckKind {
 }
 
 /// A failed check, and where.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Violation {
     /// The check that failed.
     pub check: CheckKind,
@@ -70,7 +70,7 @@ pub struct Violation {
 }
 
 /// The independent checker's verdict.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Certificate {
     /// `true` only when the independent dense re-check passed.
     pub certified: bool,
@@ -83,7 +83,7 @@ pub struct Certificate {
 }
 
 /// One motion of one arm.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Segment {
     /// Readable name, for example `left_arm transfer to goal`.
     pub name: String,
@@ -110,7 +110,7 @@ pub struct Segment {
 }
 
 /// A whole plan.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Plan {
     /// Names of the robot's movable joints, the order of every waypoint.
     pub joint_names: Vec<String>,
@@ -147,12 +147,12 @@ impl Plan {
     }
 }
 
-/// Serializes poses as `{ "xyz": [..], "quat_xyzw": [..] }`.
+/// Serializes poses as `{ "xyz": [..], "quat_xyzw": [..] }`, and reads them back.
 pub mod pose_json {
-    use crate::math::Iso3;
-    use serde::{Serialize, Serializer};
+    use crate::math::{Iso3, UnitQuat};
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-    #[derive(Serialize)]
+    #[derive(Serialize, Deserialize)]
     struct PoseJson {
         xyz: [f64; 3],
         quat_xyzw: [f64; 4],
@@ -167,5 +167,23 @@ pub mod pose_json {
             quat_xyzw: [q.i, q.j, q.k, q.w],
         }
         .serialize(serializer)
+    }
+
+    /// Reads one pose; the quaternion is normalized (it must not be zero or non-finite).
+    pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Iso3, D::Error> {
+        let p = PoseJson::deserialize(deserializer)?;
+        let [x, y, z, w] = p.quat_xyzw;
+        let q = nalgebra::Quaternion::new(w, x, y, z);
+        let norm = q.norm();
+        if !(norm.is_finite() && norm > 1e-9) || p.xyz.iter().any(|v| !v.is_finite()) {
+            return Err(serde::de::Error::custom(format!(
+                "pose {:?} {:?} is not finite with a non-zero quaternion",
+                p.xyz, p.quat_xyzw
+            )));
+        }
+        Ok(Iso3::from_parts(
+            nalgebra::Translation3::new(p.xyz[0], p.xyz[1], p.xyz[2]),
+            UnitQuat::new_normalize(q),
+        ))
     }
 }

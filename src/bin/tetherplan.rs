@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use tetherplan::experiment::{self, table};
 use tetherplan::regrasp::{self, RegraspSettings};
-use tetherplan::report::{plots, summary::plan_summary, write_plan_json};
+use tetherplan::report::{plots, read_plan_json, summary::plan_summary, viewer, write_plan_json};
 use tetherplan::scene::Scene;
 use tetherplan::task::single_arm;
 
@@ -52,6 +52,21 @@ enum Command {
         /// beside the unconstrained plan of the same task.
         #[arg(long)]
         plots: Option<PathBuf>,
+        /// Write the plan's viewer page (one self-contained HTML file) here.
+        #[arg(long)]
+        html: Option<PathBuf>,
+    },
+    /// Writes the viewer page of a plan JSON file: one self-contained HTML file that draws
+    /// the scene in 3D and plays the plan.
+    View {
+        /// The plan (from `tetherplan plan --out`).
+        plan: PathBuf,
+        /// The scene the plan was made in.
+        #[arg(long, default_value = "assets/scenes/paper.toml")]
+        scene: PathBuf,
+        /// The HTML file to write.
+        #[arg(short, long, default_value = "plan.html")]
+        out: PathBuf,
     },
     /// Runs the paper's experiment (5 goal pitches × 8 start rolls × constrained and
     /// unconstrained) and prints its tables beside the paper's.
@@ -69,6 +84,10 @@ enum Command {
         /// roll 0°, pitch 0° here.
         #[arg(long)]
         plots: Option<PathBuf>,
+        /// Write the experiment's pages here: `index.html` with the two tables, each cell
+        /// linking to the viewer page of its task.
+        #[arg(long)]
+        html: Option<PathBuf>,
     },
     /// Plans random constrained tasks and re-checks every returned plan with the independent
     /// checker; the last line reads `plans: P/N, violations: V`. Exits 1 on any violation.
@@ -144,8 +163,10 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
             seed,
             sampled_grasps,
             plots: plot_dir,
+            html,
         } => {
-            let mut scene = load(&scene, sampled_grasps)?;
+            let scene_path = scene;
+            let mut scene = load(&scene_path, sampled_grasps)?;
             let alone = alone || arm.is_some();
             if let Some(arm) = arm {
                 scene.task.arm = arm;
@@ -176,6 +197,16 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
             if let Some(out) = out {
                 write_plan_json(&plan, &out)?;
                 println!("plan written to {}", out.display());
+            }
+            if let Some(html) = html {
+                let mode = if plan.constrained {
+                    "constrained"
+                } else {
+                    "unconstrained"
+                };
+                let title = format!("{}: {mode} plan", scene_path.display());
+                viewer::write_plan_page(&scene.world, &plan, &title, &html)?;
+                println!("viewer written to {}", html.display());
             }
             if let Some(dir) = plot_dir {
                 let threshold = scene.world.tether.threshold.to_degrees();
@@ -209,6 +240,7 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
             out,
             sampled_grasps,
             plots: plot_dir,
+            html,
         } => {
             let scene = load(&scene, sampled_grasps)?;
             let cells = experiment::run(&scene, &RegraspSettings::default())?;
@@ -242,6 +274,17 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
                 }
                 println!("plots written to {}", dir.display());
             }
+            if let Some(dir) = html {
+                let index = viewer::write_experiment_pages(&scene.world, &cells, &dir)?;
+                println!("experiment pages written to {}", index.display());
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::View { plan, scene, out } => {
+            let world = Scene::load(&scene)?.world;
+            let title = format!("{} in {}", plan.display(), scene.display());
+            viewer::write_plan_page(&world, &read_plan_json(&plan)?, &title, &out)?;
+            println!("viewer written to {}", out.display());
             Ok(ExitCode::SUCCESS)
         }
         Command::Soak { scene, tasks, seed } => {

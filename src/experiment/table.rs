@@ -33,13 +33,16 @@ pub const PAPER_SUCCESS: (f64, f64) = (0.775, 0.575);
 /// The paper's measured reduction of the peak cable torque with the constraint (the two arms).
 pub const PAPER_TORQUE_REDUCTION: (f64, f64) = (0.261, 0.205);
 
+/// The cell of the table `constrained` at start roll `roll` and goal pitch `pitch`
+/// (degrees, as in [`START_ROLLS_DEG`] and [`GOAL_PITCHES_DEG`]).
+pub fn find(cells: &[Cell], constrained: bool, roll: f64, pitch: f64) -> Option<&Cell> {
+    cells.iter().find(|c| {
+        c.constrained == constrained && c.start_roll_deg == roll && c.goal_pitch_deg == pitch
+    })
+}
+
 fn symbol(cells: &[Cell], constrained: bool, roll: f64, pitch: f64) -> &'static str {
-    cells
-        .iter()
-        .find(|c| {
-            c.constrained == constrained && c.start_roll_deg == roll && c.goal_pitch_deg == pitch
-        })
-        .map_or(" ", |c| c.label.symbol())
+    find(cells, constrained, roll, pitch).map_or(" ", |c| c.label.symbol())
 }
 
 /// Both tables, each beside the paper's, then the success rates and the torque comparison.
