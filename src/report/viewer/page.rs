@@ -14,7 +14,7 @@ const BODY_HTML: &str = include_str!("../../../viewer/src/body.html");
 /// Where a page finds [`LIBRARY_JS`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Library<'a> {
-    /// In the page itself: one file that works offline (about 0.9 MB).
+    /// In the page itself: one file that works offline (the library is about 0.6 MB).
     Inline,
     /// In a file at this relative URL (holding [`LIBRARY_JS`]), shared by several pages.
     File(&'a str),
