@@ -130,6 +130,24 @@ fn page_data_follows_the_plan() {
 }
 
 #[test]
+fn frames_name_the_link_that_touches_the_cable() {
+    // The balancer moved into the torso: the cable runs through it in every frame.
+    let mut world = scene().world.clone();
+    let torso = world.robot.link_index("torso").unwrap();
+    world.tether.anchor = world.link_poses(&world.home_configuration())[torso]
+        .translation
+        .vector;
+    let html = render_plan_page(&world, paper_plan(), &PageOptions::new("x")).unwrap();
+    let frames = &page_data(&html)["frames"];
+    assert_eq!(frames["contact_names"], json!(["torso"]));
+    assert!(frames["contact"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|c| c.as_i64() == Some(0)));
+}
+
+#[test]
 fn a_plan_of_another_robot_is_refused() {
     let mut plan = paper_plan().clone();
     plan.joint_names[0] = "elsewhere_joint".into();
