@@ -16,12 +16,12 @@
 //! file beside it ([`Library::File`], for the experiment's many pages).
 //!
 //! ```no_run
-//! use tetherplan::report::viewer::{render_plan_page, PageOptions};
+//! use tetherplan::report::viewer::{render_plan_page, write_plan_page, PageOptions};
 //! # fn main() -> tetherplan::Result<()> {
 //! let scene = tetherplan::scene::Scene::load("assets/scenes/paper.toml".as_ref())?;
 //! let plan = tetherplan::regrasp::plan(&scene.world, &scene.task, &scene.settings, &Default::default())?;
-//! let html = render_plan_page(&scene.world, &plan, &PageOptions::new("paper scene"))?;
-//! std::fs::write("plan.html", html).unwrap();
+//! let html: String = render_plan_page(&scene.world, &plan, &PageOptions::new("paper scene"))?;
+//! write_plan_page(&scene.world, &plan, "paper scene", "plan.html".as_ref())?;
 //! # Ok(()) }
 //! ```
 
