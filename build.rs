@@ -28,6 +28,7 @@ fn main() {
     let mut build = cxx_build::bridge("src/motion/ompl.rs");
     build
         .file("cpp/bridge.cc")
+        .file("cpp/benchmark.cc")
         .std("c++17")
         .flag_if_supported("-Wno-deprecated-declarations")
         .flag_if_supported("-Wno-unused-parameter");
@@ -39,4 +40,7 @@ fn main() {
     println!("cargo:rerun-if-changed=src/motion/ompl.rs");
     println!("cargo:rerun-if-changed=cpp/bridge.h");
     println!("cargo:rerun-if-changed=cpp/bridge.cc");
+    println!("cargo:rerun-if-changed=cpp/problem.h");
+    println!("cargo:rerun-if-changed=cpp/benchmark.h");
+    println!("cargo:rerun-if-changed=cpp/benchmark.cc");
 }

@@ -64,13 +64,14 @@
 #include <ompl/geometric/planners/sbl/SBL.h>
 #include <ompl/geometric/planners/stride/STRIDE.h>
 
+#include "tetherplan/cpp/problem.h"
 #include "tetherplan/src/motion/ompl.rs.h"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
 namespace tetherplan {
-namespace {
+namespace detail {
 
 // ---------------------------------------------------------------------------------------
 // Seeds
@@ -216,6 +217,66 @@ ob::PlannerPtr allocate_planner(const std::string &name, const ob::SpaceInformat
   throw std::invalid_argument("unknown planner `" + name + "`");
 }
 
+std::size_t set_params(ob::Planner &planner, rust::Slice<const Param> params) {
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    bool accepted = false;
+    try {
+      accepted = planner.params().setParam(std::string(params[i].key), std::string(params[i].value));
+    } catch (const std::exception &) {
+      // OMPL 1.5 lets the number parser's std::runtime_error escape for malformed values.
+    }
+    if (!accepted) return i;
+  }
+  return params.size();
+}
+
+// ---------------------------------------------------------------------------------------
+// Space information and problem definition
+
+ob::SpaceInformationPtr make_space_information(const CheckerHandle &checker, rust::Slice<const double> lower,
+                                               rust::Slice<const double> upper, std::uint64_t seed,
+                                               double resolution) {
+  auto space = make_space(lower, upper);
+  auto samplers = std::make_shared<std::atomic<std::uint64_t>>(0);
+  space->setStateSamplerAllocator([seed, samplers](const ob::StateSpace *s) -> ob::StateSamplerPtr {
+    // Each sampler of the query (PRM has two, pRRT one per thread, a benchmark one per run
+    // and planner) gets its own stream.
+    return std::make_shared<SeededSampler>(s, mix_seed(seed, 1 + samplers->fetch_add(1)));
+  });
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker(std::make_shared<RustChecker>(si, checker));
+  si->setStateValidityCheckingResolution(resolution);
+  si->setup();
+  return si;
+}
+
+void set_problem(ob::ProblemDefinition &pdef, rust::Slice<const double> start, rust::Slice<const double> goals,
+                 bool stop_at_first_solution) {
+  const auto &si = pdef.getSpaceInformation();
+  const std::size_t dim = start.size();
+  ob::ScopedState<> start_state(si->getStateSpace());
+  copy_in(start, 0, dim, start_state.get());
+  pdef.addStartState(start_state);
+  auto goal = std::make_shared<ob::GoalStates>(si);
+  ob::ScopedState<> goal_state(si->getStateSpace());
+  for (std::size_t offset = 0; offset < goals.size(); offset += dim) {
+    copy_in(goals, offset, dim, goal_state.get());
+    goal->addState(goal_state);
+  }
+  pdef.setGoal(goal);
+  if (stop_at_first_solution) {
+    // Optimizing planners (RRTstar, PRMstar, CForest, ...) keep their solution to themselves
+    // until they stop; an objective that any path satisfies makes them stop at the first one.
+    auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+    objective->setCostThreshold(objective->infiniteCost());
+    pdef.setOptimizationObjective(objective);
+  }
+}
+
+}  // namespace detail
+
+namespace {
+
 // ---------------------------------------------------------------------------------------
 // Logging
 
@@ -245,21 +306,21 @@ void init_process(std::uint64_t seed) {
   static TracingOutputHandler handler;  // OMPL keeps the raw pointer: it must live forever
   ompl::msg::useOutputHandler(&handler);
   ompl::msg::setLogLevel(ompl::msg::LOG_DEBUG);  // tracing's subscriber does the filtering
-  auto global = static_cast<std::uint32_t>(mix_seed(seed, 0));
+  auto global = static_cast<std::uint32_t>(detail::mix_seed(seed, 0));
   ompl::RNG::setSeed(global == 0 ? 1 : global);  // OMPL ignores a zero seed
 }
 
 rust::Vec<rust::String> planner_names() {
   rust::Vec<rust::String> names;
-  for (const auto &entry : planner_table()) names.push_back(rust::String(entry.first));
+  for (const auto &entry : detail::planner_table()) names.push_back(rust::String(entry.first));
   return names;
 }
 
 rust::Vec<rust::String> planner_params(rust::Str name) {
-  auto space = std::make_shared<JointSpace>(2);
+  auto space = std::make_shared<detail::JointSpace>(2);
   space->setBounds(0.0, 1.0);
   auto si = std::make_shared<ob::SpaceInformation>(space);
-  auto planner = allocate_planner(std::string(name), si);
+  auto planner = detail::allocate_planner(std::string(name), si);
   std::vector<std::string> keys;
   planner->params().getParamNames(keys);
   rust::Vec<rust::String> out;
@@ -268,56 +329,22 @@ rust::Vec<rust::String> planner_params(rust::Str name) {
 }
 
 PlanOutcome plan(const CheckerHandle &checker, const PlanRequest &request) {
+  using namespace detail;
   const std::size_t dim = request.lower.size();
   PlanOutcome outcome{false, rust::String(), 0.0, rust::Vec<double>(), false, 0};
 
-  auto space = make_space(request.lower, request.upper);
   const std::uint64_t seed = request.seed;
-  auto samplers = std::make_shared<std::atomic<std::uint64_t>>(0);
-  space->setStateSamplerAllocator([seed, samplers](const ob::StateSpace *s) -> ob::StateSamplerPtr {
-    // Each sampler of the query (PRM has two, pRRT one per thread) gets its own stream.
-    return std::make_shared<SeededSampler>(s, mix_seed(seed, 1 + samplers->fetch_add(1)));
-  });
-
-  auto si = std::make_shared<ob::SpaceInformation>(space);
-  si->setStateValidityChecker(std::make_shared<RustChecker>(si, checker));
-  si->setStateValidityCheckingResolution(request.resolution);
-  si->setup();
-
+  auto si = make_space_information(checker, request.lower, request.upper, seed, request.resolution);
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  ob::ScopedState<> start(space);
-  copy_in(request.start, 0, dim, start.get());
-  pdef->addStartState(start);
-  auto goal = std::make_shared<ob::GoalStates>(si);
-  ob::ScopedState<> goal_state(space);
-  for (std::size_t offset = 0; offset < request.goals.size(); offset += dim) {
-    copy_in(request.goals, offset, dim, goal_state.get());
-    goal->addState(goal_state);
-  }
-  pdef->setGoal(goal);
-  if (request.stop_at_first_solution) {
-    // Optimizing planners (RRTstar, PRMstar, CForest, ...) keep their solution to themselves
-    // until they stop; an objective that any path satisfies makes them stop at the first one.
-    auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
-    objective->setCostThreshold(objective->infiniteCost());
-    pdef->setOptimizationObjective(objective);
-  }
+  set_problem(*pdef, request.start, request.goals, request.stop_at_first_solution);
 
   auto planner = allocate_planner(std::string(request.planner), si);
   planner->setProblemDefinition(pdef);
-  for (std::size_t i = 0; i < request.params.size(); ++i) {
-    const auto &param = request.params[i];
-    bool accepted = false;
-    try {
-      accepted = planner->params().setParam(std::string(param.key), std::string(param.value));
-    } catch (const std::exception &) {
-      // OMPL 1.5 lets the number parser's std::runtime_error escape for malformed values.
-    }
-    if (!accepted) {
-      outcome.rejected_param = true;
-      outcome.rejected_index = i;
-      return outcome;
-    }
+  const std::size_t rejected = set_params(*planner, request.params);
+  if (rejected < request.params.size()) {
+    outcome.rejected_param = true;
+    outcome.rejected_index = rejected;
+    return outcome;
   }
   planner->setup();
 

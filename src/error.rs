@@ -56,6 +56,17 @@ pub enum Error {
         /// What is wrong.
         message: String,
     },
+    /// A planner configuration file (`assets/planners.toml`) is malformed, or a configuration
+    /// names an unknown planner, parameter or value.
+    #[error("planner configs {file}: `{field}`: {message}")]
+    PlannerConfig {
+        /// The configuration file (or `<string>`).
+        file: PathBuf,
+        /// Dotted path of the offending item, for example `configs.RRTConnect_short.range`.
+        field: String,
+        /// What is wrong.
+        message: String,
+    },
     /// A kinematic chain or planning group is invalid (unknown link, not a chain, ...).
     #[error("robot model: {0}")]
     Robot(String),

@@ -5,6 +5,7 @@
 //! ([`motion::ompl`]), plan each arm motion.
 #![warn(missing_docs)]
 
+pub mod bench;
 pub mod collision;
 pub mod error;
 pub mod experiment;

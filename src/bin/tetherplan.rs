@@ -85,6 +85,39 @@ enum Command {
     },
     /// Lists the OMPL planners tetherplan can use, with their parameters.
     Planners,
+    /// Benchmarks planner configurations: the tasks' transit and transfer motions through
+    /// OMPL's Benchmark (OMPL logs), and the whole regrasp planner (CSV, JSON, table, plots).
+    Bench(BenchArgs),
+}
+
+#[derive(clap::Args)]
+struct BenchArgs {
+    /// A scene file (TOML; its own task), or `paper`: tasks of the paper experiment on
+    /// assets/scenes/paper.toml (see --tasks).
+    scene: String,
+    /// Planner configurations (names from --configs, or planner types), comma separated;
+    /// default: the file's `default` set.
+    #[arg(long, value_delimiter = ',')]
+    planners: Vec<String>,
+    /// The planner configuration file (default: the bundled assets/planners.toml).
+    #[arg(long)]
+    configs: Option<PathBuf>,
+    /// Runs of each configuration on each task (and on each motion).
+    #[arg(long, default_value_t = 2)]
+    runs: u32,
+    /// Time limit of one motion query (s); default: the scene's.
+    #[arg(long)]
+    time: Option<f64>,
+    /// Output folder: ompl/*.log, tasks.csv, tasks.json.
+    #[arg(long, default_value = "bench")]
+    out: PathBuf,
+    /// Folder of the plots (bench_times, bench_success; .png and .svg); default: --out.
+    #[arg(long)]
+    plots: Option<PathBuf>,
+    /// With `paper`: the tasks, like `constrained_roll15_pitch-10`, comma separated, or
+    /// `all` (default: three constrained cells).
+    #[arg(long, value_delimiter = ',')]
+    tasks: Vec<String>,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -260,6 +293,7 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
                 ExitCode::from(1)
             })
         }
+        Command::Bench(args) => bench(args),
         Command::Planners => {
             for name in tetherplan::motion::ompl::planner_names() {
                 let params = tetherplan::motion::ompl::planner_parameters(&name)?;
@@ -268,4 +302,70 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
     }
+}
+
+/// `tetherplan bench`.
+fn bench(args: BenchArgs) -> tetherplan::Result<ExitCode> {
+    use tetherplan::bench::{self, configs::PlannerConfigs, motion::MotionLogs, problems};
+    let paper = args.scene == "paper";
+    let scene_path = if paper {
+        PathBuf::from("assets/scenes/paper.toml")
+    } else {
+        PathBuf::from(&args.scene)
+    };
+    let scene = Scene::load(&scene_path)?;
+    let tasks = if paper {
+        problems::paper_tasks(&scene, &args.tasks)?
+    } else if args.tasks.is_empty() {
+        vec![problems::scene_task(&scene)]
+    } else {
+        return Err(tetherplan::Error::Query(
+            "--tasks chooses tasks of `paper`; a scene file has one task".to_string(),
+        ));
+    };
+    let configs = match &args.configs {
+        Some(path) => PlannerConfigs::load(path)?,
+        None => PlannerConfigs::bundled()?,
+    };
+    let settings = bench::BenchSettings {
+        configs: configs.select(&args.planners)?,
+        runs: args.runs,
+        time_limit_s: args.time,
+        out: args.out.clone(),
+        plots: args.plots.clone(),
+        progress: true,
+    };
+    let results = bench::run(
+        &scene.world,
+        &tasks,
+        &scene.settings,
+        &RegraspSettings::default(),
+        &settings,
+    )?;
+    for (task, logs) in &results.motion_logs {
+        match logs {
+            MotionLogs::Written(files) => {
+                for file in files {
+                    println!("OMPL benchmark log: {}", file.display());
+                }
+            }
+            MotionLogs::Skipped(why) => println!("{task}: no motion-level benchmark ({why})"),
+        }
+    }
+    println!(
+        "Planner Arena database: ompl_benchmark_statistics {}/*.log -d {}/benchmark.db",
+        args.out.join("ompl").display(),
+        args.out.join("ompl").display()
+    );
+    println!(
+        "task level: {} configurations × {} tasks × {} runs",
+        settings.configs.len(),
+        tasks.len(),
+        settings.runs
+    );
+    print!("{}", bench::report::render_table(&results.summaries));
+    for file in &results.files {
+        println!("written: {}", file.display());
+    }
+    Ok(ExitCode::SUCCESS)
 }

@@ -14,6 +14,7 @@ use crate::math::{Iso3, UnitQuat, Vec3};
 use crate::plan::{CheckKind, Plan, ToolState};
 use crate::regrasp::{self, RegraspSettings};
 use crate::scene::Scene;
+use crate::task::Task;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -116,10 +117,7 @@ pub fn run_cell(
     start_roll_deg: f64,
     goal_pitch_deg: f64,
 ) -> Result<Cell> {
-    let mut task = scene.task.clone();
-    task.constrained = constrained;
-    task.start = turned(&task.start, Vec3::x(), start_roll_deg);
-    task.goal = turned(&task.goal, Vec3::y(), goal_pitch_deg);
+    let task = cell_task(scene, constrained, start_roll_deg, goal_pitch_deg);
     let started = std::time::Instant::now();
     let result = regrasp::plan(&scene.world, &task, &scene.settings, regrasp_settings);
     let planning_time_s = started.elapsed().as_secs_f64();
@@ -149,6 +147,21 @@ pub fn run_cell(
         reason,
         plan,
     })
+}
+
+/// The task of one cell: the scene's task in the given mode, its start turned by
+/// `start_roll_deg` about the tool's own x axis, its goal by `goal_pitch_deg` about its own y.
+pub fn cell_task(
+    scene: &Scene,
+    constrained: bool,
+    start_roll_deg: f64,
+    goal_pitch_deg: f64,
+) -> Task {
+    let mut task = scene.task.clone();
+    task.constrained = constrained;
+    task.start = turned(&task.start, Vec3::x(), start_roll_deg);
+    task.goal = turned(&task.goal, Vec3::y(), goal_pitch_deg);
+    task
 }
 
 /// `pose` turned by `degrees` about its own `axis`.

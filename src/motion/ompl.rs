@@ -54,6 +54,9 @@ use std::sync::{Mutex, Once};
 
 use crate::{Error, Result};
 
+mod benchmark;
+pub use benchmark::{benchmark, BenchmarkPlanner, BenchmarkSettings};
+
 #[cxx::bridge(namespace = "tetherplan")]
 mod ffi {
     /// One planner parameter, as OMPL's `ParamSet::setParam` takes it.
@@ -88,6 +91,40 @@ mod ffi {
         rejected_index: usize,
     }
 
+    /// One planner of a benchmark: a configuration name, a planner of the table, parameters.
+    struct BenchPlanner {
+        name: String,
+        planner: String,
+        params: Vec<Param>,
+    }
+
+    /// A validated benchmark of one query. `goals` holds the goal set row by row.
+    struct BenchRequest<'a> {
+        lower: &'a [f64],
+        upper: &'a [f64],
+        start: &'a [f64],
+        goals: &'a [f64],
+        planners: &'a [BenchPlanner],
+        experiment: &'a str,
+        log_path: &'a str,
+        time_limit_s: f64,
+        max_memory_mb: f64,
+        runs: u32,
+        simplify: bool,
+        resolution: f64,
+        seed: u64,
+        stop_at_first_solution: bool,
+    }
+
+    /// What a benchmark gave: whether the log was saved, or which parameter was refused.
+    struct BenchOutcome {
+        rejected_param: bool,
+        rejected_planner: usize,
+        rejected_index: usize,
+        aborted: bool,
+        saved: bool,
+    }
+
     extern "Rust" {
         type CheckerHandle<'a>;
         fn checker_is_valid(handle: &CheckerHandle<'_>, q: &[f64]) -> bool;
@@ -102,6 +139,13 @@ mod ffi {
         fn planner_names() -> Vec<String>;
         fn planner_params(name: &str) -> Result<Vec<String>>;
         fn plan(checker: &CheckerHandle<'_>, request: &PlanRequest<'_>) -> Result<PlanOutcome>;
+
+        include!("tetherplan/cpp/benchmark.h");
+
+        fn benchmark(
+            checker: &CheckerHandle<'_>,
+            request: &BenchRequest<'_>,
+        ) -> Result<BenchOutcome>;
     }
 }
 
@@ -219,14 +263,7 @@ pub fn plan(
     init_process(settings.seed);
 
     let goals: Vec<f64> = query.goals.iter().flatten().copied().collect();
-    let params: Vec<ffi::Param> = settings
-        .params
-        .iter()
-        .map(|(key, value)| ffi::Param {
-            key: key.clone(),
-            value: value.clone(),
-        })
-        .collect();
+    let params = ffi_params(&settings.params);
     let request = ffi::PlanRequest {
         lower: query.lower,
         upper: query.upper,
@@ -241,11 +278,7 @@ pub fn plan(
         stop_at_first_solution: settings.stop_at_first_solution,
         max_iterations: settings.max_iterations,
     };
-    let handle = CheckerHandle {
-        checker,
-        aborted: AtomicBool::new(false),
-        panic: Mutex::new(None),
-    };
+    let handle = CheckerHandle::new(checker);
     // The C++ side keeps a reference to `handle` only inside this call: every OMPL object
     // that can call the checker (space information, planner, its threads, the simplifier)
     // is created and destroyed within `ffi::plan`, so the borrow of `checker` outlives it.
@@ -255,17 +288,11 @@ pub fn plan(
     }
     let outcome = result.map_err(ompl_error)?;
     if outcome.rejected_param {
-        let (key, value) = settings
-            .params
-            .get(outcome.rejected_index)
-            .cloned()
-            .unwrap_or_default();
-        return Err(Error::PlannerParameter {
-            planner: settings.planner.clone(),
-            key,
-            value,
-            valid: ffi::planner_params(&settings.planner).map_err(ompl_error)?,
-        });
+        return Err(rejected_param(
+            &settings.planner,
+            &settings.params,
+            outcome.rejected_index,
+        ));
     }
     if !outcome.solved {
         return Err(Error::NoPlan(format!(
@@ -286,6 +313,31 @@ fn init_process(seed: u64) {
     INIT.call_once(|| ffi::init_process(seed));
 }
 
+/// The parameters as the bridge takes them.
+fn ffi_params(params: &[(String, String)]) -> Vec<ffi::Param> {
+    params
+        .iter()
+        .map(|(key, value)| ffi::Param {
+            key: key.clone(),
+            value: value.clone(),
+        })
+        .collect()
+}
+
+/// The error for the parameter `params[index]` that `planner` refused.
+fn rejected_param(planner: &str, params: &[(String, String)], index: usize) -> Error {
+    let (key, value) = params.get(index).cloned().unwrap_or_default();
+    match ffi::planner_params(planner) {
+        Ok(valid) => Error::PlannerParameter {
+            planner: planner.to_string(),
+            key,
+            value,
+            valid,
+        },
+        Err(e) => ompl_error(e),
+    }
+}
+
 fn ompl_error(exception: cxx::Exception) -> Error {
     Error::Ompl(exception.what().to_string())
 }
@@ -303,6 +355,26 @@ fn check_planner(name: &str) -> Result<()> {
 }
 
 fn validate(query: &MotionQuery, settings: &PlannerSettings) -> Result<()> {
+    validate_query(query)?;
+    validate_limits(settings.time_limit_s, settings.resolution)
+}
+
+/// Checks the time limit (finite, positive) and the resolution (finite) of the settings.
+fn validate_limits(time_limit_s: f64, resolution: f64) -> Result<()> {
+    if !(time_limit_s.is_finite() && time_limit_s > 0.0) {
+        return Err(Error::Query(format!(
+            "settings `time_limit_s` = {time_limit_s} must be finite and positive"
+        )));
+    }
+    if !resolution.is_finite() {
+        return Err(Error::Query(format!(
+            "settings `resolution` = {resolution} must be finite"
+        )));
+    }
+    Ok(())
+}
+
+fn validate_query(query: &MotionQuery) -> Result<()> {
     let dim = query.lower.len();
     let fail = |message: String| Err(Error::Query(message));
     if dim == 0 {
@@ -349,18 +421,6 @@ fn validate(query: &MotionQuery, settings: &PlannerSettings) -> Result<()> {
     for (i, goal) in query.goals.iter().enumerate() {
         check_within(&format!("goals[{i}]"), goal, query)?;
     }
-    if !(settings.time_limit_s.is_finite() && settings.time_limit_s > 0.0) {
-        return fail(format!(
-            "settings `time_limit_s` = {} must be finite and positive",
-            settings.time_limit_s
-        ));
-    }
-    if !settings.resolution.is_finite() {
-        return fail(format!(
-            "settings `resolution` = {} must be finite",
-            settings.resolution
-        ));
-    }
     Ok(())
 }
 
@@ -394,7 +454,15 @@ struct CheckerHandle<'a> {
     panic: Mutex<Option<String>>,
 }
 
-impl CheckerHandle<'_> {
+impl<'a> CheckerHandle<'a> {
+    fn new(checker: &'a dyn StateValidity) -> Self {
+        CheckerHandle {
+            checker,
+            aborted: AtomicBool::new(false),
+            panic: Mutex::new(None),
+        }
+    }
+
     fn take_panic(&self) -> Option<String> {
         if !self.aborted.load(Ordering::Acquire) {
             return None;

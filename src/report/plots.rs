@@ -15,7 +15,7 @@ use std::path::Path;
 use std::sync::OnceLock;
 
 /// The font family every plot uses (registered from the `dejavu` crate).
-const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 /// Segment boundaries: light grey vertical lines.
 const BOUNDARY: RGBColor = RGBColor(200, 200, 200);
 
@@ -60,14 +60,16 @@ pub fn experiment_figure(cells: &[Cell], path: &Path) -> Result<()> {
 }
 
 /// A figure that can be drawn on any plotters backend.
-trait Figure {
+pub(crate) trait Figure {
+    /// Draws the figure on `root`.
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn<DB>;
 }
 
-type Drawn<DB> = std::result::Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+pub(crate) type Drawn<DB> =
+    std::result::Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
 /// Draws `figure` at `size` pixels and writes it to `path` as PNG or SVG.
-fn write_figure(figure: &impl Figure, size: (u32, u32), path: &Path) -> Result<()> {
+pub(crate) fn write_figure(figure: &impl Figure, size: (u32, u32), path: &Path) -> Result<()> {
     let failed = |what: String| Error::io(path, std::io::Error::other(what));
     register_font().map_err(|e| failed(e.clone()))?;
     let extension = path
@@ -141,7 +143,7 @@ fn encode_png(rgb: &[u8], (width, height): (u32, u32)) -> std::result::Result<Ve
 }
 
 /// Text of `size` pixels in [`FONT`], anchored at `pos`.
-fn styled(size: impl Into<f64>, pos: Pos) -> TextStyle<'static> {
+pub(crate) fn styled(size: impl Into<f64>, pos: Pos) -> TextStyle<'static> {
     TextStyle::from((FONT, size.into()).into_font()).pos(pos)
 }
 

@@ -27,6 +27,7 @@ mod validate;
 use std::path::Path;
 
 pub use build::{Scene, ACM_SAMPLES};
+pub(crate) use schema::deserialize_params;
 pub use schema::{
     BalancerConfig, CertifyConfig, Grasp, GroupConfig, IkKind, PlannerConfig, ReferenceDirection,
     RobotConfig, SceneConfig, TaskConfig, TaskMode, ToolConfig,

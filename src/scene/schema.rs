@@ -310,7 +310,9 @@ impl serde::de::Visitor<'_> for ParamVisitor {
     }
 }
 
-fn deserialize_params<'de, D: Deserializer<'de>>(
+/// Deserializes a table of planner parameters, each value stringified as for
+/// [`PlannerConfig::params`].
+pub(crate) fn deserialize_params<'de, D: Deserializer<'de>>(
     deserializer: D,
 ) -> Result<BTreeMap<String, String>, D::Error> {
     let raw = BTreeMap::<String, ParamValue>::deserialize(deserializer)?;
