@@ -69,6 +69,11 @@ BenchOutcome benchmark(const CheckerHandle &checker, const BenchRequest &request
     if (p == 0) setup.setPlanner(planner);  // else SimpleSetup allocates a default planner
     bench.addPlanner(planner);
   }
+  // Benchmark simplifies with the SimpleSetup's simplifier, which setup() creates with the
+  // goal set (its goal search crashes OMPL 1.5.2 on a GoalStates goal) and an unseeded
+  // generator: ours replaces it, as plan() simplifies.
+  setup.setup();
+  setup.getPathSimplifier() = make_simplifier(si, mix_seed(request.seed, 0));
   auto stop_if_aborted = [&checker] {
     if (checker_aborted(checker)) throw CheckerAborted();
   };

@@ -100,6 +100,10 @@ class SeededSimplifier : public og::PathSimplifier {
   }
 };
 
+og::PathSimplifierPtr make_simplifier(const ob::SpaceInformationPtr &si, std::uint64_t seed) {
+  return std::make_shared<SeededSimplifier>(si, seed);
+}
+
 // ---------------------------------------------------------------------------------------
 // Joint space
 

@@ -9,6 +9,7 @@
 #include <ompl/base/Planner.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
+#include <ompl/geometric/PathSimplifier.h>
 
 #include "rust/cxx.h"
 
@@ -32,6 +33,10 @@ ompl::base::SpaceInformationPtr make_space_information(const CheckerHandle &chec
 // that any path satisfies, to `pdef`.
 void set_problem(ompl::base::ProblemDefinition &pdef, rust::Slice<const double> start,
                  rust::Slice<const double> goals, bool stop_at_first_solution);
+
+// OMPL's path simplifier (without a goal: it shortens, it does not look for other goals),
+// with its generator seeded from `seed`.
+ompl::geometric::PathSimplifierPtr make_simplifier(const ompl::base::SpaceInformationPtr &si, std::uint64_t seed);
 
 // A planner of the planner table by name (throws std::invalid_argument for an unknown one).
 ompl::base::PlannerPtr allocate_planner(const std::string &name, const ompl::base::SpaceInformationPtr &si);
