@@ -57,6 +57,11 @@ pub struct BenchSettings {
     pub runs: u32,
     /// Time limit of one motion query (s); `None`: the scene's `[planner] time_limit_s`.
     pub time_limit_s: Option<f64>,
+    /// Iteration limit of one motion query (0: none, the time limit decides); `None`: the
+    /// scene's `[planner] max_iterations`. The limit counts termination-condition checks,
+    /// which planners make at very different rates (LazyPRM and BiTRRT spend a 2000 budget in
+    /// a fraction of the time RRTConnect does), so comparisons of planners want 0.
+    pub max_iterations: Option<u32>,
     /// The output folder: `ompl/*.log`, `tasks.csv`, `tasks.json`.
     pub out: PathBuf,
     /// Where the plots go (`bench_times`, `bench_success`, `.png` and `.svg`); `None`: `out`.
@@ -100,6 +105,9 @@ pub fn run(
     let mut base = plan_settings.clone();
     if let Some(t) = settings.time_limit_s {
         base.planner.time_limit_s = t;
+    }
+    if let Some(n) = settings.max_iterations {
+        base.planner.max_iterations = n;
     }
     let motion_logs = motion::benchmark_motions(
         world,

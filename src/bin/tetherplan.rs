@@ -108,6 +108,9 @@ struct BenchArgs {
     /// Time limit of one motion query (s); default: the scene's.
     #[arg(long)]
     time: Option<f64>,
+    /// Iteration limit of one motion query at the task level (0: none); default: the scene's.
+    #[arg(long)]
+    max_iterations: Option<u32>,
     /// Output folder: ompl/*.log, tasks.csv, tasks.json.
     #[arg(long, default_value = "bench")]
     out: PathBuf,
@@ -331,6 +334,7 @@ fn bench(args: BenchArgs) -> tetherplan::Result<ExitCode> {
         configs: configs.select(&args.planners)?,
         runs: args.runs,
         time_limit_s: args.time,
+        max_iterations: args.max_iterations,
         out: args.out.clone(),
         plots: args.plots.clone(),
         progress: true,
