@@ -321,9 +321,11 @@ PlanOutcome plan(const CheckerHandle &checker, const PlanRequest &request) {
   }
   planner->setup();
 
-  const ob::PlannerTerminationCondition aborted([&checker] { return checker_aborted(checker); });
-  ob::PlannerTerminationCondition ptc =
-      ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(request.time_limit_s), aborted);
+  // Time limit, cancellation and checker panics, all decided on the Rust side (the same test
+  // makes the checker answer "invalid" at once when it holds, see src/motion/ompl.rs): it
+  // covers solving and simplifying.
+  const ob::PlannerTerminationCondition stop([&checker] { return checker_should_stop(checker); });
+  ob::PlannerTerminationCondition ptc = stop;
   if (request.stop_at_first_solution)
     ptc = ob::plannerOrTerminationCondition(ptc, ob::exactSolnPlannerTerminationCondition(pdef));
   // The condition's conversion to a PTC captures `this`: it must outlive the solve.
@@ -335,13 +337,14 @@ PlanOutcome plan(const CheckerHandle &checker, const PlanRequest &request) {
   const ob::PlannerStatus status = planner->solve(ptc);
   outcome.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   outcome.status = rust::String(status.asString());
-  if (!pdef->hasExactSolution() || checker_aborted(checker)) return outcome;
+  // A panic or a cancellation is reported by the Rust side, whatever this returns.
+  if (!pdef->hasExactSolution()) return outcome;
 
   og::PathGeometric path(*pdef->getSolutionPath()->as<og::PathGeometric>());
   if (request.simplify) {
     SeededSimplifier simplifier(si, mix_seed(seed, 0));
-    simplifier.simplify(path, ob::plannerOrTerminationCondition(
-                                  ob::timedPlannerTerminationCondition(0.5 * request.time_limit_s), aborted));
+    // The remaining time only; not even one round once it is over.
+    simplifier.simplify(path, stop, false);
   }
   for (const ob::State *state : path.getStates()) {
     const double *q = state->as<ob::RealVectorStateSpace::StateType>()->values;

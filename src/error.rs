@@ -91,6 +91,9 @@ pub enum Error {
     /// The Rust state validity checker panicked while OMPL was planning; planning was stopped.
     #[error("state validity checker panicked: {0}")]
     CheckerPanic(String),
+    /// Planning was stopped through its [`CancelToken`](crate::motion::CancelToken).
+    #[error("planning was cancelled")]
+    Cancelled,
     /// Planning ran but found no motion; `what` says which motion and why.
     #[error("no plan: {0}")]
     NoPlan(String),

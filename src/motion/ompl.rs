@@ -34,10 +34,20 @@
 //! AnytimePathShortening) are not reproducible either.
 //!
 //! # Stopping
-//! Planning stops at the time limit, when the checker panicked, and (with
-//! [`PlannerSettings::stop_at_first_solution`]) at the first exact solution; optimizing
-//! planners are told to stop there through an optimization objective that any path
-//! satisfies. LBTRRT and LazyLBTRRT ignore that objective and always use the full time.
+//! Planning stops at the time limit, when the checker panicked, when the query's
+//! [`CancelToken`] is cancelled (from any thread; [`plan`] then returns
+//! [`Error::Cancelled`]), and (with [`PlannerSettings::stop_at_first_solution`]) at the first
+//! exact solution; optimizing planners are told to stop there through an optimization
+//! objective that any path satisfies. LBTRRT and LazyLBTRRT ignore that objective and always
+//! use the full time.
+//!
+//! The time limit covers planning *and* simplification: [`plan`] returns within about one
+//! checker call of it, even with a slow checker. OMPL only polls its termination condition
+//! between iterations, and one iteration can check many states (a long motion, RRT*'s
+//! rewiring, PRM's roadmap threads); so once the limit has passed or the token is cancelled,
+//! the bridge answers every further validity query with "invalid" without calling the
+//! checker. "Invalid" is always safe: planners and the simplifier only keep states and
+//! motions that were checked valid, so the path returned is as valid as without a limit.
 //!
 //! # Threads
 //! RRTConnect, PRM and most planners call the checker from the calling thread (PRM also
@@ -51,7 +61,9 @@
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Mutex, Once};
+use std::time::{Duration, Instant};
 
+pub use super::cancel::CancelToken;
 use crate::{Error, Result};
 
 #[cxx::bridge(namespace = "tetherplan")]
@@ -70,7 +82,6 @@ mod ffi {
         goals: &'a [f64],
         planner: &'a str,
         params: &'a [Param],
-        time_limit_s: f64,
         simplify: bool,
         resolution: f64,
         seed: u64,
@@ -91,7 +102,7 @@ mod ffi {
     extern "Rust" {
         type CheckerHandle<'a>;
         fn checker_is_valid(handle: &CheckerHandle<'_>, q: &[f64]) -> bool;
-        fn checker_aborted(handle: &CheckerHandle<'_>) -> bool;
+        fn checker_should_stop(handle: &CheckerHandle<'_>) -> bool;
         fn ompl_log(level: u8, message: &[u8], file: &[u8], line: i32);
     }
 
@@ -146,6 +157,7 @@ pub struct MotionQuery<'a> {
 /// assert_eq!(settings.resolution, 0.005);
 /// assert_eq!(settings.seed, 1);
 /// assert!(settings.stop_at_first_solution);
+/// assert!(settings.cancel.is_none());
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlannerSettings {
@@ -154,8 +166,8 @@ pub struct PlannerSettings {
     /// Planner parameters as `(key, value)` pairs, set in order through OMPL's
     /// `ParamSet::setParam`; see [`planner_parameters`] (default: none).
     pub params: Vec<(String, String)>,
-    /// Wall-clock limit for planning, in seconds, finite and positive (default: 1.0).
-    /// Simplification gets at most half of it again.
+    /// Wall-clock limit for planning and simplification together, in seconds, finite and
+    /// positive (default: 1.0); see the module documentation on stopping.
     pub time_limit_s: f64,
     /// Simplify the solution with OMPL's path simplifier (default: true). The path's states
     /// are returned as OMPL gives them, without densification.
@@ -175,6 +187,8 @@ pub struct PlannerSettings {
     /// does not depend on the machine's speed, so results stay reproducible under load when
     /// it ends the search before `time_limit_s` does.
     pub max_iterations: u32,
+    /// Stops the plan when cancelled, from any thread; see [`CancelToken`] (default: none).
+    pub cancel: Option<CancelToken>,
 }
 
 impl Default for PlannerSettings {
@@ -188,6 +202,7 @@ impl Default for PlannerSettings {
             seed: 1,
             stop_at_first_solution: true,
             max_iterations: 0,
+            cancel: None,
         }
     }
 }
@@ -208,7 +223,9 @@ pub fn planner_parameters(name: &str) -> Result<Vec<String>> {
 ///
 /// Returns the path's states (start first, a goal last), simplified if
 /// [`PlannerSettings::simplify`]; straight segments between them are valid at OMPL's
-/// [`PlannerSettings::resolution`].
+/// [`PlannerSettings::resolution`]. Returns within [`PlannerSettings::time_limit_s`] plus
+/// about one checker call; [`Error::Cancelled`] when [`PlannerSettings::cancel`] was
+/// cancelled before it returned.
 pub fn plan(
     query: &MotionQuery,
     checker: &dyn StateValidity,
@@ -216,6 +233,15 @@ pub fn plan(
 ) -> Result<Vec<Vec<f64>>> {
     validate(query, settings)?;
     check_planner(&settings.planner)?;
+    let cancelled = || {
+        settings
+            .cancel
+            .as_ref()
+            .is_some_and(CancelToken::is_cancelled)
+    };
+    if cancelled() {
+        return Err(Error::Cancelled);
+    }
     init_process(settings.seed);
 
     let goals: Vec<f64> = query.goals.iter().flatten().copied().collect();
@@ -234,7 +260,6 @@ pub fn plan(
         goals: &goals,
         planner: &settings.planner,
         params: &params,
-        time_limit_s: settings.time_limit_s,
         simplify: settings.simplify,
         resolution: settings.resolution,
         seed: settings.seed,
@@ -243,6 +268,11 @@ pub fn plan(
     };
     let handle = CheckerHandle {
         checker,
+        // None (no deadline) for a limit too far away for the clock.
+        deadline: Duration::try_from_secs_f64(settings.time_limit_s)
+            .ok()
+            .and_then(|limit| Instant::now().checked_add(limit)),
+        cancel: settings.cancel.as_ref(),
         aborted: AtomicBool::new(false),
         panic: Mutex::new(None),
     };
@@ -252,6 +282,9 @@ pub fn plan(
     let result = ffi::plan(&handle, &request);
     if let Some(message) = handle.take_panic() {
         return Err(Error::CheckerPanic(message));
+    }
+    if cancelled() {
+        return Err(Error::Cancelled);
     }
     let outcome = result.map_err(ompl_error)?;
     if outcome.rejected_param {
@@ -388,7 +421,11 @@ fn check_within(name: &str, q: &[f64], query: &MotionQuery) -> Result<()> {
 /// The Rust checker as OMPL's C++ `StateValidityChecker` sees it (opaque to C++).
 struct CheckerHandle<'a> {
     checker: &'a dyn StateValidity,
-    /// Set when the checker panicked; the planner's termination condition polls it.
+    /// The end of the time limit.
+    deadline: Option<Instant>,
+    /// The query's cancel token.
+    cancel: Option<&'a CancelToken>,
+    /// Set when the checker panicked.
     aborted: AtomicBool,
     /// The first panic's message.
     panic: Mutex<Option<String>>,
@@ -409,7 +446,7 @@ impl CheckerHandle<'_> {
 }
 
 fn checker_is_valid(handle: &CheckerHandle<'_>, q: &[f64]) -> bool {
-    if handle.aborted.load(Ordering::Acquire) {
+    if checker_should_stop(handle) {
         return false;
     }
     match catch_unwind(AssertUnwindSafe(|| handle.checker.is_valid(q))) {
@@ -431,8 +468,14 @@ fn checker_is_valid(handle: &CheckerHandle<'_>, q: &[f64]) -> bool {
     }
 }
 
-fn checker_aborted(handle: &CheckerHandle<'_>) -> bool {
+/// The planner's termination condition, also polled before every check: the checker
+/// panicked, the plan was cancelled or the time limit has passed.
+fn checker_should_stop(handle: &CheckerHandle<'_>) -> bool {
     handle.aborted.load(Ordering::Acquire)
+        || handle.cancel.is_some_and(CancelToken::is_cancelled)
+        || handle
+            .deadline
+            .is_some_and(|deadline| Instant::now() >= deadline)
 }
 
 fn ompl_log(level: u8, message: &[u8], file: &[u8], line: i32) {
