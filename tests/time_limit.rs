@@ -1,4 +1,7 @@
 //! The time limit holds with a slow checker, and a plan stops when its token is cancelled.
+//!
+//! The overruns allowed are multiplied by `TETHERPLAN_TEST_TIME_SCALE` (default 1), which
+//! `scripts/memcheck.sh` sets for its runs under valgrind.
 
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -44,9 +47,18 @@ impl StateValidity for SlowWall {
     }
 }
 
+/// The factor on the allowed overruns (from `TETHERPLAN_TEST_TIME_SCALE`).
+fn time_scale() -> f64 {
+    std::env::var("TETHERPLAN_TEST_TIME_SCALE")
+        .ok()
+        .and_then(|s| s.parse::<f64>().ok())
+        .filter(|s| *s >= 1.0)
+        .unwrap_or(1.0)
+}
+
 /// The promise: the limit plus 10 % or plus 50 ms, whichever is larger.
 fn bound(limit_s: f64) -> f64 {
-    limit_s + (0.1 * limit_s).max(0.05)
+    limit_s + (0.1 * limit_s).max(0.05) * time_scale()
 }
 
 const START: [f64; 2] = [0.1, 0.5];
@@ -175,7 +187,7 @@ fn a_plan_cancelled_from_another_thread_stops_quickly() {
             "{planner}: {result:?}"
         );
         assert!(
-            stopped_after < Duration::from_millis(100),
+            stopped_after < Duration::from_millis(100).mul_f64(time_scale()),
             "{planner}: returned {stopped_after:?} after the cancel"
         );
         assert!(checker.calls.load(Ordering::Relaxed) > 1, "{planner}");

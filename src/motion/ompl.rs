@@ -33,6 +33,13 @@
 //! expanding the roadmap on wall-clock time. Multi-threaded planners (pRRT, CForest,
 //! AnytimePathShortening) are not reproducible either.
 //!
+//! Threads do not change this: the global seed is set under a `Once`, OMPL hands out the
+//! global seed sequence under a mutex, and everything else a query uses (space, samplers,
+//! planner, simplifier) is its own. So seeded RRTConnect queries, and whole tasks planned
+//! with them, give the same paths from several threads at once as one after the other
+//! (tested in `tests/concurrency.rs`), as long as the time limit does not end a search (use
+//! [`PlannerSettings::max_iterations`] as the give-up).
+//!
 //! # Stopping
 //! Planning stops at the time limit, when the checker panicked, when the query's
 //! [`CancelToken`] is cancelled (from any thread; [`plan`] then returns
