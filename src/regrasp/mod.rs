@@ -36,17 +36,24 @@ pub struct RegraspSettings {
     pub costs: Costs,
     /// Motion planning failures allowed before giving up (default: 24).
     pub max_motion_failures: usize,
+    /// Only the first this many of the task's grasps (which it lists best first) enter the
+    /// graph (default: 32). The graph's size and the time to build it grow with the square
+    /// of the number of grasps: thousands of grasps would take hours.
+    pub max_grasps: usize,
 }
 
 impl Default for RegraspSettings {
     /// ```
-    /// assert_eq!(tetherplan::regrasp::RegraspSettings::default().max_motion_failures, 24);
+    /// let s = tetherplan::regrasp::RegraspSettings::default();
+    /// assert_eq!(s.max_motion_failures, 24);
+    /// assert_eq!(s.max_grasps, 32);
     /// ```
     fn default() -> Self {
         RegraspSettings {
             handover: HandoverSettings::default(),
             costs: Costs::default(),
             max_motion_failures: 24,
+            max_grasps: 32,
         }
     }
 }
@@ -76,7 +83,8 @@ fn place_pose(task: &Task, handovers: &[Iso3], place: Place) -> Iso3 {
     }
 }
 
-/// Builds the regrasp graph of `task` (all arms of the world, the task's grasps): a node
+/// Builds the regrasp graph of `task` (all arms of the world, the first
+/// [`RegraspSettings::max_grasps`] of the task's grasps): a node
 /// is kept when, with the other arm at home, its arm can reach the grasp with a valid
 /// straight approach (start), hold the tool there validly (handover), or hold it and
 /// retreat straight (goal); a handover edge needs the receiver to reach its grasp there with
@@ -119,7 +127,7 @@ pub fn build_graph(
             .map(|pose| after.resting_checker(group, pose))
             .collect::<Result<Vec<_>>>()?;
         let pickable = at_start.static_contact().is_none();
-        for (g, grasp) in task.grasps.iter().enumerate() {
+        for (g, grasp) in task.grasps.iter().enumerate().take(settings.max_grasps) {
             let hold = after.holding_checker(group, grasp)?;
             let node = |place| Node {
                 arm,
@@ -204,6 +212,13 @@ pub fn plan(
 ) -> Result<Plan> {
     let started = Instant::now();
     task.check_goal(world)?;
+    if !grasps_left_out(task, regrasp).is_empty() {
+        tracing::info!(
+            "the regrasp graph uses the first {} of the task's {} grasps",
+            regrasp.max_grasps,
+            task.grasps.len()
+        );
+    }
     let task_graph = build_graph(world, task, settings, regrasp)?;
     let graph = &task_graph.graph;
     tracing::debug!(
@@ -214,14 +229,16 @@ pub fn plan(
     );
     let count = |place: fn(&Place) -> bool| graph.nodes.iter().filter(|n| place(&n.place)).count();
     if count(|p| *p == Place::Start) == 0 {
-        return Err(Error::NoPlan(
-            "no arm has a collision-free IK branch at the start for any grasp".into(),
-        ));
+        return Err(Error::NoPlan(format!(
+            "no arm has a collision-free IK branch at the start for any grasp{}",
+            grasps_left_out(task, regrasp)
+        )));
     }
     if count(|p| *p == Place::Goal) == 0 {
-        return Err(Error::NoPlan(
-            "no arm has an IK branch at the goal for any grasp that passes collision and θ".into(),
-        ));
+        return Err(Error::NoPlan(format!(
+            "no arm has an IK branch at the goal for any grasp that passes collision and θ{}",
+            grasps_left_out(task, regrasp)
+        )));
     }
     let mut removed = HashSet::new();
     // Handovers between a pair of grasps that already failed somewhere cost more: the
@@ -250,7 +267,7 @@ pub fn plan(
             _ => Some(base),
         };
         let Some(route) = graph.shortest_path_with(cost) else {
-            return Err(no_route(&task_graph, regrasp, &failures));
+            return Err(no_route(task, &task_graph, regrasp, &failures));
         };
         let mut stepper = Stepper::new(world, settings, task.constrained, task.approach_distance);
         match follow(&mut stepper, world, task, &task_graph, &route) {
@@ -280,7 +297,12 @@ pub fn plan(
 }
 
 /// Why no route is left.
-fn no_route(task_graph: &TaskGraph, regrasp: &RegraspSettings, failures: &[String]) -> Error {
+fn no_route(
+    task: &Task,
+    task_graph: &TaskGraph,
+    regrasp: &RegraspSettings,
+    failures: &[String],
+) -> Error {
     let handover_nodes = task_graph
         .graph
         .nodes
@@ -295,7 +317,21 @@ fn no_route(task_graph: &TaskGraph, regrasp: &RegraspSettings, failures: &[Strin
     if !failures.is_empty() {
         why.push_str(&format!("; motions that failed: {}", failures.join("; ")));
     }
+    why.push_str(&grasps_left_out(task, regrasp));
     Error::NoPlan(why)
+}
+
+/// What [`RegraspSettings::max_grasps`] left out, for failure reports; empty when nothing.
+fn grasps_left_out(task: &Task, regrasp: &RegraspSettings) -> String {
+    if task.grasps.len() > regrasp.max_grasps {
+        format!(
+            "; only the first {} of the task's {} grasps were used (max_grasps)",
+            regrasp.max_grasps,
+            task.grasps.len()
+        )
+    } else {
+        String::new()
+    }
 }
 
 /// Plans the motions of `route` one by one; on failure returns the edge whose motion failed.
