@@ -75,7 +75,7 @@ BenchOutcome benchmark(const CheckerHandle &checker, const BenchRequest &request
   setup.setup();
   setup.getPathSimplifier() = make_simplifier(si, mix_seed(request.seed, 0));
   auto stop_if_aborted = [&checker] {
-    if (checker_aborted(checker)) throw CheckerAborted();
+    if (checker_should_stop(checker)) throw CheckerAborted();
   };
   bench.setPreRunEvent([stop_if_aborted](const ob::PlannerPtr &) { stop_if_aborted(); });
   bench.setPostRunEvent([stop_if_aborted](const ob::PlannerPtr &, ot::Benchmark::RunProperties &) {

@@ -106,6 +106,9 @@ pub enum Error {
     /// world it is shown in.
     #[error("plan: {0}")]
     Plan(String),
+    /// Planning was stopped through its [`CancelToken`](crate::motion::CancelToken).
+    #[error("planning was cancelled")]
+    Cancelled,
     /// Planning ran but found no motion; `what` says which motion and why.
     #[error("no plan: {0}")]
     NoPlan(String),

@@ -143,7 +143,8 @@ pub fn benchmark(
         seed: settings.seed,
         stop_at_first_solution: settings.stop_at_first_solution,
     };
-    let handle = CheckerHandle::new(checker);
+    // OMPL's Benchmark keeps each run's time limit itself.
+    let handle = CheckerHandle::new(checker, None, None);
     // As in `plan`: every OMPL object that refers to `handle` lives inside this call.
     let result = ffi::benchmark(&handle, &request);
     if let Some(message) = handle.take_panic() {
