@@ -2,7 +2,8 @@
 # Installs what tetherplan needs on a Debian 12 machine with Rust and is missing:
 # pkg-config and OMPL (Debian's libompl-dev); Node.js and npm, which install three.js (pinned
 # by viewer/package-lock.json) for the HTML viewer; and Chromium, in which the viewer's test
-# runs. Safe to run again: it installs nothing that is already there.
+# runs; valgrind, under which CI runs the OMPL bridge's tests. Safe to run again: it
+# installs nothing that is already there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -13,6 +14,7 @@ command -v c++ >/dev/null 2>&1 || need+=(g++)
 command -v node >/dev/null 2>&1 || need+=(nodejs)
 command -v npm >/dev/null 2>&1 || need+=(npm)
 [ -x /usr/bin/chromium ] || need+=(chromium)
+command -v valgrind >/dev/null 2>&1 || need+=(valgrind)
 
 if [ "${#need[@]}" -gt 0 ]; then
   echo "bootstrap: installing ${need[*]}" >&2
