@@ -79,6 +79,35 @@ pub struct Graph {
     pub edges: Vec<(Edge, f64)>,
 }
 
+/// The edges out of node `n` to the nodes of `nodes` (sorted), with their costs, in the
+/// graph's order: [`Edge::Place`] first (at the goal), then for each other node a transfer
+/// (same arm and grasp) and a handover candidate (other arm, same handover pose). Whether a
+/// handover can happen is decided by the caller.
+fn out_edges<'a>(
+    n: Node,
+    nodes: &'a [Node],
+    pose: &'a impl Fn(Place) -> Iso3,
+    costs: &'a Costs,
+) -> impl Iterator<Item = (Edge, f64)> + 'a {
+    let place = (n.place == Place::Goal).then_some((Edge::Place(n), 0.0));
+    let others = nodes.iter().filter(move |&&m| m != n).flat_map(move |&m| {
+        let same_hold = n.arm == m.arm && n.grasp == m.grasp;
+        let transfer =
+            (same_hold && m.place != Place::Start && n.place != Place::Goal).then(|| {
+                let turn = pose(n.place).rotation.angle_to(&pose(m.place).rotation);
+                (
+                    Edge::Transfer(n, m),
+                    costs.transfer + costs.per_radian * turn,
+                )
+            });
+        let handover =
+            (n.arm != m.arm && n.place == m.place && matches!(n.place, Place::Handover(_)))
+                .then_some((Edge::Handover(n, m), costs.handover));
+        transfer.into_iter().chain(handover)
+    });
+    place.into_iter().chain(others)
+}
+
 impl Graph {
     /// Builds the graph from its valid `nodes`, the tool pose of each place (`pose(place)`),
     /// and `can_hand_over(giver, receiver)` for two nodes of different arms at one handover
@@ -93,31 +122,15 @@ impl Graph {
         nodes.dedup();
         let mut edges = Vec::new();
         for &n in &nodes {
-            match n.place {
-                Place::Start => edges.push((Edge::Pick(n), costs.pick)),
-                Place::Goal => edges.push((Edge::Place(n), 0.0)),
-                Place::Handover(_) => {}
+            if n.place == Place::Start {
+                edges.push((Edge::Pick(n), costs.pick));
             }
-            for &m in &nodes {
-                if n == m {
-                    continue;
-                }
-                let same_hold = n.arm == m.arm && n.grasp == m.grasp;
-                if same_hold && m.place != Place::Start && n.place != Place::Goal {
-                    let turn = pose(n.place).rotation.angle_to(&pose(m.place).rotation);
-                    edges.push((
-                        Edge::Transfer(n, m),
-                        costs.transfer + costs.per_radian * turn,
-                    ));
-                }
-                if n.arm != m.arm
-                    && n.place == m.place
-                    && matches!(n.place, Place::Handover(_))
-                    && can_hand_over(&n, &m)
-                {
-                    edges.push((Edge::Handover(n, m), costs.handover));
-                }
-            }
+            edges.extend(
+                out_edges(n, &nodes, &pose, costs).filter(|(edge, _)| match edge {
+                    Edge::Handover(a, b) => can_hand_over(a, b),
+                    _ => true,
+                }),
+            );
         }
         Graph { nodes, edges }
     }
@@ -151,50 +164,125 @@ impl Graph {
                 out[from].push((to, cost, edge));
             }
         }
-        let mut best = vec![f64::INFINITY; out.len()];
-        let mut via: Vec<Option<(usize, Edge)>> = vec![None; out.len()];
-        let mut queue = BinaryHeap::new();
-        best[0] = 0.0;
-        queue.push(Entry {
-            cost: 0.0,
-            vertex: 0,
-        });
-        while let Some(Entry { cost, vertex }) = queue.pop() {
-            if cost > best[vertex] {
-                continue;
-            }
-            if vertex == 1 {
-                break;
-            }
-            for &(to, step, edge) in &out[vertex] {
-                let next = cost + step;
-                if next < best[to] {
-                    best[to] = next;
-                    via[to] = Some((vertex, edge));
-                    queue.push(Entry {
-                        cost: next,
-                        vertex: to,
-                    });
-                }
-            }
-        }
-        let mut path = Vec::new();
-        let mut vertex = 1;
-        while vertex != 0 {
-            let (previous, edge) = via[vertex]?;
-            path.push(edge);
-            vertex = previous;
-        }
-        path.reverse();
-        Some(path)
+        dijkstra(
+            out.len(),
+            |v, edges| edges.extend_from_slice(&out[v]),
+            |_| true,
+        )
     }
 }
 
-/// A queue entry of the search, smallest cost first, then smallest vertex.
+/// The cheapest route, as [`Graph::shortest_path_with`], over the graph whose nodes are the
+/// valid ones of `candidates` (sorted, no duplicates), found without testing them all:
+/// `exists(edge)` (a pick, transfer or handover into a candidate node) says whether the
+/// edge's target node is valid and, for a handover, whether the handover can happen. It is
+/// called only for the edges the search reaches, cheapest first, so that costly node tests
+/// run only where the route might go. The route is the one [`Graph::new`] of the valid nodes
+/// followed by [`Graph::shortest_path_with`] would give.
+pub fn lazy_shortest_path(
+    candidates: &[Node],
+    pose: impl Fn(Place) -> Iso3,
+    costs: &Costs,
+    cost: impl Fn(&Edge, f64) -> Option<f64>,
+    exists: impl FnMut(&Edge) -> bool,
+) -> Option<Vec<Edge>> {
+    let vertex = |n: &Node| candidates.binary_search(n).ok().map(|i| i + 2);
+    let out = |v: usize, edges: &mut Vec<(usize, f64, Edge)>| {
+        let candidate_edges: Box<dyn Iterator<Item = (Edge, f64)>> = match v {
+            0 => Box::new(
+                candidates
+                    .iter()
+                    .filter(|n| n.place == Place::Start)
+                    .map(|&n| (Edge::Pick(n), costs.pick)),
+            ),
+            1 => Box::new(std::iter::empty()),
+            _ => Box::new(out_edges(candidates[v - 2], candidates, &pose, costs)),
+        };
+        for (edge, base) in candidate_edges {
+            let to = match edge {
+                Edge::Place(_) => Some(1),
+                Edge::Pick(n) | Edge::Transfer(_, n) | Edge::Handover(_, n) => vertex(&n),
+            };
+            if let (Some(to), Some(c)) = (to, cost(&edge, base)) {
+                edges.push((to, c, edge));
+            }
+        }
+    };
+    let mut exists = exists;
+    dijkstra(candidates.len() + 2, out, |edge| {
+        matches!(edge, Edge::Place(_)) || exists(edge)
+    })
+}
+
+/// Dijkstra from vertex 0 to vertex 1 over `vertices` vertices, with the edges out of a
+/// vertex added by `out(vertex, edges)` as (target, cost, edge) and each edge tested by
+/// `exists` only when the search would take it (the cheapest way yet to its target). Ties
+/// go to the smaller vertex, then to the edge found first.
+fn dijkstra(
+    vertices: usize,
+    mut out: impl FnMut(usize, &mut Vec<(usize, f64, Edge)>),
+    mut exists: impl FnMut(&Edge) -> bool,
+) -> Option<Vec<Edge>> {
+    let mut settled = vec![false; vertices];
+    let mut via: Vec<Option<(usize, Edge)>> = vec![None; vertices];
+    let mut queue = BinaryHeap::new();
+    let mut edges = Vec::new();
+    let mut order = 0;
+    queue.push(Entry {
+        cost: 0.0,
+        vertex: 0,
+        order,
+        via: None,
+    });
+    while let Some(entry) = queue.pop() {
+        let vertex = entry.vertex;
+        if settled[vertex] {
+            continue;
+        }
+        if let Some((_, edge)) = &entry.via {
+            if !exists(edge) {
+                continue;
+            }
+        }
+        settled[vertex] = true;
+        via[vertex] = entry.via;
+        if vertex == 1 {
+            break;
+        }
+        edges.clear();
+        out(vertex, &mut edges);
+        for &(to, step, edge) in &edges {
+            if !settled[to] {
+                order += 1;
+                queue.push(Entry {
+                    cost: entry.cost + step,
+                    vertex: to,
+                    order,
+                    via: Some((vertex, edge)),
+                });
+            }
+        }
+    }
+    let mut path = Vec::new();
+    let mut vertex = 1;
+    while vertex != 0 {
+        let (previous, edge) = via[vertex]?;
+        path.push(edge);
+        vertex = previous;
+    }
+    path.reverse();
+    Some(path)
+}
+
+/// A queue entry of the search: a way to reach `vertex` at `cost`, through `via` (the
+/// previous vertex and the edge), found as the `order`-th; smallest cost first, then
+/// smallest vertex, then the way found first.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Entry {
     cost: f64,
     vertex: usize,
+    order: usize,
+    via: Option<(usize, Edge)>,
 }
 
 impl Eq for Entry {}
@@ -205,6 +293,7 @@ impl Ord for Entry {
             .cost
             .total_cmp(&self.cost)
             .then_with(|| other.vertex.cmp(&self.vertex))
+            .then_with(|| other.order.cmp(&self.order))
     }
 }
 
@@ -294,5 +383,84 @@ mod tests {
             .edges
             .iter()
             .any(|(e, _)| matches!(e, Edge::Handover(..))));
+    }
+
+    /// The lazy search finds the route of the whole graph: random node sets, handover
+    /// predicates and removed edges, with ties (equal costs) everywhere.
+    #[test]
+    fn the_lazy_search_gives_the_whole_graphs_route() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let costs = Costs::default();
+        let pose = |p: Place| match p {
+            Place::Handover(k) => Iso3::rotation(nalgebra::Vector3::z() * (k % 3) as f64),
+            _ => Iso3::identity(),
+        };
+        let mut routes = 0;
+        for _ in 0..300 {
+            let mut candidates = Vec::new();
+            for arm in 0..2 {
+                for grasp in 0..3 {
+                    candidates.push(node(arm, grasp, Place::Start));
+                    candidates.extend((0..4).map(|k| node(arm, grasp, Place::Handover(k))));
+                    candidates.push(node(arm, grasp, Place::Goal));
+                }
+            }
+            candidates.sort();
+            let valid: HashSet<Node> = candidates
+                .iter()
+                .copied()
+                .filter(|_| rng.random_bool(0.5))
+                .collect();
+            let meet: HashSet<(Node, Node)> = candidates
+                .iter()
+                .flat_map(|&a| candidates.iter().map(move |&b| (a, b)))
+                .filter(|_| rng.random_bool(0.5))
+                .collect();
+            let can_hand_over = |a: &Node, b: &Node| meet.contains(&(*a, *b));
+            let graph = Graph::new(valid.iter().copied().collect(), pose, can_hand_over, &costs);
+            let removed: HashSet<Edge> = graph
+                .edges
+                .iter()
+                .map(|(e, _)| *e)
+                .filter(|_| rng.random_bool(0.2))
+                .collect();
+            let cost = |e: &Edge, base: f64| (!removed.contains(e)).then_some(base);
+            let lazy = lazy_shortest_path(&candidates, pose, &costs, cost, |e| match e {
+                Edge::Pick(n) | Edge::Transfer(_, n) => valid.contains(n),
+                Edge::Handover(a, b) => valid.contains(b) && can_hand_over(a, b),
+                Edge::Place(_) => true,
+            });
+            let whole = graph.shortest_path(&removed);
+            assert_eq!(lazy, whole);
+            routes += usize::from(whole.is_some());
+        }
+        // Both outcomes occur.
+        assert!(routes > 30 && routes < 270, "{routes} routes");
+    }
+
+    /// With a direct route, the search tests no handover and no node beyond its cost.
+    #[test]
+    fn the_lazy_search_stops_testing_at_the_routes_cost() {
+        let mut candidates = handover_case().nodes;
+        candidates.push(node(0, 0, Place::Goal));
+        candidates.sort();
+        let mut tested = Vec::new();
+        let route = lazy_shortest_path(
+            &candidates,
+            |_| Iso3::identity(),
+            &Costs::default(),
+            |_, c| Some(c),
+            |e| {
+                tested.push(*e);
+                true
+            },
+        )
+        .expect("a route");
+        assert_eq!(route.len(), 3);
+        assert!(
+            !tested.iter().any(|e| matches!(e, Edge::Handover(..))),
+            "{tested:?}"
+        );
     }
 }

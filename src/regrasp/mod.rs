@@ -18,12 +18,14 @@ pub mod handover;
 use crate::error::{Error, Result};
 use crate::grasp::Gripper;
 use crate::math::Iso3;
+use crate::motion::checker::ArmChecker;
 use crate::plan::Plan;
 use crate::task::steps::{Stepper, ToolAt};
 use crate::task::{Grasp, PlanSettings, Task};
-use crate::world::World;
+use crate::world::{Group, World};
 use graph::{Costs, Edge, Graph, Node, Place};
 use handover::HandoverSettings;
+use std::cell::{OnceCell, RefCell};
 use std::collections::{HashMap, HashSet};
 use std::time::Instant;
 
@@ -76,93 +78,208 @@ fn place_pose(task: &Task, handovers: &[Iso3], place: Place) -> Iso3 {
     }
 }
 
-/// Builds the regrasp graph of `task` (all arms of the world, the task's grasps): a node
-/// is kept when, with the other arm at home, its arm can reach the grasp with a valid
-/// straight approach (start), hold the tool there validly (handover), or hold it and
-/// retreat straight (goal); a handover edge needs the receiver to reach its grasp there with
-/// a straight approach, and the two grippers clear of each other and of the cable.
-pub fn build_graph(
-    world: &World,
-    task: &Task,
-    settings_plan: &PlanSettings,
-    settings: &RegraspSettings,
-) -> Result<TaskGraph> {
-    let candidates = settings.handover.poses();
-    let handovers: Vec<Iso3> = candidates
-        .iter()
-        .copied()
-        .filter(|p| !task.constrained || world.tether.within_threshold(p))
-        .collect();
-    let pruned_by_theta = candidates.len() - handovers.len();
-    // Every arm at home; before the grasp for picking, after it for the other places.
-    let before = Stepper::new(
-        world,
-        settings_plan,
-        task.constrained,
-        task.approach_distance,
-    );
-    let after = Stepper::new(
-        world,
-        settings_plan,
-        task.constrained,
-        task.approach_distance,
-    )
-    .after_grasp();
-    let mut nodes = Vec::new();
-    // Handover nodes whose arm can also reach the grasp there with a straight approach.
-    let mut receivers = HashSet::new();
-    for (arm, group) in world.groups.iter().enumerate() {
-        let at_start = before.resting_checker(group, &task.start)?;
-        let at_goal = after.resting_checker(group, &task.goal)?;
-        let at_handover = handovers
-            .iter()
-            .map(|pose| after.resting_checker(group, pose))
-            .collect::<Result<Vec<_>>>()?;
-        let pickable = at_start.static_contact().is_none();
-        for (g, grasp) in task.grasps.iter().enumerate() {
-            let hold = after.holding_checker(group, grasp)?;
-            let node = |place| Node {
-                arm,
-                grasp: g,
-                place,
-            };
-            if pickable
-                && before
-                    .approaches(group, &task.start, grasp, &at_start)
-                    .is_ok()
-            {
-                nodes.push(node(Place::Start));
-            }
-            if after
-                .target_branches_with(group, grasp, &task.goal, &hold, Some(&at_goal))
-                .is_ok()
-            {
-                nodes.push(node(Place::Goal));
-            }
-            for (k, pose) in handovers.iter().enumerate() {
-                if after
-                    .target_branches_with(group, grasp, pose, &hold, None)
-                    .is_ok()
-                {
-                    nodes.push(node(Place::Handover(k)));
-                    if after
-                        .approaches(group, pose, grasp, &at_handover[k])
-                        .is_ok()
-                    {
-                        receivers.insert(node(Place::Handover(k)));
-                    }
-                }
-            }
+/// The node and handover tests of the regrasp graph of one task, each run at most once, when
+/// first asked: with the other arm at home, a node is valid when its arm can reach the grasp
+/// with a valid straight approach (start), hold the tool there validly (handover), or hold it
+/// and retreat straight (goal); a handover needs the receiver to reach its grasp there with a
+/// straight approach, and the two grippers clear of each other and of the cable.
+struct NodeTests<'w> {
+    world: &'w World,
+    task: &'w Task,
+    handovers: Vec<Iso3>,
+    pruned_by_theta: usize,
+    /// Every arm at home, before the grasp (for picking).
+    before: Stepper<'w>,
+    /// Every arm at home, after the grasp (for the other places).
+    after: Stepper<'w>,
+    arms: Vec<ArmTests<'w>>,
+    grippers: Vec<Gripper>,
+    valid: RefCell<HashMap<Node, bool>>,
+    receiver: RefCell<HashMap<Node, bool>>,
+}
+
+/// The checkers of one arm's node tests, each built when first needed.
+struct ArmTests<'w> {
+    group: &'w Group,
+    at_start: OnceCell<ArmChecker<'w>>,
+    at_goal: OnceCell<ArmChecker<'w>>,
+    at_handover: Vec<OnceCell<ArmChecker<'w>>>,
+    hold: Vec<OnceCell<ArmChecker<'w>>>,
+}
+
+/// The checker in `cell`, built by `build` the first time.
+fn built<'c, 'w>(
+    cell: &'c OnceCell<ArmChecker<'w>>,
+    build: impl FnOnce() -> Result<ArmChecker<'w>>,
+) -> Result<&'c ArmChecker<'w>> {
+    match cell.get() {
+        Some(checker) => Ok(checker),
+        None => {
+            let checker = build()?;
+            Ok(cell.get_or_init(|| checker))
         }
     }
-    let grippers = world
-        .groups
-        .iter()
-        .map(|g| Gripper::from_robot(&world.robot, g.chain.tip_link, &g.gripper_links))
-        .collect::<Result<Vec<Gripper>>>()?;
-    let tether = &world.tether;
-    let can_hand_over = |giver: &Node, receiver: &Node| {
-        let pose = place_pose(task, &handovers, giver.place);
+}
+
+impl<'w> NodeTests<'w> {
+    fn new(
+        world: &'w World,
+        task: &'w Task,
+        settings_plan: &'w PlanSettings,
+        settings: &RegraspSettings,
+    ) -> Result<Self> {
+        let candidates = settings.handover.poses();
+        let handovers: Vec<Iso3> = candidates
+            .iter()
+            .copied()
+            .filter(|p| !task.constrained || world.tether.within_threshold(p))
+            .collect();
+        let pruned_by_theta = candidates.len() - handovers.len();
+        let stepper = || {
+            Stepper::new(
+                world,
+                settings_plan,
+                task.constrained,
+                task.approach_distance,
+            )
+        };
+        let arms = world
+            .groups
+            .iter()
+            .map(|group| ArmTests {
+                group,
+                at_start: OnceCell::new(),
+                at_goal: OnceCell::new(),
+                at_handover: handovers.iter().map(|_| OnceCell::new()).collect(),
+                hold: task.grasps.iter().map(|_| OnceCell::new()).collect(),
+            })
+            .collect();
+        let grippers = world
+            .groups
+            .iter()
+            .map(|g| Gripper::from_robot(&world.robot, g.chain.tip_link, &g.gripper_links))
+            .collect::<Result<Vec<Gripper>>>()?;
+        Ok(NodeTests {
+            world,
+            task,
+            handovers,
+            pruned_by_theta,
+            before: stepper(),
+            after: stepper().after_grasp(),
+            arms,
+            grippers,
+            valid: RefCell::new(HashMap::new()),
+            receiver: RefCell::new(HashMap::new()),
+        })
+    }
+
+    /// Every candidate node (arm, grasp, place), sorted.
+    fn candidates(&self) -> Vec<Node> {
+        let places: Vec<Place> = std::iter::once(Place::Start)
+            .chain((0..self.handovers.len()).map(Place::Handover))
+            .chain(std::iter::once(Place::Goal))
+            .collect();
+        let mut nodes = Vec::new();
+        for arm in 0..self.arms.len() {
+            for grasp in 0..self.task.grasps.len() {
+                nodes.extend(places.iter().map(|&place| Node { arm, grasp, place }));
+            }
+        }
+        nodes
+    }
+
+    fn pose(&self, place: Place) -> Iso3 {
+        place_pose(self.task, &self.handovers, place)
+    }
+
+    fn arm(&self, node: &Node) -> Result<&ArmTests<'w>> {
+        self.arms
+            .get(node.arm)
+            .ok_or_else(|| Error::Query(format!("no arm with index {}", node.arm)))
+    }
+
+    fn grasp(&self, node: &Node) -> Result<&'w Grasp> {
+        self.task
+            .grasps
+            .get(node.grasp)
+            .ok_or_else(|| Error::Query(format!("no grasp with index {}", node.grasp)))
+    }
+
+    /// `cache[node]`, computed by `test` the first time.
+    fn cached(
+        cache: &RefCell<HashMap<Node, bool>>,
+        node: &Node,
+        test: impl FnOnce() -> Result<bool>,
+    ) -> Result<bool> {
+        if let Some(&known) = cache.borrow().get(node) {
+            return Ok(known);
+        }
+        let verdict = test()?;
+        cache.borrow_mut().insert(*node, verdict);
+        Ok(verdict)
+    }
+
+    /// Whether `node` is a node of the graph.
+    fn valid(&self, node: &Node) -> Result<bool> {
+        Self::cached(&self.valid, node, || {
+            let arm = self.arm(node)?;
+            let (group, grasp) = (arm.group, self.grasp(node)?);
+            let hold = || {
+                built(&arm.hold[node.grasp], || {
+                    self.after.holding_checker(group, grasp)
+                })
+            };
+            Ok(match node.place {
+                Place::Start => {
+                    let start = &self.task.start;
+                    let at_start =
+                        built(&arm.at_start, || self.before.resting_checker(group, start))?;
+                    at_start.static_contact().is_none()
+                        && self
+                            .before
+                            .approaches(group, start, grasp, at_start)
+                            .is_ok()
+                }
+                Place::Goal => {
+                    let goal = &self.task.goal;
+                    let at_goal = built(&arm.at_goal, || self.after.resting_checker(group, goal))?;
+                    self.after
+                        .target_branches_with(group, grasp, goal, hold()?, Some(at_goal))
+                        .is_ok()
+                }
+                Place::Handover(k) => self
+                    .after
+                    .target_branches_with(group, grasp, &self.handovers[k], hold()?, None)
+                    .is_ok(),
+            })
+        })
+    }
+
+    /// Whether the arm of the valid handover node `node` can reach its grasp there with a
+    /// straight approach (and so receive the tool).
+    fn receiver(&self, node: &Node) -> Result<bool> {
+        let Place::Handover(k) = node.place else {
+            return Ok(false);
+        };
+        Self::cached(&self.receiver, node, || {
+            let arm = self.arm(node)?;
+            let (group, pose) = (arm.group, &self.handovers[k]);
+            let at_handover = built(&arm.at_handover[k], || {
+                self.after.resting_checker(group, pose)
+            })?;
+            Ok(self
+                .after
+                .approaches(group, pose, self.grasp(node)?, at_handover)
+                .is_ok())
+        })
+    }
+
+    /// Whether the grippers of `giver` and `receiver` (nodes at one place) keep clear of
+    /// each other and, constrained, of the cable.
+    fn grippers_clear(&self, giver: &Node, receiver: &Node) -> bool {
+        let task = self.task;
+        let tether = &self.world.tether;
+        let pose = self.pose(giver.place);
         let (tcp_a, tcp_b) = (
             pose * task.grasps[giver.grasp].pose,
             pose * task.grasps[receiver.grasp].pose,
@@ -172,28 +289,76 @@ pub fn build_graph(
                 || tether
                     .cable_segment_after_grasp(&pose)
                     .is_none_or(|(a, b)| {
-                        !gripper.touches_capsule(tcp, a, b, world.planning_cable_radius())
+                        !gripper.touches_capsule(tcp, a, b, self.world.planning_cable_radius())
                     })
         };
-        receivers.contains(receiver)
-            && !grippers[giver.arm].touches(&tcp_a, &grippers[receiver.arm], &tcp_b)
-            && clear_of_cable(&grippers[giver.arm], &tcp_a)
-            && clear_of_cable(&grippers[receiver.arm], &tcp_b)
-    };
+        let (a, b) = (&self.grippers[giver.arm], &self.grippers[receiver.arm]);
+        !a.touches(&tcp_a, b, &tcp_b) && clear_of_cable(a, &tcp_a) && clear_of_cable(b, &tcp_b)
+    }
+
+    /// Whether `edge`, from a valid node (or the virtual start), is an edge of the graph.
+    fn exists(&self, edge: &Edge) -> Result<bool> {
+        Ok(match edge {
+            Edge::Pick(n) | Edge::Transfer(_, n) => self.valid(n)?,
+            Edge::Handover(giver, receiver) => {
+                self.valid(receiver)?
+                    && self.receiver(receiver)?
+                    && self.grippers_clear(giver, receiver)
+            }
+            Edge::Place(_) => true,
+        })
+    }
+
+    /// How many of the nodes tested so far are valid handover nodes.
+    fn handover_nodes_found(&self) -> usize {
+        self.valid
+            .borrow()
+            .iter()
+            .filter(|(n, &valid)| valid && matches!(n.place, Place::Handover(_)))
+            .count()
+    }
+}
+
+/// Builds the whole regrasp graph of `task` (all arms of the world, the task's grasps),
+/// testing every node ([`plan`] tests only the nodes its search reaches): a node is kept
+/// when, with the other arm at home, its arm can reach the grasp with a valid straight
+/// approach (start), hold the tool there validly (handover), or hold it and retreat
+/// straight (goal); a handover edge needs the receiver to reach its grasp there with a
+/// straight approach, and the two grippers clear of each other and of the cable.
+pub fn build_graph(
+    world: &World,
+    task: &Task,
+    settings_plan: &PlanSettings,
+    settings: &RegraspSettings,
+) -> Result<TaskGraph> {
+    let tests = NodeTests::new(world, task, settings_plan, settings)?;
+    let mut nodes = Vec::new();
+    let mut receivers = HashSet::new();
+    for node in tests.candidates() {
+        if tests.valid(&node)? {
+            nodes.push(node);
+            if tests.receiver(&node)? {
+                receivers.insert(node);
+            }
+        }
+    }
     let graph = Graph::new(
         nodes,
-        |p| place_pose(task, &handovers, p),
-        can_hand_over,
+        |p| tests.pose(p),
+        |giver, receiver| receivers.contains(receiver) && tests.grippers_clear(giver, receiver),
         &settings.costs,
     );
     Ok(TaskGraph {
         graph,
-        handovers,
-        pruned_by_theta,
+        pruned_by_theta: tests.pruned_by_theta,
+        handovers: tests.handovers,
     })
 }
 
 /// Plans `task` with both arms and handovers where needed.
+///
+/// The graph's nodes and handovers are tested as its search reaches them, each once; the
+/// route is the one the whole graph of [`build_graph`] would give.
 ///
 /// Fails with [`Error::NoPlan`] saying why: θ above the threshold at the goal, no node at the
 /// start or the goal, every handover pose pruned, or motion planning failed on named edges
@@ -206,21 +371,22 @@ pub fn plan(
 ) -> Result<Plan> {
     let started = Instant::now();
     task.check_goal(world)?;
-    let task_graph = build_graph(world, task, settings, regrasp)?;
-    let graph = &task_graph.graph;
-    tracing::debug!(
-        nodes = graph.nodes.len(),
-        edges = graph.edges.len(),
-        after_s = started.elapsed().as_secs_f64(),
-        "regrasp graph built"
-    );
-    let count = |place: fn(&Place) -> bool| graph.nodes.iter().filter(|n| place(&n.place)).count();
-    if count(|p| *p == Place::Start) == 0 {
+    let tests = NodeTests::new(world, task, settings, regrasp)?;
+    let candidates = tests.candidates();
+    let any_valid = |place: Place| -> Result<bool> {
+        for node in candidates.iter().filter(|n| n.place == place) {
+            if tests.valid(node)? {
+                return Ok(true);
+            }
+        }
+        Ok(false)
+    };
+    if !any_valid(Place::Start)? {
         return Err(Error::NoPlan(
             "no arm has a collision-free IK branch at the start for any grasp".into(),
         ));
     }
-    if count(|p| *p == Place::Goal) == 0 {
+    if !any_valid(Place::Goal)? {
         return Err(Error::NoPlan(
             "no arm has an IK branch at the goal for any grasp that passes collision and θ".into(),
         ));
@@ -251,11 +417,33 @@ pub fn plan(
             ),
             _ => Some(base),
         };
-        let Some(route) = graph.shortest_path_with(cost) else {
-            return Err(no_route(&task_graph, regrasp, &failures));
+        let mut test_error = None;
+        let route = graph::lazy_shortest_path(
+            &candidates,
+            |p| tests.pose(p),
+            &regrasp.costs,
+            cost,
+            |edge| {
+                tests.exists(edge).unwrap_or_else(|e| {
+                    test_error.get_or_insert(e);
+                    false
+                })
+            },
+        );
+        if let Some(e) = test_error {
+            return Err(e);
+        }
+        tracing::debug!(
+            nodes_tested = tests.valid.borrow().len(),
+            receivers_tested = tests.receiver.borrow().len(),
+            after_s = started.elapsed().as_secs_f64(),
+            "regrasp graph searched"
+        );
+        let Some(route) = route else {
+            return Err(no_route(&tests, regrasp, &failures));
         };
         let mut stepper = Stepper::new(world, settings, task.constrained, task.approach_distance);
-        match follow(&mut stepper, world, task, &task_graph, &route) {
+        match follow(&mut stepper, world, task, &tests.handovers, &route) {
             Ok(()) => {
                 return Ok(Plan {
                     repairs: failures,
@@ -282,17 +470,12 @@ pub fn plan(
 }
 
 /// Why no route is left.
-fn no_route(task_graph: &TaskGraph, regrasp: &RegraspSettings, failures: &[String]) -> Error {
-    let handover_nodes = task_graph
-        .graph
-        .nodes
-        .iter()
-        .filter(|n| matches!(n.place, Place::Handover(_)))
-        .count();
+fn no_route(tests: &NodeTests, regrasp: &RegraspSettings, failures: &[String]) -> Error {
     let candidates = regrasp.handover.poses().len();
     let mut why = format!(
-        "no route from the start to the goal: {} of {candidates} handover poses pruned by θ, {handover_nodes} handover nodes",
-        task_graph.pruned_by_theta
+        "no route from the start to the goal: {} of {candidates} handover poses pruned by θ, {} valid handover nodes found by the search",
+        tests.pruned_by_theta,
+        tests.handover_nodes_found()
     );
     if !failures.is_empty() {
         why.push_str(&format!("; motions that failed: {}", failures.join("; ")));
@@ -305,7 +488,7 @@ fn follow<'w>(
     stepper: &mut Stepper<'w>,
     world: &'w World,
     task: &Task,
-    task_graph: &TaskGraph,
+    handovers: &[Iso3],
     route: &[Edge],
 ) -> std::result::Result<(), (Edge, Error)> {
     let group = |n: &Node| &world.groups[n.arm];
@@ -317,7 +500,7 @@ fn follow<'w>(
                 .reach(group(&n), ToolAt::Free(task.start), grasp(&n))
                 .map_err(fail)?,
             Edge::Transfer(_, to) => {
-                let pose = task_graph.pose(task, to.place);
+                let pose = place_pose(task, handovers, to.place);
                 stepper
                     .carry(group(&to), grasp(&to), &pose, to.place == Place::Goal)
                     .map_err(fail)?;
