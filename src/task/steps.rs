@@ -47,13 +47,20 @@ pub struct FreeMotion<'w> {
     pub checker: ArmChecker<'w>,
     /// Planner settings, checking motions no coarser than the certifier's joint step.
     pub planner: PlannerSettings,
+    /// The certifier's joint step (rad): the straight motion to a goal is checked at it.
+    pub joint_step: f64,
     /// What the motion is, for failure reports (for example `left_arm transfer`).
     pub what: String,
 }
 
 impl FreeMotion<'_> {
-    /// Plans the motion; the path ends exactly on one of the goals.
+    /// Plans the motion; the path ends exactly on one of the goals. The straight joint-space
+    /// motion to the nearest goal that it reaches validly (every state at the certifier's
+    /// joint step) is taken when there is one: no path is shorter; otherwise OMPL plans.
     pub fn plan(&self) -> Result<Vec<Vec<f64>>> {
+        if let Some(direct) = self.direct() {
+            return Ok(direct);
+        }
         let chain = &self.group.chain;
         let query = MotionQuery {
             lower: &chain.lower,
@@ -71,6 +78,21 @@ impl FreeMotion<'_> {
             None => path.push(end),
         }
         Ok(path)
+    }
+}
+
+impl FreeMotion<'_> {
+    /// The straight motion from the start to the nearest goal it reaches validly.
+    fn direct(&self) -> Option<Vec<Vec<f64>>> {
+        let mut goals: Vec<&Vec<f64>> = self.goals.iter().collect();
+        goals.sort_by(|a, b| distance(a, &self.start).total_cmp(&distance(b, &self.start)));
+        goals.into_iter().find_map(|goal| {
+            let path = vec![self.start.clone(), goal.clone()];
+            densify(&path, self.joint_step)
+                .iter()
+                .all(|q| self.checker.check(q))
+                .then_some(path)
+        })
     }
 }
 
@@ -216,6 +238,7 @@ impl<'w> Stepper<'w> {
                 &group.chain.upper,
                 self.settings.certify.max_joint_step,
             ),
+            joint_step: self.settings.certify.max_joint_step,
             what: format!("{} {what}", group.name),
         }
     }
@@ -619,10 +642,14 @@ fn planner_settings(
 /// Index of the configuration in `candidates` nearest to `q` (0 when `q` is `None`).
 fn closest(candidates: &[Vec<f64>], q: Option<&Vec<f64>>) -> usize {
     let Some(q) = q else { return 0 };
-    let distance = |c: &Vec<f64>| c.iter().zip(q).map(|(a, b)| (a - b).powi(2)).sum::<f64>();
     (0..candidates.len())
-        .min_by(|&a, &b| distance(&candidates[a]).total_cmp(&distance(&candidates[b])))
+        .min_by(|&a, &b| distance(&candidates[a], q).total_cmp(&distance(&candidates[b], q)))
         .unwrap_or(0)
+}
+
+/// Squared joint-space distance between `a` and `b`.
+fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum()
 }
 
 /// θ (degrees) at every waypoint, and the joint torques that the cable and the tool's weight
