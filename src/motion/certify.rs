@@ -2,8 +2,10 @@
 //!
 //! It shares no code path with the planner's validity checker ([`super::checker`]): link
 //! poses come from a full-tree [`crate::robot::Robot::link_poses`] (not the incremental update), every
-//! shape pair goes straight to parry's exact test (no bounding-sphere prefilter, no prepared
-//! pair lists), and θ is computed here as `atan2(|a×b|, a·b)` from the raw tether fields.
+//! shape pair goes to parry's exact test unless parry's own bounding spheres of the two
+//! shapes are apart (a cull computed here that cannot change a verdict: no planner spheres,
+//! no prepared pair lists), and θ is computed here as `atan2(|a×b|, a·b)` from the raw
+//! tether fields.
 //! Only the model data (shapes, tether parameters) is shared; of the allowed-collision
 //! matrix it trusts only the structural entries (adjacent links, pairs that always overlap,
 //! and pairs the user disabled), and checks the pairs that sampling found "never" colliding.
@@ -171,6 +173,61 @@ struct DenseChecker<'a> {
     /// Links the tool may touch: the holding gripper's, when held.
     gripper_links: &'a [usize],
     poses: Vec<Iso3>,
+    /// Bounding balls of each link's shapes, in the link frame, and of the tool's shapes,
+    /// in the tool frame.
+    link_balls: Vec<Vec<Ball>>,
+    tool_balls: Vec<Ball>,
+    /// The same in the world at the state being checked.
+    world_balls: Vec<Vec<Ball>>,
+    world_tool_balls: Vec<Ball>,
+    /// Bounding balls of the obstacles, in the world.
+    obstacle_balls: Vec<Ball>,
+}
+
+/// A bounding ball of a shape. Two shapes whose balls are apart cannot touch, so the exact
+/// test is skipped for them: a cull that never changes a verdict.
+#[derive(Debug, Clone, Copy)]
+struct Ball {
+    centre: Point3,
+    radius: f64,
+}
+
+impl Ball {
+    /// The bounding ball of `shape` at `pose` (in the frame `pose` is given in).
+    fn of(pose: &Iso3, shape: &dyn parry3d_f64::shape::Shape) -> Ball {
+        let local = shape.compute_local_bounding_sphere();
+        Ball {
+            centre: pose * local.center,
+            radius: local.radius,
+        }
+    }
+
+    /// The balls of `shapes` (given in their owner's frame).
+    fn of_shapes(shapes: &[LinkShape]) -> Vec<Ball> {
+        shapes
+            .iter()
+            .map(|s| Ball::of(&s.origin, &*s.shape))
+            .collect()
+    }
+
+    fn placed(&self, pose: &Iso3) -> Ball {
+        Ball {
+            centre: pose * self.centre,
+            radius: self.radius,
+        }
+    }
+
+    fn apart(&self, other: &Ball) -> bool {
+        (self.centre - other.centre).norm() > self.radius + other.radius
+    }
+
+    /// Whether the ball keeps farther than `radius` from the segment `a`–`b`.
+    fn clear_of_segment(&self, a: &Point3, b: &Point3, radius: f64) -> bool {
+        let ab = b - a;
+        let t =
+            ((self.centre - a).dot(&ab) / ab.norm_squared().max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
+        (self.centre - (a + ab * t)).norm() > self.radius + radius
+    }
 }
 
 impl<'a> DenseChecker<'a> {
@@ -181,6 +238,13 @@ impl<'a> DenseChecker<'a> {
             }
             ToolState::Resting { .. } => &[],
         };
+        let link_balls: Vec<Vec<Ball>> = world
+            .robot
+            .links()
+            .iter()
+            .map(|l| Ball::of_shapes(&l.collision))
+            .collect();
+        let tool_balls = Ball::of_shapes(&world.tool.shapes);
         DenseChecker {
             world,
             segment,
@@ -188,6 +252,15 @@ impl<'a> DenseChecker<'a> {
             tool_was_grasped,
             gripper_links,
             poses: vec![Iso3::identity(); world.robot.links().len()],
+            world_balls: link_balls.clone(),
+            world_tool_balls: tool_balls.clone(),
+            link_balls,
+            tool_balls,
+            obstacle_balls: world
+                .obstacles
+                .iter()
+                .map(|o| Ball::of(&o.pose, &*o.shape))
+                .collect(),
         }
     }
 
@@ -223,16 +296,25 @@ impl<'a> DenseChecker<'a> {
             }
         }
         robot.link_poses(q, &self.world.root_pose, &mut self.poses);
+        for ((world, local), pose) in self
+            .world_balls
+            .iter_mut()
+            .zip(&self.link_balls)
+            .zip(&self.poses)
+        {
+            for (w, l) in world.iter_mut().zip(local) {
+                *w = l.placed(pose);
+            }
+        }
         let links = robot.links();
+        let balls = &self.world_balls;
         // Robot against itself and against the static obstacles.
         for a in 0..links.len() {
             for b in a + 1..links.len() {
                 if !self.structurally_allowed(a, b)
                     && shapes_touch(
-                        &links[a].collision,
-                        &self.poses[a],
-                        &links[b].collision,
-                        &self.poses[b],
+                        (&links[a].collision, &balls[a], &self.poses[a]),
+                        (&links[b].collision, &balls[b], &self.poses[b]),
                     )
                 {
                     return Err((
@@ -241,10 +323,12 @@ impl<'a> DenseChecker<'a> {
                     ));
                 }
             }
-            for obstacle in &self.world.obstacles {
-                for shape in &links[a].collision {
+            for (obstacle, obstacle_ball) in self.world.obstacles.iter().zip(&self.obstacle_balls) {
+                for (shape, ball) in links[a].collision.iter().zip(&balls[a]) {
                     let pose = self.poses[a] * shape.origin;
-                    if intersects(&pose, &*shape.shape, &obstacle.pose, &*obstacle.shape) {
+                    if !ball.apart(obstacle_ball)
+                        && intersects(&pose, &*shape.shape, &obstacle.pose, &*obstacle.shape)
+                    {
                         return Err((
                             CheckKind::Collision,
                             format!("{} hits {}", links[a].name, obstacle.name),
@@ -265,21 +349,30 @@ impl<'a> DenseChecker<'a> {
             }
         };
         let tool_shapes = &self.world.tool.shapes;
+        for (w, l) in self.world_tool_balls.iter_mut().zip(&self.tool_balls) {
+            *w = l.placed(&tool_pose);
+        }
+        let tool_balls = &self.world_tool_balls;
         for (l, link) in links.iter().enumerate() {
             if !self.gripper_links.contains(&l)
-                && shapes_touch(tool_shapes, &tool_pose, &link.collision, &self.poses[l])
+                && shapes_touch(
+                    (tool_shapes, tool_balls, &tool_pose),
+                    (&link.collision, &balls[l], &self.poses[l]),
+                )
             {
                 return Err((CheckKind::Collision, format!("tool hits {}", link.name)));
             }
         }
-        for obstacle in &self.world.obstacles {
-            for shape in tool_shapes {
-                if intersects(
-                    &(tool_pose * shape.origin),
-                    &*shape.shape,
-                    &obstacle.pose,
-                    &*obstacle.shape,
-                ) {
+        for (obstacle, obstacle_ball) in self.world.obstacles.iter().zip(&self.obstacle_balls) {
+            for (shape, ball) in tool_shapes.iter().zip(tool_balls) {
+                if !ball.apart(obstacle_ball)
+                    && intersects(
+                        &(tool_pose * shape.origin),
+                        &*shape.shape,
+                        &obstacle.pose,
+                        &*obstacle.shape,
+                    )
+                {
                     return Err((CheckKind::Collision, format!("tool hits {}", obstacle.name)));
                 }
             }
@@ -306,9 +399,11 @@ impl<'a> DenseChecker<'a> {
         if let Some(end) = cable_end {
             let cable = Capsule::new(anchor, end, tether.cable_radius);
             for (l, link) in links.iter().enumerate() {
-                for shape in &link.collision {
+                for (shape, ball) in link.collision.iter().zip(&balls[l]) {
                     let pose = self.poses[l] * shape.origin;
-                    if intersects(&Iso3::identity(), &cable, &pose, &*shape.shape) {
+                    if !ball.clear_of_segment(&anchor, &end, tether.cable_radius)
+                        && intersects(&Iso3::identity(), &cable, &pose, &*shape.shape)
+                    {
                         return Err((kind, format!("{} touches the cable", link.name)));
                     }
                 }
@@ -341,15 +436,19 @@ impl<'a> DenseChecker<'a> {
     }
 }
 
-fn shapes_touch(a: &[LinkShape], pose_a: &Iso3, b: &[LinkShape], pose_b: &Iso3) -> bool {
-    a.iter().any(|sa| {
-        b.iter().any(|sb| {
-            intersects(
-                &(pose_a * sa.origin),
-                &*sa.shape,
-                &(pose_b * sb.origin),
-                &*sb.shape,
-            )
+/// Whether any shape of `a` touches any of `b`, each given with its shapes' world balls and
+/// its owner's world pose.
+fn shapes_touch(a: (&[LinkShape], &[Ball], &Iso3), b: (&[LinkShape], &[Ball], &Iso3)) -> bool {
+    let ((shapes_a, balls_a, pose_a), (shapes_b, balls_b, pose_b)) = (a, b);
+    shapes_a.iter().zip(balls_a).any(|(sa, ba)| {
+        shapes_b.iter().zip(balls_b).any(|(sb, bb)| {
+            !ba.apart(bb)
+                && intersects(
+                    &(pose_a * sa.origin),
+                    &*sa.shape,
+                    &(pose_b * sb.origin),
+                    &*sb.shape,
+                )
         })
     })
 }
