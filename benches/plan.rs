@@ -1,6 +1,7 @@
 //! Planning time of the paper scene: one transit (home → pre-grasp set) and one transfer
 //! (grasp → goal set) of the first usable grasp with RRTConnect and PRM, and the whole single-arm
-//! task. Start and goal configurations are computed once, as `single_arm::plan` does.
+//! task. Start and goal configurations are computed once, as `single_arm::plan` does. The
+//! task's own motions (`FreeMotion::plan`) try the straight motion to a goal first.
 //!
 //! RRTConnect is deterministic for a given seed, so each iteration uses the next of
 //! `SEEDS` seeds: the median is over different (reproducible) planning runs, not one run.
@@ -105,6 +106,16 @@ fn bench_plan(c: &mut Criterion) {
         ..rrt.clone()
     };
     let (tc, fc) = (&transit_motion.checker, &transfer_motion.checker);
+    // The task's own free motions: the straight motion to the nearest goal when it is
+    // valid, OMPL otherwise.
+    for (name, motion) in [
+        ("transit motion, straight first", transit_motion),
+        ("transfer motion, straight first", transfer_motion),
+    ] {
+        let planned = motion.plan().expect("the motion plans");
+        println!("{name}: {} waypoints", planned.len());
+        c.bench_function(name, |b| b.iter(|| black_box(motion.plan())));
+    }
     bench_motion(c, "transit plan, RRTConnect", &transit, tc, &rrt);
     bench_motion(c, "transfer plan, RRTConnect", &transfer, fc, &rrt);
     bench_motion(c, "transit plan, PRM", &transit, tc, &prm);

@@ -268,7 +268,9 @@ fn certified_plan_stays_certified_with_a_finer_joint_step() {
                 prop_assert!(c.certified, "segment {i} at {step_deg}°: {:?}", c.failure);
             }
             let states: usize = certificates.iter().map(|c| c.states_checked).sum();
-            prop_assert!(states > coarse_states, "{states} states at {step_deg}°");
+            // Never fewer states: a step just below the plan's 0.5° can give each of a few
+            // long straight segments the same number of sub-steps.
+            prop_assert!(states >= coarse_states, "{states} states at {step_deg}°");
             Ok(())
         })
         .expect("finer re-check certifies");

@@ -15,7 +15,7 @@
 //! # Seeds and reproducibility
 //! OMPL's `RNG::setSeed` is process-global and only takes effect before OMPL creates its
 //! first random number generator. This module therefore seeds OMPL exactly once per process:
-//! with the [`PlannerSettings::seed`] of the first [`plan`] call, or with the default seed
+//! with the [`PlannerSettings::seed`] of the first [`plan`] or [`check`] call, or with the default seed
 //! (1) if [`planner_parameters`] runs first. Later seeds do not touch the global seed.
 //!
 //! In addition, every query installs its own state sampler whose generator is seeded from
@@ -278,6 +278,35 @@ pub fn plan(
         .chunks(query.lower.len())
         .map(<[f64]>::to_vec)
         .collect())
+}
+
+/// Checks `query` and `settings` as [`plan`] would before planning, without planning: the
+/// query's shape and bounds, the settings' numbers, the planner's name and that it has every
+/// parameter named in [`PlannerSettings::params`] (their values are checked by [`plan`]).
+/// For callers that may answer a query without OMPL (a straight motion, for example) and
+/// must still reject settings that OMPL would refuse.
+///
+/// # Errors
+/// As [`plan`]: [`Error::Query`], [`Error::UnknownPlanner`], [`Error::PlannerParameter`].
+pub fn check(query: &MotionQuery, settings: &PlannerSettings) -> Result<()> {
+    validate(query, settings)?;
+    check_planner(&settings.planner)?;
+    // The settings' seed, as `plan` would (before `planner_parameters` seeds by default).
+    init_process(settings.seed);
+    let valid = planner_parameters(&settings.planner)?;
+    match settings
+        .params
+        .iter()
+        .find(|(key, _)| !valid.iter().any(|v| v == key))
+    {
+        Some((key, value)) => Err(Error::PlannerParameter {
+            planner: settings.planner.clone(),
+            key: key.clone(),
+            value: value.clone(),
+            valid,
+        }),
+        None => Ok(()),
+    }
 }
 
 /// Installs the OMPL log handler and seeds OMPL's global RNG, once per process.

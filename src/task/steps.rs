@@ -57,10 +57,10 @@ impl FreeMotion<'_> {
     /// Plans the motion; the path ends exactly on one of the goals. The straight joint-space
     /// motion to the nearest goal that it reaches validly (every state at the certifier's
     /// joint step) is taken when there is one: no path is shorter; otherwise OMPL plans.
+    ///
+    /// # Errors
+    /// Settings that OMPL would refuse are refused either way ([`ompl::check`]).
     pub fn plan(&self) -> Result<Vec<Vec<f64>>> {
-        if let Some(direct) = self.direct() {
-            return Ok(direct);
-        }
         let chain = &self.group.chain;
         let query = MotionQuery {
             lower: &chain.lower,
@@ -68,6 +68,10 @@ impl FreeMotion<'_> {
             start: &self.start,
             goals: &self.goals,
         };
+        ompl::check(&query, &self.planner)?;
+        if let Some(direct) = self.direct() {
+            return Ok(direct);
+        }
         let mut path = ompl::plan(&query, &self.checker, &self.planner).map_err(|e| match e {
             Error::NoPlan(why) => Error::NoPlan(format!("{}: {why}", self.what)),
             other => other,
