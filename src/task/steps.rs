@@ -47,12 +47,19 @@ pub struct FreeMotion<'w> {
     pub checker: ArmChecker<'w>,
     /// Planner settings, checking motions no coarser than the certifier's joint step.
     pub planner: PlannerSettings,
+    /// The certifier's joint step (rad): the straight motion to a goal is checked at it.
+    pub joint_step: f64,
     /// What the motion is, for failure reports (for example `left_arm transfer`).
     pub what: String,
 }
 
 impl FreeMotion<'_> {
-    /// Plans the motion; the path ends exactly on one of the goals.
+    /// Plans the motion; the path ends exactly on one of the goals. The straight joint-space
+    /// motion to the nearest goal that it reaches validly (every state at the certifier's
+    /// joint step) is taken when there is one: no path is shorter; otherwise OMPL plans.
+    ///
+    /// # Errors
+    /// Settings that OMPL would refuse are refused either way ([`ompl::check`]).
     pub fn plan(&self) -> Result<Vec<Vec<f64>>> {
         let chain = &self.group.chain;
         let query = MotionQuery {
@@ -61,6 +68,10 @@ impl FreeMotion<'_> {
             start: &self.start,
             goals: &self.goals,
         };
+        ompl::check(&query, &self.planner)?;
+        if let Some(direct) = self.direct() {
+            return Ok(direct);
+        }
         let mut path = ompl::plan(&query, &self.checker, &self.planner).map_err(|e| match e {
             Error::NoPlan(why) => Error::NoPlan(format!("{}: {why}", self.what)),
             other => other,
@@ -71,6 +82,21 @@ impl FreeMotion<'_> {
             None => path.push(end),
         }
         Ok(path)
+    }
+}
+
+impl FreeMotion<'_> {
+    /// The straight motion from the start to the nearest goal it reaches validly.
+    fn direct(&self) -> Option<Vec<Vec<f64>>> {
+        let mut goals: Vec<&Vec<f64>> = self.goals.iter().collect();
+        goals.sort_by(|a, b| distance(a, &self.start).total_cmp(&distance(b, &self.start)));
+        goals.into_iter().find_map(|goal| {
+            let path = vec![self.start.clone(), goal.clone()];
+            densify(&path, self.joint_step)
+                .iter()
+                .all(|q| self.checker.check(q))
+                .then_some(path)
+        })
     }
 }
 
@@ -216,6 +242,7 @@ impl<'w> Stepper<'w> {
                 &group.chain.upper,
                 self.settings.certify.max_joint_step,
             ),
+            joint_step: self.settings.certify.max_joint_step,
             what: format!("{} {what}", group.name),
         }
     }
@@ -619,10 +646,14 @@ fn planner_settings(
 /// Index of the configuration in `candidates` nearest to `q` (0 when `q` is `None`).
 fn closest(candidates: &[Vec<f64>], q: Option<&Vec<f64>>) -> usize {
     let Some(q) = q else { return 0 };
-    let distance = |c: &Vec<f64>| c.iter().zip(q).map(|(a, b)| (a - b).powi(2)).sum::<f64>();
     (0..candidates.len())
-        .min_by(|&a, &b| distance(&candidates[a]).total_cmp(&distance(&candidates[b])))
+        .min_by(|&a, &b| distance(&candidates[a], q).total_cmp(&distance(&candidates[b], q)))
         .unwrap_or(0)
+}
+
+/// Squared joint-space distance between `a` and `b`.
+fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum()
 }
 
 /// θ (degrees) at every waypoint, and the joint torques that the cable and the tool's weight
