@@ -348,13 +348,21 @@ pub fn plan(
 
 /// Checks `query` and `settings` as [`plan`] would before planning, without planning: the
 /// query's shape and bounds, the settings' numbers, the planner's name and that it has every
-/// parameter named in [`PlannerSettings::params`] (their values are checked by [`plan`]).
-/// For callers that may answer a query without OMPL (a straight motion, for example) and
-/// must still reject settings that OMPL would refuse.
+/// parameter named in [`PlannerSettings::params`] (their values are checked by [`plan`]),
+/// and that the plan is not cancelled. For callers that may answer a query without OMPL (a
+/// straight motion, for example) and must still reject settings that OMPL would refuse.
 ///
 /// # Errors
-/// As [`plan`]: [`Error::Query`], [`Error::UnknownPlanner`], [`Error::PlannerParameter`].
+/// As [`plan`]: [`Error::Query`], [`Error::UnknownPlanner`], [`Error::PlannerParameter`],
+/// [`Error::Cancelled`].
 pub fn check(query: &MotionQuery, settings: &PlannerSettings) -> Result<()> {
+    if settings
+        .cancel
+        .as_ref()
+        .is_some_and(CancelToken::is_cancelled)
+    {
+        return Err(Error::Cancelled);
+    }
     validate(query, settings)?;
     check_planner(&settings.planner)?;
     // The settings' seed, as `plan` would (before `planner_parameters` seeds by default).
