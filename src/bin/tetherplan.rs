@@ -4,6 +4,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use tetherplan::experiment::{self, table};
+use tetherplan::plan::Plan;
 use tetherplan::regrasp::{self, RegraspSettings};
 use tetherplan::report::{plots, read_plan_json, summary::plan_summary, viewer, write_plan_json};
 use tetherplan::scene::Scene;
@@ -187,6 +188,25 @@ fn plot_both(
     Ok(())
 }
 
+/// The experiment's most telling task for the θ and torque plots: of the tasks with a
+/// certified constrained plan and an unconstrained plan, the one whose constrained plan
+/// comes closest to the threshold; its constrained and unconstrained plans.
+fn telling_cell_pair(cells: &[experiment::Cell]) -> Option<(&Plan, &Plan)> {
+    cells
+        .iter()
+        .filter(|c| c.constrained)
+        .filter_map(|c| {
+            let twin = cells.iter().find(|u| {
+                !u.constrained
+                    && u.start_roll_deg == c.start_roll_deg
+                    && u.goal_pitch_deg == c.goal_pitch_deg
+            })?;
+            let constrained = c.plan.as_ref().filter(|p| p.certified)?;
+            Some((constrained, twin.plan.as_ref()?))
+        })
+        .max_by(|a, b| a.0.max_theta_deg().total_cmp(&b.0.max_theta_deg()))
+}
+
 fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
     match cli.command {
         Command::Plan {
@@ -296,17 +316,17 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
                 plot_both(&dir, "experiment", |path| {
                     plots::experiment_figure(&cells, path)
                 })?;
-                let first = cells
-                    .iter()
-                    .find(|c| c.constrained && c.start_roll_deg == 0.0 && c.goal_pitch_deg == 0.0);
-                match first.and_then(|c| c.plan.as_ref()) {
-                    Some(plan) => {
+                match telling_cell_pair(&cells) {
+                    Some((constrained, unconstrained)) => {
                         let threshold = scene.world.tether.threshold.to_degrees();
                         plot_both(&dir, "theta", |path| {
-                            plots::theta_plot(plan, threshold, path)
+                            plots::theta_plot(constrained, threshold, path)
+                        })?;
+                        plot_both(&dir, "torques", |path| {
+                            plots::torque_plot(constrained, unconstrained, &arms, path)
                         })?;
                     }
-                    None => eprintln!("no θ plot: the constrained task at 0°, 0° has no plan"),
+                    None => eprintln!("no θ or torque plot: no task has a plan in both modes"),
                 }
                 println!("plots written to {}", dir.display());
             }
