@@ -62,6 +62,10 @@ pub struct BenchSettings {
     /// which planners make at very different rates (LazyPRM and BiTRRT spend a 2000 budget in
     /// a fraction of the time RRTConnect does), so comparisons of planners want 0.
     pub max_iterations: Option<u32>,
+    /// Whether the task level lets a free motion take its straight path before the inner
+    /// planner, as `tetherplan plan` does. Off (the CLI's default), every free motion is
+    /// the inner planner's, so the configurations are compared on all of them.
+    pub straight_first: bool,
     /// The output folder: `ompl/*.log`, `tasks.csv`, `tasks.json`.
     pub out: PathBuf,
     /// Where the plots go (`bench_times`, `bench_success`, `.png` and `.svg`); `None`: `out`.
@@ -109,6 +113,7 @@ pub fn run(
     if let Some(n) = settings.max_iterations {
         base.planner.max_iterations = n;
     }
+    base.straight_first = settings.straight_first;
     let motion_logs = motion::benchmark_motions(
         world,
         tasks,

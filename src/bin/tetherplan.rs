@@ -131,6 +131,10 @@ struct BenchArgs {
     /// Iteration limit of one motion query at the task level (0: none); default: the scene's.
     #[arg(long)]
     max_iterations: Option<u32>,
+    /// Let free motions take their straight path when it is valid, before the planner (as
+    /// `plan` does); default: every free motion is planned by the configuration's planner.
+    #[arg(long)]
+    straight_first: bool,
     /// Output folder: ompl/*.log, tasks.csv, tasks.json.
     #[arg(long, default_value = "bench")]
     out: PathBuf,
@@ -398,6 +402,7 @@ fn bench(args: BenchArgs) -> tetherplan::Result<ExitCode> {
         runs: args.runs,
         time_limit_s: args.time,
         max_iterations: args.max_iterations,
+        straight_first: args.straight_first,
         out: args.out.clone(),
         plots: args.plots.clone(),
         progress: true,

@@ -140,6 +140,7 @@ impl Scene {
             certify: CertifySettings {
                 max_joint_step: config.certify.max_joint_step_rad(),
             },
+            straight_first: p.straight_first,
             ..PlanSettings::default()
         };
         Ok(Scene {

@@ -223,6 +223,9 @@ pub struct PlannerConfig {
     /// Planner iterations of one query before it gives up, whatever the time (0: no limit);
     /// with it, a failure does not depend on the machine's load (default: 0).
     pub max_iterations: u32,
+    /// Take a free motion's straight joint-space path to the nearest goal when it is valid,
+    /// before asking OMPL (default: true).
+    pub straight_first: bool,
     /// `[planner.params]`: planner parameters for OMPL's `ParamSet`, sorted by key. TOML
     /// strings are kept, integers and floats are written in Rust's shortest form, booleans
     /// become `"1"`/`"0"` (default: none).
@@ -239,6 +242,7 @@ impl Default for PlannerConfig {
             resolution: 0.005,
             seed: 1,
             max_iterations: 0,
+            straight_first: true,
             params: BTreeMap::new(),
         }
     }

@@ -69,6 +69,9 @@ pub struct PlanSettings {
     pub linear_step: f64,
     /// Largest joint step (rad) between the waypoints written to a plan (default: 2°).
     pub output_step: f64,
+    /// Take the straight joint-space motion to the nearest goal when it is valid, before
+    /// asking OMPL (default: true; no path is shorter). Off, every free motion is OMPL's.
+    pub straight_first: bool,
 }
 
 impl Default for PlanSettings {
@@ -76,6 +79,7 @@ impl Default for PlanSettings {
     /// let s = tetherplan::task::PlanSettings::default();
     /// assert_eq!(s.planner.planner, "RRTConnect");
     /// assert!((s.linear_step - 0.005).abs() < 1e-12);
+    /// assert!(s.straight_first);
     /// ```
     fn default() -> Self {
         PlanSettings {
@@ -83,6 +87,7 @@ impl Default for PlanSettings {
             certify: CertifySettings::default(),
             linear_step: 0.005,
             output_step: 2f64.to_radians(),
+            straight_first: true,
         }
     }
 }

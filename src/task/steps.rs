@@ -49,6 +49,8 @@ pub struct FreeMotion<'w> {
     pub planner: PlannerSettings,
     /// The certifier's joint step (rad): the straight motion to a goal is checked at it.
     pub joint_step: f64,
+    /// Whether to try the straight motion to the nearest goal before OMPL.
+    pub straight_first: bool,
     /// What the motion is, for failure reports (for example `left_arm transfer`).
     pub what: String,
 }
@@ -69,7 +71,7 @@ impl FreeMotion<'_> {
             goals: &self.goals,
         };
         ompl::check(&query, &self.planner)?;
-        if let Some(direct) = self.direct() {
+        if let Some(direct) = self.straight_first.then(|| self.direct()).flatten() {
             return Ok(direct);
         }
         let mut path = ompl::plan(&query, &self.checker, &self.planner).map_err(|e| match e {
@@ -243,6 +245,7 @@ impl<'w> Stepper<'w> {
                 self.settings.certify.max_joint_step,
             ),
             joint_step: self.settings.certify.max_joint_step,
+            straight_first: self.settings.straight_first,
             what: format!("{} {what}", group.name),
         }
     }
