@@ -371,11 +371,16 @@ PlanOutcome plan(const CheckerHandle &checker, const PlanRequest &request) {
   // A panic or a cancellation is reported by the Rust side, whatever this returns.
   if (!pdef->hasExactSolution()) return outcome;
 
-  og::PathGeometric path(*pdef->getSolutionPath()->as<og::PathGeometric>());
+  const og::PathGeometric solution(*pdef->getSolutionPath()->as<og::PathGeometric>());
+  og::PathGeometric path(solution);
   if (request.simplify) {
     SeededSimplifier simplifier(si, mix_seed(seed, 0));
     // The remaining time only; not even one round once it is over.
     simplifier.simplify(path, stop, false);
+    // OMPL's smoothing can leave a path that touches an invalid region (it only warns):
+    // keep the planner's own, checked path then. After the deadline every check fails,
+    // which also keeps the planner's path.
+    if (!path.check()) path = solution;
   }
   for (const ob::State *state : path.getStates()) {
     const double *q = state->as<ob::RealVectorStateSpace::StateType>()->values;
