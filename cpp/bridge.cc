@@ -3,6 +3,7 @@
 
 #include "tetherplan/cpp/bridge.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <functional>
@@ -40,6 +41,7 @@
 #include <ompl/geometric/planners/kpiece/KPIECE1.h>
 #include <ompl/geometric/planners/kpiece/LBKPIECE1.h>
 #include <ompl/geometric/planners/pdst/PDST.h>
+#include <ompl/geometric/planners/prm/ConnectionStrategy.h>
 #include <ompl/geometric/planners/prm/LazyPRM.h>
 #include <ompl/geometric/planners/prm/LazyPRMstar.h>
 #include <ompl/geometric/planners/prm/PRM.h>
@@ -158,6 +160,65 @@ class RustChecker : public ob::StateValidityChecker {
 };
 
 // ---------------------------------------------------------------------------------------
+// Planners with a fix for OMPL 1.5.2
+
+// BiTRRT tries to join its two trees only when they come within `connectionRange_` of each
+// other, fixed by OMPL at 10 longest valid segments: with the fine resolutions the certifier
+// asks for (0.5° of joint step, about 0.09 rad here) trees in a 6-D joint space practically
+// never come that close, and BiTRRT solves nothing. This one declares `connection_range`;
+// 0 (the default) means the planner's range, or OMPL's own value if that is larger.
+class JointBiTRRT : public og::BiTRRT {
+ public:
+  explicit JointBiTRRT(const ob::SpaceInformationPtr &si) : og::BiTRRT(si) {
+    declareParam<double>("connection_range", this, &JointBiTRRT::setConnectionRange,
+                         &JointBiTRRT::getConnectionRange, "0.:1.:10000.");
+  }
+
+  void setup() override {
+    og::BiTRRT::setup();  // sets the range (when 0) and OMPL's connection range
+    connectionRange_ = connection_range_ > 0.0 ? connection_range_ : std::max(connectionRange_, getRange());
+  }
+
+  void setConnectionRange(double range) {
+    connection_range_ = range;
+    if (isSetup()) setup();
+  }
+
+  double getConnectionRange() const { return connection_range_; }
+
+ private:
+  double connection_range_{0.0};
+};
+
+// LazyPRM builds its connection strategy (k nearest neighbours within the range) as soon as
+// `range` or `max_nearest_neighbors` is set, with the range of that moment: a `range` of 0
+// (OMPL picks it in setup()), or `max_nearest_neighbors` before `range`, leaves a roadmap
+// bounded at distance 0, without a single edge. This one builds the strategy in setup(),
+// once the range is known (OMPL's setRange() calls setup() again once set up).
+class JointLazyPRM : public og::LazyPRM {
+ public:
+  explicit JointLazyPRM(const ob::SpaceInformationPtr &si) : og::LazyPRM(si) {
+    declareParam<unsigned int>("max_nearest_neighbors", this, &JointLazyPRM::setNeighbors,
+                               &JointLazyPRM::getNeighbors, "8:1000");
+  }
+
+  void setup() override {
+    og::LazyPRM::setup();  // sets the range when 0, and the nearest neighbours structure
+    setConnectionStrategy(og::KBoundedStrategy<Vertex>(neighbors_, getRange(), nn_));
+  }
+
+  void setNeighbors(unsigned int k) {
+    neighbors_ = k;
+    if (isSetup()) setup();
+  }
+
+  unsigned int getNeighbors() const { return neighbors_; }
+
+ private:
+  unsigned int neighbors_{5};  // OMPL's default for LazyPRM (magic::DEFAULT_NEAREST_NEIGHBORS_LAZY)
+};
+
+// ---------------------------------------------------------------------------------------
 // Planner table (OMPL 1.5 has no factory; MoveIt keeps a similar name -> allocator table)
 
 using Allocator = ob::PlannerPtr (*)(const ob::SpaceInformationPtr &);
@@ -171,7 +232,8 @@ ob::PlannerPtr allocate(const ob::SpaceInformationPtr &si) {
 // goal set exactly. Left out: TSRRT (task space), VFRRT (vector field), XXL (decomposition),
 // QRRT (quotient spaces), Lightning/Thunder (experience databases), pSBL (accepts a single
 // GoalState only, not GoalStates), SST (its random-length propagation never lands exactly
-// on a goal state, so it only finds approximate solutions to a goal set).
+// on a goal state, so it only finds approximate solutions to a goal set). BiTRRT and LazyPRM
+// are the fixed ones above.
 const std::vector<std::pair<std::string, Allocator>> &planner_table() {
   static const std::vector<std::pair<std::string, Allocator>> table{
       {"RRTConnect", &allocate<og::RRTConnect>},
@@ -181,7 +243,7 @@ const std::vector<std::pair<std::string, Allocator>> &planner_table() {
       {"RRTXstatic", &allocate<og::RRTXstatic>},
       {"InformedRRTstar", &allocate<og::InformedRRTstar>},
       {"SORRTstar", &allocate<og::SORRTstar>},
-      {"BiTRRT", &allocate<og::BiTRRT>},
+      {"BiTRRT", &allocate<JointBiTRRT>},
       {"TRRT", &allocate<og::TRRT>},
       {"LBTRRT", &allocate<og::LBTRRT>},
       {"LazyLBTRRT", &allocate<og::LazyLBTRRT>},
@@ -192,7 +254,7 @@ const std::vector<std::pair<std::string, Allocator>> &planner_table() {
       {"AITstar", &allocate<og::AITstar>},
       {"PRM", &allocate<og::PRM>},
       {"PRMstar", &allocate<og::PRMstar>},
-      {"LazyPRM", &allocate<og::LazyPRM>},
+      {"LazyPRM", &allocate<JointLazyPRM>},
       {"LazyPRMstar", &allocate<og::LazyPRMstar>},
       {"SPARS", &allocate<og::SPARS>},
       {"SPARStwo", &allocate<og::SPARStwo>},

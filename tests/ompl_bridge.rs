@@ -593,3 +593,54 @@ fn an_iteration_limit_ends_the_search_whatever_the_time() {
         started.elapsed()
     );
 }
+
+/// A 6-D joint space of ±2π per joint, checked at 0.5° as the tasks check it (the resolution
+/// the certifier's joint step asks for), from one corner region to the other.
+fn fine_joint_space_settings(planner: &str, params: &[(&str, &str)]) -> PlannerSettings {
+    let extent = (6.0 * (4.0 * std::f64::consts::PI).powi(2)).sqrt();
+    PlannerSettings {
+        params: params
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect(),
+        resolution: 0.5_f64.to_radians() / extent,
+        time_limit_s: 5.0,
+        max_iterations: 20_000,
+        ..settings(planner)
+    }
+}
+
+fn assert_solves_fine_joint_space(planner: &str, params: &[(&str, &str)]) {
+    let lower = [-2.0 * std::f64::consts::PI; 6];
+    let upper = [2.0 * std::f64::consts::PI; 6];
+    let start = [-2.0; 6];
+    let goals = vec![vec![2.0; 6]];
+    let query = MotionQuery {
+        lower: &lower,
+        upper: &upper,
+        start: &start,
+        goals: &goals,
+    };
+    let path = plan(&query, &free, &fine_joint_space_settings(planner, params))
+        .unwrap_or_else(|err| panic!("{planner} {params:?}: {err}"));
+    assert_eq!(path.first().map(Vec::as_slice), Some(start.as_slice()));
+    assert_eq!(path.last(), goals.first());
+}
+
+#[test]
+fn bitrrt_joins_its_trees_at_a_fine_resolution() {
+    // OMPL's BiTRRT joins its trees only within 10 checked segments (5° here): never in 6-D.
+    assert_solves_fine_joint_space("BiTRRT", &[]);
+    assert_solves_fine_joint_space("BiTRRT", &[("range", "0.5")]);
+    assert_solves_fine_joint_space("BiTRRT", &[("connection_range", "2.0")]);
+}
+
+#[test]
+fn lazyprm_connects_its_roadmap_whatever_the_parameter_order() {
+    // OMPL's LazyPRM bounds its roadmap edges at the range of the moment a parameter is set:
+    // 0 for `range = 0`, or for `max_nearest_neighbors` before `range`.
+    assert_solves_fine_joint_space("LazyPRM", &[]);
+    assert_solves_fine_joint_space("LazyPRM", &[("range", "0")]);
+    assert_solves_fine_joint_space("LazyPRM", &[("max_nearest_neighbors", "8")]);
+    assert_solves_fine_joint_space("LazyPRM", &[("max_nearest_neighbors", "8"), ("range", "3")]);
+}
