@@ -18,6 +18,7 @@
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateValidityChecker.h>
+#include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/base/goals/GoalStates.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateProjections.h>
@@ -200,6 +201,20 @@ class JointLazyPRM : public og::LazyPRM {
   explicit JointLazyPRM(const ob::SpaceInformationPtr &si) : og::LazyPRM(si) {
     declareParam<unsigned int>("max_nearest_neighbors", this, &JointLazyPRM::setNeighbors,
                                &JointLazyPRM::getNeighbors, "8:1000");
+  }
+
+  // OMPL's LazyPRM adds one goal state of a goal set per solve() call: this one adds all
+  // (valid ones) first, so that a first goal the roadmap cannot reach does not end the query.
+  ob::PlannerStatus solve(const ob::PlannerTerminationCondition &ptc) override {
+    checkValidity();
+    const auto *goal = dynamic_cast<const ob::GoalSampleableRegion *>(pdef_->getGoal().get());
+    if (goal != nullptr)
+      while (goalM_.size() < goal->maxSampleCount()) {
+        const ob::State *state = pis_.nextGoal();
+        if (state == nullptr) break;
+        goalM_.push_back(addMilestone(si_->cloneState(state)));
+      }
+    return og::LazyPRM::solve(ptc);
   }
 
   void setup() override {

@@ -644,3 +644,16 @@ fn lazyprm_connects_its_roadmap_whatever_the_parameter_order() {
     assert_solves_fine_joint_space("LazyPRM", &[("max_nearest_neighbors", "8")]);
     assert_solves_fine_joint_space("LazyPRM", &[("max_nearest_neighbors", "8"), ("range", "3")]);
 }
+
+#[test]
+fn lazyprm_reaches_a_goal_set_through_any_member() {
+    // OMPL's LazyPRM takes one goal of a goal set per query: here the first is unreachable.
+    let start = [0.9, 0.9];
+    let goals = vec![vec![0.2, 0.2], vec![0.6, 0.1]];
+    let settings = PlannerSettings {
+        time_limit_s: 2.0,
+        ..settings("LazyPRM")
+    };
+    let path = plan(&query(&start, &goals), &enclosure(0.004), &settings).expect("plan");
+    assert_eq!(assert_valid_path(&path, &start, &goals, &enclosure(0.0)), 1);
+}
