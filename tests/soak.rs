@@ -30,3 +30,18 @@ fn the_tasks_that_once_grazed_the_table_now_plan_clear_of_it() {
         assert_eq!(counts.violations, 0, "seed {seed}: {counts:?}");
     }
 }
+
+/// Tasks whose plans the soak once found touching the table or the torso in a transfer:
+/// OMPL's B-spline smoothing had left a path that touches an invalid region (OMPL only warns
+/// about it); the bridge now keeps the planner's own, checked path then.
+#[test]
+fn the_tasks_whose_smoothed_transfers_touched_the_scene_now_plan_clear_of_it() {
+    let scene =
+        Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/paper.toml"))
+            .expect("paper scene");
+    for seed in [1146, 1212, 1225, 1747] {
+        let counts = soak(&scene, 1, seed).expect("runs");
+        assert_eq!(counts.plans, 1, "seed {seed}: {counts:?}");
+        assert_eq!(counts.violations, 0, "seed {seed}: {counts:?}");
+    }
+}
