@@ -16,22 +16,22 @@ use parry3d_f64::shape::{Capsule, Segment, Shape, SharedShape};
 
 /// The axis segment and radius of a capsule, in the frame it is placed in.
 #[derive(Debug, Clone, Copy)]
-struct SweptSegment {
-    a: Point3,
-    b: Point3,
-    radius: f64,
+pub(super) struct SweptSegment {
+    pub(super) a: Point3,
+    pub(super) b: Point3,
+    pub(super) radius: f64,
 }
 
 /// A shape placed in a frame (a link's, or its own for a moving shape), with its bounding
 /// sphere in that frame and its box in its own frame.
 #[derive(Debug, Clone)]
 pub(super) struct PlacedShape {
-    origin: Iso3,
+    pub(super) origin: Iso3,
     shape: SharedShape,
     pub(super) centre: Point3,
     pub(super) radius: f64,
-    aabb: Aabb,
-    capsule: Option<SweptSegment>,
+    pub(super) aabb: Aabb,
+    pub(super) capsule: Option<SweptSegment>,
 }
 
 impl PlacedShape {
@@ -110,7 +110,7 @@ fn shape_intersects_capsule(a: &PlacedShape, pa: &Iso3, d2: f64, capsule: &Capsu
 /// link frame.
 #[derive(Debug, Clone)]
 pub(super) struct LinkGeometry {
-    shapes: Vec<PlacedShape>,
+    pub(super) shapes: Vec<PlacedShape>,
     pub(super) centre: Point3,
     pub(super) radius: f64,
 }
@@ -138,7 +138,7 @@ impl LinkGeometry {
     /// World bounding-sphere centre of shape `s` of this link at `pose`, given the link's
     /// world centre `centre` (which it is, for a link of one shape).
     #[inline]
-    fn shape_centre(&self, s: &PlacedShape, pose: &Iso3, centre: &Point3) -> Point3 {
+    pub(super) fn shape_centre(&self, s: &PlacedShape, pose: &Iso3, centre: &Point3) -> Point3 {
         if self.shapes.len() == 1 {
             *centre
         } else {
@@ -246,7 +246,7 @@ pub(super) fn spheres_overlap(a: &Point3, ra: f64, b: &Point3, rb: f64) -> bool 
 
 /// Whether the sphere (world `centre`, `radius`) reaches the box `aabb` placed at `box_pose`.
 #[inline]
-fn sphere_near_box(centre: &Point3, radius: f64, box_pose: &Iso3, aabb: &Aabb) -> bool {
+pub(super) fn sphere_near_box(centre: &Point3, radius: f64, box_pose: &Iso3, aabb: &Aabb) -> bool {
     let p = box_pose.inverse_transform_point(centre);
     let mut d2 = 0.0;
     for i in 0..3 {
@@ -285,7 +285,7 @@ pub(super) fn segment_distance_squared(p: &Point3, a: &Point3, b: &Point3) -> f6
 
 /// Squared distance between the segments `[a0, a1]` and `[b0, b1]`.
 #[inline]
-fn segments_distance_squared(a0: &Point3, a1: &Point3, b0: &Point3, b1: &Point3) -> f64 {
+pub(super) fn segments_distance_squared(a0: &Point3, a1: &Point3, b0: &Point3, b1: &Point3) -> f64 {
     let (la, lb) = closest_points_segment_segment_with_locations_nD((a0, a1), (b0, b1));
     let pa = Segment::new(*a0, *a1).point_at(&la);
     let pb = Segment::new(*b0, *b1).point_at(&lb);
@@ -295,6 +295,6 @@ fn segments_distance_squared(a0: &Point3, a1: &Point3, b0: &Point3, b1: &Point3)
 /// parry's exact intersection test; shape pairs parry cannot test count as colliding, to stay
 /// on the safe side (convex shapes, meshes and compounds are all supported).
 #[inline]
-fn exact(pa: &Iso3, a: &dyn Shape, pb: &Iso3, b: &dyn Shape) -> bool {
+pub(super) fn exact(pa: &Iso3, a: &dyn Shape, pb: &Iso3, b: &dyn Shape) -> bool {
     query::intersection_test(pa, a, pb, b).unwrap_or(true)
 }

@@ -12,6 +12,7 @@
 //! wanted.
 
 mod acm;
+mod fixed;
 mod geometry;
 mod mask;
 mod prepared;

@@ -1,9 +1,12 @@
 //! [`PreparedCheck`]: the collision check of one motion, with every list it iterates built
 //! once, for the state validity checker's hot path.
 
+use super::fixed::{sphere_touches_box, FixedLink};
 use super::geometry::{spheres_overlap, LinkGeometry, ObstacleGeometry};
+use super::mask::LinkMask;
 use super::world::{CollisionModel, PairList};
 use crate::math::{Iso3, Point3};
+use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 
 /// What a collision check found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -55,29 +58,61 @@ pub struct CheckScratch {
 /// The collision check of one motion: self-collision pairs with at least one moving link,
 /// and the moving links against the static obstacles, each list prebuilt. Owns copies of the
 /// geometry it needs (shapes are shared, not copied), so it does not borrow the model.
+///
+/// Built with [`CollisionModel::prepare_at`], the links that do not move are placed in the
+/// world once: a state check then transforms only the moving links, and
+/// rejects a moving link against all its fixed partners at once by their common world box.
 #[derive(Debug, Clone)]
 pub struct PreparedCheck {
-    /// Link index of each slot (a link taking part in some test).
+    /// Every self-collision pair tested, as link indices.
+    pairs: PairList,
+    /// Link index of each slot (a moving link taking part in some test, or any link when
+    /// nothing is fixed).
     slot_link: Vec<usize>,
     /// Geometry of each slot.
     slot_geometry: Vec<LinkGeometry>,
-    /// Self-collision pairs, as slots.
-    self_pairs: Vec<(usize, usize)>,
+    /// Self-collision pairs between slots.
+    slot_pairs: Vec<(usize, usize)>,
     /// Slots tested against every obstacle.
     env_slots: Vec<usize>,
     obstacles: Vec<ObstacleGeometry>,
+    /// The links that do not move, placed in the world.
+    fixed: Vec<FixedLink>,
+    /// For each slot with fixed partners, those partners.
+    fixed_groups: Vec<FixedGroup>,
+}
+
+/// The fixed links one moving slot is tested against.
+#[derive(Debug, Clone)]
+struct FixedGroup {
+    slot: usize,
+    /// World box of all the partners: a slot sphere missing it misses all of them.
+    bound: Aabb,
+    /// `(index in PreparedCheck::fixed, link index)` of each partner.
+    partners: Vec<(usize, usize)>,
 }
 
 impl PreparedCheck {
     /// The check of `pairs` and of `env_links` (links with geometry) against the obstacles.
-    pub(super) fn new(model: &CollisionModel, pairs: &PairList, env_links: &[usize]) -> Self {
+    /// With `fixed` `(moving, poses)`, the links outside `moving` stay at their `poses`.
+    pub(super) fn new(
+        model: &CollisionModel,
+        pairs: &PairList,
+        env_links: &[usize],
+        fixed: Option<(&LinkMask, &[Iso3])>,
+    ) -> Self {
         let mut slot_of = vec![usize::MAX; model.link_count()];
+        let mut fixed_of = vec![usize::MAX; model.link_count()];
+        let mut group_of = vec![usize::MAX; model.link_count()];
         let mut check = PreparedCheck {
+            pairs: pairs.clone(),
             slot_link: Vec::new(),
             slot_geometry: Vec::new(),
-            self_pairs: Vec::with_capacity(pairs.len()),
+            slot_pairs: Vec::with_capacity(pairs.len()),
             env_slots: Vec::with_capacity(env_links.len()),
             obstacles: model.obstacle_geometry().to_vec(),
+            fixed: Vec::new(),
+            fixed_groups: Vec::new(),
         };
         let mut slot = |link: usize, check: &mut PreparedCheck| -> Option<usize> {
             if slot_of[link] == usize::MAX {
@@ -88,10 +123,43 @@ impl PreparedCheck {
             }
             Some(slot_of[link])
         };
+        let is_fixed = |link: usize| fixed.is_some_and(|(moving, _)| !moving.contains(link));
         for &(a, b) in pairs.pairs() {
-            if let (Some(sa), Some(sb)) = (slot(a, &mut check), slot(b, &mut check)) {
-                check.self_pairs.push((sa, sb));
+            let (Some(ga), Some(gb)) = (model.geometry(a), model.geometry(b)) else {
+                continue;
+            };
+            let (mover, still, still_geometry) = match (is_fixed(a), is_fixed(b)) {
+                (false, true) => (a, b, gb),
+                (true, false) => (b, a, ga),
+                _ => {
+                    if let (Some(sa), Some(sb)) = (slot(a, &mut check), slot(b, &mut check)) {
+                        check.slot_pairs.push((sa, sb));
+                    }
+                    continue;
+                }
+            };
+            let Some((_, poses)) = fixed else { continue };
+            if fixed_of[still] == usize::MAX {
+                fixed_of[still] = check.fixed.len();
+                check
+                    .fixed
+                    .push(FixedLink::new(still_geometry, &poses[still]));
             }
+            let f = fixed_of[still];
+            let Some(s) = slot(mover, &mut check) else {
+                continue;
+            };
+            if group_of[mover] == usize::MAX {
+                group_of[mover] = check.fixed_groups.len();
+                check.fixed_groups.push(FixedGroup {
+                    slot: s,
+                    bound: check.fixed[f].aabb,
+                    partners: Vec::new(),
+                });
+            }
+            let group = &mut check.fixed_groups[group_of[mover]];
+            group.bound.merge(&check.fixed[f].aabb);
+            group.partners.push((f, still));
         }
         if !check.obstacles.is_empty() {
             for &link in env_links {
@@ -112,9 +180,7 @@ impl PreparedCheck {
 
     /// The self-collision pairs this check tests, as link indices `(a, b)`, `a < b`.
     pub fn self_pairs(&self) -> impl ExactSizeIterator<Item = (usize, usize)> + '_ {
-        self.self_pairs
-            .iter()
-            .map(|&(a, b)| (self.slot_link[a], self.slot_link[b]))
+        self.pairs.pairs().iter().copied()
     }
 
     /// The links this check tests against the static obstacles.
@@ -123,7 +189,10 @@ impl PreparedCheck {
     }
 
     /// The first collision at link poses `poses` (world pose of every robot link): moving
-    /// links against obstacles first, then the self-collision pairs; `None` if collision-free.
+    /// links against obstacles first, then the self-collision pairs (those with a fixed link
+    /// first); `None` if collision-free. For a check from [`CollisionModel::prepare_at`],
+    /// the poses of the links that do not move are not read: they are the ones it was built
+    /// with.
     ///
     /// Does not allocate once `scratch` has grown to this check's size.
     ///
@@ -154,7 +223,21 @@ impl PreparedCheck {
                 return Some(Contact::Obstacle { link, obstacle });
             }
         }
-        for &(sa, sb) in &self.self_pairs {
+        for group in &self.fixed_groups {
+            let (link, geometry) = (self.slot_link[group.slot], &self.slot_geometry[group.slot]);
+            let centre = &centres[group.slot];
+            if !sphere_touches_box(centre, geometry.radius, &group.bound) {
+                continue;
+            }
+            let pose = &poses[link];
+            for &(f, other) in &group.partners {
+                if self.fixed[f].hit_by(geometry, pose, centre, link < other) {
+                    let (a, b) = (link.min(other), link.max(other));
+                    return Some(Contact::SelfCollision { a, b });
+                }
+            }
+        }
+        for &(sa, sb) in &self.slot_pairs {
             let (ga, gb) = (&self.slot_geometry[sa], &self.slot_geometry[sb]);
             if spheres_overlap(&centres[sa], ga.radius, &centres[sb], gb.radius) {
                 let (la, lb) = (self.slot_link[sa], self.slot_link[sb]);

@@ -123,6 +123,7 @@ impl<'w> ArmChecker<'w> {
         let links = world.robot.links().len();
         let moving = LinkMask::from_links(links, &group.moving_links);
         let base_poses = world.link_poses(full_q);
+        let robot_check = world.collision.prepare_at(&moving, &base_poses);
         let with_geometry = |l: &usize| world.collision.has_geometry(*l);
         let tool_links: Vec<usize> = match spec.carry {
             Carry::Resting(_) | Carry::HeldByOther { .. } => group
@@ -158,7 +159,7 @@ impl<'w> ArmChecker<'w> {
             spec,
             base_q: full_q.to_vec(),
             base_poses,
-            robot_check: world.collision.prepare(&moving),
+            robot_check,
             tool_shape,
             tool_links,
             cable_links,

@@ -1,0 +1,146 @@
+//! Links that do not move in a motion, placed in the world once: their shapes' world poses,
+//! bounding-sphere centres and world boxes, so that a state check transforms only the moving
+//! links.
+//!
+//! A test of a moving link against a fixed one gives the same verdict as
+//! [`LinkGeometry::intersects`] at the fixed link's pose (the same sphere, box and exact tests
+//! on bitwise the same world values); the world boxes only add conservative rejections
+//! before them.
+
+use super::geometry::{
+    exact, segments_distance_squared, sphere_near_box, spheres_overlap, LinkGeometry, PlacedShape,
+};
+use crate::math::{Iso3, Point3};
+use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
+
+/// How much the world boxes are grown (m), so that rounding never makes their rejection
+/// stricter than the tests they guard.
+const BOX_SLACK: f64 = 1e-9;
+
+/// One shape of a fixed link, placed in the world.
+#[derive(Debug, Clone)]
+struct FixedShape {
+    shape: PlacedShape,
+    /// World pose of the shape (the link's pose times the shape's origin).
+    pose: Iso3,
+    /// World centre of the shape's bounding sphere.
+    centre: Point3,
+    /// World end points of the axis, for a capsule.
+    segment: Option<(Point3, Point3)>,
+    /// World box of the shape's local box, grown by [`BOX_SLACK`].
+    aabb: Aabb,
+}
+
+/// A link that does not move, placed in the world.
+#[derive(Debug, Clone)]
+pub(super) struct FixedLink {
+    /// World centre of the link's bounding sphere.
+    centre: Point3,
+    radius: f64,
+    /// World box of all its shapes.
+    pub(super) aabb: Aabb,
+    shapes: Vec<FixedShape>,
+}
+
+impl FixedLink {
+    /// `geometry` at the world pose `pose`.
+    pub(super) fn new(geometry: &LinkGeometry, pose: &Iso3) -> Self {
+        let centre = pose * geometry.centre;
+        let shapes: Vec<FixedShape> = geometry
+            .shapes
+            .iter()
+            .map(|s| {
+                let world = pose * s.origin;
+                FixedShape {
+                    shape: s.clone(),
+                    pose: world,
+                    centre: geometry.shape_centre(s, pose, &centre),
+                    segment: s.capsule.as_ref().map(|c| (pose * c.a, pose * c.b)),
+                    aabb: s.aabb.transform_by(&world).loosened(BOX_SLACK),
+                }
+            })
+            .collect();
+        let aabb = shapes
+            .iter()
+            .map(|s| s.aabb)
+            .reduce(|a, b| a.merged(&b))
+            .unwrap_or_else(|| Aabb::new(centre, centre));
+        FixedLink {
+            centre,
+            radius: geometry.radius,
+            aabb,
+            shapes,
+        }
+    }
+
+    /// Whether the moving `link` at `pose` (world sphere centre `centre`) intersects this
+    /// link. `link_first`: whether the moving link has the lower index (the pair's order
+    /// in [`LinkGeometry::intersects`], which the asymmetric tests follow).
+    #[inline]
+    pub(super) fn hit_by(
+        &self,
+        link: &LinkGeometry,
+        pose: &Iso3,
+        centre: &Point3,
+        link_first: bool,
+    ) -> bool {
+        spheres_overlap(centre, link.radius, &self.centre, self.radius)
+            && sphere_touches_box(centre, link.radius, &self.aabb)
+            && link.shapes.iter().any(|a| {
+                let ca = link.shape_centre(a, pose, centre);
+                self.shapes
+                    .iter()
+                    .any(|b| b.hit_by(a, pose, &ca, link_first))
+            })
+    }
+}
+
+impl FixedShape {
+    /// Whether the moving shape `a` of a link at `pa` (world sphere centre `ca`) intersects
+    /// this shape: `shapes_intersect` with this shape's world values precomputed.
+    #[inline]
+    fn hit_by(&self, a: &PlacedShape, pa: &Iso3, ca: &Point3, a_first: bool) -> bool {
+        let b = &self.shape;
+        if !spheres_overlap(ca, a.radius, &self.centre, b.radius)
+            || !sphere_touches_box(ca, a.radius, &self.aabb)
+        {
+            return false;
+        }
+        if let (Some(sa), Some((b0, b1)), Some(sb)) = (&a.capsule, &self.segment, &b.capsule) {
+            let (a0, a1) = (pa * sa.a, pa * sa.b);
+            let (d2, r) = if a_first {
+                (
+                    segments_distance_squared(&a0, &a1, b0, b1),
+                    sa.radius + sb.radius,
+                )
+            } else {
+                (
+                    segments_distance_squared(b0, b1, &a0, &a1),
+                    sb.radius + sa.radius,
+                )
+            };
+            return d2 <= r * r;
+        }
+        let wa = pa * a.origin;
+        sphere_near_box(&self.centre, b.radius, &wa, &a.aabb)
+            && sphere_near_box(ca, a.radius, &self.pose, &b.aabb)
+            && if a_first {
+                exact(&wa, &**a.shape(), &self.pose, &**b.shape())
+            } else {
+                exact(&self.pose, &**b.shape(), &wa, &**a.shape())
+            }
+    }
+}
+
+/// Whether the sphere (world `centre`, `radius`) reaches the world box `aabb`.
+#[inline]
+pub(super) fn sphere_touches_box(centre: &Point3, radius: f64, aabb: &Aabb) -> bool {
+    let mut d2 = 0.0;
+    for i in 0..3 {
+        let excess = (aabb.mins[i] - centre[i])
+            .max(centre[i] - aabb.maxs[i])
+            .max(0.0);
+        d2 += excess * excess;
+    }
+    d2 <= radius * radius
+}
