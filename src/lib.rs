@@ -10,6 +10,7 @@ pub mod collision;
 pub mod error;
 pub mod experiment;
 pub mod grasp;
+pub mod markup;
 pub mod math;
 pub mod motion;
 pub mod plan;

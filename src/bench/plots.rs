@@ -5,6 +5,7 @@ use super::report::{median, ConfigSummary};
 use super::task::TaskRun;
 use crate::error::Result;
 use crate::report::plots::{styled, write_figure, Drawn, Figure, FONT};
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -33,6 +34,36 @@ fn column_label(summaries: &[ConfigSummary], x: f64) -> String {
         .map_or(String::new(), |s| s.config.clone())
 }
 
+/// A chart with one labelled column per configuration and y from 0 to `y_max`.
+fn column_chart<'a, DB: DrawingBackend>(
+    root: &'a DrawingArea<DB, Shift>,
+    caption: &str,
+    summaries: &[ConfigSummary],
+    y_max: f64,
+    y_desc: &str,
+) -> std::result::Result<
+    ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    DrawingAreaErrorKind<DB::ErrorType>,
+> {
+    let columns = summaries.len().max(1);
+    let mut chart = ChartBuilder::on(root)
+        .caption(caption, (FONT, 22))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(-0.5..(columns as f64 - 0.5), 0.0..y_max)?;
+    let label = |x: &f64| column_label(summaries, *x);
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_labels(columns + 1)
+        .x_label_formatter(&label)
+        .y_desc(y_desc)
+        .label_style((FONT, 15))
+        .draw()?;
+    Ok(chart)
+}
+
 struct TimeFigure<'a> {
     runs: &'a [TaskRun],
     summaries: &'a [ConfigSummary],
@@ -40,7 +71,6 @@ struct TimeFigure<'a> {
 
 impl Figure for TimeFigure<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn<DB> {
-        let columns = self.summaries.len().max(1);
         let y_max = self
             .runs
             .iter()
@@ -48,24 +78,13 @@ impl Figure for TimeFigure<'_> {
             .filter(|t| t.is_finite())
             .fold(1e-3, f64::max)
             * 1.1;
-        let mut chart = ChartBuilder::on(root)
-            .caption(
-                "planning time of each run (task level, regrasp planner)",
-                (FONT, 22),
-            )
-            .margin(15)
-            .x_label_area_size(45)
-            .y_label_area_size(60)
-            .build_cartesian_2d(-0.5..(columns as f64 - 0.5), 0.0..y_max)?;
-        let label = |x: &f64| column_label(self.summaries, *x);
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_labels(columns + 1)
-            .x_label_formatter(&label)
-            .y_desc("planning time (s)")
-            .label_style((FONT, 15))
-            .draw()?;
+        let mut chart = column_chart(
+            root,
+            "planning time of each run (task level, regrasp planner)",
+            self.summaries,
+            y_max,
+            "planning time (s)",
+        )?;
         for (i, summary) in self.summaries.iter().enumerate() {
             let mine: Vec<&TaskRun> = self
                 .runs
@@ -106,25 +125,13 @@ struct SuccessFigure<'a> {
 
 impl Figure for SuccessFigure<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn<DB> {
-        let columns = self.summaries.len().max(1);
-        let mut chart = ChartBuilder::on(root)
-            .caption(
-                "success rate of each planner configuration (certified plans)",
-                (FONT, 22),
-            )
-            .margin(15)
-            .x_label_area_size(45)
-            .y_label_area_size(60)
-            .build_cartesian_2d(-0.5..(columns as f64 - 0.5), 0.0..110.0)?;
-        let label = |x: &f64| column_label(self.summaries, *x);
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_labels(columns + 1)
-            .x_label_formatter(&label)
-            .y_desc("success (%)")
-            .label_style((FONT, 15))
-            .draw()?;
+        let mut chart = column_chart(
+            root,
+            "success rate of each planner configuration (certified plans)",
+            self.summaries,
+            110.0,
+            "success (%)",
+        )?;
         for (i, s) in self.summaries.iter().enumerate() {
             let x = i as f64;
             let rate = 100.0 * s.success_rate;

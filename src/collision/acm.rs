@@ -243,33 +243,21 @@ impl Acm {
         let links = robot.links();
         let mut out = String::from("<?xml version=\"1.0\"?>\n");
         // Writing to a String cannot fail.
-        let _ = writeln!(out, "<robot name=\"{}\">", xml_escape(&robot.name));
+        let _ = writeln!(
+            out,
+            "<robot name=\"{}\">",
+            crate::markup::escape(&robot.name)
+        );
         for (a, b, reason) in self.allowed_pairs() {
             let _ = writeln!(
                 out,
                 "  <disable_collisions link1=\"{}\" link2=\"{}\" reason=\"{}\"/>",
-                xml_escape(&links[a].name),
-                xml_escape(&links[b].name),
+                crate::markup::escape(&links[a].name),
+                crate::markup::escape(&links[b].name),
                 reason.as_str()
             );
         }
         out.push_str("</robot>\n");
         out
     }
-}
-
-/// Escapes the characters that may not appear verbatim in an XML attribute value.
-fn xml_escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
-            c => out.push(c),
-        }
-    }
-    out
 }

@@ -1,11 +1,12 @@
 //! The experiment as pages: an index with the two tables (each beside the paper's) whose
 //! cells link to the animation of that task's plan, and one viewer page per planned task.
 
-use super::page::{escape, Library, LIBRARY_FILE, LIBRARY_JS};
+use super::page::{Library, LIBRARY_FILE, LIBRARY_JS};
 use super::{render_plan_page, PageOptions};
 use crate::error::{Error, Result};
 use crate::experiment::table::{find, PAPER_CONSTRAINED, PAPER_UNCONSTRAINED};
 use crate::experiment::{success_rate, Cell, GOAL_PITCHES_DEG, START_ROLLS_DEG};
+use crate::markup::escape;
 use crate::world::World;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

@@ -20,20 +20,7 @@ pub enum Library<'a> {
     File(&'a str),
 }
 
-/// `text` with `&`, `<`, `>` and `"` escaped for HTML text and attribute values.
-pub(super) fn escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            _ => out.push(c),
-        }
-    }
-    out
-}
+use crate::markup::escape;
 
 /// The whole page: `data` is the page data as JSON.
 pub(super) fn plan_page(title: &str, data: &str, library: Library<'_>) -> String {
