@@ -11,8 +11,8 @@
 #
 # scripts/memcheck.supp suppresses OMPL 1.5.2's own defects, each named there; nothing of
 # tetherplan's. Under valgrind everything runs 20-50 times slower: the overruns that
-# tests/time_limit.rs allows are scaled (TETHERPLAN_TEST_TIME_SCALE), and the one test
-# whose planners must *succeed* within a short wall-clock limit is skipped.
+# tests/time_limit.rs allows are scaled (TETHERPLAN_TEST_TIME_SCALE), and the
+# tests whose planners must *succeed* within a short wall-clock limit are skipped.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -38,6 +38,7 @@ for name in "${tests[@]}"; do
   echo "memcheck: $name ($binary)" >&2
   valgrind --tool=memcheck --leak-check=full --errors-for-leak-kinds=definite \
     --error-exitcode=1 --suppressions=scripts/memcheck.supp --quiet \
-    "$binary" --test-threads=1 --skip optimizing_planners_respect_the_time_limit
+    "$binary" --test-threads=1 --skip optimizing_planners_respect_the_time_limit \
+    --skip bitrrt_joins_its_trees_at_a_fine_resolution
 done
 echo "memcheck: no memory errors, no definite leaks" >&2
