@@ -1,9 +1,15 @@
 //! Tests of the OMPL bridge: planning, planner table, parameters, errors, seeds.
+//!
+//! The time limit of the test of every planner is multiplied by `TETHERPLAN_TEST_TIME_SCALE`
+//! (default 1), which `scripts/memcheck.sh` sets for its runs under valgrind.
+
+mod time_scale;
 
 use tetherplan::motion::ompl::{
     plan, planner_names, planner_parameters, MotionQuery, PlannerSettings, StateValidity,
 };
 use tetherplan::Error;
+use time_scale::time_scale;
 
 const LOWER: [f64; 2] = [0.0, 0.0];
 const UPPER: [f64; 2] = [1.0, 1.0];
@@ -167,7 +173,7 @@ fn every_planner_in_the_table_solves_an_easy_problem() {
     let mut failures = Vec::new();
     for name in &names {
         let settings = PlannerSettings {
-            time_limit_s: 2.0,
+            time_limit_s: 2.0 * time_scale(),
             ..settings(name)
         };
         match plan(&query(&start, &goals), &free, &settings) {

@@ -3,6 +3,8 @@
 //! The overruns allowed are multiplied by `TETHERPLAN_TEST_TIME_SCALE` (default 1), which
 //! `scripts/memcheck.sh` sets for its runs under valgrind.
 
+mod time_scale;
+
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
@@ -12,6 +14,7 @@ use tetherplan::motion::CancelToken;
 use tetherplan::regrasp::{self, RegraspSettings};
 use tetherplan::scene::Scene;
 use tetherplan::Error;
+use time_scale::time_scale;
 
 const LOWER: [f64; 2] = [0.0, 0.0];
 const UPPER: [f64; 2] = [1.0, 1.0];
@@ -45,15 +48,6 @@ impl StateValidity for SlowWall {
         std::thread::sleep(self.delay);
         wall_free(q, self.gap)
     }
-}
-
-/// The factor on the allowed overruns (from `TETHERPLAN_TEST_TIME_SCALE`).
-fn time_scale() -> f64 {
-    std::env::var("TETHERPLAN_TEST_TIME_SCALE")
-        .ok()
-        .and_then(|s| s.parse::<f64>().ok())
-        .filter(|s| *s >= 1.0)
-        .unwrap_or(1.0)
 }
 
 /// The promise: the limit plus 10 % or plus 50 ms, whichever is larger.
