@@ -45,3 +45,19 @@ fn the_tasks_whose_smoothed_transfers_touched_the_scene_now_plan_clear_of_it() {
         assert_eq!(counts.violations, 0, "seed {seed}: {counts:?}");
     }
 }
+
+/// Tasks whose plans the soak once found with the giver's fingers grazing the receiver's as
+/// the giver returned home after a handover, between two states of the 0.5° certificate: the
+/// certifier now proves every pair apart between the states it checks, refuses that motion,
+/// and the regrasp planner plans another.
+#[test]
+fn the_tasks_whose_fingers_grazed_after_a_handover_now_plan_clear_of_them() {
+    let scene =
+        Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/paper.toml"))
+            .expect("paper scene");
+    for seed in [3022, 8963] {
+        let counts = soak(&scene, 1, seed).expect("runs");
+        assert_eq!(counts.plans, 1, "seed {seed}: {counts:?}");
+        assert_eq!(counts.violations, 0, "seed {seed}: {counts:?}");
+    }
+}

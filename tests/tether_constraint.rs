@@ -7,7 +7,7 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::path::Path;
-use tetherplan::motion::certify::certify_segment;
+use tetherplan::motion::certify::{certify_segment, CertifySettings};
 use tetherplan::motion::checker::{ArmChecker, CableRule, Carry, MotionSpec};
 use tetherplan::motion::ompl::{self, MotionQuery};
 use tetherplan::plan::{Certificate, CheckKind, Segment, SegmentKind, ToolState};
@@ -62,6 +62,11 @@ fn setup() -> Setup {
 
 /// Certifies the arm path as a transfer of the held tool.
 fn certify(setup: &Setup, arm_path: &[Vec<f64>]) -> Certificate {
+    certify_with(setup, arm_path, &setup.scene.settings.certify)
+}
+
+/// [`certify`] with the certifier's `settings`.
+fn certify_with(setup: &Setup, arm_path: &[Vec<f64>], settings: &CertifySettings) -> Certificate {
     let world = &setup.scene.world;
     let group = world.group("left_arm").expect("left arm");
     let waypoints: Vec<Vec<f64>> = arm_path
@@ -93,7 +98,7 @@ fn certify(setup: &Setup, arm_path: &[Vec<f64>]) -> Certificate {
             states_checked: 0,
         },
     };
-    certify_segment(world, 0, &segment, true, &setup.scene.settings.certify)
+    certify_segment(world, 0, &segment, true, settings)
 }
 
 fn transfer(
@@ -162,4 +167,36 @@ fn constrained_transfer_never_bends_the_cable() {
     assert!(certificate.certified, "{:?}", certificate.failure);
     assert!(certificate.max_theta_deg <= 95.0);
     assert_eq!(path.last(), Some(&setup.goal_b));
+}
+
+/// With a joint step coarser than the whole turn, the dense check sees only the two ends of
+/// the straight wrist turn, both within the threshold: the certifier still finds θ above it
+/// in between, where the tool rolls through upside down, and proves the short way safe.
+/// (The cable near the tool is left out, by a long grasp clearance: rolled upside down, the
+/// tool winds it around the fingers, which the certifier would report first.)
+#[test]
+fn theta_is_bounded_between_the_checked_states() {
+    let mut setup = setup();
+    setup.scene.world.tether.grasp_clearance = 0.3;
+    let group = setup.scene.world.group("left_arm").expect("left arm");
+    let grasp_arm = arm_values(&setup.grasp_q, &group.chain);
+    let one_step = CertifySettings {
+        max_joint_step: 300f64.to_radians(),
+    };
+    let long_way = certify_with(
+        &setup,
+        &[grasp_arm.clone(), setup.goal_a.clone()],
+        &one_step,
+    );
+    let failure = long_way
+        .failure
+        .expect("θ exceeds the threshold on the long way");
+    assert_eq!(failure.check, CheckKind::Theta, "{failure:?}");
+    assert!(
+        failure.waypoint > 0.0 && failure.waypoint < 1.0,
+        "{failure:?}"
+    );
+    let short_way = certify_with(&setup, &[grasp_arm, setup.goal_b.clone()], &one_step);
+    assert!(short_way.certified, "{:?}", short_way.failure);
+    assert!(short_way.states_checked > 2, "{short_way:?}");
 }

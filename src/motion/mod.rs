@@ -1,5 +1,6 @@
 //! Arm motions: the OMPL bridge, the state validity checker, straight-line moves,
-//! interpolation, time parameterization and the independent certifier.
+//! interpolation, time parameterization, the independent certifier and the bounds on how far
+//! links sweep that it relies on.
 
 pub mod cancel;
 pub mod certify;
@@ -7,6 +8,7 @@ pub mod checker;
 pub mod interpolate;
 pub mod linear;
 pub mod ompl;
+pub mod sweep;
 pub mod timing;
 
 pub use cancel::CancelToken;

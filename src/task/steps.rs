@@ -9,13 +9,13 @@
 use super::{Grasp, PlanSettings};
 use crate::error::{Error, Result};
 use crate::math::{Iso3, Vec3};
-use crate::motion::certify::certify_segments;
+use crate::motion::certify::{certify_motion, discontinuity, refused};
 use crate::motion::checker::{ArmChecker, CableRule, Carry, MotionSpec};
 use crate::motion::interpolate::densify;
 use crate::motion::linear::straight_line;
 use crate::motion::ompl::{self, MotionQuery, PlannerSettings};
 use crate::motion::timing::waypoint_times;
-use crate::plan::{Certificate, Plan, Segment, SegmentKind, ToolState};
+use crate::plan::{Certificate, CheckKind, Plan, Segment, SegmentKind, ToolState};
 use crate::tether::{joint_torques, Wrench};
 use crate::world::{arm_values, set_arm, Group, World};
 use nalgebra::Translation3;
@@ -111,6 +111,7 @@ struct Draft {
     tool: ToolState,
     gripper_closed: bool,
     waypoints: Vec<Vec<f64>>,
+    certificate: Certificate,
 }
 
 /// Plans steps one after the other from the robot's current configuration.
@@ -121,6 +122,9 @@ pub struct Stepper<'w> {
     approach_distance: f64,
     q: Vec<f64>,
     grasped: bool,
+    /// Whether a transfer has been planned: the certifier's own rule for when the grasp
+    /// clearance of the cable applies.
+    transferred: bool,
     drafts: Vec<Draft>,
 }
 
@@ -139,6 +143,7 @@ impl<'w> Stepper<'w> {
             approach_distance,
             q: world.home_configuration(),
             grasped: false,
+            transferred: false,
             drafts: Vec::new(),
         }
     }
@@ -328,7 +333,7 @@ impl<'w> Stepper<'w> {
             tool_state.clone(),
             false,
             &densify(&transit, self.settings.output_step),
-        );
+        )?;
         self.push(
             group,
             format!("{} approach and grasp", group.name),
@@ -336,7 +341,7 @@ impl<'w> Stepper<'w> {
             tool_state,
             false,
             &approach,
-        );
+        )?;
         self.grasped = true;
         Ok(())
     }
@@ -457,7 +462,7 @@ impl<'w> Stepper<'w> {
             held,
             true,
             &densify(&transfer, self.settings.output_step),
-        );
+        )?;
         if then_release {
             let retreat = retreats[closest(&motion.goals, transfer.last())].clone();
             self.push(
@@ -467,7 +472,7 @@ impl<'w> Stepper<'w> {
                 ToolState::Resting { pose: *to },
                 false,
                 &retreat,
-            );
+            )?;
         }
         Ok(())
     }
@@ -495,7 +500,7 @@ impl<'w> Stepper<'w> {
             tool_state,
             false,
             &retreat,
-        );
+        )?;
         Ok(())
     }
 
@@ -512,10 +517,14 @@ impl<'w> Stepper<'w> {
             tool_state,
             false,
             &densify(&path, self.settings.output_step),
-        );
+        )?;
         Ok(())
     }
 
+    /// Certifies the motion of `group` along `arm_path` (the other joints where they are) and
+    /// appends it as the next segment. A motion the certifier refuses is a failed motion
+    /// ([`Error::NoPlan`]), except that an unconstrained task keeps motions whose only fault is
+    /// θ or the cable: reporting those is what the unconstrained mode is for.
     fn push(
         &mut self,
         group: &Group,
@@ -524,7 +533,7 @@ impl<'w> Stepper<'w> {
         tool: ToolState,
         gripper_closed: bool,
         arm_path: &[Vec<f64>],
-    ) {
+    ) -> Result<()> {
         let waypoints: Vec<Vec<f64>> = arm_path
             .iter()
             .map(|arm_q| {
@@ -533,6 +542,28 @@ impl<'w> Stepper<'w> {
                 q
             })
             .collect();
+        let transferred = self.transferred || kind == SegmentKind::Transfer;
+        let certificate = certify_motion(
+            self.world,
+            self.drafts.len(),
+            &waypoints,
+            &tool,
+            transferred,
+            &self.settings.certify,
+        );
+        if let Some(failure) = &certificate.failure {
+            let tether_only = matches!(
+                failure.check,
+                CheckKind::Theta | CheckKind::CableBeforeGrasp | CheckKind::CableAfterGrasp
+            );
+            if self.constrained || !tether_only {
+                return Err(Error::NoPlan(format!(
+                    "the certifier refused the {name} ({:?} at waypoint {:.2}: {})",
+                    failure.check, failure.waypoint, failure.detail
+                )));
+            }
+        }
+        self.transferred = transferred;
         if let Some(last) = waypoints.last() {
             self.q.clone_from(last);
         }
@@ -543,11 +574,13 @@ impl<'w> Stepper<'w> {
             tool,
             gripper_closed,
             waypoints,
+            certificate,
         });
+        Ok(())
     }
 
-    /// The plan of the steps so far: time-parameterized, with θ and torques, certified by
-    /// the independent checker.
+    /// The plan of the steps so far: time-parameterized, with θ and torques, and each segment
+    /// with the certificate the independent checker gave it when it was planned.
     pub fn finish(self, started: Instant) -> Plan {
         let world = self.world;
         let velocity: Vec<f64> = world
@@ -557,10 +590,18 @@ impl<'w> Stepper<'w> {
             .map(|&j| world.robot.joints()[j].max_velocity)
             .collect();
         let mut t0 = 0.0;
-        let mut segments: Vec<Segment> = self
+        let mut previous_end: Option<Vec<f64>> = None;
+        let segments: Vec<Segment> = self
             .drafts
             .into_iter()
-            .map(|draft| {
+            .enumerate()
+            .map(|(index, draft)| {
+                let certificate =
+                    match discontinuity(index, previous_end.as_ref(), draft.waypoints.first()) {
+                        Some(failure) => refused(failure),
+                        None => draft.certificate,
+                    };
+                previous_end = draft.waypoints.last().cloned();
                 let times = waypoint_times(&draft.waypoints, &velocity, t0);
                 t0 = times.last().copied().unwrap_or(t0);
                 let (theta_deg, torques) = profiles(world, &draft.tool, &draft.waypoints);
@@ -574,19 +615,10 @@ impl<'w> Stepper<'w> {
                     times,
                     theta_deg,
                     torques,
-                    certificate: Certificate {
-                        certified: false,
-                        failure: None,
-                        max_theta_deg: 0.0,
-                        states_checked: 0,
-                    },
+                    certificate,
                 }
             })
             .collect();
-        let certificates = certify_segments(world, &segments, &self.settings.certify);
-        for (segment, certificate) in segments.iter_mut().zip(certificates) {
-            segment.certificate = certificate;
-        }
         let failure = segments.iter().find_map(|s| s.certificate.failure.clone());
         Plan {
             joint_names: world

@@ -1,0 +1,215 @@
+//! How far the robot's links can move along a straight joint-space segment: the bound behind
+//! the certifier's clearance check between two checked states.
+//!
+//! A revolute joint turning by Δ moves a point at distance r from its axis along an arc of
+//! length r·|Δ|; a prismatic joint moves everything below it by |Δ|. Along a straight
+//! segment in joint space, the path of any point of a link is therefore at most the sum of
+//! these over the link's movable ancestor joints (the bound of Schwarzer, Saha and Latombe,
+//! "Exact collision checking of robot paths", 2002). The distances to the axes are bounded
+//! once, for every configuration, by the lengths of the kinematic chain, so the bound holds
+//! wherever along the segment the robot is.
+
+use crate::math::Iso3;
+use crate::robot::{JointKind, LinkShape, Robot};
+
+/// Per-link bounds on how far points of the link travel when the joints move.
+#[derive(Debug, Clone)]
+pub struct SweepBounds {
+    /// For each link, its movable ancestor joints.
+    levers: Vec<Vec<Lever>>,
+    /// For each link, how far its collision shapes reach from its frame's origin (m).
+    reach: Vec<f64>,
+}
+
+/// A movable joint above a link.
+#[derive(Debug, Clone, Copy)]
+struct Lever {
+    /// The joint's index in a full configuration.
+    dof: usize,
+    /// How it moves the link.
+    kind: LeverKind,
+}
+
+#[derive(Debug, Clone, Copy)]
+enum LeverKind {
+    /// A rotation, with the largest distance (m) of the link's frame origin from the axis
+    /// in any configuration.
+    Turn { to_origin: f64 },
+    /// A translation.
+    Slide,
+}
+
+impl SweepBounds {
+    /// The bounds of `robot`'s links.
+    pub fn new(robot: &Robot) -> Self {
+        let links = robot.links();
+        let mut levers: Vec<Vec<Lever>> = vec![Vec::new(); links.len()];
+        for joint in robot.joints() {
+            // The child's origin is the parent's, moved by the joint's fixed offset and, for a
+            // prismatic joint, by at most its longest travel; a rotation leaves it in place.
+            let mut offset = joint.origin.translation.vector.norm();
+            if joint.kind == JointKind::Prismatic {
+                offset += joint.lower.abs().max(joint.upper.abs());
+            }
+            let mut own: Vec<Lever> = levers[joint.parent_link]
+                .iter()
+                .map(|lever| Lever {
+                    kind: match lever.kind {
+                        LeverKind::Turn { to_origin } => LeverKind::Turn {
+                            to_origin: to_origin + offset,
+                        },
+                        LeverKind::Slide => LeverKind::Slide,
+                    },
+                    ..*lever
+                })
+                .collect();
+            if let Some(dof) = joint.dof_index {
+                own.push(Lever {
+                    dof,
+                    kind: match joint.kind {
+                        JointKind::Prismatic => LeverKind::Slide,
+                        // The axis passes through the child's origin.
+                        _ => LeverKind::Turn { to_origin: 0.0 },
+                    },
+                });
+            }
+            levers[joint.child_link] = own;
+        }
+        SweepBounds {
+            levers,
+            reach: links
+                .iter()
+                .map(|l| reach(&Iso3::identity(), &l.collision))
+                .collect(),
+        }
+    }
+
+    /// A bound (m) on the path of any point of `link`'s collision shapes when the joints move
+    /// by `dq` along a straight segment.
+    pub fn link_path(&self, link: usize, dq: &[f64]) -> f64 {
+        self.path_within(link, self.reach[link], dq)
+    }
+
+    /// A bound (m) on the path of any point within `reach` (m) of `link`'s frame origin, for
+    /// shapes carried by the link, such as a held tool.
+    pub fn path_within(&self, link: usize, reach: f64, dq: &[f64]) -> f64 {
+        self.levers[link]
+            .iter()
+            .map(|lever| {
+                let step = dq[lever.dof].abs();
+                match lever.kind {
+                    LeverKind::Turn { to_origin } => step * (to_origin + reach),
+                    LeverKind::Slide => step,
+                }
+            })
+            .sum()
+    }
+
+    /// A bound (rad) on the angle by which `link`'s frame turns when the joints move by `dq`
+    /// along a straight segment.
+    pub fn rotation(&self, link: usize, dq: &[f64]) -> f64 {
+        self.levers[link]
+            .iter()
+            .filter(|lever| matches!(lever.kind, LeverKind::Turn { .. }))
+            .map(|lever| dq[lever.dof].abs())
+            .sum()
+    }
+}
+
+/// How far (m) from the origin of the frame `frame` is given in the `shapes` reach, each
+/// placed at `frame * shape.origin`; 0 without shapes.
+pub fn reach(frame: &Iso3, shapes: &[LinkShape]) -> f64 {
+    shapes
+        .iter()
+        .map(|s| {
+            let ball = s.shape.compute_local_bounding_sphere();
+            (frame * s.origin * ball.center).coords.norm() + ball.radius
+        })
+        .fold(0.0, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::{UnitVec3, Vec3};
+    use crate::robot::{Joint, Link};
+    use parry3d_f64::shape::SharedShape;
+
+    /// A planar arm: a base, a revolute joint about z, a 0.5 m link ending in a ball of
+    /// radius 0.1 m, then a prismatic joint along x carrying a second ball.
+    fn arm() -> Robot {
+        let ball = |at: f64| LinkShape {
+            origin: Iso3::translation(at, 0.0, 0.0),
+            shape: SharedShape::ball(0.1),
+            source: crate::robot::ShapeSource::Sphere { radius: 0.1 },
+        };
+        let link = |name: &str, collision| Link {
+            name: name.into(),
+            parent_joint: None,
+            collision,
+        };
+        let joint = |name: &str, kind, parent, child, x: f64| Joint {
+            name: name.into(),
+            kind,
+            parent_link: parent,
+            child_link: child,
+            origin: Iso3::translation(x, 0.0, 0.0),
+            axis: UnitVec3::new_normalize(Vec3::z()),
+            lower: -0.2,
+            upper: 0.3,
+            max_velocity: 1.0,
+            max_effort: 1.0,
+            dof_index: None,
+        };
+        Robot::new(
+            "arm",
+            vec![
+                link("base", vec![]),
+                link("upper", vec![ball(0.5)]),
+                link("slider", vec![ball(0.0)]),
+            ],
+            vec![
+                joint("turn", JointKind::Revolute, 0, 1, 0.0),
+                joint("slide", JointKind::Prismatic, 1, 2, 0.5),
+            ],
+        )
+        .expect("robot")
+    }
+
+    #[test]
+    fn a_turn_moves_points_by_their_radius_and_a_slide_by_its_travel() {
+        let robot = arm();
+        let bounds = SweepBounds::new(&robot);
+        // The upper link's ball reaches 0.6 m from the axis.
+        assert!((bounds.link_path(1, &[0.1, 0.0]) - 0.06).abs() < 1e-12);
+        // The slider's origin is at most 0.5 + 0.3 m from the axis, its ball 0.1 m more.
+        assert!((bounds.link_path(2, &[0.1, 0.0]) - 0.09).abs() < 1e-12);
+        assert!((bounds.link_path(2, &[0.0, -0.05]) - 0.05).abs() < 1e-12);
+        assert_eq!(bounds.link_path(0, &[0.1, 0.1]), 0.0);
+        assert!((bounds.rotation(2, &[-0.1, 0.2]) - 0.1).abs() < 1e-12);
+    }
+
+    #[test]
+    fn no_point_moves_farther_than_the_bound() {
+        let robot = arm();
+        let bounds = SweepBounds::new(&robot);
+        let mut poses = vec![Iso3::identity(); 3];
+        let tip_of = |q: &[f64], poses: &mut Vec<Iso3>| {
+            robot.link_poses(q, &Iso3::identity(), poses);
+            poses[2] * crate::math::Point3::new(0.1, 0.0, 0.0)
+        };
+        for (a, b) in [([0.0, -0.2], [1.5, 0.3]), ([-2.0, 0.1], [2.0, -0.1])] {
+            let dq = [b[0] - a[0], b[1] - a[1]];
+            let start = tip_of(&a, &mut poses);
+            let mut path = 0.0;
+            let mut previous = start;
+            for i in 1..=1000 {
+                let t = i as f64 / 1000.0;
+                let point = tip_of(&[a[0] + dq[0] * t, a[1] + dq[1] * t], &mut poses);
+                path += (point - previous).norm();
+                previous = point;
+            }
+            assert!(path <= bounds.link_path(2, &dq) + 1e-9, "{path}");
+        }
+    }
+}
