@@ -6,9 +6,7 @@ use tetherplan::scene::Scene;
 
 #[test]
 fn random_tasks_return_only_safe_plans_and_are_reproducible() {
-    let scene =
-        Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/paper.toml"))
-            .expect("paper scene");
+    let scene = paper();
     let counts = soak(&scene, 4, 11).expect("runs");
     assert_eq!(counts.tasks, 4);
     assert_eq!(counts.violations, 0, "{counts:?}");
@@ -16,19 +14,27 @@ fn random_tasks_return_only_safe_plans_and_are_reproducible() {
     assert_eq!(soak(&scene, 4, 11).expect("runs"), counts);
 }
 
+/// Asserts that the soak's tasks of `seeds` each return a plan, and that it re-checks clean.
+fn each_plans_clean(seeds: &[u64]) {
+    let scene = paper();
+    for &seed in seeds {
+        let counts = soak(&scene, 1, seed).expect("runs");
+        assert_eq!(counts.plans, 1, "seed {seed}: {counts:?}");
+        assert_eq!(counts.violations, 0, "seed {seed}: {counts:?}");
+    }
+}
+
+fn paper() -> Scene {
+    Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/paper.toml"))
+        .expect("paper scene")
+}
+
 /// Tasks in which the soak once found a grazing contact with the table (the tool in a
 /// transfer, the left wrist returning home) that the certifier's 0.5° check had missed;
 /// the planner's margin around the static scene keeps their plans clear of it.
 #[test]
 fn the_tasks_that_once_grazed_the_table_now_plan_clear_of_it() {
-    let scene =
-        Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/paper.toml"))
-            .expect("paper scene");
-    for seed in [47, 308] {
-        let counts = soak(&scene, 1, seed).expect("runs");
-        assert_eq!(counts.plans, 1, "seed {seed}: {counts:?}");
-        assert_eq!(counts.violations, 0, "seed {seed}: {counts:?}");
-    }
+    each_plans_clean(&[47, 308]);
 }
 
 /// Tasks whose plans the soak once found touching the table or the torso in a transfer:
@@ -36,14 +42,7 @@ fn the_tasks_that_once_grazed_the_table_now_plan_clear_of_it() {
 /// about it); the bridge now keeps the planner's own, checked path then.
 #[test]
 fn the_tasks_whose_smoothed_transfers_touched_the_scene_now_plan_clear_of_it() {
-    let scene =
-        Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/paper.toml"))
-            .expect("paper scene");
-    for seed in [1146, 1212, 1225, 1747] {
-        let counts = soak(&scene, 1, seed).expect("runs");
-        assert_eq!(counts.plans, 1, "seed {seed}: {counts:?}");
-        assert_eq!(counts.violations, 0, "seed {seed}: {counts:?}");
-    }
+    each_plans_clean(&[1146, 1212, 1225, 1747]);
 }
 
 /// Tasks whose plans the soak once found with the giver's fingers grazing the receiver's as
@@ -52,12 +51,5 @@ fn the_tasks_whose_smoothed_transfers_touched_the_scene_now_plan_clear_of_it() {
 /// and the regrasp planner plans another.
 #[test]
 fn the_tasks_whose_fingers_grazed_after_a_handover_now_plan_clear_of_them() {
-    let scene =
-        Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/paper.toml"))
-            .expect("paper scene");
-    for seed in [3022, 8963] {
-        let counts = soak(&scene, 1, seed).expect("runs");
-        assert_eq!(counts.plans, 1, "seed {seed}: {counts:?}");
-        assert_eq!(counts.violations, 0, "seed {seed}: {counts:?}");
-    }
+    each_plans_clean(&[3022, 8963]);
 }
