@@ -21,7 +21,7 @@
 //! in the states checked.
 
 use super::sweep::{self, SweepBounds};
-use crate::collision::{Acm, AllowReason};
+use crate::collision::AllowReason;
 use crate::math::{Iso3, Point3, Vec3};
 use crate::plan::{Certificate, CheckKind, Segment, SegmentKind, ToolState, Violation};
 use crate::tether::ReferenceDirection;
@@ -199,15 +199,6 @@ enum Bound {
 }
 
 impl Bound {
-    /// The bounding ball of `shape` at `pose` (in the frame `pose` is given in).
-    fn ball_of(pose: &Iso3, shape: &dyn Shape) -> Bound {
-        let local = shape.compute_local_bounding_sphere();
-        Bound::Ball {
-            centre: pose * local.center,
-            radius: local.radius,
-        }
-    }
-
     /// A lower bound (m, possibly negative) on the distance between what `self` and `other`
     /// bound; −∞ when it has no cheap bound.
     fn gap(&self, other: &Bound) -> f64 {
@@ -234,81 +225,108 @@ impl Bound {
     }
 }
 
-/// A shape placed in the world at one state, with its bound.
-#[derive(Debug, Clone, Copy)]
-struct Placement {
-    pose: Iso3,
-    bound: Bound,
+/// The shape of a placement: one of the model's, or the cable's capsule at one state.
+#[derive(Clone, Copy)]
+enum ShapeOf<'a> {
+    Model(&'a dyn Shape),
+    Cable(Capsule),
 }
 
-impl Placement {
-    fn of(pose: Iso3, shape: &dyn Shape) -> Placement {
-        Placement {
-            pose,
-            bound: Bound::ball_of(&pose, shape),
+impl ShapeOf<'_> {
+    fn get(&self) -> &dyn Shape {
+        match self {
+            ShapeOf::Model(shape) => *shape,
+            ShapeOf::Cable(capsule) => capsule,
         }
     }
 }
 
+/// A shape placed in the world at one state, with its bound.
+#[derive(Clone, Copy)]
+struct Placement<'a> {
+    shape: ShapeOf<'a>,
+    pose: Iso3,
+    bound: Bound,
+}
+
+impl<'a> Placement<'a> {
+    /// `shape` at `pose`, bounded by parry's bounding sphere of it.
+    fn of(shape: &'a dyn Shape, pose: Iso3) -> Self {
+        let local = shape.compute_local_bounding_sphere();
+        Placement {
+            shape: ShapeOf::Model(shape),
+            pose,
+            bound: Bound::Ball {
+                centre: pose * local.center,
+                radius: local.radius,
+            },
+        }
+    }
+
+    /// The capsule of `radius` around the world segment `a`–`b`.
+    fn cable(a: Point3, b: Point3, radius: f64) -> Self {
+        Placement {
+            shape: ShapeOf::Cable(Capsule::new(a, b, radius)),
+            pose: Iso3::identity(),
+            bound: Bound::Capsule { a, b, radius },
+        }
+    }
+}
+
+/// Something the certifier keeps apart from other things.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Body {
+    Link(usize),
+    Tool,
+    Obstacle(usize),
+    Cable,
+}
+
+/// Two bodies that must not touch.
+#[derive(Debug, Clone, Copy)]
+struct Pair {
+    x: Body,
+    y: Body,
+}
+
 /// Everything the checks read of one state.
-struct Placed {
+struct Placed<'a> {
     /// Position along the segment, in waypoints.
     at: f64,
     q: Vec<f64>,
     /// For each link, its shapes in the world.
-    links: Vec<Vec<Placement>>,
+    links: Vec<Vec<Placement<'a>>>,
     /// The tool's shapes in the world.
-    tool: Vec<Placement>,
+    tool: Vec<Placement<'a>>,
+    /// The part of the cable that is an obstacle here, if any.
+    cable: Vec<Placement<'a>>,
     /// Distance (m) from the tool's cable connection point to the anchor.
     cable_length: f64,
-    /// The part of the cable that is an obstacle here, if any, and its placement.
-    cable: Option<(Capsule, Placement)>,
     /// θ (rad) while the tool moves, else 0.
     theta: f64,
 }
 
-/// One side of a pair along a segment: its shapes at the segment's two ends and how far any
-/// point of it can travel in between.
-struct Swept<'s> {
-    shapes: [&'s [&'s dyn Shape]; 2],
-    placements: [&'s [Placement]; 2],
-    path: f64,
+/// Bounds on how far each body can travel along one straight step, and on how far θ can
+/// change.
+struct Travel {
+    links: Vec<f64>,
+    tool: f64,
+    cable: f64,
+    theta: f64,
 }
 
-/// Whether every shape of `x` provably stays apart from every shape of `y` along the segment:
-/// their clearances at its two ends sum to more than their combined paths.
-fn swept_apart(x: &Swept, y: &Swept) -> bool {
-    let reach = x.path + y.path;
-    if reach == 0.0 {
-        // Neither moves: the checks of the two states decide.
-        return true;
+impl Travel {
+    fn of(&self, body: Body) -> f64 {
+        match body {
+            Body::Link(l) => self.links[l],
+            Body::Tool => self.tool,
+            Body::Obstacle(_) => 0.0,
+            Body::Cable => self.cable,
+        }
     }
-    let exact = |end: usize, i: usize, j: usize| {
-        distance(
-            &x.placements[end][i].pose,
-            x.shapes[end][i],
-            &y.placements[end][j].pose,
-            y.shapes[end][j],
-        )
-    };
-    (0..x.placements[0].len()).all(|i| {
-        (0..y.placements[0].len()).all(|j| {
-            let gap = |end: usize| x.placements[end][i].bound.gap(&y.placements[end][j].bound);
-            let (mut first, mut second) = (gap(0), gap(1));
-            if first.max(0.0) + second.max(0.0) > reach {
-                return true;
-            }
-            first = exact(0, i, j);
-            if first + second.max(0.0) > reach {
-                return true;
-            }
-            second = exact(1, i, j);
-            first + second > reach
-        })
-    })
 }
 
-/// Why a segment between two states is not yet proven safe.
+/// Why a step between two states is not yet proven safe.
 struct Unproven {
     check: CheckKind,
     what: String,
@@ -317,7 +335,6 @@ struct Unproven {
 /// The checks of one segment.
 struct DenseChecker<'a> {
     world: &'a World,
-    acm: &'a Acm,
     tool_was_grasped: bool,
     /// The arm holding the tool: its TCP link and the tool's pose in that link's frame.
     holder: Option<(usize, Iso3)>,
@@ -325,16 +342,18 @@ struct DenseChecker<'a> {
     resting: Iso3,
     /// An arm named by the segment that the world does not have.
     unknown_arm: Option<String>,
-    /// Links the tool may touch: the holding gripper's, when held.
-    gripper_links: &'a [usize],
     bounds: SweepBounds,
     /// How far the tool's shapes and its cable connection point are from the holder's TCP.
     tool_reach: f64,
     connection_reach: f64,
-    link_shapes: Vec<Vec<&'a dyn Shape>>,
-    tool_shapes: Vec<&'a dyn Shape>,
-    obstacle_shapes: Vec<&'a dyn Shape>,
-    obstacles: Vec<Placement>,
+    obstacles: Vec<Placement<'a>>,
+    /// Every pair that must not touch.
+    pairs: Vec<Pair>,
+    /// For each pair, a lower bound (m) on its clearance at the last state proven safe (the
+    /// end of the last step proven); −∞ where not known.
+    clearance: Vec<f64>,
+    /// Scratch for the bounds at the end of the step being proven.
+    next_clearance: Vec<f64>,
     /// Scratch link poses.
     poses: Vec<Iso3>,
 }
@@ -354,32 +373,26 @@ impl<'a> DenseChecker<'a> {
             ToolState::Resting { pose } => (None, *pose, None, &[][..]),
         };
         let tool_in_holder = holder.map_or(Iso3::identity(), |(_, pose)| pose);
+        let pairs = pairs(world, gripper_links);
         DenseChecker {
             world,
-            acm: &world.acm,
             tool_was_grasped,
             holder,
             resting,
             unknown_arm,
-            gripper_links,
             bounds: SweepBounds::new(&world.robot),
             tool_reach: sweep::reach(&tool_in_holder, &world.tool.shapes),
             connection_reach: (tool_in_holder * Point3::from(world.tether.connection_point))
                 .coords
                 .norm(),
-            link_shapes: world
-                .robot
-                .links()
-                .iter()
-                .map(|l| l.collision.iter().map(|s| &*s.shape).collect())
-                .collect(),
-            tool_shapes: world.tool.shapes.iter().map(|s| &*s.shape).collect(),
-            obstacle_shapes: world.obstacles.iter().map(|o| &*o.shape).collect(),
             obstacles: world
                 .obstacles
                 .iter()
-                .map(|o| Placement::of(o.pose, &*o.shape))
+                .map(|o| Placement::of(&*o.shape, o.pose))
                 .collect(),
+            clearance: vec![f64::NEG_INFINITY; pairs.len()],
+            next_clearance: vec![f64::NEG_INFINITY; pairs.len()],
+            pairs,
             poses: vec![Iso3::identity(); world.robot.links().len()],
         }
     }
@@ -432,7 +445,7 @@ impl<'a> DenseChecker<'a> {
     }
 
     /// Places and checks one state.
-    fn visit(&mut self, q: Vec<f64>, at: f64, tally: &mut Tally) -> Result<Placed, Failed> {
+    fn visit(&mut self, q: Vec<f64>, at: f64, tally: &mut Tally) -> Result<Placed<'a>, Failed> {
         tally.states += 1;
         let state = self
             .place(q, at)
@@ -443,8 +456,8 @@ impl<'a> DenseChecker<'a> {
         Ok(state)
     }
 
-    /// Proves the straight segment from `a` to `b` safe, halving it where needed.
-    fn sweep(&mut self, a: &Placed, b: &Placed, tally: &mut Tally) -> Result<(), Failed> {
+    /// Proves the straight step from `a` to `b` safe, halving it where needed.
+    fn sweep(&mut self, a: &Placed<'a>, b: &Placed<'a>, tally: &mut Tally) -> Result<(), Failed> {
         let Some(unproven) = self.unproven(a, b) else {
             return Ok(());
         };
@@ -463,12 +476,6 @@ impl<'a> DenseChecker<'a> {
         self.sweep(&middle, b, tally)
     }
 
-    /// Whether the pair `(a, b)` may overlap by construction; pairs allowed only because
-    /// sampling never saw them collide are still checked here.
-    fn structurally_allowed(&self, a: usize, b: usize) -> bool {
-        matches!(self.acm.reason(a, b), Some(reason) if reason != AllowReason::Never)
-    }
-
     /// The tool's world pose at the current scratch link poses.
     fn tool_pose(&self) -> Iso3 {
         match self.holder {
@@ -479,8 +486,9 @@ impl<'a> DenseChecker<'a> {
 
     /// The world geometry of configuration `q` and its θ; fails on a joint outside its
     /// limits or an undefined cable direction.
-    fn place(&mut self, q: Vec<f64>, at: f64) -> Result<Placed, (CheckKind, String)> {
-        let robot = &self.world.robot;
+    fn place(&mut self, q: Vec<f64>, at: f64) -> Result<Placed<'a>, (CheckKind, String)> {
+        let world = self.world;
+        let robot = &world.robot;
         if q.len() != robot.dof() || q.iter().any(|v| !v.is_finite()) {
             return Err((
                 CheckKind::JointLimits,
@@ -503,7 +511,7 @@ impl<'a> DenseChecker<'a> {
                 ));
             }
         }
-        robot.link_poses(&q, &self.world.root_pose, &mut self.poses);
+        robot.link_poses(&q, &world.root_pose, &mut self.poses);
         let links = robot
             .links()
             .iter()
@@ -511,19 +519,18 @@ impl<'a> DenseChecker<'a> {
             .map(|(link, pose)| {
                 link.collision
                     .iter()
-                    .map(|s| Placement::of(pose * s.origin, &*s.shape))
+                    .map(|s| Placement::of(&*s.shape, pose * s.origin))
                     .collect()
             })
             .collect();
         let tool_pose = self.tool_pose();
-        let tool = self
-            .world
+        let tool = world
             .tool
             .shapes
             .iter()
-            .map(|s| Placement::of(tool_pose * s.origin, &*s.shape))
+            .map(|s| Placement::of(&*s.shape, tool_pose * s.origin))
             .collect();
-        let tether = &self.world.tether;
+        let tether = &world.tether;
         let connection = tool_pose * Point3::from(tether.connection_point);
         let anchor = Point3::from(tether.anchor);
         let along = anchor - connection;
@@ -535,19 +542,10 @@ impl<'a> DenseChecker<'a> {
         } else {
             None
         };
-        let cable = cable_end.map(|end| {
-            (
-                Capsule::new(anchor, end, tether.cable_radius),
-                Placement {
-                    pose: Iso3::identity(),
-                    bound: Bound::Capsule {
-                        a: anchor,
-                        b: end,
-                        radius: tether.cable_radius,
-                    },
-                },
-            )
-        });
+        let cable = cable_end
+            .map(|end| Placement::cable(anchor, end, tether.cable_radius))
+            .into_iter()
+            .collect();
         let theta = if self.holder.is_some() {
             let b = tool_pose.rotation * tether.connection_point;
             let a = match tether.reference {
@@ -566,73 +564,52 @@ impl<'a> DenseChecker<'a> {
             q,
             links,
             tool,
-            cable_length,
             cable,
+            cable_length,
             theta,
         })
     }
 
+    /// The shapes of `body` at `state`.
+    fn body<'s>(&'s self, body: Body, state: &'s Placed<'a>) -> &'s [Placement<'a>] {
+        match body {
+            Body::Link(l) => &state.links[l],
+            Body::Tool => &state.tool,
+            Body::Obstacle(o) => std::slice::from_ref(&self.obstacles[o]),
+            Body::Cable => &state.cable,
+        }
+    }
+
+    fn name(&self, body: Body) -> &str {
+        match body {
+            Body::Link(l) => &self.world.robot.links()[l].name,
+            Body::Tool => "the tool",
+            Body::Obstacle(o) => &self.world.obstacles[o].name,
+            Body::Cable => "the cable",
+        }
+    }
+
+    /// The check that fails when `pair` touches.
+    fn check_of(&self, pair: &Pair) -> CheckKind {
+        match (pair.x, self.tool_was_grasped) {
+            (Body::Cable, true) => CheckKind::CableAfterGrasp,
+            (Body::Cable, false) => CheckKind::CableBeforeGrasp,
+            _ => CheckKind::Collision,
+        }
+    }
+
     /// The checks of one placed state: collisions, the cable and θ.
-    fn check(&self, state: &Placed) -> Result<(), (CheckKind, String)> {
-        let links = self.world.robot.links();
-        let obstacles = &self.world.obstacles;
-        // Robot against itself and against the static obstacles.
-        for a in 0..links.len() {
-            for b in a + 1..links.len() {
-                if !self.structurally_allowed(a, b)
-                    && touch(
-                        (&self.link_shapes[a], &state.links[a]),
-                        (&self.link_shapes[b], &state.links[b]),
-                    )
-                {
-                    return Err((
-                        CheckKind::Collision,
-                        format!("{} hits {}", links[a].name, links[b].name),
-                    ));
-                }
-            }
-            for (o, obstacle) in obstacles.iter().enumerate() {
-                if touch(
-                    (&self.link_shapes[a], &state.links[a]),
-                    (&self.obstacle_shapes[o..=o], &self.obstacles[o..=o]),
-                ) {
-                    return Err((
-                        CheckKind::Collision,
-                        format!("{} hits {}", links[a].name, obstacle.name),
-                    ));
-                }
+    fn check(&self, state: &Placed<'a>) -> Result<(), (CheckKind, String)> {
+        for pair in &self.pairs {
+            if touch(self.body(pair.x, state), self.body(pair.y, state)) {
+                let what = match pair.x {
+                    Body::Cable => format!("{} touches the cable", self.name(pair.y)),
+                    Body::Tool => format!("tool hits {}", self.name(pair.y)),
+                    _ => format!("{} hits {}", self.name(pair.x), self.name(pair.y)),
+                };
+                return Err((self.check_of(pair), what));
             }
         }
-        // The tool against the robot and the obstacles.
-        let tool = (&self.tool_shapes[..], &state.tool[..]);
-        for (l, link) in links.iter().enumerate() {
-            if !self.gripper_links.contains(&l)
-                && touch(tool, (&self.link_shapes[l], &state.links[l]))
-            {
-                return Err((CheckKind::Collision, format!("tool hits {}", link.name)));
-            }
-        }
-        for (o, obstacle) in obstacles.iter().enumerate() {
-            if touch(tool, (&self.obstacle_shapes[o..=o], &self.obstacles[o..=o])) {
-                return Err((CheckKind::Collision, format!("tool hits {}", obstacle.name)));
-            }
-        }
-        // The cable.
-        if let Some((capsule, placement)) = &state.cable {
-            let cable: [&dyn Shape; 1] = [capsule];
-            for (l, link) in links.iter().enumerate() {
-                if touch(
-                    (&cable, std::slice::from_ref(placement)),
-                    (&self.link_shapes[l], &state.links[l]),
-                ) {
-                    return Err((
-                        self.cable_check(),
-                        format!("{} touches the cable", link.name),
-                    ));
-                }
-            }
-        }
-        // θ, while the tool moves.
         let threshold = self.world.tether.threshold;
         if state.theta > threshold {
             return Err((
@@ -647,60 +624,14 @@ impl<'a> DenseChecker<'a> {
         Ok(())
     }
 
-    fn cable_check(&self) -> CheckKind {
-        if self.tool_was_grasped {
-            CheckKind::CableAfterGrasp
-        } else {
-            CheckKind::CableBeforeGrasp
-        }
-    }
-
-    /// The first pair (or θ) not proven safe along the straight segment from `a` to `b`, if
-    /// any.
-    fn unproven(&self, a: &Placed, b: &Placed) -> Option<Unproven> {
+    /// How far everything can travel along the straight step from `a` to `b`; `Err` when the
+    /// cable's end may come or go within the step (it passes the grasp clearance).
+    fn travel(&self, a: &Placed<'a>, b: &Placed<'a>) -> Result<Travel, Unproven> {
         let dq: Vec<f64> = b.q.iter().zip(&a.q).map(|(y, x)| y - x).collect();
-        let links = self.world.robot.links();
-        let link_paths: Vec<f64> = (0..links.len())
+        let links = (0..self.world.robot.links().len())
             .map(|l| self.bounds.link_path(l, &dq))
             .collect();
-        let link = |l: usize| Swept {
-            shapes: [&self.link_shapes[l], &self.link_shapes[l]],
-            placements: [&a.links[l], &b.links[l]],
-            path: link_paths[l],
-        };
-        let obstacle = |o: usize| Swept {
-            shapes: [&self.obstacle_shapes[o..=o], &self.obstacle_shapes[o..=o]],
-            placements: [&self.obstacles[o..=o], &self.obstacles[o..=o]],
-            path: 0.0,
-        };
-        let collision = |what: String| {
-            Some(Unproven {
-                check: CheckKind::Collision,
-                what,
-            })
-        };
-        for x in 0..links.len() {
-            for y in x + 1..links.len() {
-                if link_paths[x] + link_paths[y] > 0.0
-                    && !self.structurally_allowed(x, y)
-                    && !swept_apart(&link(x), &link(y))
-                {
-                    return collision(format!(
-                        "{} and {} not proven apart",
-                        links[x].name, links[y].name
-                    ));
-                }
-            }
-            for (o, named) in self.world.obstacles.iter().enumerate() {
-                if !swept_apart(&link(x), &obstacle(o)) {
-                    return collision(format!(
-                        "{} and {} not proven apart",
-                        links[x].name, named.name
-                    ));
-                }
-            }
-        }
-        let (tool_path, connection_path, turn) = match self.holder {
+        let (tool, connection, turn) = match self.holder {
             Some((tip, _)) => (
                 self.bounds.path_within(tip, self.tool_reach, &dq),
                 self.bounds.path_within(tip, self.connection_reach, &dq),
@@ -708,100 +639,209 @@ impl<'a> DenseChecker<'a> {
             ),
             None => (0.0, 0.0, 0.0),
         };
-        let tool = Swept {
-            shapes: [&self.tool_shapes, &self.tool_shapes],
-            placements: [&a.tool, &b.tool],
-            path: tool_path,
-        };
-        for (l, named) in links.iter().enumerate() {
-            if !self.gripper_links.contains(&l) && !swept_apart(&tool, &link(l)) {
-                return collision(format!("the tool and {} not proven apart", named.name));
-            }
-        }
-        for (o, named) in self.world.obstacles.iter().enumerate() {
-            if !swept_apart(&tool, &obstacle(o)) {
-                return collision(format!("the tool and {} not proven apart", named.name));
-            }
-        }
         // The cable's points move with its end near the tool, which moves up to
         // (1 + clearance / length) times as far as the connection point.
-        let shortest = (a.cable_length + b.cable_length - connection_path) / 2.0;
-        let longest = (a.cable_length + b.cable_length + connection_path) / 2.0;
+        let shortest = (a.cable_length + b.cable_length - connection) / 2.0;
+        let longest = (a.cable_length + b.cable_length + connection) / 2.0;
         let clearance = if self.tool_was_grasped {
             self.world.tether.grasp_clearance
         } else {
             0.0
         };
-        match (&a.cable, &b.cable) {
-            (None, None) if longest <= clearance => {}
-            (Some((capsule_a, placement_a)), Some((capsule_b, placement_b)))
-                if shortest > clearance =>
-            {
-                let shapes: [[&dyn Shape; 1]; 2] = [[capsule_a], [capsule_b]];
-                let cable = Swept {
-                    shapes: [&shapes[0], &shapes[1]],
-                    placements: [
-                        std::slice::from_ref(placement_a),
-                        std::slice::from_ref(placement_b),
-                    ],
-                    path: connection_path * (1.0 + clearance / shortest),
-                };
-                for (l, named) in links.iter().enumerate() {
-                    if !swept_apart(&cable, &link(l)) {
-                        return Some(Unproven {
-                            check: self.cable_check(),
-                            what: format!("{} and the cable not proven apart", named.name),
-                        });
-                    }
-                }
-            }
+        let cable = match (a.cable.is_empty(), b.cable.is_empty()) {
+            (true, true) if longest <= clearance => 0.0,
+            (false, false) if shortest > clearance => connection * (1.0 + clearance / shortest),
             _ => {
-                return Some(Unproven {
-                    check: self.cable_check(),
+                return Err(Unproven {
+                    check: self.check_of(&Pair {
+                        x: Body::Cable,
+                        y: Body::Tool,
+                    }),
                     what: "the cable's end passes the grasp clearance".into(),
                 })
             }
-        }
-        // θ: the tool turns by at most `turn`; with the cable as reference, the cable's
-        // direction turns by at most the connection point's path over the cable's length.
+        };
+        // With the cable as reference, its direction turns by at most the connection point's
+        // path over the cable's length.
+        let reference_turn = match self.world.tether.reference {
+            ReferenceDirection::WorldZ => 0.0,
+            ReferenceDirection::Cable if shortest > 0.0 => connection / shortest,
+            ReferenceDirection::Cable => f64::INFINITY,
+        };
+        Ok(Travel {
+            links,
+            tool,
+            cable,
+            theta: turn + reference_turn,
+        })
+    }
+
+    /// The first pair (or θ) not proven safe along the straight step from `a` to `b`, if any.
+    /// When all are proven, the pairs' clearance bounds move on to `b`.
+    fn unproven(&mut self, a: &Placed<'a>, b: &Placed<'a>) -> Option<Unproven> {
+        let travel = match self.travel(a, b) {
+            Ok(travel) => travel,
+            Err(unproven) => return Some(unproven),
+        };
         if self.holder.is_some() {
-            let reference_turn = match self.world.tether.reference {
-                ReferenceDirection::WorldZ => 0.0,
-                ReferenceDirection::Cable if shortest > 0.0 => connection_path / shortest,
-                ReferenceDirection::Cable => f64::INFINITY,
-            };
-            let highest = (a.theta + b.theta + turn + reference_turn) / 2.0;
-            if highest > self.world.tether.threshold {
+            let threshold = self.world.tether.threshold;
+            if (a.theta + b.theta + travel.theta) / 2.0 > threshold {
                 return Some(Unproven {
                     check: CheckKind::Theta,
                     what: format!(
                         "θ not proven below the {:.2}° threshold",
-                        self.world.tether.threshold.to_degrees()
+                        threshold.to_degrees()
                     ),
                 });
             }
         }
+        for (i, pair) in self.pairs.iter().enumerate() {
+            let reach = travel.of(pair.x) + travel.of(pair.y);
+            let known = self.clearance[i];
+            self.next_clearance[i] = if reach == 0.0 {
+                // Neither moves: the checks of the two states decide.
+                known
+            } else {
+                let ends = [
+                    (self.body(pair.x, a), self.body(pair.y, a)),
+                    (self.body(pair.x, b), self.body(pair.y, b)),
+                ];
+                match prove_apart(ends, known, reach) {
+                    Some(clearance) => clearance,
+                    None => {
+                        return Some(Unproven {
+                            check: self.check_of(pair),
+                            what: format!(
+                                "{} and {} not proven apart",
+                                self.name(pair.x),
+                                self.name(pair.y)
+                            ),
+                        })
+                    }
+                }
+            };
+        }
+        std::mem::swap(&mut self.clearance, &mut self.next_clearance);
         None
     }
 }
 
-/// Whether any shape of `a` touches any of `b`, each given with its shapes' placements.
-fn touch(a: (&[&dyn Shape], &[Placement]), b: (&[&dyn Shape], &[Placement])) -> bool {
-    a.0.iter().zip(a.1).any(|(sa, pa)| {
-        b.0.iter().zip(b.1).any(|(sb, pb)| {
-            pa.bound.gap(&pb.bound) <= 0.0 && intersects(&pa.pose, *sa, &pb.pose, *sb)
+/// Every pair of bodies the certifier keeps apart, in the order it reports them: link
+/// against link (but for the pairs the allowed-collision matrix allows by construction) and
+/// against each obstacle, the tool against every link but the holding gripper's
+/// (`gripper_links`) and against the obstacles, then the cable against every link.
+fn pairs(world: &World, gripper_links: &[usize]) -> Vec<Pair> {
+    let links = world.robot.links();
+    let shaped: Vec<usize> = (0..links.len())
+        .filter(|&l| !links[l].collision.is_empty())
+        .collect();
+    let allowed_by_construction = |a: usize, b: usize| matches!(world.acm.reason(a, b), Some(reason) if reason != AllowReason::Never);
+    let obstacles = 0..world.obstacles.len();
+    let mut pairs = Vec::new();
+    for (i, &a) in shaped.iter().enumerate() {
+        for &b in &shaped[i + 1..] {
+            if !allowed_by_construction(a, b) {
+                pairs.push(Pair {
+                    x: Body::Link(a),
+                    y: Body::Link(b),
+                });
+            }
+        }
+        for o in obstacles.clone() {
+            pairs.push(Pair {
+                x: Body::Link(a),
+                y: Body::Obstacle(o),
+            });
+        }
+    }
+    for &l in &shaped {
+        if !gripper_links.contains(&l) {
+            pairs.push(Pair {
+                x: Body::Tool,
+                y: Body::Link(l),
+            });
+        }
+    }
+    for o in obstacles {
+        pairs.push(Pair {
+            x: Body::Tool,
+            y: Body::Obstacle(o),
+        });
+    }
+    for &l in &shaped {
+        pairs.push(Pair {
+            x: Body::Cable,
+            y: Body::Link(l),
+        });
+    }
+    pairs
+}
+
+/// Proves two bodies apart along a step in which their points travel at most `reach` (m)
+/// together, given their shapes at the step's two ends and `known`, a lower bound on their
+/// clearance at its start. If their clearances at the two ends sum to more than `reach`, no
+/// state in between brings them together. Returns a lower bound on their clearance at the
+/// step's end, or `None` when not proven. Exact distances are computed only when the cheaper
+/// bounds (the known clearance, the bounding balls) do not prove it.
+fn prove_apart(ends: [(&[Placement], &[Placement]); 2], known: f64, reach: f64) -> Option<f64> {
+    let [(xa, ya), (xb, yb)] = ends;
+    let known = if known.is_finite() {
+        known
+    } else {
+        ball_gap(xa, ya)
+    };
+    if known > reach {
+        return Some(known - reach);
+    }
+    let start = known.max(0.0);
+    let end = ball_gap(xb, yb);
+    if start + end.max(0.0) > reach {
+        return Some(end.max(known - reach));
+    }
+    let end = exact_gap(xb, yb);
+    if start + end > reach {
+        return Some(end);
+    }
+    (exact_gap(xa, ya) + end > reach).then_some(end)
+}
+
+/// The smallest lower bound on the distance between the shapes of `x` and those of `y` from
+/// their bounds; +∞ when either has none.
+fn ball_gap(x: &[Placement], y: &[Placement]) -> f64 {
+    x.iter()
+        .flat_map(|p| y.iter().map(move |q| p.bound.gap(&q.bound)))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The distance (m) between the shapes of `x` and those of `y`: parry's exact distance of
+/// each shape pair whose bounds could be nearer than the nearest pair so far.
+fn exact_gap(x: &[Placement], y: &[Placement]) -> f64 {
+    let mut nearest = f64::INFINITY;
+    for p in x {
+        for q in y {
+            if p.bound.gap(&q.bound) < nearest {
+                nearest = nearest.min(distance(p, q));
+            }
+        }
+    }
+    nearest
+}
+
+/// Whether any shape of `x` touches any of `y`.
+fn touch(x: &[Placement], y: &[Placement]) -> bool {
+    x.iter().any(|p| {
+        y.iter().any(|q| {
+            p.bound.gap(&q.bound) <= 0.0
+                // An unsupported shape pair is treated as touching: the certifier never passes
+                // what it cannot check.
+                && query::intersection_test(&p.pose, p.shape.get(), &q.pose, q.shape.get())
+                    .unwrap_or(true)
         })
     })
 }
 
-fn intersects(pose_a: &Iso3, a: &dyn Shape, pose_b: &Iso3, b: &dyn Shape) -> bool {
-    // An unsupported shape pair is treated as touching: the certifier never passes what it
-    // cannot check.
-    query::intersection_test(pose_a, a, pose_b, b).unwrap_or(true)
-}
-
 /// The distance (m) between two placed shapes; 0 for an unsupported pair, which is then never
 /// proven apart.
-fn distance(pose_a: &Iso3, a: &dyn Shape, pose_b: &Iso3, b: &dyn Shape) -> f64 {
-    query::distance(pose_a, a, pose_b, b).unwrap_or(0.0)
+fn distance(p: &Placement, q: &Placement) -> f64 {
+    query::distance(&p.pose, p.shape.get(), &q.pose, q.shape.get()).unwrap_or(0.0)
 }
