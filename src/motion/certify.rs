@@ -785,6 +785,11 @@ fn pairs(world: &World, gripper_links: &[usize]) -> Vec<Pair> {
 /// bounds (the known clearance, the bounding balls) do not prove it.
 fn prove_apart(ends: [(&[Placement], &[Placement]); 2], known: f64, reach: f64) -> Option<f64> {
     let [(xa, ya), (xb, yb)] = ends;
+    if [xa, ya, xb, yb].iter().any(|shapes| shapes.is_empty()) {
+        // Only the cable can be missing, and [`DenseChecker::travel`] proves it missing all
+        // along the step (or refuses the step): nothing to prove, nothing known after it.
+        return Some(f64::NEG_INFINITY);
+    }
     let known = if known.is_finite() {
         known
     } else {
