@@ -34,6 +34,9 @@ fn column_label(summaries: &[ConfigSummary], x: f64) -> String {
         .map_or(String::new(), |s| s.config.clone())
 }
 
+/// A chart on `f64` axes.
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
 /// A chart with one labelled column per configuration and y from 0 to `y_max`.
 fn column_chart<'a, DB: DrawingBackend>(
     root: &'a DrawingArea<DB, Shift>,
@@ -41,10 +44,7 @@ fn column_chart<'a, DB: DrawingBackend>(
     summaries: &[ConfigSummary],
     y_max: f64,
     y_desc: &str,
-) -> std::result::Result<
-    ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
-    DrawingAreaErrorKind<DB::ErrorType>,
-> {
+) -> std::result::Result<Chart<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
     let columns = summaries.len().max(1);
     let mut chart = ChartBuilder::on(root)
         .caption(caption, (FONT, 22))

@@ -463,7 +463,7 @@ pub fn plan(
             return Err(no_route(task, &tests, regrasp, &failures));
         };
         let mut stepper = Stepper::new(world, settings, task.constrained, task.approach_distance);
-        match follow(&mut stepper, world, task, &tests.handovers, &route) {
+        match follow(&mut stepper, world, task, &tests.handovers, &route).map_err(|e| *e) {
             Ok(()) => {
                 return Ok(Plan {
                     repairs: failures,
@@ -529,11 +529,11 @@ fn follow<'w>(
     task: &Task,
     handovers: &[Iso3],
     route: &[Edge],
-) -> std::result::Result<(), (Edge, Error)> {
+) -> std::result::Result<(), Box<(Edge, Error)>> {
     let group = |n: &Node| &world.groups[n.arm];
     let grasp = |n: &Node| -> &Grasp { &task.grasps[n.grasp] };
     for edge in route {
-        let fail = |e: Error| (*edge, e);
+        let fail = |e: Error| Box::new((*edge, e));
         match *edge {
             Edge::Pick(n) => stepper
                 .reach(group(&n), ToolAt::Free(task.start), grasp(&n))
