@@ -98,12 +98,15 @@ pub fn folding_arm() -> Robot {
     Robot::new("folding_arm", links, joints).expect("hand-made robot is valid")
 }
 
+/// A link of [`arm`]: name suffix, joint kind, joint origin, joint axis and shapes.
+type LinkSpec = (&'static str, JointKind, Iso3, [f64; 3], Vec<LinkShape>);
+
 /// One UR-like arm hanging off link `parent` at `mount`: eight links (shoulder, upper arm,
 /// forearm, three wrists, flange without geometry, gripper), named `{side}_...`.
 fn arm(side: &str, parent: usize, mount: Iso3, links: &mut Vec<Link>, joints: &mut Vec<Joint>) {
     let y = [0.0, 1.0, 0.0];
     let z = [0.0, 0.0, 1.0];
-    let specs: [(&str, JointKind, Iso3, [f64; 3], Vec<LinkShape>); 8] = [
+    let specs: [LinkSpec; 8] = [
         (
             "shoulder",
             JointKind::Revolute,
