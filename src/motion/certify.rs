@@ -18,7 +18,9 @@
 //! cable's direction can turn. A pair or a θ not proven is checked again on the two halves of
 //! the segment, down to a joint step of [`MIN_SWEEP_STEP`]; what is still unproven there
 //! fails the certificate. So a certified segment is safe in every state along it, not only
-//! in the states checked.
+//! in the states checked. Each pair's clearance bound is carried along the walk (conservative
+//! advancement): a pair proven apart by *d* stays proven while it travels less than *d*, so
+//! exact distances are computed only where the known bound and the bounding balls fall short.
 
 use super::sweep::{self, SweepBounds};
 use crate::collision::AllowReason;
