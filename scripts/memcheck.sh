@@ -11,8 +11,9 @@
 #
 # scripts/memcheck.supp suppresses OMPL 1.5.2's own defects, each named there; nothing of
 # tetherplan's. Under valgrind everything runs 20-50 times slower: the overruns that
-# tests/time_limit.rs allows are scaled (TETHERPLAN_TEST_TIME_SCALE), and the
-# tests whose planners must *succeed* within a short wall-clock limit are skipped.
+# tests/time_limit.rs allows and the time limit of the test of every planner in
+# tests/ompl_bridge.rs are scaled (TETHERPLAN_TEST_TIME_SCALE), and the two tests whose
+# planners must *succeed* within a short wall-clock limit are skipped.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
