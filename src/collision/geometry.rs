@@ -298,3 +298,81 @@ pub(super) fn segments_distance_squared(a0: &Point3, a1: &Point3, b0: &Point3, b
 pub(super) fn exact(pa: &Iso3, a: &dyn Shape, pb: &Iso3, b: &dyn Shape) -> bool {
     query::intersection_test(pa, a, pb, b).unwrap_or(true)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::{UnitQuat, Vec3};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// The cheap rejections never change parry's verdict: random placements of cylinders,
+    /// round cylinders, capsules, boxes and balls against each other and against a capsule
+    /// (the cable), many of them touching.
+    #[test]
+    fn the_prefilters_agree_with_parry() {
+        let shapes = [
+            SharedShape::cylinder(0.1, 0.04),
+            SharedShape::round_cylinder(0.1, 0.04, 0.005),
+            SharedShape::capsule_y(0.08, 0.03),
+            SharedShape::cuboid(0.05, 0.02, 0.07),
+            SharedShape::ball(0.04),
+        ];
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let pose = |rng: &mut ChaCha8Rng| {
+            let axis = Vec3::new(rng.random(), rng.random(), rng.random()) - Vec3::repeat(0.5);
+            Iso3::from_parts(
+                Vec3::new(
+                    rng.random_range(-0.06..0.06),
+                    rng.random_range(-0.06..0.06),
+                    rng.random_range(-0.06..0.06),
+                )
+                .into(),
+                UnitQuat::from_scaled_axis(axis * 6.0),
+            )
+        };
+        let (mut touching, mut apart) = (0, 0);
+        for _ in 0..20_000 {
+            let a = &shapes[rng.random_range(0..shapes.len())];
+            let b = &shapes[rng.random_range(0..shapes.len())];
+            let (origin_a, origin_b) = (pose(&mut rng), pose(&mut rng));
+            let (pa, pb) = (pose(&mut rng), pose(&mut rng));
+            let placed_a = PlacedShape::new(origin_a, a.clone());
+            let placed_b = PlacedShape::new(origin_b, b.clone());
+            let (wa, wb) = (pa * origin_a, pb * origin_b);
+            let ca = pa * placed_a.centre;
+            let cb = pb * placed_b.centre;
+            let expected = exact(&wa, &**a, &wb, &**b);
+            let got = shapes_intersect(&placed_a, &pa, &ca, &placed_b, &pb, &cb);
+            assert_eq!(
+                got,
+                expected,
+                "{:?} at {wa:?} against {:?} at {wb:?}",
+                a.shape_type(),
+                b.shape_type()
+            );
+            let cable = Capsule::new(
+                pb * Point3::new(-0.3, 0.0, 0.0),
+                pb * Point3::new(0.3, 0.0, 0.0),
+                0.01,
+            );
+            let d2 = segment_distance_squared(&ca, &cable.segment.a, &cable.segment.b);
+            let expected_cable = exact(&wa, &**a, &Iso3::identity(), &cable);
+            assert_eq!(
+                shape_intersects_capsule(&placed_a, &pa, d2, &cable),
+                expected_cable,
+                "{:?} at {wa:?} against the cable",
+                a.shape_type()
+            );
+            if expected {
+                touching += 1;
+            } else {
+                apart += 1;
+            }
+        }
+        assert!(
+            touching > 2_000 && apart > 2_000,
+            "{touching} touching, {apart} apart"
+        );
+    }
+}
