@@ -593,10 +593,18 @@ impl<'a> DenseChecker<'a> {
 
     /// The check that fails when `pair` touches.
     fn check_of(&self, pair: &Pair) -> CheckKind {
-        match (pair.x, self.tool_was_grasped) {
-            (Body::Cable, true) => CheckKind::CableAfterGrasp,
-            (Body::Cable, false) => CheckKind::CableBeforeGrasp,
+        match pair.x {
+            Body::Cable => self.cable_check(),
             _ => CheckKind::Collision,
+        }
+    }
+
+    /// The check that fails when something touches the cable.
+    fn cable_check(&self) -> CheckKind {
+        if self.tool_was_grasped {
+            CheckKind::CableAfterGrasp
+        } else {
+            CheckKind::CableBeforeGrasp
         }
     }
 
@@ -655,10 +663,7 @@ impl<'a> DenseChecker<'a> {
             (false, false) if shortest > clearance => connection * (1.0 + clearance / shortest),
             _ => {
                 return Err(Unproven {
-                    check: self.check_of(&Pair {
-                        x: Body::Cable,
-                        y: Body::Tool,
-                    }),
+                    check: self.cable_check(),
                     what: "the cable's end passes the grasp clearance".into(),
                 })
             }

@@ -122,9 +122,6 @@ pub struct Stepper<'w> {
     approach_distance: f64,
     q: Vec<f64>,
     grasped: bool,
-    /// Whether a transfer has been planned: the certifier's own rule for when the grasp
-    /// clearance of the cable applies.
-    transferred: bool,
     drafts: Vec<Draft>,
 }
 
@@ -143,7 +140,6 @@ impl<'w> Stepper<'w> {
             approach_distance,
             q: world.home_configuration(),
             grasped: false,
-            transferred: false,
             drafts: Vec::new(),
         }
     }
@@ -542,7 +538,10 @@ impl<'w> Stepper<'w> {
                 q
             })
             .collect();
-        let transferred = self.transferred || kind == SegmentKind::Transfer;
+        // The certifier's own rule for when the grasp clearance of the cable applies: from
+        // the first transfer on.
+        let transferred = kind == SegmentKind::Transfer
+            || self.drafts.iter().any(|d| d.kind == SegmentKind::Transfer);
         let certificate = certify_motion(
             self.world,
             self.drafts.len(),
@@ -563,7 +562,6 @@ impl<'w> Stepper<'w> {
                 )));
             }
         }
-        self.transferred = transferred;
         if let Some(last) = waypoints.last() {
             self.q.clone_from(last);
         }
