@@ -29,7 +29,7 @@ export RUST_BACKTRACE=0  # capturing backtraces of the expected panics is slow u
 export TETHERPLAN_TEST_TIME_SCALE=20
 
 for name in "${tests[@]}"; do
-  binary=$(cargo test --locked --test "$name" --no-run --message-format=json 2>/dev/null |
+  binary=$(cargo test --locked -p tetherplan --test "$name" --no-run --message-format=json 2>/dev/null |
     grep '"kind":\["test"\]' | grep "\"name\":\"$name\"" |
     grep -o '"executable":"[^"]*"' | tail -n 1 | sed 's/^"executable":"//; s/"$//')
   if [ -z "$binary" ]; then

@@ -1,0 +1,155 @@
+//! The experiment's tables in the paper's layout, beside the paper's own, and its CSV.
+
+use super::{mean_peak_torque, success_rate, Cell, GOAL_PITCHES_DEG, START_ROLLS_DEG};
+use tetherplan::error::{Error, Result};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// The paper's Table 1, constrained planner: one string per start roll, one symbol per goal
+/// pitch (−20° … 20°).
+pub const PAPER_CONSTRAINED: [&str; 8] = [
+    "∘∘∘∘∘",
+    "∘∘∘∘∘",
+    "∘∘∘∘∘",
+    "∘∘∘∘∘",
+    "∘∘∘∘∘",
+    "∘∘∘∘∘",
+    "⊗⊗∘⊗⊗",
+    "⊗⊗⊗⊗⊗",
+];
+/// The paper's Table 1, unconstrained planner.
+pub const PAPER_UNCONSTRAINED: [&str; 8] = [
+    "∘∘∘∘⋆",
+    "∘∘∘⋆∘",
+    "×∘∘∘∘",
+    "×∘∘×∘",
+    "⋆×∘××",
+    "∘∘⋆×∘",
+    "×∘×××",
+    "×∘∘⊗×",
+];
+/// The paper's published success rates (constrained, unconstrained).
+pub const PAPER_SUCCESS: (f64, f64) = (0.775, 0.575);
+/// The paper's measured reduction of the peak cable torque with the constraint (the two arms).
+pub const PAPER_TORQUE_REDUCTION: (f64, f64) = (0.261, 0.205);
+
+/// The cell of the table `constrained` at start roll `roll` and goal pitch `pitch`
+/// (degrees, as in [`START_ROLLS_DEG`] and [`GOAL_PITCHES_DEG`]).
+pub fn find(cells: &[Cell], constrained: bool, roll: f64, pitch: f64) -> Option<&Cell> {
+    cells.iter().find(|c| {
+        c.constrained == constrained && c.start_roll_deg == roll && c.goal_pitch_deg == pitch
+    })
+}
+
+fn symbol(cells: &[Cell], constrained: bool, roll: f64, pitch: f64) -> &'static str {
+    find(cells, constrained, roll, pitch).map_or(" ", |c| c.label.symbol())
+}
+
+/// Both tables, each beside the paper's, then the success rates and the torque comparison.
+pub fn render(cells: &[Cell], arms: &[&str]) -> String {
+    let mut out = String::new();
+    let header: String = GOAL_PITCHES_DEG.iter().map(|p| format!("{p:>4}")).collect();
+    for (constrained, paper) in [(true, &PAPER_CONSTRAINED), (false, &PAPER_UNCONSTRAINED)] {
+        let name = if constrained {
+            "constrained"
+        } else {
+            "unconstrained"
+        };
+        let _ = writeln!(out, "{name}: tetherplan{:>14}paper", "");
+        let _ = writeln!(out, "roll\\pitch{header}   {header}");
+        for (row, roll) in START_ROLLS_DEG.iter().enumerate() {
+            let ours: String = GOAL_PITCHES_DEG
+                .iter()
+                .map(|&p| format!("{:>4}", symbol(cells, constrained, *roll, p)))
+                .collect();
+            let theirs: String = paper[row].chars().map(|c| format!("{c:>4}")).collect();
+            let _ = writeln!(out, "{:>9}°{ours}   {theirs}", roll);
+        }
+        let _ = writeln!(out);
+    }
+    let (paper_c, paper_u) = PAPER_SUCCESS;
+    let _ = writeln!(
+        out,
+        "success: constrained {:.1}% (paper {:.1}%), unconstrained {:.1}% (paper {:.1}%)",
+        100.0 * success_rate(cells, true),
+        100.0 * paper_c,
+        100.0 * success_rate(cells, false),
+        100.0 * paper_u
+    );
+    let paper_reduction = [PAPER_TORQUE_REDUCTION.0, PAPER_TORQUE_REDUCTION.1];
+    for (i, arm) in arms.iter().enumerate() {
+        let paper = paper_reduction.get(i).map_or(String::new(), |r| {
+            format!(" (paper: {:.1}% less)", 100.0 * r)
+        });
+        match (
+            mean_peak_torque(cells, true, i),
+            mean_peak_torque(cells, false, i),
+        ) {
+            (Some(c), Some(u)) => {
+                let _ = writeln!(out, "{arm}: mean peak cable torque {c:.3} N·m constrained, {u:.3} N·m unconstrained: {:.1}% less{paper}", 100.0 * (u - c) / u);
+            }
+            _ => {
+                let _ = writeln!(
+                    out,
+                    "{arm}: held the tool in too few tasks of one mode to compare{paper}"
+                );
+            }
+        }
+    }
+    let times: Vec<f64> = cells.iter().map(|c| c.planning_time_s).collect();
+    let _ = writeln!(
+        out,
+        "planning time per task: median {:.3} s, total {:.1} s",
+        median(&times),
+        times.iter().sum::<f64>()
+    );
+    out
+}
+
+/// The median of `values` (0 for none).
+pub fn median(values: &[f64]) -> f64 {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    match sorted.len() {
+        0 => 0.0,
+        n if n % 2 == 1 => sorted[n / 2],
+        n => 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]),
+    }
+}
+
+/// Writes one row per task: mode, start roll, goal pitch, label, planning time, handovers,
+/// each arm's peak torque and the reason of a failure.
+pub fn write_csv(cells: &[Cell], arms: &[&str], path: &Path) -> Result<()> {
+    let mut text =
+        String::from("mode,start_roll_deg,goal_pitch_deg,label,symbol,planning_time_s,handovers");
+    for arm in arms {
+        let _ = write!(text, ",peak_torque_{arm}_nm");
+    }
+    text.push_str(",reason\n");
+    for c in cells {
+        let mode = if c.constrained {
+            "constrained"
+        } else {
+            "unconstrained"
+        };
+        let label = serde_json::to_value(c.label)
+            .ok()
+            .and_then(|v| v.as_str().map(String::from))
+            .unwrap_or_default();
+        let _ = write!(
+            text,
+            "{mode},{},{},{label},{},{:.4},{}",
+            c.start_roll_deg,
+            c.goal_pitch_deg,
+            c.label.symbol(),
+            c.planning_time_s,
+            c.handovers
+        );
+        for t in &c.peak_torque {
+            let _ = write!(text, ",{t:.4}");
+        }
+        let reason = c.reason.as_deref().unwrap_or("").replace('"', "'");
+        let _ = writeln!(text, ",\"{reason}\"");
+    }
+    std::fs::write(path, text).map_err(|e| Error::io(path, e))
+}

@@ -1,0 +1,214 @@
+//! The plan sampled at a fixed frame rate: joint values interpolated between waypoints, then
+//! forward kinematics, the tool pose, the cable, θ and the cable-contact check per frame.
+
+use super::encode::pose_array;
+use tetherplan::error::{Error, Result};
+use tetherplan::plan::{Plan, Segment, SegmentKind, ToolState};
+use tetherplan::world::World;
+
+/// Frames per second of plan time.
+pub const FRAME_RATE: f64 = 60.0;
+
+/// The sampled plan.
+pub(super) struct Frames {
+    /// Plan time (s) of each frame.
+    pub times: Vec<f64>,
+    /// Segment index of each frame.
+    pub segment: Vec<usize>,
+    /// Per frame, the pose (7 numbers) of every moving body: the moving links, then the tool.
+    pub poses: Vec<f64>,
+    /// Per frame, 12 numbers (world): the connection point, the end of the part of the cable
+    /// that must stay clear, `b = R·t_b` and the reference direction `a`.
+    pub cable: Vec<f64>,
+    /// θ (degrees) per frame.
+    pub theta_deg: Vec<f64>,
+    /// Per frame, the index in `contact_names` of the link touching the cable, or −1.
+    pub contact: Vec<i64>,
+    /// Names of the links that touch the cable somewhere.
+    pub contact_names: Vec<String>,
+}
+
+/// Checks that `plan` was made for `world`'s robot: same joints, known arms, waypoints and
+/// times that agree. Fails with [`Error::Plan`] naming the segment.
+pub(super) fn check_fits(world: &World, plan: &Plan) -> Result<()> {
+    let robot = &world.robot;
+    let joints: Vec<&str> = robot
+        .dof_joints()
+        .iter()
+        .map(|&j| robot.joints()[j].name.as_str())
+        .collect();
+    if plan.joint_names != joints {
+        return Err(Error::Plan(format!(
+            "the plan's joints ({}) are not the robot's ({})",
+            plan.joint_names.join(", "),
+            joints.join(", ")
+        )));
+    }
+    for (i, s) in plan.segments.iter().enumerate() {
+        let fail = |what: String| Error::Plan(format!("segment {i} (`{}`): {what}", s.name));
+        if s.waypoints.is_empty() || s.waypoints.len() != s.times.len() {
+            return Err(fail(format!(
+                "{} waypoints and {} times (need as many, at least one)",
+                s.waypoints.len(),
+                s.times.len()
+            )));
+        }
+        if let Some(k) = s
+            .waypoints
+            .iter()
+            .position(|q| q.len() != joints.len() || q.iter().any(|v| !v.is_finite()))
+        {
+            return Err(fail(format!(
+                "waypoint {k} is not {} finite joint values",
+                joints.len()
+            )));
+        }
+        if s.times.iter().any(|t| !t.is_finite()) || s.times.windows(2).any(|w| w[1] < w[0]) {
+            return Err(fail("times are not finite and non-decreasing".into()));
+        }
+        let arms = [Some(s.arm.as_str()), held_by(s)];
+        if let Some(arm) = arms
+            .into_iter()
+            .flatten()
+            .find(|a| world.group(a).is_none())
+        {
+            return Err(fail(format!("unknown arm `{arm}`")));
+        }
+    }
+    Ok(())
+}
+
+fn held_by(segment: &Segment) -> Option<&str> {
+    match &segment.tool {
+        ToolState::Held { arm, .. } => Some(arm),
+        ToolState::Resting { .. } => None,
+    }
+}
+
+/// Where along the plan a frame is: segment, waypoint, fraction to the next waypoint.
+type Place = (usize, usize, f64);
+
+/// The frame places: uniform in time at [`FRAME_RATE`], or every waypoint when the plan has
+/// no duration.
+fn places(plan: &Plan) -> Vec<Place> {
+    let duration = plan.duration();
+    if duration <= 0.0 {
+        return plan
+            .segments
+            .iter()
+            .enumerate()
+            .flat_map(|(s, seg)| (0..seg.waypoints.len()).map(move |k| (s, k, 0.0)))
+            .collect();
+    }
+    let count = (duration * FRAME_RATE).ceil() as usize + 1;
+    (0..count)
+        .map(|i| {
+            let t = (i as f64 / FRAME_RATE).min(duration);
+            let s = plan
+                .segments
+                .iter()
+                .position(|seg| seg.times.last().is_some_and(|&end| end >= t))
+                .unwrap_or(plan.segments.len() - 1);
+            let times = &plan.segments[s].times;
+            let k = times
+                .partition_point(|&x| x <= t)
+                .saturating_sub(1)
+                .min(times.len().saturating_sub(2));
+            let fraction = match (times.get(k), times.get(k + 1)) {
+                (Some(&a), Some(&b)) if b > a => ((t - a) / (b - a)).clamp(0.0, 1.0),
+                (Some(&a), Some(_)) if t > a => 1.0,
+                _ => 0.0,
+            };
+            (s, k, fraction)
+        })
+        .collect()
+}
+
+/// Samples `plan` (checked with [`check_fits`]); `moving` are the robot links whose poses
+/// are recorded, the tool's pose comes after theirs.
+pub(super) fn sample(world: &World, plan: &Plan, moving: &[usize]) -> Result<Frames> {
+    let tether = &world.tether;
+    let all_links: Vec<usize> = (0..world.robot.links().len()).collect();
+    let first_grasp = plan
+        .segments
+        .iter()
+        .position(|s| s.kind == SegmentKind::Transfer);
+    let mut frames = Frames {
+        times: Vec::new(),
+        segment: Vec::new(),
+        poses: Vec::new(),
+        cable: Vec::new(),
+        theta_deg: Vec::new(),
+        contact: Vec::new(),
+        contact_names: Vec::new(),
+    };
+    for (s, k, fraction) in places(plan) {
+        let segment = &plan.segments[s];
+        let q: Vec<f64> = match segment.waypoints.get(k + 1) {
+            Some(next) => segment.waypoints[k]
+                .iter()
+                .zip(next)
+                .map(|(a, b)| a + (b - a) * fraction)
+                .collect(),
+            None => segment.waypoints[k].clone(),
+        };
+        let time = match segment.times.get(k + 1) {
+            Some(next) => segment.times[k] + (next - segment.times[k]) * fraction,
+            None => segment.times[k],
+        };
+        let poses = world.link_poses(&q);
+        let tool_pose = match &segment.tool {
+            ToolState::Resting { pose } => *pose,
+            ToolState::Held { arm, grasp } => {
+                let group = world
+                    .group(arm)
+                    .ok_or_else(|| Error::Plan(format!("unknown arm `{arm}`")))?;
+                poses[group.chain.tip_link] * grasp.inverse()
+            }
+        };
+        for &l in moving {
+            frames.poses.extend(pose_array(&poses[l]));
+        }
+        frames.poses.extend(pose_array(&tool_pose));
+        // The cable part the checks keep clear: all of it until the grasp, then all but the
+        // grasp clearance next to the connection point (as the certifier checks it).
+        let grasped = first_grasp.is_some_and(|g| s >= g);
+        let (anchor, connection) = tether.cable_segment(&tool_pose);
+        let checked = if grasped {
+            tether.cable_segment_after_grasp(&tool_pose)
+        } else {
+            Some((anchor, connection))
+        };
+        let touching = checked.and_then(|(a, b)| {
+            world
+                .collision
+                .capsule_collision(&poses, &all_links, a, b, tether.cable_radius)
+        });
+        frames.contact.push(match touching {
+            None => -1,
+            Some(l) => {
+                let name = &world.robot.links()[l].name;
+                let index = match frames.contact_names.iter().position(|n| n == name) {
+                    Some(i) => i,
+                    None => {
+                        frames.contact_names.push(name.clone());
+                        frames.contact_names.len() - 1
+                    }
+                };
+                index as i64
+            }
+        });
+        let end = checked.map_or(anchor, |(_, end)| end);
+        let b = tether.connection_vector(&tool_pose);
+        let a = tether.reference_vector(&tool_pose);
+        frames.cable.extend(
+            [connection.coords, end.coords, b, a]
+                .iter()
+                .flat_map(|v| [v.x, v.y, v.z]),
+        );
+        frames.theta_deg.push(tether.theta(&tool_pose).to_degrees());
+        frames.times.push(time);
+        frames.segment.push(s);
+    }
+    Ok(frames)
+}

@@ -1,0 +1,101 @@
+//! The `tetherplan` binary end to end.
+
+use std::path::Path;
+use std::process::Command;
+
+fn tetherplan() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_tetherplan"))
+}
+
+fn paper() -> std::path::PathBuf {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml")
+}
+
+#[test]
+fn plan_prints_a_summary_and_writes_certified_json() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("plan.json");
+    let run = tetherplan()
+        .arg("plan")
+        .arg(paper())
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .expect("runs");
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        run.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(stdout.contains("certified: yes"), "{stdout}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).expect("json written"))
+            .expect("valid JSON");
+    assert_eq!(json["certified"], true);
+    assert_eq!(json["joint_names"].as_array().map(Vec::len), Some(12));
+    let segments = json["segments"].as_array().expect("segments");
+    assert_eq!(segments.len(), 4);
+    for segment in segments {
+        assert_eq!(segment["certificate"]["certified"], true);
+        let waypoints = segment["waypoints"].as_array().expect("waypoints").len();
+        assert_eq!(segment["theta_deg"].as_array().expect("θ").len(), waypoints);
+    }
+}
+
+#[test]
+fn unconstrained_plan_is_reported_with_its_verdict() {
+    let run = tetherplan()
+        .arg("plan")
+        .arg(paper())
+        .args(["--mode", "unconstrained"])
+        .output()
+        .expect("runs");
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    // Exit 0 for a certified plan, 1 for a plan the certifier rejected; never a crash.
+    match run.status.code() {
+        Some(0) => assert!(stdout.contains("certified: yes"), "{stdout}"),
+        Some(1) => assert!(stdout.contains("certified: NO"), "{stdout}"),
+        other => panic!(
+            "exit {other:?}: {stdout}\n{}",
+            String::from_utf8_lossy(&run.stderr)
+        ),
+    }
+}
+
+#[test]
+fn a_bad_scene_names_the_field() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let text = std::fs::read_to_string(paper())
+        .expect("paper scene")
+        .replace("threshold_deg = 95.0", "threshold_deg = 200.0");
+    let scene = dir.path().join("bad.toml");
+    std::fs::write(
+        &scene,
+        text.replace(
+            "../robots/",
+            &format!("{}/../../assets/robots/", env!("CARGO_MANIFEST_DIR")),
+        ),
+    )
+    .expect("write");
+    let run = tetherplan().arg("plan").arg(&scene).output().expect("runs");
+    assert_eq!(run.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(stderr.contains("balancer.threshold_deg"), "{stderr}");
+}
+
+#[test]
+fn an_unknown_planner_lists_the_valid_ones() {
+    let run = tetherplan()
+        .arg("plan")
+        .arg(paper())
+        .args(["--planner", "NoSuchPlanner"])
+        .output()
+        .expect("runs");
+    assert_eq!(run.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        stderr.contains("NoSuchPlanner") && stderr.contains("RRTConnect") && stderr.contains("PRM"),
+        "{stderr}"
+    );
+}

@@ -1,0 +1,164 @@
+//! The dual-arm regrasp planner on the bundled scene.
+
+use std::path::Path;
+use tetherplan::math::{iso_xyz_rpy, Vec3};
+use tetherplan::plan::{CheckKind, Plan, ToolState};
+use tetherplan::regrasp::{self, RegraspSettings};
+use tetherplan::scene::Scene;
+use tetherplan::Error;
+
+fn paper() -> Scene {
+    Scene::load(&Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"))
+        .expect("paper scene")
+}
+
+/// The tool hangs on the left, where only the left arm reaches; the goal is on the right,
+/// where only the right arm reaches.
+fn across() -> Scene {
+    let mut scene = paper();
+    scene.task.start = iso_xyz_rpy([0.36, 0.22, 1.32], [0.0; 3]);
+    scene.world.tether.anchor = Vec3::new(0.36, 0.22, 1.85);
+    scene.task.goal = iso_xyz_rpy([0.40, -0.30, 1.30], [0.0; 3]);
+    scene
+}
+
+/// The scene's task planned with both arms and the default regrasp settings.
+fn plan_both_arms(scene: &Scene) -> tetherplan::Result<Plan> {
+    regrasp::plan(
+        &scene.world,
+        &scene.task,
+        &scene.settings,
+        &RegraspSettings::default(),
+    )
+}
+
+/// Every segment's waypoints.
+fn paths(plan: &Plan) -> Vec<Vec<Vec<f64>>> {
+    plan.segments.iter().map(|s| s.waypoints.clone()).collect()
+}
+
+/// The arms that hold the tool, in order.
+fn holders(plan: &Plan) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    for segment in &plan.segments {
+        if let ToolState::Held { arm, .. } = &segment.tool {
+            if out.last() != Some(arm) {
+                out.push(arm.clone());
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn a_task_one_arm_can_do_needs_no_handover() {
+    let scene = paper();
+    let plan = plan_both_arms(&scene).expect("plans");
+    assert!(plan.certified, "{:?}", plan.failure);
+    assert_eq!(holders(&plan).len(), 1);
+    // The same seed gives the same plan.
+    let again = plan_both_arms(&scene).expect("plans");
+    assert_eq!(paths(&plan), paths(&again));
+    assert!(plan.repairs.is_empty());
+}
+
+#[test]
+fn a_goal_out_of_the_picking_arms_reach_is_handed_over_once() {
+    let scene = across();
+    for arm in ["left_arm", "right_arm"] {
+        let mut task = scene.task.clone();
+        task.arm = arm.into();
+        assert!(
+            tetherplan::task::single_arm::plan(&scene.world, &task, &scene.settings).is_err(),
+            "{arm} alone"
+        );
+    }
+    let plan = plan_both_arms(&scene).expect("plans");
+    assert!(plan.certified, "{:?}", plan.failure);
+    assert_eq!(holders(&plan), ["left_arm", "right_arm"]);
+    // The plan ends with the tool at the goal, left there by the right arm.
+    let last = plan.segments.last().expect("segments");
+    assert_eq!(last.arm, "right_arm");
+    let ToolState::Resting { pose } = last.tool else {
+        panic!("the tool is left at the goal")
+    };
+    assert!((pose.translation.vector - scene.task.goal.translation.vector).norm() < 1e-9);
+    // Both arms bear the cable's load at some point; θ stays within the threshold.
+    assert!(plan.max_theta_deg() <= 95.0);
+    // The scene's planner gives up on an iteration limit, not on time, so even the motions
+    // that fail on the way fail the same way: the same seed gives the same plan.
+    let again = plan_both_arms(&scene).expect("plans");
+    assert_eq!(paths(&plan), paths(&again));
+    assert_eq!(plan.repairs.len(), again.repairs.len());
+}
+
+#[test]
+fn every_failed_motion_is_repaired_or_reported() {
+    // With a budget of one failure the across task either plans at once or reports the
+    // failed edge by name.
+    let scene = across();
+    let settings = RegraspSettings {
+        max_motion_failures: 1,
+        ..RegraspSettings::default()
+    };
+    match regrasp::plan(&scene.world, &scene.task, &scene.settings, &settings) {
+        Ok(plan) => assert!(plan.repairs.is_empty() && plan.certified),
+        Err(Error::NoPlan(why)) => assert!(
+            why.contains("motion planning failed 1 times") && why.contains(" by "),
+            "{why}"
+        ),
+        Err(other) => panic!("{other}"),
+    }
+    // With the default budget, whatever failed on the way is listed in the plan.
+    let plan = plan_both_arms(&scene).expect("plans");
+    assert!(plan
+        .repairs
+        .iter()
+        .all(|r| r.contains("handover") || r.contains("transfer") || r.contains("pick")));
+}
+
+#[test]
+fn a_goal_that_bends_the_cable_is_no_plan_constrained_and_a_bend_unconstrained() {
+    // The tool lies tilted 110° at the goal: θ = 110° there, whatever the route. Sampled
+    // grasps give the arms a way to hold it that way.
+    let path = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml");
+    let mut config = tetherplan::scene::load_scene(&path).expect("paper scene");
+    config.task.sampled_grasps = 16;
+    let mut scene = Scene::from_config(config).expect("builds");
+    let t = scene.task.goal.translation.vector;
+    scene.task.goal = iso_xyz_rpy([t.x, t.y, t.z], [110f64.to_radians(), 0.0, 0.0]);
+    match plan_both_arms(&scene) {
+        Err(Error::NoPlan(why)) => assert!(why.contains("θ at the goal"), "{why}"),
+        other => panic!("expected no plan, got {other:?}"),
+    }
+    scene.task.constrained = false;
+    let plan = plan_both_arms(&scene).expect("plans");
+    assert!(!plan.certified);
+    assert_eq!(plan.failure.expect("a failure").check, CheckKind::Theta);
+}
+
+#[test]
+fn no_node_at_the_start_is_reported() {
+    let mut scene = paper();
+    scene.task.start = iso_xyz_rpy([1.2, 0.0, 1.3], [0.0; 3]);
+    scene.world.tether.anchor = Vec3::new(1.2, 0.0, 1.85);
+    match plan_both_arms(&scene) {
+        Err(Error::NoPlan(why)) => assert!(why.contains("at the start"), "{why}"),
+        other => panic!("expected no plan, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_cable_across_the_direct_route_is_hit_unconstrained_and_avoided_constrained() {
+    // The cable leaves the tool sideways, towards the left arm, across its way to the tool.
+    let mut scene = paper();
+    scene.world.tether.anchor = Vec3::new(0.30, 0.45, 1.42);
+    scene.task.constrained = false;
+    let baseline = plan_both_arms(&scene).expect("plans");
+    assert!(!baseline.certified);
+    let failure = baseline.failure.expect("a failure");
+    assert_eq!(failure.check, CheckKind::CableBeforeGrasp, "{failure:?}");
+    scene.task.constrained = true;
+    let detour = plan_both_arms(&scene).expect("plans");
+    assert!(detour.certified, "{:?}", detour.failure);
+}
