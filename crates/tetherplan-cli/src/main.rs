@@ -90,8 +90,9 @@ enum Command {
         #[arg(long)]
         html: Option<PathBuf>,
     },
-    /// Plans random constrained tasks and re-checks every returned plan with the independent
-    /// checker; the last line reads `plans: P/N, violations: V`. Exits 1 on any violation.
+    /// Plans random constrained tasks and re-checks every returned plan with an independent
+    /// oracle; prints the failures by cause and the time per task, and last
+    /// `plans: P/N, violations: V`. Exits 1 on any violation.
     Soak {
         /// The scene whose robot, tool and balancer the tasks use.
         #[arg(long, default_value = "assets/scenes/paper.toml")]
@@ -174,7 +175,7 @@ fn main() -> ExitCode {
 fn load(path: &std::path::Path, sampled_grasps: Option<usize>) -> tetherplan::Result<Scene> {
     let mut config = tetherplan::scene::load_scene(path)?;
     if let Some(count) = sampled_grasps {
-        config.task.sampled_grasps = count;
+        config.task.sampled_grasps = Some(count);
     }
     Scene::from_config(config)
 }
@@ -350,13 +351,7 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
         Command::Soak { scene, tasks, seed } => {
             let scene = Scene::load(&scene)?;
             let counts = experiment::soak::soak(&scene, tasks, seed)?;
-            for (task_seed, why) in &counts.violating {
-                println!("violation in the task of seed {task_seed}: {why}");
-            }
-            println!(
-                "plans: {}/{}, violations: {}",
-                counts.plans, counts.tasks, counts.violations
-            );
+            print!("{}", counts.report());
             Ok(if counts.violations == 0 {
                 ExitCode::SUCCESS
             } else {

@@ -123,7 +123,7 @@ fn a_goal_that_bends_the_cable_is_no_plan_constrained_and_a_bend_unconstrained()
     // grasps give the arms a way to hold it that way.
     let path = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml");
     let mut config = tetherplan::scene::load_scene(&path).expect("paper scene");
-    config.task.sampled_grasps = 16;
+    config.task.sampled_grasps = Some(16);
     let mut scene = Scene::from_config(config).expect("builds");
     let t = scene.task.goal.translation.vector;
     scene.task.goal = iso_xyz_rpy([t.x, t.y, t.z], [110f64.to_radians(), 0.0, 0.0]);

@@ -6,6 +6,7 @@
 //! axis; its goal is the scene's goal turned by the column's pitch about the tool's own y
 //! axis (rotations "in the tool's frame of reference", as in the paper).
 
+pub mod oracle;
 pub mod soak;
 pub mod table;
 

@@ -1,11 +1,15 @@
 //! Antipodal grasp sampling for the parallel gripper on the tool's collision geometry.
 //!
-//! [`sample_grasps`] casts rays at the tool from random directions to find surface points,
-//! closes the fingers along each point's normal to find the opposite contact and keeps the
-//! antipodal pairs that fit in the stroke, turns the approach
-//! direction about the closing axis ([`GraspSamplerSettings::rolls`]), drops the poses where
-//! the open gripper ([`Gripper`]) intersects the tool, then ranks, deduplicates and caps
-//! them. [`combine`] merges the result with the grasps written in the scene.
+//! As Wan's regrasp planner makes them: [`sample_grasps`] casts rays at the tool's whole
+//! collision geometry (every shape: handle and shaft) from random directions to find surface
+//! points, closes the fingers along each point's normal to find the opposite contact and
+//! keeps the antipodal pairs that fit in the stroke with nearly antiparallel normals, turns
+//! the approach direction about the closing axis ([`GraspSamplerSettings::rolls`], 8 as Wan),
+//! drops the poses where the open gripper ([`Gripper`]) intersects the tool, ranks and
+//! deduplicates them, and orders them so that every prefix spreads over the tool: each next
+//! grasp is the one farthest (in position and orientation) from those before it. There is
+//! no fixed count unless [`GraspSamplerSettings::max_grasps`] caps it. [`combine`] merges
+//! the result with the grasps written in the scene.
 
 mod antipodal;
 mod gripper;
@@ -25,7 +29,7 @@ use surface::Surface;
 /// Parameters of [`sample_grasps`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct GraspSamplerSettings {
-    /// Rays cast at the tool to find surface points (default 200).
+    /// Rays cast at the tool to find surface points (default 600).
     pub samples: usize,
     /// Approach directions about the closing axis per contact pair, evenly spaced from a
     /// random phase (default 8).
@@ -37,11 +41,12 @@ pub struct GraspSamplerSettings {
     /// Smallest grasped width (m; default 0).
     pub min_width: f64,
     /// Half-angle (degrees) of the friction cone about the contact line in which the
-    /// opposite contact's normal must lie (default 15°).
+    /// opposite contact's normal must lie (default 18°: Wan's dot product of the two normals
+    /// below −0.95).
     pub friction_cone_deg: f64,
     /// Seed of the random generator: the same seed gives the same grasps (default 0).
     pub seed: u64,
-    /// Most grasps returned (default 64).
+    /// Most grasps returned (default: no limit, every distinct grasp).
     pub max_grasps: usize,
     /// Two grasps whose centres are closer than this (m; default 0.01) and whose
     /// orientations differ by less than [`GraspSamplerSettings::dedup_angle_deg`] are
@@ -57,21 +62,21 @@ pub struct GraspSamplerSettings {
 impl Default for GraspSamplerSettings {
     /// ```
     /// let s = tetherplan::grasp::GraspSamplerSettings::default();
-    /// assert_eq!((s.samples, s.rolls, s.max_grasps, s.seed), (200, 8, 64, 0));
+    /// assert_eq!((s.samples, s.rolls, s.max_grasps, s.seed), (600, 8, usize::MAX, 0));
     /// assert!((s.stroke - 0.085).abs() < 1e-12 && (s.clearance - 0.005).abs() < 1e-12);
-    /// assert_eq!((s.min_width, s.friction_cone_deg), (0.0, 15.0));
+    /// assert_eq!((s.min_width, s.friction_cone_deg), (0.0, 18.0));
     /// assert_eq!((s.dedup_distance, s.dedup_angle_deg, s.reference), (0.01, 10.0, None));
     /// ```
     fn default() -> Self {
         GraspSamplerSettings {
-            samples: 200,
+            samples: 600,
             rolls: 8,
             stroke: 0.085,
             clearance: 0.005,
             min_width: 0.0,
-            friction_cone_deg: 15.0,
+            friction_cone_deg: 18.0,
             seed: 0,
-            max_grasps: 64,
+            max_grasps: usize::MAX,
             dedup_distance: 0.01,
             dedup_angle_deg: 10.0,
             reference: None,
@@ -131,13 +136,15 @@ impl GraspSamplerSettings {
 }
 
 /// Antipodal grasps of the tool made of `tool_shapes` (tool frame) by `gripper`, named
-/// `sampled_000`, `sampled_001`, ... best first; empty when none fits.
+/// `sampled_000`, `sampled_001`, ...; empty when none fits.
 ///
 /// Grasps are ranked by `misalignment / friction_cone + distance / radius` (lower is
 /// better): the angle between the opposite contact's normal and the contact line, and the
 /// distance of the grasp centre from [`GraspSamplerSettings::reference`], the latter
-/// relative to the radius of the tool's bounding sphere. Equal scores keep sampling order,
-/// so the result depends only on the inputs and the seed.
+/// relative to the radius of the tool's bounding sphere. Duplicates of a better grasp are
+/// dropped; the best comes first, then each next is the one farthest from all before it
+/// ([`spread`]), so that the first few already cover the tool. Equal scores keep sampling
+/// order, so the result depends only on the inputs and the seed.
 ///
 /// # Errors
 ///
@@ -179,9 +186,6 @@ pub fn sample_grasps(
     let angle = settings.dedup_angle_deg.to_radians();
     let mut kept: Vec<Iso3> = Vec::new();
     for (_, pose) in candidates {
-        if kept.len() == settings.max_grasps {
-            break;
-        }
         let duplicate = kept.iter().any(|k| {
             (k.translation.vector - pose.translation.vector).norm() < settings.dedup_distance
                 && k.rotation.angle_to(&pose.rotation) < angle
@@ -190,6 +194,8 @@ pub fn sample_grasps(
             kept.push(pose);
         }
     }
+    let mut kept = spread(kept, surface.radius);
+    kept.truncate(settings.max_grasps);
     Ok(kept
         .into_iter()
         .enumerate()
@@ -198,6 +204,39 @@ pub fn sample_grasps(
             pose,
         })
         .collect())
+}
+
+/// `grasps` reordered so that every prefix spreads over the tool: the first stays first,
+/// each next is the one whose nearest earlier grasp is farthest, in centre distance relative
+/// to `radius` plus orientation difference relative to π (ties: the earlier in `grasps`).
+fn spread(grasps: Vec<Iso3>, radius: f64) -> Vec<Iso3> {
+    let distance = |a: &Iso3, b: &Iso3| {
+        (a.translation.vector - b.translation.vector).norm() / radius
+            + a.rotation.angle_to(&b.rotation) / std::f64::consts::PI
+    };
+    let mut left = grasps;
+    let mut ordered = Vec::with_capacity(left.len());
+    if left.is_empty() {
+        return ordered;
+    }
+    ordered.push(left.remove(0));
+    // Distance from each grasp left to the nearest ordered one.
+    let mut nearest: Vec<f64> = left.iter().map(|g| distance(g, &ordered[0])).collect();
+    while !left.is_empty() {
+        let mut best = 0;
+        for (i, d) in nearest.iter().enumerate() {
+            if *d > nearest[best] {
+                best = i;
+            }
+        }
+        let next = left.remove(best);
+        nearest.remove(best);
+        for (g, d) in left.iter().zip(nearest.iter_mut()) {
+            *d = d.min(distance(g, &next));
+        }
+        ordered.push(next);
+    }
+    ordered
 }
 
 /// How the grasps written in the scene combine with sampled ones.

@@ -5,7 +5,7 @@
 
 use crate::math::Iso3;
 use std::cmp::Ordering;
-use std::collections::{BinaryHeap, HashSet};
+use std::collections::{BinaryHeap, HashMap, HashSet};
 
 /// Where the tool is at a node.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -79,33 +79,69 @@ pub struct Graph {
     pub edges: Vec<(Edge, f64)>,
 }
 
-/// The edges out of node `n` to the nodes of `nodes` (sorted), with their costs, in the
-/// graph's order: [`Edge::Place`] first (at the goal), then for each other node a transfer
-/// (same arm and grasp) and a handover candidate (other arm, same handover pose). Whether a
-/// handover can happen is decided by the caller.
+/// The nodes of a graph (sorted, no duplicates) indexed for [`out_edges`]: the nodes of one
+/// hold (arm and grasp) are contiguous, and `by_place` lists the nodes at each handover place.
+struct Neighbours<'a> {
+    nodes: &'a [Node],
+    by_place: HashMap<Place, Vec<usize>>,
+}
+
+impl<'a> Neighbours<'a> {
+    fn new(nodes: &'a [Node]) -> Self {
+        let mut by_place: HashMap<Place, Vec<usize>> = HashMap::new();
+        for (i, n) in nodes.iter().enumerate() {
+            if matches!(n.place, Place::Handover(_)) {
+                by_place.entry(n.place).or_default().push(i);
+            }
+        }
+        Neighbours { nodes, by_place }
+    }
+
+    /// The nodes with `n`'s arm and grasp.
+    fn same_hold(&self, n: &Node) -> &'a [Node] {
+        let key = |m: &Node| (m.arm, m.grasp);
+        let from = self.nodes.partition_point(|m| key(m) < key(n));
+        let to = self.nodes.partition_point(|m| key(m) <= key(n));
+        &self.nodes[from..to]
+    }
+
+    /// The nodes at handover place `place`.
+    fn at(&self, place: Place) -> impl Iterator<Item = &'a Node> + '_ {
+        self.by_place
+            .get(&place)
+            .into_iter()
+            .flatten()
+            .map(|&i| &self.nodes[i])
+    }
+}
+
+/// The edges out of node `n` to the nodes of `neighbours`, with their costs, in the graph's
+/// order: [`Edge::Place`] first (at the goal), then a transfer to each other node of the
+/// same arm and grasp, then a handover candidate to each node of another arm at the same
+/// handover pose. Whether a handover can happen is decided by the caller.
 fn out_edges<'a>(
     n: Node,
-    nodes: &'a [Node],
+    neighbours: &'a Neighbours<'a>,
     pose: &'a impl Fn(Place) -> Iso3,
     costs: &'a Costs,
 ) -> impl Iterator<Item = (Edge, f64)> + 'a {
     let place = (n.place == Place::Goal).then_some((Edge::Place(n), 0.0));
-    let others = nodes.iter().filter(move |&&m| m != n).flat_map(move |&m| {
-        let same_hold = n.arm == m.arm && n.grasp == m.grasp;
-        let transfer =
-            (same_hold && m.place != Place::Start && n.place != Place::Goal).then(|| {
-                let turn = pose(n.place).rotation.angle_to(&pose(m.place).rotation);
-                (
-                    Edge::Transfer(n, m),
-                    costs.transfer + costs.per_radian * turn,
-                )
-            });
-        let handover =
-            (n.arm != m.arm && n.place == m.place && matches!(n.place, Place::Handover(_)))
-                .then_some((Edge::Handover(n, m), costs.handover));
-        transfer.into_iter().chain(handover)
-    });
-    place.into_iter().chain(others)
+    let transfers = neighbours
+        .same_hold(&n)
+        .iter()
+        .filter(move |m| **m != n && m.place != Place::Start && n.place != Place::Goal)
+        .map(move |&m| {
+            let turn = pose(n.place).rotation.angle_to(&pose(m.place).rotation);
+            (
+                Edge::Transfer(n, m),
+                costs.transfer + costs.per_radian * turn,
+            )
+        });
+    let handovers = neighbours
+        .at(n.place)
+        .filter(move |m| m.arm != n.arm)
+        .map(move |&m| (Edge::Handover(n, m), costs.handover));
+    place.into_iter().chain(transfers).chain(handovers)
 }
 
 impl Graph {
@@ -121,12 +157,13 @@ impl Graph {
         nodes.sort();
         nodes.dedup();
         let mut edges = Vec::new();
+        let neighbours = Neighbours::new(&nodes);
         for &n in &nodes {
             if n.place == Place::Start {
                 edges.push((Edge::Pick(n), costs.pick));
             }
             edges.extend(
-                out_edges(n, &nodes, &pose, costs).filter(|(edge, _)| match edge {
+                out_edges(n, &neighbours, &pose, costs).filter(|(edge, _)| match edge {
                     Edge::Handover(a, b) => can_hand_over(a, b),
                     _ => true,
                 }),
@@ -187,6 +224,7 @@ pub fn lazy_shortest_path(
     exists: impl FnMut(&Edge) -> bool,
 ) -> Option<Vec<Edge>> {
     let vertex = |n: &Node| candidates.binary_search(n).ok().map(|i| i + 2);
+    let neighbours = Neighbours::new(candidates);
     let out = |v: usize, edges: &mut Vec<(usize, f64, Edge)>| {
         let candidate_edges: Box<dyn Iterator<Item = (Edge, f64)>> = match v {
             0 => Box::new(
@@ -196,7 +234,7 @@ pub fn lazy_shortest_path(
                     .map(|&n| (Edge::Pick(n), costs.pick)),
             ),
             1 => Box::new(std::iter::empty()),
-            _ => Box::new(out_edges(candidates[v - 2], candidates, &pose, costs)),
+            _ => Box::new(out_edges(candidates[v - 2], &neighbours, &pose, costs)),
         };
         for (edge, base) in candidate_edges {
             let to = match edge {

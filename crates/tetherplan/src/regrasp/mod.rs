@@ -95,6 +95,8 @@ struct NodeTests<'w> {
     task: &'w Task,
     handovers: Vec<Iso3>,
     pruned_by_theta: usize,
+    /// How many candidate handover poses there were before θ pruning.
+    candidate_handovers: usize,
     /// [`RegraspSettings::max_grasps`].
     max_grasps: usize,
     /// Every arm at home, before the grasp (for picking).
@@ -105,6 +107,9 @@ struct NodeTests<'w> {
     grippers: Vec<Gripper>,
     valid: RefCell<HashMap<Node, bool>>,
     receiver: RefCell<HashMap<Node, bool>>,
+    /// Whether two grippers (arm and grasp each) can hold the tool together, decided once in
+    /// the tool frame and reused at every pose.
+    shareable: RefCell<HashMap<[(usize, usize); 2], bool>>,
 }
 
 /// The checkers of one arm's node tests, each built when first needed.
@@ -137,13 +142,14 @@ impl<'w> NodeTests<'w> {
         settings_plan: &'w PlanSettings,
         settings: &RegraspSettings,
     ) -> Result<Self> {
-        let candidates = settings.handover.poses();
+        let candidates = settings.handover.poses(world)?;
         let handovers: Vec<Iso3> = candidates
             .iter()
             .copied()
             .filter(|p| !task.constrained || world.tether.within_threshold(p))
             .collect();
         let pruned_by_theta = candidates.len() - handovers.len();
+        let candidate_handovers = candidates.len();
         let stepper = || {
             Stepper::new(
                 world,
@@ -173,6 +179,7 @@ impl<'w> NodeTests<'w> {
             task,
             handovers,
             pruned_by_theta,
+            candidate_handovers,
             max_grasps: settings.max_grasps,
             before: stepper(),
             after: stepper().after_grasp(),
@@ -180,6 +187,7 @@ impl<'w> NodeTests<'w> {
             grippers,
             valid: RefCell::new(HashMap::new()),
             receiver: RefCell::new(HashMap::new()),
+            shareable: RefCell::new(HashMap::new()),
         })
     }
 
@@ -284,26 +292,44 @@ impl<'w> NodeTests<'w> {
         })
     }
 
+    /// Whether the grippers of `giver` and `receiver` keep clear of each other, both
+    /// holding the tool: decided in the tool frame, once per pair of (arm, grasp).
+    fn shareable(&self, giver: &Node, receiver: &Node) -> bool {
+        let key = [(giver.arm, giver.grasp), (receiver.arm, receiver.grasp)];
+        if let Some(&known) = self.shareable.borrow().get(&key) {
+            return known;
+        }
+        let grasps = &self.task.grasps;
+        let (a, b) = (&self.grippers[giver.arm], &self.grippers[receiver.arm]);
+        let clear = !a.touches(&grasps[giver.grasp].pose, b, &grasps[receiver.grasp].pose);
+        self.shareable.borrow_mut().insert(key, clear);
+        clear
+    }
+
     /// Whether the grippers of `giver` and `receiver` (nodes at one place) keep clear of
-    /// each other and, constrained, of the cable.
+    /// each other ([`NodeTests::shareable`]) and, constrained, of the cable.
     fn grippers_clear(&self, giver: &Node, receiver: &Node) -> bool {
+        if !self.shareable(giver, receiver) {
+            return false;
+        }
         let task = self.task;
         let tether = &self.world.tether;
         let pose = self.pose(giver.place);
-        let (tcp_a, tcp_b) = (
-            pose * task.grasps[giver.grasp].pose,
-            pose * task.grasps[receiver.grasp].pose,
-        );
-        let clear_of_cable = |gripper: &Gripper, tcp: &Iso3| {
+        let clear_of_cable = |node: &Node| {
+            let tcp = pose * task.grasps[node.grasp].pose;
             !task.constrained
                 || tether
                     .cable_segment_after_grasp(&pose)
                     .is_none_or(|(a, b)| {
-                        !gripper.touches_capsule(tcp, a, b, self.world.planning_cable_radius())
+                        !self.grippers[node.arm].touches_capsule(
+                            &tcp,
+                            a,
+                            b,
+                            self.world.planning_cable_radius(),
+                        )
                     })
         };
-        let (a, b) = (&self.grippers[giver.arm], &self.grippers[receiver.arm]);
-        !a.touches(&tcp_a, b, &tcp_b) && clear_of_cable(a, &tcp_a) && clear_of_cable(b, &tcp_b)
+        clear_of_cable(giver) && clear_of_cable(receiver)
     }
 
     /// Whether `edge`, from a valid node (or the virtual start), is an edge of the graph.
@@ -311,9 +337,16 @@ impl<'w> NodeTests<'w> {
         Ok(match edge {
             Edge::Pick(n) | Edge::Transfer(_, n) => self.valid(n)?,
             Edge::Handover(giver, receiver) => {
-                self.valid(receiver)?
-                    && self.receiver(receiver)?
+                // The receiver carries the tool on to the goal with the grasp it takes.
+                let at_goal = Node {
+                    place: Place::Goal,
+                    ..*receiver
+                };
+                self.shareable(giver, receiver)
+                    && self.valid(&at_goal)?
+                    && self.valid(receiver)?
                     && self.grippers_clear(giver, receiver)
+                    && self.receiver(receiver)?
             }
             Edge::Place(_) => true,
         })
@@ -356,7 +389,15 @@ pub fn build_graph(
     let graph = Graph::new(
         nodes,
         |p| tests.pose(p),
-        |giver, receiver| receivers.contains(receiver) && tests.grippers_clear(giver, receiver),
+        |giver, receiver| {
+            let at_goal = Node {
+                place: Place::Goal,
+                ..*receiver
+            };
+            receivers.contains(receiver)
+                && tests.valid(&at_goal).unwrap_or(false)
+                && tests.grippers_clear(giver, receiver)
+        },
         &settings.costs,
     );
     Ok(TaskGraph {
@@ -366,6 +407,59 @@ pub fn build_graph(
     })
 }
 
+/// Why the regrasp planner found no plan.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum NoPlanCause {
+    /// No arm has a valid IK branch with a straight approach at the start for any grasp (or
+    /// the task has no grasps).
+    NoIkAtStart,
+    /// No arm can hold the tool at the goal with a valid IK branch and a straight retreat.
+    NoIkAtGoal,
+    /// θ at the goal pose is above the threshold (constrained): no grasp can help.
+    ThetaAtGoal,
+    /// The graph has no route left from the start to the goal.
+    NoRoute,
+    /// Motion planning failed [`RegraspSettings::max_motion_failures`] times.
+    MotionBudget,
+}
+
+impl NoPlanCause {
+    /// Every cause, in the order reports list them.
+    pub const ALL: [NoPlanCause; 5] = [
+        NoPlanCause::NoIkAtStart,
+        NoPlanCause::NoIkAtGoal,
+        NoPlanCause::ThetaAtGoal,
+        NoPlanCause::NoRoute,
+        NoPlanCause::MotionBudget,
+    ];
+
+    /// The cause in words, for reports.
+    pub fn describe(self) -> &'static str {
+        match self {
+            NoPlanCause::NoIkAtStart => "no IK at the start",
+            NoPlanCause::NoIkAtGoal => "no IK at the goal",
+            NoPlanCause::ThetaAtGoal => "θ at the goal",
+            NoPlanCause::NoRoute => "no route",
+            NoPlanCause::MotionBudget => "motion budget spent",
+        }
+    }
+}
+
+/// A task without a plan: the cause, and why in words.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct NoPlan {
+    /// The cause.
+    pub cause: NoPlanCause,
+    /// The reason in words (as [`Error::NoPlan`] carries it).
+    pub why: String,
+}
+
+impl NoPlan {
+    fn new(cause: NoPlanCause, why: String) -> Self {
+        NoPlan { cause, why }
+    }
+}
+
 /// Plans `task` with both arms and handovers where needed.
 ///
 /// The graph's nodes and handovers are tested as its search reaches them, each once; the
@@ -373,15 +467,37 @@ pub fn build_graph(
 ///
 /// Fails with [`Error::NoPlan`] saying why: θ above the threshold at the goal, no node at the
 /// start or the goal, every handover pose pruned, or motion planning failed on named edges
-/// after the allowed number of tries.
+/// after the allowed number of tries ([`plan_or_cause`] gives the cause as a value).
 pub fn plan(
     world: &World,
     task: &Task,
     settings: &PlanSettings,
     regrasp: &RegraspSettings,
 ) -> Result<Plan> {
+    plan_or_cause(world, task, settings, regrasp)?.map_err(|no| Error::NoPlan(no.why))
+}
+
+/// [`plan`], with a task that has no plan answered as `Ok(Err(NoPlan))`, its cause typed;
+/// `Err` only for errors other than "no plan" (bad settings, a checker panic, ...).
+pub fn plan_or_cause(
+    world: &World,
+    task: &Task,
+    settings: &PlanSettings,
+    regrasp: &RegraspSettings,
+) -> Result<std::result::Result<Plan, NoPlan>> {
     let started = Instant::now();
-    task.check_goal(world)?;
+    match task.check_goal(world) {
+        Ok(()) => {}
+        Err(Error::NoPlan(why)) => {
+            let cause = if task.grasps.is_empty() {
+                NoPlanCause::NoIkAtStart
+            } else {
+                NoPlanCause::ThetaAtGoal
+            };
+            return Ok(Err(NoPlan::new(cause, why)));
+        }
+        Err(other) => return Err(other),
+    }
     if !grasps_left_out(task, regrasp).is_empty() {
         tracing::info!(
             "the regrasp graph uses the first {} of the task's {} grasps",
@@ -400,15 +516,21 @@ pub fn plan(
         Ok(false)
     };
     if !any_valid(Place::Start)? {
-        return Err(Error::NoPlan(format!(
-            "no arm has a collision-free IK branch at the start for any grasp{}",
-            grasps_left_out(task, regrasp)
+        return Ok(Err(NoPlan::new(
+            NoPlanCause::NoIkAtStart,
+            format!(
+                "no arm has a collision-free IK branch at the start for any grasp{}",
+                grasps_left_out(task, regrasp)
+            ),
         )));
     }
     if !any_valid(Place::Goal)? {
-        return Err(Error::NoPlan(format!(
-            "no arm has an IK branch at the goal for any grasp that passes collision and θ{}",
-            grasps_left_out(task, regrasp)
+        return Ok(Err(NoPlan::new(
+            NoPlanCause::NoIkAtGoal,
+            format!(
+                "no arm has an IK branch at the goal for any grasp that passes collision and θ{}",
+                grasps_left_out(task, regrasp)
+            ),
         )));
     }
     let mut removed = HashSet::new();
@@ -460,15 +582,18 @@ pub fn plan(
             "regrasp graph searched"
         );
         let Some(route) = route else {
-            return Err(no_route(task, &tests, regrasp, &failures));
+            return Ok(Err(NoPlan::new(
+                NoPlanCause::NoRoute,
+                no_route(task, &tests, regrasp, &failures),
+            )));
         };
         let mut stepper = Stepper::new(world, settings, task.constrained, task.approach_distance);
         match follow(&mut stepper, world, task, &tests.handovers, &route).map_err(|e| *e) {
             Ok(()) => {
-                return Ok(Plan {
+                return Ok(Ok(Plan {
                     repairs: failures,
                     ..stepper.finish(started)
-                })
+                }))
             }
             Err((edge, Error::NoPlan(why))) => {
                 let failure = format!("{}: {why}", describe(world, task, &edge));
@@ -482,10 +607,13 @@ pub fn plan(
             Err((_, other)) => return Err(other),
         }
     }
-    Err(Error::NoPlan(format!(
-        "motion planning failed {} times, the budget: {}",
-        failures.len(),
-        failures.join("; ")
+    Ok(Err(NoPlan::new(
+        NoPlanCause::MotionBudget,
+        format!(
+            "motion planning failed {} times, the budget: {}",
+            failures.len(),
+            failures.join("; ")
+        ),
     )))
 }
 
@@ -495,8 +623,8 @@ fn no_route(
     tests: &NodeTests,
     regrasp: &RegraspSettings,
     failures: &[String],
-) -> Error {
-    let candidates = regrasp.handover.poses().len();
+) -> String {
+    let candidates = tests.candidate_handovers;
     let mut why = format!(
         "no route from the start to the goal: {} of {candidates} handover poses pruned by θ, {} valid handover nodes found by the search",
         tests.pruned_by_theta,
@@ -506,7 +634,7 @@ fn no_route(
         why.push_str(&format!("; motions that failed: {}", failures.join("; ")));
     }
     why.push_str(&grasps_left_out(task, regrasp));
-    Error::NoPlan(why)
+    why
 }
 
 /// What [`RegraspSettings::max_grasps`] left out, for failure reports; empty when nothing.

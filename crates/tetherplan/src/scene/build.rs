@@ -152,15 +152,15 @@ impl Scene {
     }
 }
 
-/// `count` antipodal grasps on the world's tool for the first arm's gripper (the arms carry
-/// the same gripper model), sampled with `seed`.
-fn sampled_grasps(world: &World, count: usize, seed: u64) -> Result<Vec<Grasp>> {
-    let Some(group) = world.groups.first().filter(|_| count > 0) else {
+/// Antipodal grasps on the world's tool for the first arm's gripper (the arms carry the
+/// same gripper model), sampled with `seed`: at most `count`, every one found when `None`.
+fn sampled_grasps(world: &World, count: Option<usize>, seed: u64) -> Result<Vec<Grasp>> {
+    let Some(group) = world.groups.first().filter(|_| count != Some(0)) else {
         return Ok(Vec::new());
     };
     let gripper = Gripper::from_robot(&world.robot, group.chain.tip_link, &group.gripper_links)?;
     let settings = GraspSamplerSettings {
-        max_grasps: count,
+        max_grasps: count.unwrap_or(usize::MAX),
         seed,
         reference: Some(world.tool.mass.center_of_mass),
         ..GraspSamplerSettings::default()

@@ -165,10 +165,11 @@ pub struct TaskConfig {
     /// `[[task.grasps]]`: candidate grasps, names unique (default: none).
     #[serde(default)]
     pub grasps: Vec<Grasp>,
-    /// How many antipodal grasps to sample on the tool's geometry, with the first group's
-    /// gripper and the planner's seed (default: 0, none).
+    /// How many antipodal grasps to sample on the tool's whole geometry, with the first
+    /// group's gripper and the planner's seed, as Wan's planner samples them (0: none)
+    /// (default: every distinct grasp the sampler finds).
     #[serde(default)]
-    pub sampled_grasps: usize,
+    pub sampled_grasps: Option<usize>,
     /// How the scene's grasps combine with the sampled ones: `add` (scene first) or
     /// `replace` (only the scene's, when it has any) (default: `add`).
     #[serde(default = "default_scene_grasps")]

@@ -7,6 +7,7 @@
 
 pub mod single_arm;
 pub mod steps;
+pub mod turns;
 
 use crate::error::{Error, Result};
 use crate::math::Iso3;

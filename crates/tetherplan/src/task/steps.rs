@@ -6,7 +6,7 @@
 //! branches whose straight approach is valid, a carry that ends in a release takes the goal
 //! branches whose straight retreat is valid.
 
-use super::{Grasp, PlanSettings};
+use super::{turns, Grasp, PlanSettings};
 use crate::error::{Error, Result};
 use crate::math::{Iso3, Vec3};
 use crate::motion::certify::{certify_motion, discontinuity, refused};
@@ -166,6 +166,35 @@ impl<'w> Stepper<'w> {
         ArmChecker::new(self.world, group, &self.q, spec)
     }
 
+    /// `paths` (each starting at a goal of a motion of `group` with the tool `carry`) moved
+    /// by whole joint turns into the start's reach, without the goals walled off from it
+    /// ([`turns::into_reach`]); `what` names the motion for the error when none is left.
+    fn into_reach(
+        &self,
+        group: &'w Group,
+        carry: Carry,
+        paths: Vec<Vec<Vec<f64>>>,
+        what: &str,
+    ) -> Result<Vec<Vec<Vec<f64>>>> {
+        let spec = MotionSpec {
+            carry,
+            cable: CableRule::Ignore,
+            check_theta: false,
+        };
+        let collisions = ArmChecker::new(self.world, group, &self.q, spec)?;
+        let start = arm_values(&self.q, &group.chain);
+        let walls = turns::Walls::new(&collisions, &start, &group.chain.lower, &group.chain.upper);
+        let count = paths.len();
+        let reached = turns::into_reach(&walls, paths);
+        if reached.is_empty() {
+            return Err(Error::NoPlan(format!(
+                "{} {what}: a joint wall (a turn no state can pass) separates all {count} goal branches from the start",
+                group.name
+            )));
+        }
+        Ok(reached)
+    }
+
     fn group(&self, index: usize) -> Result<&'w Group> {
         self.world
             .groups
@@ -274,6 +303,7 @@ impl<'w> Stepper<'w> {
             )));
         }
         let approaches = self.approaches(group, &pose, grasp, &checker)?;
+        let approaches = self.into_reach(group, carry, approaches, "transit to the pre-grasp")?;
         let goals = approaches.iter().map(|p| p[0].clone()).collect();
         Ok((
             self.free_motion(group, goals, checker, "transit to the pre-grasp"),
@@ -429,6 +459,7 @@ impl<'w> Stepper<'w> {
             )));
         }
         let retreats = self.target_branches(group, grasp, to, then_release)?;
+        let retreats = self.into_reach(group, Carry::Held(grasp.pose), retreats, "transfer")?;
         let goals = retreats.iter().map(|p| p[0].clone()).collect();
         Ok((
             self.free_motion(group, goals, checker, "transfer"),

@@ -1,0 +1,313 @@
+//! The soak's oracle: an independent re-check of a finished plan that shares no code with
+//! the certifier's proof (`tetherplan::motion::certify`) nor with the planner's checker.
+//!
+//! It computes every link pose with forward kinematics of its own (joint by joint from the
+//! URDF's origins and axes), visits states along every segment at most
+//! [`OracleSettings::max_joint_step`] apart (by default a fifth of the certifier's step),
+//! and at each state asks parry for the exact distance of every shape pair whose world
+//! boxes overlap: link–link (except the pairs the model allows by construction: adjacent,
+//! always overlapping, disabled by the user), link–obstacle, tool–link (except the holding
+//! gripper), tool–obstacle and cable–link (the whole cable until the first transfer, after
+//! it all but the grasp clearance next to the tool), with the model's exact shapes and cable
+//! radius. θ is `acos` of the normalized dot product, checked whenever an arm holds the tool.
+//! Joint limits are checked too. It samples (no proof between its states): a disagreement
+//! with the certifier at this density means the certifier is wrong.
+
+use nalgebra::{Translation3, UnitQuaternion};
+use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
+use parry3d_f64::query;
+use parry3d_f64::shape::{Capsule, Shape};
+use tetherplan::collision::AllowReason;
+use tetherplan::math::{Iso3, Point3};
+use tetherplan::plan::{Plan, SegmentKind, ToolState};
+use tetherplan::robot::JointKind;
+use tetherplan::tether::ReferenceDirection;
+use tetherplan::world::World;
+
+/// How densely the oracle re-checks.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OracleSettings {
+    /// Largest joint step (rad) between two checked states.
+    pub max_joint_step: f64,
+}
+
+/// What the oracle found wrong first: the segment, the position in waypoints, and what.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Finding {
+    /// Index of the segment.
+    pub segment: usize,
+    /// Position along the segment, in waypoints.
+    pub at: f64,
+    /// What is wrong.
+    pub what: String,
+}
+
+/// A body that must keep clear of others.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Body {
+    Link(usize),
+    Tool,
+    Cable,
+    Obstacle(usize),
+}
+
+/// The first fault the oracle finds in `plan`, or `None`.
+pub fn recheck(world: &World, plan: &Plan, settings: &OracleSettings) -> Option<Finding> {
+    let mut grasped = false;
+    let mut previous_end: Option<&Vec<f64>> = None;
+    for (index, segment) in plan.segments.iter().enumerate() {
+        grasped |= segment.kind == SegmentKind::Transfer;
+        let fault = |at: f64, what: String| Finding {
+            segment: index,
+            at,
+            what,
+        };
+        if let (Some(end), Some(first)) = (previous_end, segment.waypoints.first()) {
+            let gap = end
+                .iter()
+                .zip(first)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            if !(gap <= 1e-9) {
+                return Some(fault(0.0, format!("starts {gap:.2e} rad from the last end")));
+            }
+        }
+        previous_end = segment.waypoints.last();
+        let holder = match &segment.tool {
+            ToolState::Held { arm, grasp } => match world.group(arm) {
+                Some(group) => Some((group, grasp.inverse())),
+                None => return Some(fault(0.0, format!("unknown arm `{arm}`"))),
+            },
+            ToolState::Resting { .. } => None,
+        };
+        let state = StateCheck {
+            world,
+            holder,
+            resting: match segment.tool {
+                ToolState::Resting { pose } => pose,
+                ToolState::Held { .. } => Iso3::identity(),
+            },
+            grasped,
+        };
+        for (i, pair) in segment.waypoints.windows(2).enumerate() {
+            let travel = pair[0]
+                .iter()
+                .zip(&pair[1])
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            let steps = (travel / settings.max_joint_step).ceil().max(1.0) as usize;
+            for k in 0..steps {
+                let t = k as f64 / steps as f64;
+                let q: Vec<f64> = pair[0]
+                    .iter()
+                    .zip(&pair[1])
+                    .map(|(a, b)| a + (b - a) * t)
+                    .collect();
+                if let Some(what) = state.fault(&q) {
+                    return Some(fault(i as f64 + t, what));
+                }
+            }
+        }
+        if let Some(last) = segment.waypoints.last() {
+            if let Some(what) = state.fault(last) {
+                return Some(fault(segment.waypoints.len() as f64 - 1.0, what));
+            }
+        }
+    }
+    None
+}
+
+/// The checks of one state of one segment.
+struct StateCheck<'w> {
+    world: &'w World,
+    /// The arm holding the tool, and the tool's pose in its TCP frame.
+    holder: Option<(&'w tetherplan::world::Group, Iso3)>,
+    /// Where the tool rests when no arm holds it.
+    resting: Iso3,
+    /// Whether the tool has been transferred at or before this segment.
+    grasped: bool,
+}
+
+/// One shape placed in the world.
+struct Placed<'a> {
+    body: Body,
+    shape: &'a dyn Shape,
+    pose: Iso3,
+    aabb: Aabb,
+}
+
+impl StateCheck<'_> {
+    /// What is wrong at full configuration `q`, if anything.
+    fn fault(&self, q: &[f64]) -> Option<String> {
+        let world = self.world;
+        let robot = &world.robot;
+        for &j in robot.dof_joints() {
+            let joint = &robot.joints()[j];
+            let v = joint.dof_index.map_or(0.0, |i| q[i]);
+            if !(v >= joint.lower - 1e-9 && v <= joint.upper + 1e-9) {
+                return Some(format!("joint `{}` at {v:.4} outside its limits", joint.name));
+            }
+        }
+        let poses = own_forward_kinematics(world, q);
+        let tool_pose = match self.holder {
+            Some((group, tool_in_tcp)) => poses[group.chain.tip_link] * tool_in_tcp,
+            None => self.resting,
+        };
+        let tether = &world.tether;
+        if self.holder.is_some() {
+            let b = tool_pose.rotation * tether.connection_point;
+            let connection = tool_pose * Point3::from(tether.connection_point);
+            let a = match tether.reference {
+                ReferenceDirection::WorldZ => nalgebra::Vector3::z(),
+                ReferenceDirection::Cable => tether.anchor - connection.coords,
+            };
+            let cos = a.dot(&b) / (a.norm() * b.norm());
+            let theta = cos.clamp(-1.0, 1.0).acos();
+            if !(theta <= tether.threshold + 1e-9) {
+                return Some(format!(
+                    "θ {:.3}° above the {:.1}° threshold",
+                    theta.to_degrees(),
+                    tether.threshold.to_degrees()
+                ));
+            }
+        }
+        let cable = self.cable(&tool_pose);
+        let mut placed: Vec<Placed> = Vec::new();
+        for (l, link) in robot.links().iter().enumerate() {
+            for s in &link.collision {
+                placed.push(place(Body::Link(l), &*s.shape, poses[l] * s.origin));
+            }
+        }
+        for s in &world.tool.shapes {
+            placed.push(place(Body::Tool, &*s.shape, tool_pose * s.origin));
+        }
+        for (o, obstacle) in world.obstacles.iter().enumerate() {
+            placed.push(place(Body::Obstacle(o), &*obstacle.shape, obstacle.pose));
+        }
+        if let Some(capsule) = &cable {
+            placed.push(place(Body::Cable, capsule, Iso3::identity()));
+        }
+        for (i, x) in placed.iter().enumerate() {
+            for y in &placed[i + 1..] {
+                if !self.must_keep_apart(x.body, y.body) || !x.aabb.intersects(&y.aabb) {
+                    continue;
+                }
+                match query::distance(&x.pose, x.shape, &y.pose, y.shape) {
+                    Ok(d) if d > 0.0 => {}
+                    Ok(d) => {
+                        return Some(format!(
+                            "{} touches {} (distance {d:.2e} m)",
+                            self.name(x.body),
+                            self.name(y.body)
+                        ))
+                    }
+                    Err(_) => {
+                        return Some(format!(
+                            "parry cannot measure {} against {}",
+                            self.name(x.body),
+                            self.name(y.body)
+                        ))
+                    }
+                }
+            }
+        }
+        None
+    }
+
+    /// The part of the cable that must stay clear, as a capsule in the world.
+    fn cable(&self, tool_pose: &Iso3) -> Option<Capsule> {
+        let tether = &self.world.tether;
+        let anchor = Point3::from(tether.anchor);
+        let connection = tool_pose * Point3::from(tether.connection_point);
+        let end = if self.grasped {
+            let along = anchor - connection;
+            let length = along.norm();
+            if length <= tether.grasp_clearance {
+                return None;
+            }
+            connection + along * (tether.grasp_clearance / length)
+        } else {
+            connection
+        };
+        Some(Capsule::new(anchor, end, tether.cable_radius))
+    }
+
+    fn must_keep_apart(&self, x: Body, y: Body) -> bool {
+        let holder_gripper = |l: usize| {
+            self.holder
+                .is_some_and(|(group, _)| group.gripper_links.contains(&l))
+        };
+        match (x, y) {
+            (Body::Link(a), Body::Link(b)) => {
+                a != b
+                    && !matches!(
+                        self.world.acm.reason(a, b),
+                        Some(r) if r != AllowReason::Never
+                    )
+            }
+            (Body::Tool, Body::Link(l)) | (Body::Link(l), Body::Tool) => !holder_gripper(l),
+            (Body::Cable, Body::Link(_)) | (Body::Link(_), Body::Cable) => true,
+            (Body::Link(_) | Body::Tool, Body::Obstacle(_))
+            | (Body::Obstacle(_), Body::Link(_) | Body::Tool) => true,
+            _ => false,
+        }
+    }
+
+    fn name(&self, body: Body) -> String {
+        match body {
+            Body::Link(l) => self.world.robot.links()[l].name.clone(),
+            Body::Tool => "the tool".into(),
+            Body::Cable => "the cable".into(),
+            Body::Obstacle(o) => self.world.obstacles[o].name.clone(),
+        }
+    }
+}
+
+fn place(body: Body, shape: &dyn Shape, pose: Iso3) -> Placed<'_> {
+    Placed {
+        body,
+        shape,
+        aabb: shape.compute_aabb(&pose),
+        pose,
+    }
+}
+
+/// Every link's world pose at `q`, computed here joint by joint from the model's joint
+/// origins and axes (not through the robot model's own forward kinematics).
+fn own_forward_kinematics(world: &World, q: &[f64]) -> Vec<Iso3> {
+    let robot = &world.robot;
+    let links = robot.links();
+    let mut poses: Vec<Option<Iso3>> = vec![None; links.len()];
+    poses[robot.root_link()] = Some(world.root_pose);
+    // Joints in any order: sweep until every reachable link is placed.
+    let mut placed_any = true;
+    while placed_any {
+        placed_any = false;
+        for joint in robot.joints() {
+            if poses[joint.child_link].is_some() {
+                continue;
+            }
+            let Some(parent) = poses[joint.parent_link] else {
+                continue;
+            };
+            let v = joint.dof_index.map_or(0.0, |i| q[i]);
+            let motion = match joint.kind {
+                JointKind::Revolute | JointKind::Continuous => Iso3::from_parts(
+                    Translation3::identity(),
+                    UnitQuaternion::from_axis_angle(&joint.axis, v),
+                ),
+                JointKind::Prismatic => Iso3::from_parts(
+                    Translation3::from(joint.axis.into_inner() * v),
+                    UnitQuaternion::identity(),
+                ),
+                JointKind::Fixed => Iso3::identity(),
+            };
+            poses[joint.child_link] = Some(parent * joint.origin * motion);
+            placed_any = true;
+        }
+    }
+    poses
+        .into_iter()
+        .map(|p| p.unwrap_or(world.root_pose))
+        .collect()
+}
