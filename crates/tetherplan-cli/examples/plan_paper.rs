@@ -3,9 +3,9 @@
 //! `cargo run --release --example plan_paper`
 
 use std::path::Path;
-use tetherplan_cli::report::summary::plan_summary;
 use tetherplan::scene::Scene;
 use tetherplan::task::single_arm;
+use tetherplan_cli::report::summary::plan_summary;
 
 fn main() -> tetherplan::Result<()> {
     let scene = Scene::load(Path::new(concat!(

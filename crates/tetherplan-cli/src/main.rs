@@ -3,12 +3,15 @@
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use tetherplan_cli::experiment::{self, table};
 use tetherplan::plan::Plan;
+use tetherplan::regrasp::graph::CostModel;
 use tetherplan::regrasp::{self, RegraspSettings};
-use tetherplan_cli::report::{plots, read_plan_json, summary::plan_summary, viewer, write_plan_json};
 use tetherplan::scene::Scene;
 use tetherplan::task::single_arm;
+use tetherplan_cli::experiment::{self, table};
+use tetherplan_cli::report::{
+    plots, read_plan_json, summary::plan_summary, viewer, write_plan_json,
+};
 
 #[derive(Parser)]
 #[command(
@@ -72,21 +75,30 @@ enum Command {
     /// Runs the paper's experiment (5 goal pitches × 8 start rolls × constrained and
     /// unconstrained) and prints its tables beside the paper's.
     Paper {
-        /// The scene whose start, goal, grasps and settings the experiment varies.
-        #[arg(long, default_value = "assets/scenes/paper.toml")]
-        scene: PathBuf,
+        /// The layout: a scene whose start, goal, grasps and settings the experiment varies;
+        /// repeat for several layouts (`--scene assets/scenes/paper.toml --scene
+        /// assets/scenes/paper_handover.toml`).
+        #[arg(long = "scene", default_value = "assets/scenes/paper.toml")]
+        scenes: Vec<PathBuf>,
+        /// The regrasp graph's edge-cost models, comma separated: `tetherplan` (handovers
+        /// cost more, transfers more the more the tool turns) and `wan` (Wan et al.'s: every
+        /// edge 1, ties shuffled by the scene's planner seed).
+        #[arg(long, value_delimiter = ',', default_value = "tetherplan", value_parser = parse_cost_model)]
+        costs: Vec<CostModel>,
         /// Write `experiment.csv` and `experiment.json` (with the plans) into this folder.
         #[arg(long)]
         out: Option<PathBuf>,
         /// Override the scene's number of sampled grasps (`task.sampled_grasps`).
         #[arg(long)]
         sampled_grasps: Option<usize>,
-        /// Write `experiment.png`/`.svg` and `theta.png`/`.svg` of the constrained task at
-        /// roll 0°, pitch 0° here.
+        /// Write here `experiment.png`/`.svg` (one `experiment_LAYOUT_COSTS` per run when
+        /// there are several), and `theta` and `torques` of the task whose two modes differ
+        /// most (see the README).
         #[arg(long)]
         plots: Option<PathBuf>,
         /// Write the experiment's pages here: `index.html` with the two tables, each cell
-        /// linking to the viewer page of its task.
+        /// linking to the viewer page of its task (one folder `LAYOUT_COSTS` per run when
+        /// there are several).
         #[arg(long)]
         html: Option<PathBuf>,
     },
@@ -192,23 +204,43 @@ fn plot_both(
     Ok(())
 }
 
+/// Parses a cost model's name for clap.
+fn parse_cost_model(name: &str) -> Result<CostModel, String> {
+    CostModel::from_name(name)
+        .ok_or_else(|| format!("unknown cost model `{name}` (expected `tetherplan` or `wan`)"))
+}
+
 /// The experiment's most telling task for the θ and torque plots: of the tasks with a
-/// certified constrained plan and an unconstrained plan, the one whose constrained plan
-/// comes closest to the threshold; its constrained and unconstrained plans.
+/// certified constrained plan and an unconstrained plan (same layout, costs, start and goal),
+/// the one whose two plans' largest θ differ most; ties go to the first. Its constrained and
+/// unconstrained plans.
 fn telling_cell_pair(cells: &[experiment::Cell]) -> Option<(&Plan, &Plan)> {
-    cells
-        .iter()
-        .filter(|c| c.constrained)
-        .filter_map(|c| {
-            let twin = cells.iter().find(|u| {
-                !u.constrained
-                    && u.start_roll_deg == c.start_roll_deg
-                    && u.goal_pitch_deg == c.goal_pitch_deg
-            })?;
-            let constrained = c.plan.as_ref().filter(|p| p.certified)?;
-            Some((constrained, twin.plan.as_ref()?))
-        })
-        .max_by(|a, b| a.0.max_theta_deg().total_cmp(&b.0.max_theta_deg()))
+    let mut best: Option<(f64, &Plan, &Plan)> = None;
+    for c in cells.iter().filter(|c| c.constrained) {
+        let twin = cells.iter().find(|u| {
+            !u.constrained
+                && u.layout == c.layout
+                && u.costs == c.costs
+                && u.start_roll_deg == c.start_roll_deg
+                && u.goal_pitch_deg == c.goal_pitch_deg
+        });
+        let (Some(constrained), Some(unconstrained)) = (
+            c.plan.as_ref().filter(|p| p.certified),
+            twin.and_then(|u| u.plan.as_ref()),
+        ) else {
+            continue;
+        };
+        let difference = (unconstrained.max_theta_deg() - constrained.max_theta_deg()).abs();
+        if best.is_none_or(|(d, _, _)| difference > d) {
+            best = Some((difference, constrained, unconstrained));
+        }
+    }
+    best.map(|(_, c, u)| (c, u))
+}
+
+/// A name for one run of the experiment in file names: `LAYOUT_COSTS`.
+fn run_name(cell: &experiment::Cell) -> String {
+    format!("{}_{}", cell.layout, cell.costs.name())
 }
 
 fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
@@ -296,16 +328,53 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
             })
         }
         Command::Paper {
-            scene,
+            scenes,
+            costs,
             out,
             sampled_grasps,
             plots: plot_dir,
             html,
         } => {
-            let scene = load(&scene, sampled_grasps)?;
-            let cells = experiment::run(&scene, &RegraspSettings::default())?;
-            let arms: Vec<&str> = scene.world.groups.iter().map(|g| g.name.as_str()).collect();
-            print!("{}", table::render(&cells, &arms));
+            let mut layouts = Vec::new();
+            for path in &scenes {
+                let name = path.file_stem().map_or_else(
+                    || path.display().to_string(),
+                    |s| s.to_string_lossy().into_owned(),
+                );
+                layouts.push((name, load(path, sampled_grasps)?));
+            }
+            let mut cells = Vec::new();
+            for (layout, scene) in &layouts {
+                for &model in &costs {
+                    let setup = experiment::Setup {
+                        scene,
+                        layout,
+                        costs: model,
+                    };
+                    cells.extend(experiment::run(&setup, &RegraspSettings::default())?);
+                }
+            }
+            let Some((_, first_scene)) = layouts.first() else {
+                return Err(tetherplan::Error::Query("no scene given".to_string()));
+            };
+            let arms: Vec<&str> = first_scene
+                .world
+                .groups
+                .iter()
+                .map(|g| g.name.as_str())
+                .collect();
+            print!("{}", table::render_runs(&cells, &arms));
+            if costs.contains(&CostModel::Wan) {
+                println!(
+                    "(wan: ties shuffled with each scene's planner seed, {})",
+                    layouts
+                        .iter()
+                        .map(|(name, s)| format!("{name}: {}", s.settings.planner.seed))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                );
+            }
+            let runs = table::runs(&cells);
             if let Some(dir) = out {
                 std::fs::create_dir_all(&dir).map_err(|e| tetherplan::Error::io(&dir, e))?;
                 table::write_csv(&cells, &arms, &dir.join("experiment.csv"))?;
@@ -317,14 +386,25 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
                 println!("results written to {}", dir.display());
             }
             if let Some(dir) = plot_dir {
-                plot_both(&dir, "experiment", |path| {
-                    plots::experiment_figure(&cells, path)
-                })?;
+                for run in &runs {
+                    let name = if runs.len() == 1 {
+                        "experiment".to_string()
+                    } else {
+                        format!("experiment_{}", run_name(run[0]))
+                    };
+                    let run: Vec<experiment::Cell> = run.iter().map(|&c| c.clone()).collect();
+                    plot_both(&dir, &name, |path| plots::experiment_figure(&run, path))?;
+                }
                 match telling_cell_pair(&cells) {
                     Some((constrained, unconstrained)) => {
-                        let threshold = scene.world.tether.threshold.to_degrees();
+                        let threshold = first_scene.world.tether.threshold.to_degrees();
                         plot_both(&dir, "theta", |path| {
-                            plots::theta_plot(constrained, threshold, path)
+                            plots::theta_comparison_plot(
+                                constrained,
+                                unconstrained,
+                                threshold,
+                                path,
+                            )
                         })?;
                         plot_both(&dir, "torques", |path| {
                             plots::torque_plot(constrained, unconstrained, &arms, path)
@@ -335,8 +415,20 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
                 println!("plots written to {}", dir.display());
             }
             if let Some(dir) = html {
-                let index = viewer::write_experiment_pages(&scene.world, &cells, &dir)?;
-                println!("experiment pages written to {}", index.display());
+                for run in &runs {
+                    let Some((_, scene)) = layouts.iter().find(|(name, _)| *name == run[0].layout)
+                    else {
+                        continue;
+                    };
+                    let folder = if runs.len() == 1 {
+                        dir.clone()
+                    } else {
+                        dir.join(run_name(run[0]))
+                    };
+                    let run: Vec<experiment::Cell> = run.iter().map(|&c| c.clone()).collect();
+                    let index = viewer::write_experiment_pages(&scene.world, &run, &folder)?;
+                    println!("experiment pages written to {}", index.display());
+                }
             }
             Ok(ExitCode::SUCCESS)
         }

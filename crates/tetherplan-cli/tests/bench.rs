@@ -5,13 +5,13 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
-use tetherplan_cli::bench::configs::PlannerConfigs;
-use tetherplan_cli::bench::problems::paper_tasks;
-use tetherplan_cli::bench::task::{run_tasks, TaskRun};
 use tetherplan::motion::ompl::{self, BenchmarkPlanner, BenchmarkSettings, MotionQuery};
 use tetherplan::regrasp::RegraspSettings;
 use tetherplan::scene::Scene;
 use tetherplan::Error;
+use tetherplan_cli::bench::configs::PlannerConfigs;
+use tetherplan_cli::bench::problems::paper_tasks;
+use tetherplan_cli::bench::task::{run_tasks, TaskRun};
 
 const LOWER: [f64; 2] = [0.0, 0.0];
 const UPPER: [f64; 2] = [1.0, 1.0];
@@ -47,8 +47,10 @@ fn wall(q: &[f64]) -> bool {
 }
 
 fn paper_scene() -> Scene {
-    Scene::load(&Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"))
-        .expect("the paper scene loads")
+    Scene::load(
+        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
+    )
+    .expect("the paper scene loads")
 }
 
 #[test]

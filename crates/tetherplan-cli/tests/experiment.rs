@@ -1,20 +1,28 @@
 //! The paper's experiment: cells, labels, tables and CSV.
 
 use std::path::Path;
-use tetherplan_cli::experiment::{self, table, Label};
+use tetherplan::regrasp::graph::CostModel;
 use tetherplan::regrasp::RegraspSettings;
 use tetherplan::scene::Scene;
+use tetherplan_cli::experiment::{self, table, Label};
 
 fn paper() -> Scene {
-    Scene::load(&Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"))
-        .expect("paper scene")
+    Scene::load(
+        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
+    )
+    .expect("paper scene")
 }
 
 #[test]
 fn cells_are_labelled_by_the_independent_checker() {
     let scene = paper();
     let settings = RegraspSettings::default();
-    let upright = experiment::run_cell(&scene, &settings, true, 0.0, 10.0).expect("runs");
+    let setup = experiment::Setup {
+        scene: &scene,
+        layout: "paper",
+        costs: CostModel::Tetherplan,
+    };
+    let upright = experiment::run_cell(&setup, &settings, true, 0.0, 10.0).expect("runs");
     assert_eq!(upright.label, Label::Success, "{:?}", upright.reason);
     let plan = upright.plan.as_ref().expect("a plan");
     assert!(plan.certified);
@@ -22,7 +30,7 @@ fn cells_are_labelled_by_the_independent_checker() {
     assert_eq!(upright.handovers, experiment::handovers(plan));
     // The bundled grasps cannot take the tool lying on its side (roll 90°): no plan, and the
     // reason says where it failed.
-    let lying = experiment::run_cell(&scene, &settings, true, 90.0, 0.0).expect("runs");
+    let lying = experiment::run_cell(&setup, &settings, true, 90.0, 0.0).expect("runs");
     assert_eq!(lying.label, Label::NoPlan);
     assert!(lying.plan.is_none());
     assert!(
@@ -45,14 +53,45 @@ fn cells_are_labelled_by_the_independent_checker() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next(),
-        Some("mode,start_roll_deg,goal_pitch_deg,label,symbol,planning_time_s,handovers,peak_torque_left_arm_nm,peak_torque_right_arm_nm,reason")
+        Some("layout,costs,mode,start_roll_deg,goal_pitch_deg,label,symbol,planning_time_s,handovers,peak_torque_left_arm_nm,peak_torque_right_arm_nm,reason")
     );
     assert!(lines
         .next()
-        .is_some_and(|l| l.starts_with("constrained,0,10,success,∘,")));
+        .is_some_and(|l| l.starts_with("paper,tetherplan,constrained,0,10,success,∘,")));
     assert!(lines
         .next()
-        .is_some_and(|l| l.starts_with("constrained,90,0,no_plan,⊗,")));
+        .is_some_and(|l| l.starts_with("paper,tetherplan,constrained,90,0,no_plan,⊗,")));
+}
+
+/// Runs of two cost models are told apart in the tables and the CSV, and Wan's costs plan a
+/// certified plan too.
+#[test]
+fn runs_are_grouped_by_layout_and_costs() {
+    let scene = paper();
+    let settings = RegraspSettings::default();
+    let cells: Vec<experiment::Cell> = [CostModel::Tetherplan, CostModel::Wan]
+        .into_iter()
+        .map(|costs| {
+            let setup = experiment::Setup {
+                scene: &scene,
+                layout: "paper",
+                costs,
+            };
+            experiment::run_cell(&setup, &settings, true, 0.0, 0.0).expect("runs")
+        })
+        .collect();
+    assert_eq!(cells[1].costs, CostModel::Wan);
+    assert_eq!(cells[1].label, Label::Success, "{:?}", cells[1].reason);
+    assert_eq!(table::runs(&cells).len(), 2);
+    let text = table::render_runs(&cells, &["left_arm", "right_arm"]);
+    assert!(
+        text.contains("== layout paper, costs tetherplan, 1 tasks"),
+        "{text}"
+    );
+    assert!(
+        text.contains("== layout paper, costs wan, 1 tasks"),
+        "{text}"
+    );
 }
 
 #[test]

@@ -3,17 +3,22 @@
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
-use tetherplan_cli::experiment::{self, Cell, Label};
 use tetherplan::plan::Plan;
-use tetherplan_cli::report::plots::{experiment_figure, theta_plot, torque_plot};
 use tetherplan::scene::Scene;
 use tetherplan::Error;
+use tetherplan_cli::experiment::{self, Cell, Label};
+use tetherplan_cli::report::plots::{
+    experiment_figure, theta_comparison_plot, theta_plot, torque_plot,
+};
 
 fn scene() -> &'static Scene {
     static SCENE: OnceLock<Scene> = OnceLock::new();
     SCENE.get_or_init(|| {
-        Scene::load(&Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"))
-            .expect("the bundled paper scene loads")
+        Scene::load(
+            &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+                .join("assets/scenes/paper.toml"),
+        )
+        .expect("the bundled paper scene loads")
     })
 }
 
@@ -119,6 +124,28 @@ fn out_dir() -> tempfile::TempDir {
     tempfile::tempdir().expect("a temporary folder")
 }
 
+/// The comparison draws each plan's θ through all of its waypoints, in its own colour,
+/// each named in the legend.
+#[test]
+fn theta_comparison_plot_draws_both_plans() {
+    let (constrained, unconstrained) = plans();
+    let dir = out_dir();
+    let svg_path = dir.path().join("theta.svg");
+    theta_comparison_plot(constrained, unconstrained, threshold_deg(), &svg_path)
+        .expect("the SVG plot is written");
+    let svg = std::fs::read_to_string(&svg_path).expect("the SVG was written");
+    let waypoints = |plan: &Plan| plan.segments.iter().map(|s| s.times.len()).sum::<usize>();
+    assert!(polylines(&svg, "#0000FF")
+        .iter()
+        .any(|line| line.len() == waypoints(constrained)));
+    assert!(polylines(&svg, "#E67800")
+        .iter()
+        .any(|line| line.len() == waypoints(unconstrained)));
+    let labels = texts(&svg);
+    assert!(labels.contains(&"θ, constrained"), "{labels:?}");
+    assert!(labels.contains(&"θ, unconstrained"), "{labels:?}");
+}
+
 #[test]
 fn theta_plot_writes_a_png_and_an_svg_with_the_threshold_line() {
     let (plan, _) = plans();
@@ -190,10 +217,16 @@ fn torque_plot_puts_both_modes_side_by_side() {
 fn experiment_figure_shows_every_table_and_the_legend() {
     let scene = scene();
     let settings = Default::default();
+    let setup = experiment::Setup {
+        scene,
+        layout: "paper",
+        costs: tetherplan::regrasp::graph::CostModel::Tetherplan,
+    };
     let cells: Vec<Cell> = [(true, 0.0, 0.0), (false, 90.0, 20.0)]
         .into_iter()
         .map(|(constrained, roll, pitch)| {
-            experiment::run_cell(scene, &settings, constrained, roll, pitch).expect("the cell runs")
+            experiment::run_cell(&setup, &settings, constrained, roll, pitch)
+                .expect("the cell runs")
         })
         .collect();
     assert_eq!(cells[0].label, Label::Success);

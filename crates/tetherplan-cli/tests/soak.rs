@@ -1,8 +1,8 @@
 //! The soak command's core on a few random tasks: every returned plan re-checks clean.
 
 use std::path::Path;
-use tetherplan_cli::experiment::soak::soak;
 use tetherplan::scene::Scene;
+use tetherplan_cli::experiment::soak::soak;
 
 #[test]
 fn random_tasks_return_only_safe_plans_and_are_reproducible() {
@@ -25,8 +25,10 @@ fn each_plans_clean(seeds: &[u64]) {
 }
 
 fn paper() -> Scene {
-    Scene::load(&Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"))
-        .expect("paper scene")
+    Scene::load(
+        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
+    )
+    .expect("paper scene")
 }
 
 /// Tasks in which the soak once found a grazing contact with the table (the tool in a

@@ -15,10 +15,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
-use tetherplan_cli::experiment::{Cell, Label};
 use tetherplan::plan::{Plan, ToolState};
-use tetherplan_cli::report::viewer::{self, render_plan_page, PageOptions, FRAME_RATE};
 use tetherplan::scene::Scene;
+use tetherplan_cli::experiment::{Cell, Label};
+use tetherplan_cli::report::viewer::{self, render_plan_page, PageOptions, FRAME_RATE};
 
 const CHROMIUM: &str = "/usr/bin/chromium";
 const WIDTH: u32 = 1280;
@@ -27,8 +27,11 @@ const HEIGHT: u32 = 800;
 fn scene() -> &'static Scene {
     static SCENE: OnceLock<Scene> = OnceLock::new();
     SCENE.get_or_init(|| {
-        Scene::load(&Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"))
-            .expect("the bundled paper scene loads")
+        Scene::load(
+            &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+                .join("assets/scenes/paper.toml"),
+        )
+        .expect("the bundled paper scene loads")
     })
 }
 
@@ -168,7 +171,8 @@ fn plan_json_round_trips_into_the_view_command() {
     let read = tetherplan_cli::report::read_plan_json(&json).unwrap();
     assert_eq!(read.segments.len(), paper_plan().segments.len());
     assert_eq!(read.segments[2].tool, paper_plan().segments[2].tool);
-    let scene_path = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml");
+    let scene_path =
+        Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml");
     let out = Command::new(env!("CARGO_BIN_EXE_tetherplan"))
         .args(["view".as_ref(), json.as_os_str(), "--scene".as_ref()])
         .arg(&scene_path)
@@ -199,6 +203,8 @@ fn plan_json_round_trips_into_the_view_command() {
 
 fn cell(constrained: bool, roll: f64, pitch: f64, label: Label, plan: Option<Plan>) -> Cell {
     Cell {
+        layout: "paper".to_string(),
+        costs: tetherplan::regrasp::graph::CostModel::Tetherplan,
         constrained,
         start_roll_deg: roll,
         goal_pitch_deg: pitch,

@@ -9,7 +9,8 @@ use tetherplan::robot::urdf::load_urdf;
 use tetherplan::robot::Chain;
 
 fn fk(c: &mut Criterion) {
-    let path = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/robots/ur3_dual.urdf");
+    let path = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+        .join("assets/robots/ur3_dual.urdf");
     let robot = match load_urdf(&path) {
         Ok(robot) => robot,
         Err(e) => panic!("{e}"),

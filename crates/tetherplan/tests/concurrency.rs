@@ -83,9 +83,10 @@ fn concurrent_motion_plans_equal_serial_ones() {
 
 #[test]
 fn concurrent_task_plans_equal_the_serial_one() {
-    let mut scene =
-        Scene::load(&Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"))
-            .expect("paper scene");
+    let mut scene = Scene::load(
+        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
+    )
+    .expect("paper scene");
     // The scene's iteration limit stays the deterministic give-up; the time limit is made
     // generous so that two threads on a loaded machine do not hit it.
     scene.settings.planner.time_limit_s = 30.0;

@@ -45,9 +45,10 @@ fn one_step() -> CertifySettings {
 
 #[test]
 fn an_obstacle_met_only_between_two_checked_states_fails_the_certificate() {
-    let scene =
-        Scene::load(&Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"))
-            .expect("paper scene");
+    let scene = Scene::load(
+        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
+    )
+    .expect("paper scene");
     let mut world = scene.world.clone();
     let segment = turn_from_home(&world, scene.task.start);
     let clear = certify_segment(&world, 0, &segment, false, &one_step());

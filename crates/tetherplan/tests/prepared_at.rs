@@ -12,9 +12,11 @@ use tetherplan::scene::Scene;
 use tetherplan::world::{set_arm, Group, World};
 
 fn paper_world() -> World {
-    Scene::load(&Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"))
-        .expect("the bundled scene loads")
-        .world
+    Scene::load(
+        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
+    )
+    .expect("the bundled scene loads")
+    .world
 }
 
 fn random_q(rng: &mut ChaCha8Rng, lower: &[f64], upper: &[f64]) -> Vec<f64> {

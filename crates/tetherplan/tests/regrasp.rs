@@ -8,8 +8,10 @@ use tetherplan::scene::Scene;
 use tetherplan::Error;
 
 fn paper() -> Scene {
-    Scene::load(&Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"))
-        .expect("paper scene")
+    Scene::load(
+        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
+    )
+    .expect("paper scene")
 }
 
 /// The tool hangs on the left, where only the left arm reaches; the goal is on the right,
@@ -121,7 +123,8 @@ fn every_failed_motion_is_repaired_or_reported() {
 fn a_goal_that_bends_the_cable_is_no_plan_constrained_and_a_bend_unconstrained() {
     // The tool lies tilted 110° at the goal: θ = 110° there, whatever the route. Sampled
     // grasps give the arms a way to hold it that way.
-    let path = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml");
+    let path =
+        Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml");
     let mut config = tetherplan::scene::load_scene(&path).expect("paper scene");
     config.task.sampled_grasps = 16;
     let mut scene = Scene::from_config(config).expect("builds");

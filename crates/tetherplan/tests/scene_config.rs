@@ -686,7 +686,8 @@ fn planner_params_must_be_scalars() {
 /// The bundled scene of the paper. It needs the bundled robot `assets/robots/ur3_dual.urdf`.
 #[test]
 fn paper_scene_parses() {
-    let path = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml");
+    let path =
+        Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml");
     let scene = load_scene(&path).expect("paper.toml loads");
     assert_eq!(scene.robot.groups.len(), 2);
     assert!(scene.robot.urdf.ends_with("robots/ur3_dual.urdf"));

@@ -9,8 +9,10 @@ use tetherplan::task::single_arm;
 use tetherplan::Error;
 
 fn paper() -> Scene {
-    Scene::load(&Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"))
-        .expect("paper scene")
+    Scene::load(
+        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
+    )
+    .expect("paper scene")
 }
 
 #[test]

@@ -26,9 +26,10 @@ struct Setup {
 }
 
 fn setup() -> Setup {
-    let scene =
-        Scene::load(&Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"))
-            .expect("paper scene");
+    let scene = Scene::load(
+        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
+    )
+    .expect("paper scene");
     let plan =
         single_arm::plan(&scene.world, &scene.task, &scene.settings).expect("the paper task plans");
     let transfer = plan

@@ -206,9 +206,10 @@ fn an_already_cancelled_token_plans_nothing() {
 /// A whole task stops with `Cancelled` (not "no plan") when its planner's token is cancelled.
 #[test]
 fn a_cancelled_task_says_it_was_cancelled() {
-    let mut scene =
-        Scene::load(&Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"))
-            .expect("paper scene");
+    let mut scene = Scene::load(
+        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
+    )
+    .expect("paper scene");
     let token = CancelToken::new();
     token.cancel();
     scene.settings.planner.cancel = Some(token);

@@ -22,7 +22,10 @@ mod tests {
 
     #[test]
     fn the_paper_scene_plans_certified_from_the_core_crate_alone() {
-        let path = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/scenes/paper.toml"));
+        let path = Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../assets/scenes/paper.toml"
+        ));
         let plan = plan_scene(path).expect("the paper scene plans");
         assert!(plan.certified);
         assert!(!plan.segments.is_empty());

@@ -7,7 +7,10 @@ use std::path::Path;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    let scene = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/scenes/paper.toml"));
+    let scene = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/scenes/paper.toml"
+    ));
     match downstream::plan_scene(scene) {
         Ok(plan) => {
             for (i, segment) in plan.segments.iter().enumerate() {

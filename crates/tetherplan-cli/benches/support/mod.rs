@@ -1,8 +1,8 @@
 //! The paper scene's motions shared by the benches: the library's
 //! [`tetherplan_cli::bench::problems::paper_motions`].
 
-use tetherplan_cli::bench::problems::{self, TaskMotions};
 use tetherplan::scene::Scene;
+use tetherplan_cli::bench::problems::{self, TaskMotions};
 
 /// The transit and transfer of the first usable grasp of the paper scene's task arm.
 pub fn paper_motions(scene: &Scene) -> TaskMotions<'_> {

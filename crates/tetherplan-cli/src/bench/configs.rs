@@ -17,11 +17,11 @@
 //! the planner type, the parameter names and (by setting them on a planner) the values, and
 //! names the file and the configuration in every error ([`Error::PlannerConfig`]).
 
-use tetherplan::error::{Error, Result};
-use tetherplan::motion::ompl::{self, BenchmarkPlanner, MotionQuery, PlannerSettings};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use tetherplan::error::{Error, Result};
+use tetherplan::motion::ompl::{self, BenchmarkPlanner, MotionQuery, PlannerSettings};
 
 /// The bundled configurations (`assets/planners.toml`).
 const BUNDLED: &str = include_str!("../../../../assets/planners.toml");

@@ -37,16 +37,16 @@ pub mod problems;
 pub mod report;
 pub mod task;
 
-use tetherplan::error::{Error, Result};
-use tetherplan::motion::ompl::BenchmarkPlanner;
-use tetherplan::regrasp::RegraspSettings;
-use tetherplan::task::PlanSettings;
-use tetherplan::world::World;
 use motion::MotionLogs;
 use problems::BenchTask;
 use report::{ConfigJson, ConfigSummary, TaskReport};
 use std::path::{Path, PathBuf};
 use task::TaskRun;
+use tetherplan::error::{Error, Result};
+use tetherplan::motion::ompl::BenchmarkPlanner;
+use tetherplan::regrasp::RegraspSettings;
+use tetherplan::task::PlanSettings;
+use tetherplan::world::World;
 
 /// What to benchmark and where to write it.
 #[derive(Debug, Clone, PartialEq)]

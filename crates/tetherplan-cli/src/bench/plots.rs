@@ -3,13 +3,13 @@
 
 use super::report::{median, ConfigSummary};
 use super::task::TaskRun;
-use tetherplan::error::Result;
 use crate::report::plots::{styled, write_figure, Drawn, Figure, FONT};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
+use tetherplan::error::Result;
 
 /// Writes the planning time of every run, one column of points per configuration (spread
 /// sideways so that they do not hide each other; certified runs blue, others red) with each

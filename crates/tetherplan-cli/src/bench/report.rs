@@ -1,11 +1,11 @@
 //! Task-level results per planner configuration: summary, table, CSV and JSON.
 
 use super::task::TaskRun;
-use tetherplan::error::{Error, Result};
-use tetherplan::motion::ompl::BenchmarkPlanner;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
+use tetherplan::error::{Error, Result};
+use tetherplan::motion::ompl::BenchmarkPlanner;
 
 /// The runs of one planner configuration, summarized. Plan metrics are over its certified
 /// plans only (`None` when it has none).

@@ -2,17 +2,17 @@
 //! parallel over the cores, each run on a seed of its own.
 
 use super::problems::BenchTask;
-use tetherplan::error::{Error, Result};
 use crate::experiment::{handovers, peak_torque, Label};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::time::Instant;
+use tetherplan::error::{Error, Result};
 use tetherplan::motion::ompl::BenchmarkPlanner;
 use tetherplan::plan::Plan;
 use tetherplan::regrasp::{self, RegraspSettings};
 use tetherplan::task::PlanSettings;
 use tetherplan::world::World;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use rayon::prelude::*;
-use serde::Serialize;
-use std::time::Instant;
 
 /// One run of the regrasp planner on one task with one planner configuration.
 #[derive(Debug, Clone, PartialEq, Serialize)]

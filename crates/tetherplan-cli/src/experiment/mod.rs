@@ -5,18 +5,23 @@
 //! A cell's start pose is the scene's start turned by the row's roll about the tool's own x
 //! axis; its goal is the scene's goal turned by the column's pitch about the tool's own y
 //! axis (rotations "in the tool's frame of reference", as in the paper).
+//!
+//! The experiment runs on a layout (a scene file: its robot, tool, start, goal and grasps)
+//! with one edge-cost model of the regrasp graph ([`CostModel`]): Wan et al.'s, as the
+//! paper's baseline planner searched, or tetherplan's.
 
 pub mod soak;
 pub mod table;
 
+use rayon::prelude::*;
+use serde::Serialize;
 use tetherplan::error::{Error, Result};
 use tetherplan::math::{Iso3, UnitQuat, Vec3};
 use tetherplan::plan::{CheckKind, Plan, ToolState};
+use tetherplan::regrasp::graph::CostModel;
 use tetherplan::regrasp::{self, RegraspSettings};
 use tetherplan::scene::Scene;
 use tetherplan::task::Task;
-use rayon::prelude::*;
-use serde::Serialize;
 
 /// Goal pitches of the paper's columns (degrees).
 pub const GOAL_PITCHES_DEG: [f64; 5] = [-20.0, -10.0, 0.0, 10.0, 20.0];
@@ -69,6 +74,10 @@ impl Label {
 /// One task of the experiment and its outcome.
 #[derive(Debug, Clone, Serialize)]
 pub struct Cell {
+    /// The layout: the name of its scene file without the extension (`paper`).
+    pub layout: String,
+    /// The edge-cost model the regrasp planner searched with.
+    pub costs: CostModel,
     /// `true` for the constrained planner, `false` for the unconstrained baseline.
     pub constrained: bool,
     /// The row: start roll (degrees).
@@ -90,10 +99,33 @@ pub struct Cell {
     pub plan: Option<Plan>,
 }
 
-/// Runs every cell of the experiment on `scene` (its start, goal, grasps and settings), in
-/// parallel over the cores. RRTConnect seeds each query from the settings' seed, so the
-/// results do not depend on the order the cells run in.
-pub fn run(scene: &Scene, regrasp_settings: &RegraspSettings) -> Result<Vec<Cell>> {
+/// One run of the experiment: a layout and the cost model to search its graphs with.
+#[derive(Debug, Clone, Copy)]
+pub struct Setup<'a> {
+    /// The layout's scene (its start, goal, grasps and settings).
+    pub scene: &'a Scene,
+    /// The layout's name (see [`Cell::layout`]).
+    pub layout: &'a str,
+    /// The edge-cost model; [`CostModel::Wan`]'s ties are shuffled with the scene's planner
+    /// seed (`[planner] seed`).
+    pub costs: CostModel,
+}
+
+impl Setup<'_> {
+    /// The regrasp settings of this run: `base` with the run's costs.
+    fn regrasp_settings(&self, base: &RegraspSettings) -> RegraspSettings {
+        RegraspSettings {
+            costs: self.costs.costs(self.scene.settings.planner.seed),
+            ..base.clone()
+        }
+    }
+}
+
+/// Runs every cell of the experiment of `setup`, in parallel over the cores. RRTConnect
+/// seeds each query from the settings' seed, so the results do not depend on the order the
+/// cells run in.
+pub fn run(setup: &Setup, regrasp_settings: &RegraspSettings) -> Result<Vec<Cell>> {
+    let regrasp_settings = setup.regrasp_settings(regrasp_settings);
     let mut jobs = Vec::new();
     for constrained in [true, false] {
         for roll in START_ROLLS_DEG {
@@ -104,19 +136,20 @@ pub fn run(scene: &Scene, regrasp_settings: &RegraspSettings) -> Result<Vec<Cell
     }
     jobs.par_iter()
         .map(|&(constrained, roll, pitch)| {
-            run_cell(scene, regrasp_settings, constrained, roll, pitch)
+            run_cell(setup, &regrasp_settings, constrained, roll, pitch)
         })
         .collect()
 }
 
-/// Plans one cell.
+/// Plans one cell of `setup` with `regrasp_settings` (whose costs are used as they are).
 pub fn run_cell(
-    scene: &Scene,
+    setup: &Setup,
     regrasp_settings: &RegraspSettings,
     constrained: bool,
     start_roll_deg: f64,
     goal_pitch_deg: f64,
 ) -> Result<Cell> {
+    let scene = setup.scene;
     let task = cell_task(scene, constrained, start_roll_deg, goal_pitch_deg);
     let started = std::time::Instant::now();
     let result = regrasp::plan(&scene.world, &task, &scene.settings, regrasp_settings);
@@ -134,6 +167,8 @@ pub fn run_cell(
     };
     let groups: Vec<&str> = scene.world.groups.iter().map(|g| g.name.as_str()).collect();
     Ok(Cell {
+        layout: setup.layout.to_string(),
+        costs: setup.costs,
         constrained,
         start_roll_deg,
         goal_pitch_deg,

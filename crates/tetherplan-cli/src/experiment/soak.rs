@@ -1,15 +1,15 @@
 //! The soak test: many random tasks, every returned plan re-checked by the independent
 //! checker at a finer step than the planner's own certificate.
 
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
 use tetherplan::error::{Error, Result};
 use tetherplan::math::{iso_xyz_rpy, Vec3};
 use tetherplan::motion::certify::{certify_segments, CertifySettings};
 use tetherplan::plan::Plan;
 use tetherplan::regrasp::{self, RegraspSettings};
 use tetherplan::scene::Scene;
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
-use rayon::prelude::*;
 
 /// What the soak found.
 #[derive(Debug, Clone, PartialEq, Eq, Default)]

@@ -1,9 +1,9 @@
 //! The experiment's tables in the paper's layout, beside the paper's own, and its CSV.
 
 use super::{mean_peak_torque, success_rate, Cell, GOAL_PITCHES_DEG, START_ROLLS_DEG};
-use tetherplan::error::{Error, Result};
 use std::fmt::Write as _;
 use std::path::Path;
+use tetherplan::error::{Error, Result};
 
 /// The paper's Table 1, constrained planner: one string per start roll, one symbol per goal
 /// pitch (−20° … 20°).
@@ -45,7 +45,43 @@ fn symbol(cells: &[Cell], constrained: bool, roll: f64, pitch: f64) -> &'static 
     find(cells, constrained, roll, pitch).map_or(" ", |c| c.label.symbol())
 }
 
-/// Both tables, each beside the paper's, then the success rates and the torque comparison.
+/// The cells of `cells` grouped by run: one (layout, cost model) group each, in the order
+/// of their first cell.
+pub fn runs(cells: &[Cell]) -> Vec<Vec<&Cell>> {
+    let mut groups: Vec<Vec<&Cell>> = Vec::new();
+    for cell in cells {
+        match groups
+            .iter_mut()
+            .find(|g| g[0].layout == cell.layout && g[0].costs == cell.costs)
+        {
+            Some(group) => group.push(cell),
+            None => groups.push(vec![cell]),
+        }
+    }
+    groups
+}
+
+/// The tables of every run in `cells` (see [`runs`]), each under a line naming its layout
+/// and cost model.
+pub fn render_runs(cells: &[Cell], arms: &[&str]) -> String {
+    runs(cells)
+        .into_iter()
+        .map(|group| {
+            let run: Vec<Cell> = group.into_iter().cloned().collect();
+            format!(
+                "== layout {}, costs {}, {} tasks\n{}",
+                run[0].layout,
+                run[0].costs.name(),
+                run.len(),
+                render(&run, arms)
+            )
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Both tables of one run, each beside the paper's, then the success rates, the handovers
+/// per plan and the torque comparison.
 pub fn render(cells: &[Cell], arms: &[&str]) -> String {
     let mut out = String::new();
     let header: String = GOAL_PITCHES_DEG.iter().map(|p| format!("{p:>4}")).collect();
@@ -76,6 +112,26 @@ pub fn render(cells: &[Cell], arms: &[&str]) -> String {
         100.0 * success_rate(cells, false),
         100.0 * paper_u
     );
+    for constrained in [true, false] {
+        let handovers: Vec<usize> = cells
+            .iter()
+            .filter(|c| c.constrained == constrained && c.plan.is_some())
+            .map(|c| c.handovers)
+            .collect();
+        let _ = writeln!(
+            out,
+            "{}: handovers per plan: mean {:.2}, none in {}, at least one in {} of {} plans",
+            if constrained {
+                "constrained"
+            } else {
+                "unconstrained"
+            },
+            handovers.iter().sum::<usize>() as f64 / handovers.len().max(1) as f64,
+            handovers.iter().filter(|&&h| h == 0).count(),
+            handovers.iter().filter(|&&h| h > 0).count(),
+            handovers.len()
+        );
+    }
     let paper_reduction = [PAPER_TORQUE_REDUCTION.0, PAPER_TORQUE_REDUCTION.1];
     for (i, arm) in arms.iter().enumerate() {
         let paper = paper_reduction.get(i).map_or(String::new(), |r| {
@@ -117,11 +173,12 @@ pub fn median(values: &[f64]) -> f64 {
     }
 }
 
-/// Writes one row per task: mode, start roll, goal pitch, label, planning time, handovers,
-/// each arm's peak torque and the reason of a failure.
+/// Writes one row per task: layout, cost model, mode, start roll, goal pitch, label,
+/// planning time, handovers, each arm's peak torque and the reason of a failure.
 pub fn write_csv(cells: &[Cell], arms: &[&str], path: &Path) -> Result<()> {
-    let mut text =
-        String::from("mode,start_roll_deg,goal_pitch_deg,label,symbol,planning_time_s,handovers");
+    let mut text = String::from(
+        "layout,costs,mode,start_roll_deg,goal_pitch_deg,label,symbol,planning_time_s,handovers",
+    );
     for arm in arms {
         let _ = write!(text, ",peak_torque_{arm}_nm");
     }
@@ -138,7 +195,9 @@ pub fn write_csv(cells: &[Cell], arms: &[&str], path: &Path) -> Result<()> {
             .unwrap_or_default();
         let _ = write!(
             text,
-            "{mode},{},{},{label},{},{:.4},{}",
+            "{},{},{mode},{},{},{label},{},{:.4},{}",
+            c.layout,
+            c.costs.name(),
             c.start_roll_deg,
             c.goal_pitch_deg,
             c.label.symbol(),

@@ -5,9 +5,9 @@ pub mod plots;
 pub mod summary;
 pub mod viewer;
 
+use std::path::Path;
 use tetherplan::error::{Error, Result};
 use tetherplan::plan::Plan;
-use std::path::Path;
 
 /// Writes `plan` as pretty-printed JSON to `path`.
 pub fn write_plan_json(plan: &Plan, path: &Path) -> Result<()> {

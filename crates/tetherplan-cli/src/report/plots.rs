@@ -4,15 +4,15 @@
 //! is laid out with `ab_glyph` from the DejaVu Sans bytes of the `dejavu` crate, so no system
 //! font library is needed; DejaVu Sans has the paper's symbols ∘ × ⋆ ⊗.
 
-use tetherplan::error::{Error, Result};
 use crate::experiment::table::{PAPER_CONSTRAINED, PAPER_SUCCESS, PAPER_UNCONSTRAINED};
 use crate::experiment::{success_rate, Cell, Label, GOAL_PITCHES_DEG, START_ROLLS_DEG};
-use tetherplan::plan::{Plan, Segment, ToolState};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 use std::sync::OnceLock;
+use tetherplan::error::{Error, Result};
+use tetherplan::plan::{Plan, Segment, ToolState};
 
 /// The font family every plot uses (registered from the `dejavu` crate).
 pub(crate) const FONT: &str = "sans-serif";
@@ -24,7 +24,26 @@ const BOUNDARY: RGBColor = RGBColor(200, 200, 200);
 pub fn theta_plot(plan: &Plan, threshold_deg: f64, path: &Path) -> Result<()> {
     write_figure(
         &ThetaFigure {
-            plan,
+            plans: vec![plan],
+            threshold_deg,
+        },
+        (1000, 500),
+        path,
+    )
+}
+
+/// As [`theta_plot`], with the θ of two plans of one task on the same axes: the
+/// `constrained` plan's (blue, with its segment boundaries) and the `unconstrained` one's
+/// (orange).
+pub fn theta_comparison_plot(
+    constrained: &Plan,
+    unconstrained: &Plan,
+    threshold_deg: f64,
+    path: &Path,
+) -> Result<()> {
+    write_figure(
+        &ThetaFigure {
+            plans: vec![constrained, unconstrained],
             threshold_deg,
         },
         (1000, 500),
@@ -165,35 +184,48 @@ fn boundaries(plan: &Plan) -> impl Iterator<Item = (usize, f64)> + '_ {
 }
 
 struct ThetaFigure<'a> {
-    plan: &'a Plan,
+    /// One plan, or a constrained and an unconstrained plan of one task.
+    plans: Vec<&'a Plan>,
     threshold_deg: f64,
 }
 
+/// The colours of [`ThetaFigure`]'s plans, in order.
+const THETA_COLOURS: [RGBColor; 2] = [BLUE, RGBColor(230, 120, 0)];
+
 impl Figure for ThetaFigure<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn<DB> {
-        let plan = self.plan;
         let threshold = self.threshold_deg;
+        let described: Vec<String> = self
+            .plans
+            .iter()
+            .map(|p| format!("{} plan, max θ {:.1}°", mode_name(p), p.max_theta_deg()))
+            .collect();
         let title = format!(
-            "θ over time: {} plan, max θ {:.1}° while the tool moved, threshold {:.0}°",
-            mode_name(plan),
-            plan.max_theta_deg(),
+            "θ over time: {} while the tool moved, threshold {:.0}°",
+            described.join("; "),
             threshold
         );
-        let points: Vec<(f64, f64)> = plan
-            .segments
+        let series: Vec<Vec<(f64, f64)>> = self
+            .plans
             .iter()
-            .flat_map(|s| s.times.iter().copied().zip(s.theta_deg.iter().copied()))
-            .filter(|(t, theta)| t.is_finite() && theta.is_finite())
+            .map(|plan| {
+                plan.segments
+                    .iter()
+                    .flat_map(|s| s.times.iter().copied().zip(s.theta_deg.iter().copied()))
+                    .filter(|(t, theta)| t.is_finite() && theta.is_finite())
+                    .collect()
+            })
             .collect();
-        let t_end = plan.duration().max(1e-3);
-        let y_max = points
+        let t_end = self.plans.iter().map(|p| p.duration()).fold(1e-3, f64::max);
+        let y_max = series
             .iter()
+            .flatten()
             .map(|p| p.1)
             .fold(threshold, f64::max)
             .max(1.0)
             * 1.1;
         let mut chart = ChartBuilder::on(root)
-            .caption(title, (FONT, 22))
+            .caption(title, (FONT, 20))
             .margin(15)
             .x_label_area_size(45)
             .y_label_area_size(60)
@@ -205,16 +237,18 @@ impl Figure for ThetaFigure<'_> {
             .y_desc("θ (°)")
             .label_style((FONT, 15))
             .draw()?;
-        for (index, t) in boundaries(plan) {
-            chart.draw_series(std::iter::once(PathElement::new(
-                vec![(t, 0.0), (t, y_max)],
-                BOUNDARY,
-            )))?;
-            chart.draw_series(std::iter::once(Text::new(
-                format!("{index}"),
-                (t, y_max),
-                (FONT, 13).into_font().color(&BLACK.mix(0.5)),
-            )))?;
+        if let Some(first) = self.plans.first() {
+            for (index, t) in boundaries(first) {
+                chart.draw_series(std::iter::once(PathElement::new(
+                    vec![(t, 0.0), (t, y_max)],
+                    BOUNDARY,
+                )))?;
+                chart.draw_series(std::iter::once(Text::new(
+                    format!("{index}"),
+                    (t, y_max),
+                    (FONT, 13).into_font().color(&BLACK.mix(0.5)),
+                )))?;
+            }
         }
         let red = RED.stroke_width(2);
         chart
@@ -224,11 +258,19 @@ impl Figure for ThetaFigure<'_> {
             )))?
             .label(format!("threshold {threshold:.0}°"))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], red));
-        let blue = BLUE.stroke_width(2);
-        chart
-            .draw_series(LineSeries::new(points, blue))?
-            .label("θ")
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], blue));
+        let single = self.plans.len() == 1;
+        for ((plan, points), colour) in self.plans.iter().zip(series).zip(THETA_COLOURS) {
+            let style = colour.stroke_width(2);
+            let label = if single {
+                "θ".to_string()
+            } else {
+                format!("θ, {}", mode_name(plan))
+            };
+            chart
+                .draw_series(LineSeries::new(points, style))?
+                .label(label)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+        }
         chart
             .configure_series_labels()
             .position(SeriesLabelPosition::MiddleRight)

@@ -1,7 +1,7 @@
 //! A readable summary of a plan for the terminal.
 
-use tetherplan::plan::Plan;
 use std::fmt::Write as _;
+use tetherplan::plan::Plan;
 
 /// The plan as a few lines of text: one per segment, then the verdict.
 pub fn plan_summary(plan: &Plan) -> String {

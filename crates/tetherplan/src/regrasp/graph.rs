@@ -53,12 +53,19 @@ pub struct Costs {
     pub handover: f64,
     /// Cost per radian that the tool turns in a transfer (default: 0.1).
     pub per_radian: f64,
+    /// Seed of the order that breaks ties between routes of equal cost (default: `None`:
+    /// ties go to the nodes' order, arm, then grasp, then place). With a seed, the tie order
+    /// is a pseudo-random shuffle of the nodes that depends on the seed alone.
+    pub tie_shuffle_seed: Option<u64>,
 }
 
 impl Default for Costs {
+    /// The [`CostModel::Tetherplan`] costs.
+    ///
     /// ```
     /// let c = tetherplan::regrasp::graph::Costs::default();
     /// assert!(c.handover > c.transfer);
+    /// assert_eq!(c.tie_shuffle_seed, None);
     /// ```
     fn default() -> Self {
         Costs {
@@ -66,6 +73,93 @@ impl Default for Costs {
             transfer: 1.0,
             handover: 2.0,
             per_radian: 0.1,
+            tie_shuffle_seed: None,
+        }
+    }
+}
+
+impl Costs {
+    /// Wan et al.'s costs: every edge costs 1 (the route with the fewest motions), and ties
+    /// between equally short routes are broken by a shuffle seeded with `seed`, not by the
+    /// order the nodes are listed in (Wan's planner takes whichever shortest path its graph
+    /// library returns first).
+    ///
+    /// ```
+    /// let c = tetherplan::regrasp::graph::Costs::wan(7);
+    /// assert_eq!((c.pick, c.transfer, c.handover, c.per_radian), (1.0, 1.0, 1.0, 0.0));
+    /// assert_eq!(c.tie_shuffle_seed, Some(7));
+    /// ```
+    pub fn wan(seed: u64) -> Self {
+        Costs {
+            pick: 1.0,
+            transfer: 1.0,
+            handover: 1.0,
+            per_radian: 0.0,
+            tie_shuffle_seed: Some(seed),
+        }
+    }
+
+    /// The rank among routes of equal cost (smaller first) of search vertex `vertex`, which
+    /// is `node` (`None` for the virtual start and goal). Without a seed, the vertex order,
+    /// which is the nodes' order; with one, a hash of the seed and the node, so that every
+    /// search over the same nodes breaks ties alike.
+    fn tie_rank(&self, vertex: usize, node: Option<&Node>) -> u64 {
+        match (self.tie_shuffle_seed, node) {
+            (None, _) | (Some(_), None) => vertex as u64,
+            (Some(seed), Some(node)) => {
+                let place = match node.place {
+                    Place::Start => 0,
+                    Place::Handover(k) => k as u64 + 1,
+                    Place::Goal => u64::MAX,
+                };
+                let key =
+                    splitmix64(node.arm as u64) ^ splitmix64(splitmix64(node.grasp as u64) ^ place);
+                splitmix64(seed ^ key)
+            }
+        }
+    }
+}
+
+/// One step of the SplitMix64 generator: a well-mixed 64-bit function of `x`.
+fn splitmix64(x: u64) -> u64 {
+    let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// The named edge-cost models (the scene's `[regrasp] costs`, `tetherplan paper --costs`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CostModel {
+    /// tetherplan's costs ([`Costs::default`]): handovers cost two transfers, and a
+    /// transfer costs more the more the tool turns.
+    Tetherplan,
+    /// Wan et al.'s ([`Costs::wan`]): every edge 1, ties shuffled by the seed.
+    Wan,
+}
+
+impl CostModel {
+    /// The model's name, as in scene files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            CostModel::Tetherplan => "tetherplan",
+            CostModel::Wan => "wan",
+        }
+    }
+
+    /// The model called `name` (`tetherplan` or `wan`).
+    pub fn from_name(name: &str) -> Option<Self> {
+        [CostModel::Tetherplan, CostModel::Wan]
+            .into_iter()
+            .find(|m| m.name() == name)
+    }
+
+    /// The model's costs; `seed` shuffles the ties of [`CostModel::Wan`].
+    pub fn costs(self, seed: u64) -> Costs {
+        match self {
+            CostModel::Tetherplan => Costs::default(),
+            CostModel::Wan => Costs::wan(seed),
         }
     }
 }
@@ -77,6 +171,8 @@ pub struct Graph {
     pub nodes: Vec<Node>,
     /// Every edge with its cost.
     pub edges: Vec<(Edge, f64)>,
+    /// The costs it was built with (their tie order serves its searches).
+    pub costs: Costs,
 }
 
 /// The edges out of node `n` to the nodes of `nodes` (sorted), with their costs, in the
@@ -132,7 +228,11 @@ impl Graph {
                 }),
             );
         }
-        Graph { nodes, edges }
+        Graph {
+            nodes,
+            edges,
+            costs: *costs,
+        }
     }
 
     /// The cheapest edge sequence from the virtual start (a [`Edge::Pick`]) to the virtual
@@ -168,6 +268,10 @@ impl Graph {
             out.len(),
             |v, edges| edges.extend_from_slice(&out[v]),
             |_| true,
+            |v| {
+                self.costs
+                    .tie_rank(v, v.checked_sub(2).map(|i| &self.nodes[i]))
+            },
         )
     }
 }
@@ -209,19 +313,23 @@ pub fn lazy_shortest_path(
         }
     };
     let mut exists = exists;
-    dijkstra(candidates.len() + 2, out, |edge| {
-        matches!(edge, Edge::Place(_)) || exists(edge)
-    })
+    dijkstra(
+        candidates.len() + 2,
+        out,
+        |edge| matches!(edge, Edge::Place(_)) || exists(edge),
+        |v| costs.tie_rank(v, v.checked_sub(2).map(|i| &candidates[i])),
+    )
 }
 
 /// Dijkstra from vertex 0 to vertex 1 over `vertices` vertices, with the edges out of a
 /// vertex added by `out(vertex, edges)` as (target, cost, edge) and each edge tested by
 /// `exists` only when the search would take it (the cheapest way yet to its target). Ties
-/// go to the smaller vertex, then to the edge found first.
+/// go to the vertex of smaller `tie_rank`, then to the edge found first.
 fn dijkstra(
     vertices: usize,
     mut out: impl FnMut(usize, &mut Vec<(usize, f64, Edge)>),
     mut exists: impl FnMut(&Edge) -> bool,
+    tie_rank: impl Fn(usize) -> u64,
 ) -> Option<Vec<Edge>> {
     let mut settled = vec![false; vertices];
     let mut via: Vec<Option<(usize, Edge)>> = vec![None; vertices];
@@ -230,6 +338,7 @@ fn dijkstra(
     let mut order = 0;
     queue.push(Entry {
         cost: 0.0,
+        rank: tie_rank(0),
         vertex: 0,
         order,
         via: None,
@@ -256,6 +365,7 @@ fn dijkstra(
                 order += 1;
                 queue.push(Entry {
                     cost: entry.cost + step,
+                    rank: tie_rank(to),
                     vertex: to,
                     order,
                     via: Some((vertex, edge)),
@@ -274,12 +384,13 @@ fn dijkstra(
     Some(path)
 }
 
-/// A queue entry of the search: a way to reach `vertex` at `cost`, through `via` (the
-/// previous vertex and the edge), found as the `order`-th; smallest cost first, then
-/// smallest vertex, then the way found first.
+/// A queue entry of the search: a way to reach `vertex` (of tie rank `rank`) at `cost`,
+/// through `via` (the previous vertex and the edge), found as the `order`-th; smallest cost
+/// first, then smallest rank, then the way found first.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Entry {
     cost: f64,
+    rank: u64,
     vertex: usize,
     order: usize,
     via: Option<(usize, Edge)>,
@@ -292,6 +403,7 @@ impl Ord for Entry {
         other
             .cost
             .total_cmp(&self.cost)
+            .then_with(|| other.rank.cmp(&self.rank))
             .then_with(|| other.vertex.cmp(&self.vertex))
             .then_with(|| other.order.cmp(&self.order))
     }
@@ -391,13 +503,17 @@ mod tests {
     fn the_lazy_search_gives_the_whole_graphs_route() {
         use rand::{Rng, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
-        let costs = Costs::default();
         let pose = |p: Place| match p {
             Place::Handover(k) => Iso3::rotation(nalgebra::Vector3::z() * (k % 3) as f64),
             _ => Iso3::identity(),
         };
         let mut routes = 0;
-        for _ in 0..300 {
+        for case in 0..300 {
+            let costs = if case % 2 == 0 {
+                Costs::default()
+            } else {
+                Costs::wan(case)
+            };
             let mut candidates = Vec::new();
             for arm in 0..2 {
                 for grasp in 0..3 {
@@ -437,6 +553,47 @@ mod tests {
         }
         // Both outcomes occur.
         assert!(routes > 30 && routes < 270, "{routes} routes");
+    }
+
+    /// Wan's costs break ties by the seed's shuffle, not by the nodes' order: two arms that
+    /// can each do the task alone, with three grasps each, give six routes of equal length;
+    /// different seeds pick different ones, and one seed always the same.
+    #[test]
+    fn wan_costs_break_ties_by_the_seed() {
+        let mut nodes = Vec::new();
+        for arm in 0..2 {
+            for grasp in 0..3 {
+                nodes.push(node(arm, grasp, Place::Start));
+                nodes.push(node(arm, grasp, Place::Goal));
+            }
+        }
+        let route = |seed: u64| {
+            let costs = Costs::wan(seed);
+            let graph = Graph::new(nodes.clone(), |_| Iso3::identity(), |_, _| true, &costs);
+            graph.shortest_path(&HashSet::new()).expect("a route")
+        };
+        let chosen: HashSet<Vec<Edge>> = (0..32).map(route).collect();
+        assert!(chosen.len() >= 3, "{} distinct routes", chosen.len());
+        assert!(chosen.iter().all(|r| r.len() == 3));
+        assert_eq!(route(5), route(5));
+        // Without a seed, the first node in order: arm 0, grasp 0.
+        let graph = Graph::new(
+            nodes.clone(),
+            |_| Iso3::identity(),
+            |_, _| true,
+            &Costs::default(),
+        );
+        let first = graph.shortest_path(&HashSet::new()).expect("a route");
+        assert_eq!(first[0], Edge::Pick(node(0, 0, Place::Start)));
+    }
+
+    #[test]
+    fn cost_models_are_named() {
+        for model in [CostModel::Tetherplan, CostModel::Wan] {
+            assert_eq!(CostModel::from_name(model.name()), Some(model));
+        }
+        assert_eq!(CostModel::from_name("fewest"), None);
+        assert_eq!(CostModel::Wan.costs(3), Costs::wan(3));
     }
 
     /// With a direct route, the search tests no handover and no node beyond its cost.

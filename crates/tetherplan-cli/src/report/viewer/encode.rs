@@ -1,7 +1,7 @@
 //! Compact encodings of the page's numbers.
 
-use tetherplan::math::Iso3;
 use base64::Engine as _;
+use tetherplan::math::Iso3;
 
 /// `values` as little-endian `f32`, base64-encoded (read in the page as a `Float32Array`).
 pub(super) fn floats_base64(values: impl IntoIterator<Item = f64>) -> String {

@@ -3,13 +3,13 @@
 
 use super::page::{Library, LIBRARY_FILE, LIBRARY_JS};
 use super::{render_plan_page, PageOptions};
-use tetherplan::error::{Error, Result};
 use crate::experiment::table::{find, PAPER_CONSTRAINED, PAPER_UNCONSTRAINED};
 use crate::experiment::{success_rate, Cell, GOAL_PITCHES_DEG, START_ROLLS_DEG};
-use tetherplan::markup::escape;
-use tetherplan::world::World;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use tetherplan::error::{Error, Result};
+use tetherplan::markup::escape;
+use tetherplan::world::World;
 
 /// The index page's name in [`write_experiment_pages`]' folder.
 const INDEX: &str = "index.html";

@@ -35,10 +35,10 @@ pub use experiment::{cell_page_name, render_experiment_index, write_experiment_p
 pub use frames::FRAME_RATE;
 pub use page::{Library, LIBRARY_FILE, LIBRARY_JS};
 
+use serde::Serialize;
 use tetherplan::error::{Error, Result};
 use tetherplan::plan::Plan;
 use tetherplan::world::World;
-use serde::Serialize;
 
 #[derive(Serialize)]
 struct SegmentData<'a> {
