@@ -12,7 +12,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 use tetherplan::regrasp::graph::Place;
-use tetherplan::regrasp::handover::HandoverSettings;
+use tetherplan::regrasp::handover::{HandoverSettings, Orientations};
 use tetherplan::regrasp::{build_graph, RegraspSettings};
 use tetherplan::scene::Scene;
 use tetherplan_cli::experiment::{cell_task, GOAL_PITCHES_DEG, START_ROLLS_DEG};
@@ -39,8 +39,8 @@ fn arms_at(scene: &Scene, roll: f64, pitch: f64, place: Place) -> tetherplan::Re
     let task = cell_task(scene, true, roll, pitch);
     let settings = RegraspSettings {
         handover: HandoverSettings {
-            positions: Vec::new(),
-            orientations_rpy_deg: Vec::new(),
+            positions: Some(Vec::new()),
+            orientations: Orientations::RpyDeg(Vec::new()),
         },
         ..RegraspSettings::default()
     };

@@ -52,6 +52,10 @@ enum Command {
         /// Override the scene's number of sampled grasps (`task.sampled_grasps`).
         #[arg(long)]
         sampled_grasps: Option<usize>,
+        /// Override the scene's handover positions (`handover.positions`): world x,y,z in
+        /// metres, positions separated by `;`, e.g. `0.4,0,1.3;0.4,0,1.4`.
+        #[arg(long)]
+        handover_positions: Option<String>,
         /// Write `theta.png`/`.svg` here, and for a constrained plan `torques.png`/`.svg`
         /// beside the unconstrained plan of the same task.
         #[arg(long)]
@@ -183,6 +187,27 @@ fn main() -> ExitCode {
     }
 }
 
+/// Handover positions written `x,y,z;x,y,z;…` (metres).
+fn parse_positions(text: &str) -> tetherplan::Result<Vec<[f64; 3]>> {
+    text.split(';')
+        .map(|p| {
+            let values: Vec<f64> = p
+                .split(',')
+                .map(|v| v.trim().parse::<f64>())
+                .collect::<Result<_, _>>()
+                .map_err(|e| {
+                    tetherplan::Error::Query(format!("--handover-positions: `{p}`: {e}"))
+                })?;
+            match values.as_slice() {
+                [x, y, z] if values.iter().all(|v| v.is_finite()) => Ok([*x, *y, *z]),
+                _ => Err(tetherplan::Error::Query(format!(
+                    "--handover-positions: `{p}` is not three finite numbers x,y,z"
+                ))),
+            }
+        })
+        .collect()
+}
+
 /// Loads a scene file, with the number of sampled grasps overridden when given.
 fn load(path: &std::path::Path, sampled_grasps: Option<usize>) -> tetherplan::Result<Scene> {
     let mut config = tetherplan::scene::load_scene(path)?;
@@ -255,6 +280,7 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
             planner,
             seed,
             sampled_grasps,
+            handover_positions,
             plots: plot_dir,
             html,
         } => {
@@ -273,19 +299,33 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
             if let Some(seed) = seed {
                 scene.settings.planner.seed = seed;
             }
+            let mut regrasp_settings = scene.regrasp_settings()?;
+            if let Some(positions) = handover_positions {
+                regrasp_settings.handover.positions = Some(parse_positions(&positions)?);
+            }
             let plan_task = |task: &tetherplan::task::Task| {
                 if alone {
                     single_arm::plan(&scene.world, task, &scene.settings)
                 } else {
-                    regrasp::plan(
-                        &scene.world,
-                        task,
-                        &scene.settings,
-                        &RegraspSettings::default(),
-                    )
+                    regrasp::plan(&scene.world, task, &scene.settings, &regrasp_settings)
                 }
             };
             let plan = plan_task(&scene.task)?;
+            let from_scene = scene.config.task.grasps.len().min(scene.task.grasps.len());
+            println!(
+                "grasps: {} ({} from the scene, {} sampled){}",
+                scene.task.grasps.len(),
+                from_scene,
+                scene.task.grasps.len() - from_scene,
+                if alone {
+                    String::new()
+                } else {
+                    format!(
+                        "; the regrasp graph uses the first {}",
+                        regrasp_settings.max_grasps.min(scene.task.grasps.len())
+                    )
+                }
+            );
             print!("{}", plan_summary(&plan));
             if let Some(out) = out {
                 write_plan_json(&plan, &out)?;
@@ -352,7 +392,7 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
                         layout,
                         costs: model,
                     };
-                    cells.extend(experiment::run(&setup, &RegraspSettings::default())?);
+                    cells.extend(experiment::run(&setup, &scene.regrasp_settings()?)?);
                 }
             }
             let Some((_, first_scene)) = layouts.first() else {

@@ -28,8 +28,17 @@ fn cells_are_labelled_by_the_independent_checker() {
     assert!(plan.certified);
     assert!(upright.peak_torque.iter().any(|&t| t > 0.0));
     assert_eq!(upright.handovers, experiment::handovers(plan));
-    // The bundled grasps cannot take the tool lying on its side (roll 90°): no plan, and the
-    // reason says where it failed.
+    // The scene's four grasps alone cannot take the tool lying on its side (roll 90°): no
+    // plan, and the reason says where it failed. (The sampled grasps can.)
+    let mut scene_grasps_only = paper();
+    scene_grasps_only
+        .task
+        .grasps
+        .truncate(scene_grasps_only.config.task.grasps.len());
+    let setup = experiment::Setup {
+        scene: &scene_grasps_only,
+        ..setup
+    };
     let lying = experiment::run_cell(&setup, &settings, true, 90.0, 0.0).expect("runs");
     assert_eq!(lying.label, Label::NoPlan);
     assert!(lying.plan.is_none());

@@ -11,7 +11,20 @@ fn random_tasks_return_only_safe_plans_and_are_reproducible() {
     assert_eq!(counts.tasks, 4);
     assert_eq!(counts.violations, 0, "{counts:?}");
     assert!(counts.plans <= counts.tasks);
-    assert_eq!(soak(&scene, 4, 11).expect("runs"), counts);
+    assert_eq!(counts.times_s.len(), 4);
+    // The same seed gives the same outcomes (the times vary with the machine).
+    let outcomes = |c: &tetherplan_cli::experiment::soak::SoakCounts| {
+        (c.plans, c.violating.clone(), c.failures.clone())
+    };
+    let again = soak(&scene, 4, 11).expect("runs");
+    assert_eq!(outcomes(&again), outcomes(&counts));
+    // The report ends with the plans and violations, after the causes and the times.
+    let report = counts.report();
+    let lines: Vec<&str> = report.lines().collect();
+    let last = format!("plans: {}/4, violations: 0", counts.plans);
+    assert_eq!(lines.last().copied(), Some(last.as_str()));
+    assert!(lines.iter().any(|l| l.starts_with("failures by cause: no IK at the start ")));
+    assert!(lines.iter().any(|l| l.starts_with("time per task: median ")));
 }
 
 /// Asserts that the soak's tasks of `seeds` each return a plan, and that it re-checks clean.

@@ -14,10 +14,12 @@ fn paper() -> Scene {
     .expect("paper scene")
 }
 
-/// The tool hangs on the left, where only the left arm reaches; the goal is on the right,
-/// where only the right arm reaches.
+/// The tool hangs on the left, where only the left arm reaches with the scene's four
+/// grasps; the goal is on the right, where only the right arm reaches with them.
 fn across() -> Scene {
     let mut scene = paper();
+    // The scene's own grasps come first; the sampled ones would let one arm do it all.
+    scene.task.grasps.truncate(scene.config.task.grasps.len());
     scene.task.start = iso_xyz_rpy([0.36, 0.22, 1.32], [0.0; 3]);
     scene.world.tether.anchor = Vec3::new(0.36, 0.22, 1.85);
     scene.task.goal = iso_xyz_rpy([0.40, -0.30, 1.30], [0.0; 3]);
@@ -96,27 +98,71 @@ fn a_goal_out_of_the_picking_arms_reach_is_handed_over_once() {
 
 #[test]
 fn every_failed_motion_is_repaired_or_reported() {
-    // With a budget of one failure the across task either plans at once or reports the
-    // failed edge by name.
-    let scene = across();
+    // Every motion that OMPL must plan fails within one iteration, so the route's motions
+    // fail until the budget is spent: with a budget of one, the error names the failed edge.
+    let mut scene = across();
+    scene.settings.planner.max_iterations = 1;
+    scene.settings.straight_first = false;
     let settings = RegraspSettings {
         max_motion_failures: 1,
         ..RegraspSettings::default()
     };
-    match regrasp::plan(&scene.world, &scene.task, &scene.settings, &settings) {
-        Ok(plan) => assert!(plan.repairs.is_empty() && plan.certified),
-        Err(Error::NoPlan(why)) => assert!(
-            why.contains("motion planning failed 1 times") && why.contains(" by "),
-            "{why}"
-        ),
-        Err(other) => panic!("{other}"),
+    match regrasp::plan_or_cause(&scene.world, &scene.task, &scene.settings, &settings)
+        .expect("runs")
+    {
+        Err(no) => {
+            assert_eq!(no.cause, regrasp::NoPlanCause::MotionBudget, "{}", no.why);
+            assert!(
+                no.why.contains("motion planning failed 1 times") && no.why.contains(" by "),
+                "{}",
+                no.why
+            );
+        }
+        Ok(plan) => panic!("planned with one-iteration motions: {:?}", plan.repairs),
     }
-    // With the default budget, whatever failed on the way is listed in the plan.
-    let plan = plan_both_arms(&scene).expect("plans");
-    assert!(plan
-        .repairs
-        .iter()
-        .all(|r| r.contains("handover") || r.contains("transfer") || r.contains("pick")));
+    // With the default settings, the dead receiver transits of the old handover route are
+    // no longer tried (their goals lie past the elbow's fold), and whatever else failed on
+    // the way is listed in the plan by edge.
+    let plan = plan_both_arms(&across()).expect("plans");
+    assert!(plan.certified, "{:?}", plan.failure);
+    for repair in &plan.repairs {
+        assert!(
+            [" by ", "handover at "].iter().any(|edge| repair.contains(edge)),
+            "{repair}"
+        );
+    }
+    assert!(plan.repairs.len() <= 2, "{:?}", plan.repairs);
+}
+
+#[test]
+fn a_task_plans_from_any_start_configuration_and_returns_to_an_end() {
+    let scene = paper();
+    let planner = regrasp::Planner::new(&scene.world, scene.settings.clone());
+    let mut start = scene.world.home_configuration();
+    // Both arms turned away from home at the shoulder pan.
+    for group in &scene.world.groups {
+        start[group.chain.dof_indices[0]] += 10f64.to_radians();
+    }
+    let home = scene.world.home_configuration();
+    let plan = planner
+        .plan_returning(&scene.task, &start, &home)
+        .expect("plans");
+    assert!(plan.certified, "{:?}", plan.failure);
+    let first = &plan.segments[0].waypoints[0];
+    assert!(first.iter().zip(&start).all(|(a, b)| (a - b).abs() < 1e-12));
+    let last = plan.segments.last().and_then(|s| s.waypoints.last()).expect("a waypoint");
+    assert!(last.iter().zip(&home).all(|(a, b)| (a - b).abs() < 1e-9), "{last:?}");
+    // From home, the plan is the one of `regrasp::plan`.
+    let from_home = planner.plan(&scene.task, &home).expect("plans");
+    assert_eq!(paths(&from_home), paths(&plan_both_arms(&scene).expect("plans")));
+    // A configuration of the wrong size or outside the limits is refused by name.
+    match planner.plan(&scene.task, &start[..3]) {
+        Err(Error::Query(why)) => assert!(why.contains("start configuration"), "{why}"),
+        other => panic!("expected a query error, got {other:?}"),
+    }
+    let mut outside = start.clone();
+    outside[0] = 100.0;
+    assert!(matches!(planner.plan(&scene.task, &outside), Err(Error::Query(_))));
 }
 
 #[test]

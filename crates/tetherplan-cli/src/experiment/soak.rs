@@ -11,7 +11,7 @@ use std::time::Instant;
 use tetherplan::error::Result;
 use tetherplan::math::{iso_xyz_rpy, Vec3};
 use tetherplan::plan::Plan;
-use tetherplan::regrasp::{self, NoPlanCause, RegraspSettings};
+use tetherplan::regrasp::{self, NoPlanCause};
 use tetherplan::scene::Scene;
 
 /// How much denser than the certifier's joint step the oracle re-checks.
@@ -150,7 +150,7 @@ fn soak_task(scene: &Scene, seed: u64) -> Result<(Outcome, f64)> {
     );
     settings.planner.seed = rng.random();
     let started = Instant::now();
-    let outcome = regrasp::plan_or_cause(&world, &task, &settings, &RegraspSettings::default())?;
+    let outcome = regrasp::plan_or_cause(&world, &task, &settings, &scene.regrasp_settings()?)?;
     let time = started.elapsed().as_secs_f64();
     Ok((
         match outcome {

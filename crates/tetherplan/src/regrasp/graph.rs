@@ -120,6 +120,22 @@ impl Costs {
     }
 }
 
+impl Costs {
+    /// A lower bound on the cost from search vertex `vertex` (which is `node`; `None` for the
+    /// virtual start, 0, and goal, 1) to the virtual goal, for the search's A*: the tool
+    /// still has to be carried to the goal (a transfer) from every node not at the goal, and
+    /// picked first from the virtual start. It holds while the search's cost hook only
+    /// raises the graph's costs.
+    fn remaining(&self, vertex: usize, node: Option<&Node>) -> f64 {
+        match (vertex, node) {
+            (0, None) => self.pick + self.transfer,
+            (_, None) => 0.0,
+            (_, Some(n)) if n.place == Place::Goal => 0.0,
+            (_, Some(_)) => self.transfer,
+        }
+    }
+}
+
 /// One step of the SplitMix64 generator: a well-mixed 64-bit function of `x`.
 fn splitmix64(x: u64) -> u64 {
     let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
@@ -213,7 +229,9 @@ impl<'a> Neighbours<'a> {
 
 /// The edges out of node `n` to the nodes of `neighbours`, with their costs, in the graph's
 /// order: [`Edge::Place`] first (at the goal), then a transfer to each other node of the
-/// same arm and grasp, then a handover candidate to each node of another arm at the same
+/// same arm and grasp (none from one handover pose to another: the arm could have carried
+/// the tool to the second one directly, and those edges would grow with the square of the
+/// number of handover poses), then a handover candidate to each node of another arm at the same
 /// handover pose. Whether a handover can happen is decided by the caller.
 fn out_edges<'a>(
     n: Node,
@@ -225,7 +243,11 @@ fn out_edges<'a>(
     let transfers = neighbours
         .same_hold(&n)
         .iter()
-        .filter(move |m| **m != n && m.place != Place::Start && n.place != Place::Goal)
+        .filter(move |m| {
+            let between_handovers = matches!(n.place, Place::Handover(_))
+                && matches!(m.place, Place::Handover(_));
+            **m != n && m.place != Place::Start && n.place != Place::Goal && !between_handovers
+        })
         .map(move |&m| {
             let turn = pose(n.place).rotation.angle_to(&pose(m.place).rotation);
             (
@@ -280,7 +302,8 @@ impl Graph {
     }
 
     /// As [`Graph::shortest_path`], with each edge's cost given by `cost(edge, its cost in
-    /// the graph)`: `None` leaves the edge out.
+    /// the graph)`: `None` leaves the edge out. The hook may raise costs, not lower them
+    /// (the search's bound on the cost left assumes the graph's costs at least).
     pub fn shortest_path_with(
         &self,
         cost: impl Fn(&Edge, f64) -> Option<f64>,
@@ -309,6 +332,7 @@ impl Graph {
                 self.costs
                     .tie_rank(v, v.checked_sub(2).map(|i| &self.nodes[i]))
             },
+            |v| self.costs.remaining(v, v.checked_sub(2).map(|i| &self.nodes[i])),
         )
     }
 }
@@ -356,18 +380,23 @@ pub fn lazy_shortest_path(
         out,
         |edge| matches!(edge, Edge::Place(_)) || exists(edge),
         |v| costs.tie_rank(v, v.checked_sub(2).map(|i| &candidates[i])),
+        |v| costs.remaining(v, v.checked_sub(2).map(|i| &candidates[i])),
     )
 }
 
-/// Dijkstra from vertex 0 to vertex 1 over `vertices` vertices, with the edges out of a
-/// vertex added by `out(vertex, edges)` as (target, cost, edge) and each edge tested by
-/// `exists` only when the search would take it (the cheapest way yet to its target). Ties
-/// go to the vertex of smaller `tie_rank`, then to the edge found first.
+/// A* from vertex 0 to vertex 1 over `vertices` vertices, with the edges out of a vertex
+/// added by `out(vertex, edges)` as (target, cost, edge) and each edge tested by `exists`
+/// only when the search would take it (the cheapest way yet to its target). `remaining(v)`
+/// is a lower bound on the cost from `v` to vertex 1 that no edge overestimates (consistent),
+/// so the route is a cheapest one and vertices that cannot beat it are never reached (0
+/// everywhere would make it Dijkstra's search). Ties go to the vertex of smaller
+/// `tie_rank`, then to the edge found first.
 fn dijkstra(
     vertices: usize,
     mut out: impl FnMut(usize, &mut Vec<(usize, f64, Edge)>),
     mut exists: impl FnMut(&Edge) -> bool,
     tie_rank: impl Fn(usize) -> u64,
+    remaining: impl Fn(usize) -> f64,
 ) -> Option<Vec<Edge>> {
     let mut settled = vec![false; vertices];
     let mut via: Vec<Option<(usize, Edge)>> = vec![None; vertices];
@@ -375,6 +404,7 @@ fn dijkstra(
     let mut edges = Vec::new();
     let mut order = 0;
     queue.push(Entry {
+        priority: remaining(0),
         cost: 0.0,
         rank: tie_rank(0),
         vertex: 0,
@@ -402,6 +432,7 @@ fn dijkstra(
             if !settled[to] {
                 order += 1;
                 queue.push(Entry {
+                    priority: entry.cost + step + remaining(to),
                     cost: entry.cost + step,
                     rank: tie_rank(to),
                     vertex: to,
@@ -423,10 +454,12 @@ fn dijkstra(
 }
 
 /// A queue entry of the search: a way to reach `vertex` (of tie rank `rank`) at `cost`,
-/// through `via` (the previous vertex and the edge), found as the `order`-th; smallest cost
-/// first, then smallest rank, then the way found first.
+/// through `via` (the previous vertex and the edge), found as the `order`-th; smallest
+/// `priority` (the cost plus the bound on the cost left) first, then smallest rank, then the
+/// way found first.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Entry {
+    priority: f64,
     cost: f64,
     rank: u64,
     vertex: usize,
@@ -439,8 +472,8 @@ impl Eq for Entry {}
 impl Ord for Entry {
     fn cmp(&self, other: &Self) -> Ordering {
         other
-            .cost
-            .total_cmp(&self.cost)
+            .priority
+            .total_cmp(&self.priority)
             .then_with(|| other.rank.cmp(&self.rank))
             .then_with(|| other.vertex.cmp(&self.vertex))
             .then_with(|| other.order.cmp(&self.order))

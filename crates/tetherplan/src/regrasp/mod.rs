@@ -136,11 +136,13 @@ fn built<'c, 'w>(
 }
 
 impl<'w> NodeTests<'w> {
+    /// The tests of `task`'s graph, with the arms that do not move where `rest` has them.
     fn new(
         world: &'w World,
         task: &'w Task,
         settings_plan: &'w PlanSettings,
         settings: &RegraspSettings,
+        rest: &[f64],
     ) -> Result<Self> {
         let candidates = settings.handover.poses(world)?;
         let handovers: Vec<Iso3> = candidates
@@ -151,11 +153,12 @@ impl<'w> NodeTests<'w> {
         let pruned_by_theta = candidates.len() - handovers.len();
         let candidate_handovers = candidates.len();
         let stepper = || {
-            Stepper::new(
+            Stepper::starting_at(
                 world,
                 settings_plan,
                 task.constrained,
                 task.approach_distance,
+                rest.to_vec(),
             )
         };
         let arms = world
@@ -332,9 +335,30 @@ impl<'w> NodeTests<'w> {
         clear_of_cable(giver) && clear_of_cable(receiver)
     }
 
-    /// Whether `edge`, from a valid node (or the virtual start), is an edge of the graph.
+    /// Whether the arm of handover node `node` has an IK solution (within its joint limits)
+    /// for its grasp there: a necessary condition of [`NodeTests::valid`], a thousand times
+    /// cheaper.
+    fn reaches(&self, node: &Node) -> Result<bool> {
+        let group = self.arm(node)?.group;
+        let q = self.after.configuration();
+        let target = self.world.arm_base_pose(group, q).inverse()
+            * (self.pose(node.place) * self.grasp(node)?.pose);
+        Ok(!group
+            .ik
+            .solve_all(&target, &crate::world::arm_values(q, &group.chain))?
+            .is_empty())
+    }
+
+    /// Whether `edge`, from a node reached by the search (or the virtual start), is an edge
+    /// of the graph. A handover node's own test waits until the search leaves it (its only
+    /// edge in is the transfer from the start, which checks only that its arm reaches it by
+    /// IK): most handover nodes are reached but never left, when no receiver can take the
+    /// tool there, and their test is the costly part of the search.
     fn exists(&self, edge: &Edge) -> Result<bool> {
+        let handover = |n: &Node| matches!(n.place, Place::Handover(_));
         Ok(match edge {
+            Edge::Transfer(_, n) if handover(n) => self.reaches(n)?,
+            Edge::Transfer(from, n) if handover(from) => self.valid(from)? && self.valid(n)?,
             Edge::Pick(n) | Edge::Transfer(_, n) => self.valid(n)?,
             Edge::Handover(giver, receiver) => {
                 // The receiver carries the tool on to the goal with the grasp it takes.
@@ -344,6 +368,7 @@ impl<'w> NodeTests<'w> {
                 };
                 self.shareable(giver, receiver)
                     && self.valid(&at_goal)?
+                    && self.valid(giver)?
                     && self.valid(receiver)?
                     && self.grippers_clear(giver, receiver)
                     && self.receiver(receiver)?
@@ -375,7 +400,13 @@ pub fn build_graph(
     settings_plan: &PlanSettings,
     settings: &RegraspSettings,
 ) -> Result<TaskGraph> {
-    let tests = NodeTests::new(world, task, settings_plan, settings)?;
+    let tests = NodeTests::new(
+        world,
+        task,
+        settings_plan,
+        settings,
+        &world.home_configuration(),
+    )?;
     let mut nodes = Vec::new();
     let mut receivers = HashSet::new();
     for node in tests.candidates() {
@@ -477,6 +508,108 @@ pub fn plan(
     plan_or_cause(world, task, settings, regrasp)?.map_err(|no| Error::NoPlan(no.why))
 }
 
+/// The regrasp planner of one world: plans tasks from wherever the robot is, and can bring
+/// the robot to a given configuration at the end.
+///
+/// ```no_run
+/// # fn main() -> tetherplan::Result<()> {
+/// use tetherplan::regrasp::Planner;
+/// let scene = tetherplan::scene::Scene::load("assets/scenes/paper.toml".as_ref())?;
+/// let planner = Planner::new(&scene.world, scene.settings.clone());
+/// let here = scene.world.home_configuration();
+/// let plan = planner.plan(&scene.task, &here)?;
+/// assert!(plan.certified);
+/// # Ok(())
+/// # }
+/// ```
+pub struct Planner<'w> {
+    world: &'w World,
+    settings: PlanSettings,
+    regrasp: RegraspSettings,
+}
+
+impl<'w> Planner<'w> {
+    /// The planner of `world` with `settings` and the default [`RegraspSettings`].
+    pub fn new(world: &'w World, settings: PlanSettings) -> Self {
+        Planner {
+            world,
+            settings,
+            regrasp: RegraspSettings::default(),
+        }
+    }
+
+    /// The same planner with these regrasp settings.
+    pub fn with_regrasp(self, regrasp: RegraspSettings) -> Self {
+        Planner { regrasp, ..self }
+    }
+
+    /// Plans `task` from the full robot configuration `start` (every joint of the robot,
+    /// as [`World::home_configuration`] orders them).
+    ///
+    /// # Errors
+    /// [`Error::Query`] when `start` has the wrong length, a value outside its joint's limits
+    /// or not finite; [`Error::NoPlan`] as [`plan`].
+    pub fn plan(&self, task: &Task, start: &[f64]) -> Result<Plan> {
+        self.plan_or_cause(task, start, None)?
+            .map_err(|no| Error::NoPlan(no.why))
+    }
+
+    /// [`Planner::plan`], then every arm moves (gripper open, the tool left at the goal) to
+    /// its values in the full configuration `end`, one arm after the other.
+    ///
+    /// # Errors
+    /// As [`Planner::plan`], for `end` as for `start`.
+    pub fn plan_returning(&self, task: &Task, start: &[f64], end: &[f64]) -> Result<Plan> {
+        self.plan_or_cause(task, start, Some(end))?
+            .map_err(|no| Error::NoPlan(no.why))
+    }
+
+    /// [`Planner::plan`] or [`Planner::plan_returning`], with "no plan" answered as
+    /// `Ok(Err(NoPlan))`, its cause typed.
+    pub fn plan_or_cause(
+        &self,
+        task: &Task,
+        start: &[f64],
+        end: Option<&[f64]>,
+    ) -> Result<std::result::Result<Plan, NoPlan>> {
+        check_configuration(self.world, start, "start")?;
+        if let Some(end) = end {
+            check_configuration(self.world, end, "end")?;
+        }
+        search_and_follow(
+            self.world,
+            task,
+            &self.settings,
+            &self.regrasp,
+            start,
+            end,
+        )
+    }
+}
+
+/// Fails with [`Error::Query`] unless `q` is a full configuration of `world`'s robot within
+/// its joint limits; `what` names it.
+fn check_configuration(world: &World, q: &[f64], what: &str) -> Result<()> {
+    let robot = &world.robot;
+    if q.len() != robot.dof() {
+        return Err(Error::Query(format!(
+            "the {what} configuration has {} values, the robot has {} joints",
+            q.len(),
+            robot.dof()
+        )));
+    }
+    for (&j, &v) in robot.dof_joints().iter().zip(q) {
+        let joint = &robot.joints()[j];
+        if !(v >= joint.lower && v <= joint.upper) {
+            return Err(Error::Query(format!(
+                "the {what} configuration puts joint `{}` at {v}, outside [{}, {}]",
+                joint.name, joint.lower, joint.upper
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// [`plan`], with a task that has no plan answered as `Ok(Err(NoPlan))`, its cause typed;
 /// `Err` only for errors other than "no plan" (bad settings, a checker panic, ...).
 pub fn plan_or_cause(
@@ -484,6 +617,26 @@ pub fn plan_or_cause(
     task: &Task,
     settings: &PlanSettings,
     regrasp: &RegraspSettings,
+) -> Result<std::result::Result<Plan, NoPlan>> {
+    search_and_follow(
+        world,
+        task,
+        settings,
+        regrasp,
+        &world.home_configuration(),
+        None,
+    )
+}
+
+/// Searches the graph and plans the route's motions from full configuration `start`,
+/// repairing failed motions; at the end, with `end`, every arm moves to its values there.
+fn search_and_follow(
+    world: &World,
+    task: &Task,
+    settings: &PlanSettings,
+    regrasp: &RegraspSettings,
+    start: &[f64],
+    end: Option<&[f64]>,
 ) -> Result<std::result::Result<Plan, NoPlan>> {
     let started = Instant::now();
     match task.check_goal(world) {
@@ -505,7 +658,7 @@ pub fn plan_or_cause(
             task.grasps.len()
         );
     }
-    let tests = NodeTests::new(world, task, settings, regrasp)?;
+    let tests = NodeTests::new(world, task, settings, regrasp, start)?;
     let candidates = tests.candidates();
     let any_valid = |place: Place| -> Result<bool> {
         for node in candidates.iter().filter(|n| n.place == place) {
@@ -587,8 +740,16 @@ pub fn plan_or_cause(
                 no_route(task, &tests, regrasp, &failures),
             )));
         };
-        let mut stepper = Stepper::new(world, settings, task.constrained, task.approach_distance);
-        match follow(&mut stepper, world, task, &tests.handovers, &route).map_err(|e| *e) {
+        let mut stepper = Stepper::starting_at(
+            world,
+            settings,
+            task.constrained,
+            task.approach_distance,
+            start.to_vec(),
+        );
+        let followed = follow(&mut stepper, world, task, &tests.handovers, &route)
+            .and_then(|()| return_to(&mut stepper, world, task, &route, end));
+        match followed.map_err(|e| *e) {
             Ok(()) => {
                 return Ok(Ok(Plan {
                     repairs: failures,
@@ -692,6 +853,29 @@ fn follow<'w>(
                     .map_err(fail)?;
             }
             Edge::Place(_) => {}
+        }
+    }
+    Ok(())
+}
+
+/// Moves every arm, one after the other, to its values in `end` (when given), the tool left
+/// at the goal; a failure is charged to the route's last edge.
+fn return_to<'w>(
+    stepper: &mut Stepper<'w>,
+    world: &'w World,
+    task: &Task,
+    route: &[Edge],
+    end: Option<&[f64]>,
+) -> std::result::Result<(), Box<(Edge, Error)>> {
+    let (Some(end), Some(last)) = (end, route.last()) else {
+        return Ok(());
+    };
+    for group in &world.groups {
+        let target = crate::world::arm_values(end, &group.chain);
+        if crate::world::arm_values(stepper.configuration(), &group.chain) != target {
+            stepper
+                .go_to(group, ToolAt::Free(task.goal), &target, "return to the end")
+                .map_err(|e| Box::new((*last, e)))?;
         }
     }
     Ok(())

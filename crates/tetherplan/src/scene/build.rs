@@ -8,6 +8,8 @@ use crate::grasp::{combine, sample_grasps, GraspSamplerSettings, Gripper};
 use crate::math::{Iso3, Vec3};
 use crate::motion::certify::CertifySettings;
 use crate::motion::ompl::PlannerSettings;
+use crate::regrasp::handover::{HandoverSettings, Orientations};
+use crate::regrasp::RegraspSettings;
 use crate::robot::urdf::load_urdf;
 use crate::robot::LinkShape;
 use crate::task::{Grasp, PlanSettings, Task};
@@ -148,6 +150,49 @@ impl Scene {
             world,
             task,
             settings,
+        })
+    }
+}
+
+impl Scene {
+    /// The regrasp planner's settings of this scene: the candidate handover poses of its
+    /// `[handover]` table, every other field at its default.
+    ///
+    /// # Errors
+    /// [`Error::Scene`] naming the field: a position that is not finite, an orientation that
+    /// is not finite, or `spins = 0`.
+    pub fn regrasp_settings(&self) -> Result<RegraspSettings> {
+        let file = &self.config.file;
+        let h = &self.config.handover;
+        if let Some(positions) = &h.positions {
+            if let Some(i) = positions.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
+                return Err(Error::scene(file, format!("handover.positions[{i}]"), "must be finite"));
+            }
+        }
+        let orientations = match (&h.orientations_rpy_deg, h.spins) {
+            (Some(list), _) => {
+                if let Some(i) = list.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
+                    return Err(Error::scene(
+                        file,
+                        format!("handover.orientations_rpy_deg[{i}]"),
+                        "must be finite",
+                    ));
+                }
+                Orientations::RpyDeg(list.clone())
+            }
+            (None, Some(0)) => {
+                return Err(Error::scene(file, "handover.spins", "must be at least 1"))
+            }
+            (None, spins) => Orientations::Icosphere {
+                spins: spins.unwrap_or(8),
+            },
+        };
+        Ok(RegraspSettings {
+            handover: HandoverSettings {
+                positions: h.positions.clone(),
+                orientations,
+            },
+            ..RegraspSettings::default()
         })
     }
 }

@@ -29,7 +29,7 @@ use std::path::Path;
 pub use build::{Scene, ACM_SAMPLES};
 pub use schema::deserialize_params;
 pub use schema::{
-    BalancerConfig, CertifyConfig, Grasp, GroupConfig, IkKind, PlannerConfig, ReferenceDirection,
+    BalancerConfig, CertifyConfig, Grasp, GroupConfig, HandoverConfig, IkKind, PlannerConfig, ReferenceDirection,
     RobotConfig, SceneConfig, TaskConfig, TaskMode, ToolConfig,
 };
 pub use shape::{Obstacle, Pose, Shape, ToolShape};

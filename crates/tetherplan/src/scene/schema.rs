@@ -37,6 +37,28 @@ pub struct SceneConfig {
     /// `[certify]`: the dense re-check of planned motions (default: every field at its default).
     #[serde(default)]
     pub certify: CertifyConfig,
+    /// `[handover]`: the regrasp planner's candidate handover poses (default: Wan's).
+    #[serde(default)]
+    pub handover: HandoverConfig,
+}
+
+/// `[handover]`: candidate tool poses for handing the tool between the arms: every position
+/// with every orientation.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HandoverConfig {
+    /// Tool positions (world, m) (default: a grid between the two arms' bases, in front of
+    /// the robot, of the points both arms reach).
+    #[serde(default)]
+    pub positions: Option<Vec<[f64; 3]>>,
+    /// Tool orientations as roll, pitch, yaw in degrees (default: Wan's: the tool's axis at
+    /// each of the 42 vertices of a level-1 icosphere, spun about it `spins` times).
+    #[serde(default)]
+    pub orientations_rpy_deg: Option<Vec<[f64; 3]>>,
+    /// Spins about the tool's axis per icosphere vertex, at least 1 (default: 8, 336
+    /// orientations); unused with `orientations_rpy_deg`.
+    #[serde(default)]
+    pub spins: Option<usize>,
 }
 
 /// `[robot]`: the robot model files and its planning groups.

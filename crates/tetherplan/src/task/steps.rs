@@ -133,12 +133,30 @@ impl<'w> Stepper<'w> {
         constrained: bool,
         approach_distance: f64,
     ) -> Self {
+        Self::starting_at(
+            world,
+            settings,
+            constrained,
+            approach_distance,
+            world.home_configuration(),
+        )
+    }
+
+    /// A stepper with the robot at full configuration `q` and the tool not yet grasped.
+    /// `q` is taken as given: [`crate::regrasp::Planner::plan`] checks it.
+    pub fn starting_at(
+        world: &'w World,
+        settings: &'w PlanSettings,
+        constrained: bool,
+        approach_distance: f64,
+        q: Vec<f64>,
+    ) -> Self {
         Stepper {
             world,
             settings,
             constrained,
             approach_distance,
-            q: world.home_configuration(),
+            q,
             grasped: false,
             drafts: Vec::new(),
         }
@@ -533,13 +551,19 @@ impl<'w> Stepper<'w> {
 
     /// Transit of `group`, gripper open, back to its home configuration.
     pub fn go_home(&mut self, group: &'w Group, tool: ToolAt) -> Result<()> {
+        self.go_to(group, tool, &group.home, "return home")
+    }
+
+    /// Transit of `group`, gripper open, to arm configuration `arm_q` (a segment named
+    /// `what`, for example `return home`).
+    pub fn go_to(&mut self, group: &'w Group, tool: ToolAt, arm_q: &[f64], what: &str) -> Result<()> {
         let (_, carry, tool_state) = self.still_tool(tool)?;
         let checker = self.checker(group, carry)?;
-        let motion = self.free_motion(group, vec![group.home.clone()], checker, "return home");
+        let motion = self.free_motion(group, vec![arm_q.to_vec()], checker, what);
         let path = motion.plan()?;
         self.push(
             group,
-            format!("{} return home", group.name),
+            format!("{} {what}", group.name),
             SegmentKind::Transit,
             tool_state,
             false,
