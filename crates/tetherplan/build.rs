@@ -21,9 +21,16 @@ fn main() {
     if let Ok(libdir) = pkg_config::get_variable("ompl", "libdir") {
         if !libdir.is_empty() {
             println!("cargo:rustc-link-search=native={libdir}");
+            // For crates that link C++ programs against OMPL (`DEP_OMPL_LIBDIR`).
+            println!("cargo:libdir={libdir}");
         }
     }
     println!("cargo:rustc-link-lib=dylib=ompl");
+    // OMPL's include directories for crates that compile C++ against OMPL too
+    // (`DEP_OMPL_INCLUDE` in their build scripts; crates/tetherplan-ompl).
+    if let Ok(dirs) = std::env::join_paths(&ompl.include_paths) {
+        println!("cargo:include={}", dirs.to_string_lossy());
+    }
 
     let mut build = cxx_build::bridge("src/motion/ompl.rs");
     build
