@@ -2,7 +2,9 @@
 # Installs what tetherplan needs on a Debian 12 machine with Rust and is missing:
 # pkg-config and OMPL (Debian's libompl-dev); Node.js and npm, which install three.js (pinned
 # by viewer/package-lock.json) for the HTML viewer; and Chromium, in which the viewer's test
-# runs; valgrind, under which CI runs the OMPL bridge's tests. Safe to run again: it
+# runs; valgrind, under which CI runs the OMPL bridge's tests; python3 and its venv module
+# (python3-venv), in which scripts/test-python.sh builds and tests the Python bindings (PyO3
+# needs no Python headers for an extension module). Safe to run again: it
 # installs nothing that is already there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,6 +17,8 @@ command -v node >/dev/null 2>&1 || need+=(nodejs)
 command -v npm >/dev/null 2>&1 || need+=(npm)
 [ -x /usr/bin/chromium ] || need+=(chromium)
 command -v valgrind >/dev/null 2>&1 || need+=(valgrind)
+command -v python3 >/dev/null 2>&1 || need+=(python3)
+python3 -c 'import ensurepip' >/dev/null 2>&1 || need+=(python3-venv)
 
 if [ "${#need[@]}" -gt 0 ]; then
   echo "bootstrap: installing ${need[*]}" >&2
