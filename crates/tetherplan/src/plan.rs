@@ -1,7 +1,10 @@
 //! A plan: ordered motion segments over the whole robot, with θ, torques and the
 //! independent checker's verdict on every segment.
 
-use crate::math::Iso3;
+pub use crate::motion::certificate::{Certificate, CheckKind, Violation};
+pub use crate::motion::description::ToolState;
+
+use crate::motion::description::Motion;
 use serde::{Deserialize, Serialize};
 
 /// What a motion segment does.
@@ -18,68 +21,12 @@ pub enum SegmentKind {
     Retreat,
 }
 
-/// Where the tool is during a segment.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "state", rename_all = "snake_case")]
-pub enum ToolState {
-    /// The tool rests at a fixed pose (hanging from the balancer, or placed at the goal).
-    Resting {
-        /// Tool pose in the world.
-        #[serde(with = "pose_json")]
-        pose: Iso3,
-    },
-    /// The tool is held by a gripper.
-    Held {
-        /// The planning group (arm) holding it.
-        arm: String,
-        /// The grasp: the gripper's centre frame (TCP) in the tool frame.
-        #[serde(with = "pose_json")]
-        grasp: Iso3,
-    },
-}
-
-/// Which check of the independent checker failed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum CheckKind {
-    /// A joint value outside its limits.
-    JointLimits,
-    /// Two consecutive waypoints are not connected (a jump larger than the planner allows).
-    Continuity,
-    /// Robot–robot, robot–environment or tool–environment/robot collision.
-    Collision,
-    /// θ above the threshold while the tool moves.
-    Theta,
-    /// The robot touched the cable before grasping the tool.
-    CableBeforeGrasp,
-    /// The robot touched the moving cable while carrying the tool (entanglement).
-    CableAfterGrasp,
-}
-
-/// A failed check, and where.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Violation {
-    /// The check that failed.
-    pub check: CheckKind,
-    /// Index of the segment in [`Plan::segments`].
-    pub segment: usize,
-    /// Position along the segment, in waypoints (fractional between two waypoints).
-    pub waypoint: f64,
-    /// What touched what, or the value that is out of range.
-    pub detail: String,
-}
-
-/// The independent checker's verdict.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Certificate {
-    /// `true` only when the independent dense re-check passed.
-    pub certified: bool,
-    /// The first failed check, when not certified.
-    pub failure: Option<Violation>,
-    /// Largest θ (degrees) met while the tool moved; 0 when it did not move.
-    pub max_theta_deg: f64,
-    /// Number of states re-checked.
-    pub states_checked: usize,
+impl SegmentKind {
+    /// Whether the tool has been grasped once segments of `kinds` have run: from the first
+    /// transfer on (the certifier's rule for when the cable's grasp clearance applies).
+    pub fn grasped_after(kinds: impl IntoIterator<Item = SegmentKind>) -> bool {
+        kinds.into_iter().any(|kind| kind == SegmentKind::Transfer)
+    }
 }
 
 /// One motion of one arm.
@@ -129,7 +76,30 @@ pub struct Plan {
     pub repairs: Vec<String>,
 }
 
+impl Segment {
+    /// The segment as a motion to certify; `tool_was_grasped` is whether the tool has been in
+    /// a gripper at or before it.
+    pub fn motion(&self, tool_was_grasped: bool) -> Motion<'_> {
+        Motion {
+            waypoints: &self.waypoints,
+            tool: &self.tool,
+            tool_was_grasped,
+        }
+    }
+}
+
 impl Plan {
+    /// The segments as motions to certify, in order, each grasped from the first transfer on.
+    pub fn motions(&self) -> Vec<Motion<'_>> {
+        (0..self.segments.len())
+            .map(|i| {
+                let grasped =
+                    SegmentKind::grasped_after(self.segments[..=i].iter().map(|s| s.kind));
+                self.segments[i].motion(grasped)
+            })
+            .collect()
+    }
+
     /// Total duration (s) of the time-parameterized plan.
     pub fn duration(&self) -> f64 {
         self.segments
@@ -144,46 +114,5 @@ impl Plan {
             .iter()
             .map(|s| s.certificate.max_theta_deg)
             .fold(0.0, f64::max)
-    }
-}
-
-/// Serializes poses as `{ "xyz": [..], "quat_xyzw": [..] }`, and reads them back.
-pub mod pose_json {
-    use crate::math::{Iso3, UnitQuat};
-    use serde::{Deserialize, Deserializer, Serialize, Serializer};
-
-    #[derive(Serialize, Deserialize)]
-    struct PoseJson {
-        xyz: [f64; 3],
-        quat_xyzw: [f64; 4],
-    }
-
-    /// Serializes one pose.
-    pub fn serialize<S: Serializer>(pose: &Iso3, serializer: S) -> Result<S::Ok, S::Error> {
-        let t = pose.translation.vector;
-        let q = pose.rotation.quaternion();
-        PoseJson {
-            xyz: [t.x, t.y, t.z],
-            quat_xyzw: [q.i, q.j, q.k, q.w],
-        }
-        .serialize(serializer)
-    }
-
-    /// Reads one pose; the quaternion is normalized (it must not be zero or non-finite).
-    pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Iso3, D::Error> {
-        let p = PoseJson::deserialize(deserializer)?;
-        let [x, y, z, w] = p.quat_xyzw;
-        let q = nalgebra::Quaternion::new(w, x, y, z);
-        let norm = q.norm();
-        if !(norm.is_finite() && norm > 1e-9) || p.xyz.iter().any(|v| !v.is_finite()) {
-            return Err(serde::de::Error::custom(format!(
-                "pose {:?} {:?} is not finite with a non-zero quaternion",
-                p.xyz, p.quat_xyzw
-            )));
-        }
-        Ok(Iso3::from_parts(
-            nalgebra::Translation3::new(p.xyz[0], p.xyz[1], p.xyz[2]),
-            UnitQuat::new_normalize(q),
-        ))
     }
 }

@@ -105,12 +105,12 @@ pub struct World {
     /// The arms.
     pub groups: Vec<Group>,
     /// Link pairs never checked against each other.
-    pub acm: Acm,
-    /// Static obstacles besides the robot's own links.
-    pub obstacles: Vec<Obstacle>,
+    acm: Acm,
+    /// Static obstacles besides the robot's own links, exact (as the certifier sees them).
+    obstacles: Vec<Obstacle>,
     /// The planner's collision model (robot geometry, pairs, obstacles), with the static
-    /// scene grown by the planning margin.
-    pub collision: CollisionModel,
+    /// scene grown by the planning margin; always built from `obstacles`.
+    collision: CollisionModel,
     /// The planning margin (m) `collision` was built with.
     planning_margin: f64,
     /// The tool.
@@ -155,6 +155,33 @@ impl World {
         self.collision = planning_collision(&self.robot, &self.acm, &self.obstacles, margin)?;
         self.planning_margin = margin;
         Ok(self)
+    }
+
+    /// Adds a static obstacle; the planner's collision model is rebuilt with it, so the
+    /// planner and the certifier see the same obstacles.
+    pub fn add_obstacle(&mut self, obstacle: Obstacle) -> Result<()> {
+        let mut obstacles = self.obstacles.clone();
+        obstacles.push(obstacle);
+        self.collision =
+            planning_collision(&self.robot, &self.acm, &obstacles, self.planning_margin)?;
+        self.obstacles = obstacles;
+        Ok(())
+    }
+
+    /// Link pairs never checked against each other.
+    pub fn acm(&self) -> &Acm {
+        &self.acm
+    }
+
+    /// The static obstacles besides the robot's own links, exact (as the certifier sees them).
+    pub fn obstacles(&self) -> &[Obstacle] {
+        &self.obstacles
+    }
+
+    /// The planner's collision model (robot geometry, pairs, obstacles), with the static
+    /// scene grown by the planning margin.
+    pub fn collision(&self) -> &CollisionModel {
+        &self.collision
     }
 
     /// How much (m) the planner's checker grows the static scene and the cable.

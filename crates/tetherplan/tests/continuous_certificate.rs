@@ -4,7 +4,7 @@
 use std::path::Path;
 use tetherplan::collision::Obstacle;
 use tetherplan::math::Iso3;
-use tetherplan::motion::certify::{certify_segment, CertifySettings};
+use tetherplan::motion::certify::{certify_motion, CertifySettings};
 use tetherplan::plan::{Certificate, CheckKind, Segment, SegmentKind, ToolState};
 use tetherplan::scene::Scene;
 use tetherplan::world::{set_arm, World};
@@ -45,12 +45,13 @@ fn one_step() -> CertifySettings {
 
 #[test]
 fn an_obstacle_met_only_between_two_checked_states_fails_the_certificate() {
-    let scene =
-        Scene::load(&Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"))
-            .expect("paper scene");
+    let scene = Scene::load(
+        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
+    )
+    .expect("paper scene");
     let mut world = scene.world.clone();
     let segment = turn_from_home(&world, scene.task.start);
-    let clear = certify_segment(&world, 0, &segment, false, &one_step());
+    let clear = certify_motion(&world, 0, &segment.motion(false), &one_step());
     assert!(clear.certified, "{:?}", clear.failure);
     // The proof between the two ends needed states in between.
     assert!(clear.states_checked > 2, "{clear:?}");
@@ -80,12 +81,14 @@ fn an_obstacle_met_only_between_two_checked_states_fails_the_certificate() {
             "the ends are clear"
         );
     }
-    world.obstacles.push(Obstacle {
-        name: "pebble".into(),
-        pose: Iso3::translation(centre.x, centre.y, centre.z),
-        shape: parry3d_f64::shape::SharedShape::ball(0.01),
-    });
-    let met = certify_segment(&world, 0, &segment, false, &one_step());
+    world
+        .add_obstacle(Obstacle {
+            name: "pebble".into(),
+            pose: Iso3::translation(centre.x, centre.y, centre.z),
+            shape: parry3d_f64::shape::SharedShape::ball(0.01),
+        })
+        .expect("a ball obstacle");
+    let met = certify_motion(&world, 0, &segment.motion(false), &one_step());
     assert!(!met.certified);
     let failure = met.failure.expect("a failure");
     assert_eq!(failure.check, CheckKind::Collision, "{failure:?}");

@@ -117,7 +117,7 @@ fn a_million_triangle_obstacle_loads_and_the_task_plans() {
         scene_with(&[("\n[task]", &format!("\n{obstacle}"))])
     })
     .expect("the scene loads");
-    assert!(scene.world.obstacles.iter().any(|o| o.name == "ball"));
+    assert!(scene.world.obstacles().iter().any(|o| o.name == "ball"));
     let plan = bounded("planning", 120.0, || plan_both_arms(&scene)).expect("plans");
     assert!(plan.certified, "{:?}", plan.failure);
 }

@@ -2,11 +2,11 @@
 
 use parry3d_f64::query::{intersection_test, Ray};
 use std::path::{Path, PathBuf};
+use tetherplan::grasp::Grasp;
 use tetherplan::grasp::{combine, sample_grasps, GraspSamplerSettings, Gripper, SceneGrasps};
 use tetherplan::math::{iso_xyz_rpy, Iso3, Point3, Vec3};
 use tetherplan::robot::urdf::load_urdf;
 use tetherplan::robot::{LinkShape, Robot, ShapeSource};
-use tetherplan::task::Grasp;
 use tetherplan::Error;
 
 fn assets() -> PathBuf {

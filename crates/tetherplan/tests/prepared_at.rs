@@ -12,9 +12,11 @@ use tetherplan::scene::Scene;
 use tetherplan::world::{set_arm, Group, World};
 
 fn paper_world() -> World {
-    Scene::load(&Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"))
-        .expect("the bundled scene loads")
-        .world
+    Scene::load(
+        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
+    )
+    .expect("the bundled scene loads")
+    .world
 }
 
 fn random_q(rng: &mut ChaCha8Rng, lower: &[f64], upper: &[f64]) -> Vec<f64> {
@@ -57,7 +59,7 @@ fn compare(world: &World, seed: u64, bases: usize, states: usize) -> (usize, usi
     let (mut free, mut colliding, mut boundaries) = (0, 0, 0);
     for group in &world.groups {
         let moving = LinkMask::from_links(world.robot.links().len(), &group.moving_links);
-        let reference = world.collision.prepare(&moving);
+        let reference = world.collision().prepare(&moving);
         for _ in 0..bases {
             let mut base = vec![0.0; dof];
             for other in &world.groups {
@@ -65,7 +67,7 @@ fn compare(world: &World, seed: u64, bases: usize, states: usize) -> (usize, usi
                 set_arm(&mut base, &other.chain, &q);
             }
             let fixed = world
-                .collision
+                .collision()
                 .prepare_at(&moving, &world.link_poses(&base));
             assert_eq!(
                 fixed.self_pairs().collect::<Vec<_>>(),

@@ -9,7 +9,7 @@ use std::f64::consts::{PI, TAU};
 use std::path::{Path, PathBuf};
 use std::sync::LazyLock;
 use tetherplan::math::{Iso3, UnitQuat, Vec3};
-use tetherplan::motion::certify::{certify_segment, certify_segments, CertifySettings};
+use tetherplan::motion::certify::{certify_motion, certify_sequence, CertifySettings};
 use tetherplan::motion::checker::{ArmChecker, CableRule, Carry, MotionSpec};
 use tetherplan::plan::{Plan, SegmentKind, ToolState};
 use tetherplan::robot::chain::Chain;
@@ -263,7 +263,7 @@ fn certified_plan_stays_certified_with_a_finer_joint_step() {
             let settings = CertifySettings {
                 max_joint_step: step_deg.to_radians(),
             };
-            let certificates = certify_segments(&scene.world, &plan.segments, &settings);
+            let certificates = certify_sequence(&scene.world, &plan.motions(), &settings);
             for (i, c) in certificates.iter().enumerate() {
                 prop_assert!(c.certified, "segment {i} at {step_deg}°: {:?}", c.failure);
             }
@@ -336,7 +336,7 @@ fn certifier_fails_every_waypoint_the_planners_checker_rejects() {
             }
             rejected.set(rejected.get() + 1);
             let why = checkers[i].explain(&arm_q);
-            let certificate = certify_segment(&scene.world, i, &segment, i >= grasp_index, &settings);
+            let certificate = certify_motion(&scene.world, i, &segment.motion(i >= grasp_index), &settings);
             prop_assert!(
                 !certificate.certified,
                 "segment {i} waypoint {k} moved by {delta:?}: the checker rejects it ({why:?}) but the certifier passes it"

@@ -7,7 +7,7 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::path::Path;
-use tetherplan::motion::certify::{certify_segment, CertifySettings};
+use tetherplan::motion::certify::{certify_motion, CertifySettings};
 use tetherplan::motion::checker::{ArmChecker, CableRule, Carry, MotionSpec};
 use tetherplan::motion::ompl::{self, MotionQuery};
 use tetherplan::plan::{Certificate, CheckKind, Segment, SegmentKind, ToolState};
@@ -26,9 +26,10 @@ struct Setup {
 }
 
 fn setup() -> Setup {
-    let scene =
-        Scene::load(&Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"))
-            .expect("paper scene");
+    let scene = Scene::load(
+        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
+    )
+    .expect("paper scene");
     let plan =
         single_arm::plan(&scene.world, &scene.task, &scene.settings).expect("the paper task plans");
     let transfer = plan
@@ -98,7 +99,7 @@ fn certify_with(setup: &Setup, arm_path: &[Vec<f64>], settings: &CertifySettings
             states_checked: 0,
         },
     };
-    certify_segment(world, 0, &segment, true, settings)
+    certify_motion(world, 0, &segment.motion(true), settings)
 }
 
 fn transfer(

@@ -2,12 +2,12 @@
 //! OMPL benchmark log per motion.
 
 use super::problems::{task_motions, BenchTask};
+use std::path::{Path, PathBuf};
 use tetherplan::error::{Error, Result};
+use tetherplan::motion::free::FreeMotion;
 use tetherplan::motion::ompl::{self, BenchmarkPlanner, BenchmarkSettings, MotionQuery};
-use tetherplan::task::steps::FreeMotion;
 use tetherplan::task::PlanSettings;
 use tetherplan::world::World;
-use std::path::{Path, PathBuf};
 
 /// What the motion level did for one task.
 #[derive(Debug, Clone, PartialEq)]

@@ -1,10 +1,11 @@
 //! What is benchmarked: the tasks (the scene's own, or the paper experiment's cells) and the
 //! motion planning problems inside them.
 
-use tetherplan::error::{Error, Result};
 use crate::experiment::{cell_task, GOAL_PITCHES_DEG, START_ROLLS_DEG};
+use tetherplan::error::{Error, Result};
+use tetherplan::motion::free::FreeMotion;
 use tetherplan::scene::Scene;
-use tetherplan::task::steps::{FreeMotion, Stepper, ToolAt};
+use tetherplan::task::steps::{Stepper, ToolAt};
 use tetherplan::task::{PlanSettings, Task};
 use tetherplan::world::World;
 

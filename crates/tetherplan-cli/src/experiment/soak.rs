@@ -1,15 +1,15 @@
 //! The soak test: many random tasks, every returned plan re-checked by the independent
 //! checker at a finer step than the planner's own certificate.
 
-use tetherplan::error::{Error, Result};
-use tetherplan::math::{iso_xyz_rpy, Vec3};
-use tetherplan::motion::certify::{certify_segments, CertifySettings};
-use tetherplan::plan::Plan;
-use tetherplan::regrasp::{self, RegraspSettings};
-use tetherplan::scene::Scene;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
+use tetherplan::error::{Error, Result};
+use tetherplan::math::{iso_xyz_rpy, Vec3};
+use tetherplan::motion::certify::{certify_sequence, CertifySettings};
+use tetherplan::plan::Plan;
+use tetherplan::regrasp::{self, RegraspSettings};
+use tetherplan::scene::Scene;
 
 /// What the soak found.
 #[derive(Debug, Clone, PartialEq, Eq, Default)]
@@ -99,7 +99,7 @@ fn violation(
     let finer = CertifySettings {
         max_joint_step: certify.max_joint_step / 2.0,
     };
-    let recheck = certify_segments(world, &plan.segments, &finer);
+    let recheck = certify_sequence(world, &plan.motions(), &finer);
     plan.failure
         .iter()
         .chain(recheck.iter().filter_map(|c| c.failure.as_ref()))

@@ -16,11 +16,19 @@ pub use gripper::Gripper;
 use crate::error::{Error, Result};
 use crate::math::{Iso3, Vec3};
 use crate::robot::LinkShape;
-use crate::task::Grasp;
 use antipodal::{contact_pair, roll_frames, PairLimits};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use surface::Surface;
+
+/// A named grasp: the gripper's centre frame (TCP) in the tool frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grasp {
+    /// Name, for reports.
+    pub name: String,
+    /// TCP pose in the tool frame.
+    pub pose: Iso3,
+}
 
 /// Parameters of [`sample_grasps`].
 #[derive(Debug, Clone, PartialEq)]

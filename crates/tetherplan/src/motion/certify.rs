@@ -22,10 +22,11 @@
 //! advancement): a pair proven apart by *d* stays proven while it travels less than *d*, so
 //! exact distances are computed only where the known bound and the bounding balls fall short.
 
+use super::certificate::{Certificate, CheckKind, Violation};
+use super::description::{Motion, ToolState};
 use super::sweep::{self, SweepBounds};
 use crate::collision::AllowReason;
 use crate::math::{Iso3, Point3, Vec3};
-use crate::plan::{Certificate, CheckKind, Segment, SegmentKind, ToolState, Violation};
 use crate::tether::ReferenceDirection;
 use crate::world::World;
 use parry3d_f64::query;
@@ -56,26 +57,23 @@ impl Default for CertifySettings {
     }
 }
 
-/// Certifies every segment of a plan in order. The whole cable is an obstacle until the
-/// first transfer (the grasp); after it, all but the grasp clearance. A segment that does
-/// not start where the previous one ended fails with [`CheckKind::Continuity`].
-pub fn certify_segments(
+/// Certifies motions in order, as the segments of a plan. A motion that does not start where
+/// the previous one ended fails with [`CheckKind::Continuity`].
+pub fn certify_sequence(
     world: &World,
-    segments: &[Segment],
+    motions: &[Motion],
     settings: &CertifySettings,
 ) -> Vec<Certificate> {
-    let mut grasped = false;
-    segments
+    motions
         .iter()
         .enumerate()
-        .map(|(index, segment)| {
-            grasped |= segment.kind == SegmentKind::Transfer;
+        .map(|(index, motion)| {
             let previous_end = index
                 .checked_sub(1)
-                .and_then(|i| segments[i].waypoints.last());
-            match discontinuity(index, previous_end, segment.waypoints.first()) {
+                .and_then(|i| motions[i].waypoints.last());
+            match discontinuity(index, previous_end, motion.waypoints.first()) {
                 Some(failure) => refused(failure),
-                None => certify_segment(world, index, segment, grasped, settings),
+                None => certify_motion(world, index, motion, settings),
             }
         })
         .collect()
@@ -111,39 +109,17 @@ pub fn refused(failure: Violation) -> Certificate {
     }
 }
 
-/// Re-checks one segment densely and proves it safe between the checked states.
-/// `tool_was_grasped` is whether the tool has been in a gripper at or before this segment
-/// (before that, touching the cable at all is a failure).
-pub fn certify_segment(
-    world: &World,
-    index: usize,
-    segment: &Segment,
-    tool_was_grasped: bool,
-    settings: &CertifySettings,
-) -> Certificate {
-    certify_motion(
-        world,
-        index,
-        &segment.waypoints,
-        &segment.tool,
-        tool_was_grasped,
-        settings,
-    )
-}
-
-/// [`certify_segment`] of the motion through `waypoints` with the tool `tool`, as segment
-/// `index` of a plan.
+/// Re-checks `motion` densely, as segment `index` of a plan, and proves it safe between the
+/// checked states.
 pub fn certify_motion(
     world: &World,
     index: usize,
-    waypoints: &[Vec<f64>],
-    tool: &ToolState,
-    tool_was_grasped: bool,
+    motion: &Motion,
     settings: &CertifySettings,
 ) -> Certificate {
-    let mut checker = DenseChecker::new(world, tool, tool_was_grasped);
+    let mut checker = DenseChecker::new(world, motion.tool, motion.tool_was_grasped);
     let mut tally = Tally::default();
-    let outcome = checker.walk(waypoints, settings.max_joint_step, &mut tally);
+    let outcome = checker.walk(motion.waypoints, settings.max_joint_step, &mut tally);
     Certificate {
         certified: outcome.is_ok(),
         failure: outcome.err().map(|failed| Violation {
@@ -388,7 +364,7 @@ impl<'a> DenseChecker<'a> {
                 .coords
                 .norm(),
             obstacles: world
-                .obstacles
+                .obstacles()
                 .iter()
                 .map(|o| Placement::of(&*o.shape, o.pose))
                 .collect(),
@@ -586,7 +562,7 @@ impl<'a> DenseChecker<'a> {
         match body {
             Body::Link(l) => &self.world.robot.links()[l].name,
             Body::Tool => "the tool",
-            Body::Obstacle(o) => &self.world.obstacles[o].name,
+            Body::Obstacle(o) => &self.world.obstacles()[o].name,
             Body::Cable => "the cable",
         }
     }
@@ -742,8 +718,8 @@ fn pairs(world: &World, gripper_links: &[usize]) -> Vec<Pair> {
     let shaped: Vec<usize> = (0..links.len())
         .filter(|&l| !links[l].collision.is_empty())
         .collect();
-    let allowed_by_construction = |a: usize, b: usize| matches!(world.acm.reason(a, b), Some(reason) if reason != AllowReason::Never);
-    let obstacles = 0..world.obstacles.len();
+    let allowed_by_construction = |a: usize, b: usize| matches!(world.acm().reason(a, b), Some(reason) if reason != AllowReason::Never);
+    let obstacles = 0..world.obstacles().len();
     let mut pairs = Vec::new();
     for (i, &a) in shaped.iter().enumerate() {
         for &b in &shaped[i + 1..] {

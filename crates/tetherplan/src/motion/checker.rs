@@ -123,8 +123,8 @@ impl<'w> ArmChecker<'w> {
         let links = world.robot.links().len();
         let moving = LinkMask::from_links(links, &group.moving_links);
         let base_poses = world.link_poses(full_q);
-        let robot_check = world.collision.prepare_at(&moving, &base_poses);
-        let with_geometry = |l: &usize| world.collision.has_geometry(*l);
+        let robot_check = world.collision().prepare_at(&moving, &base_poses);
+        let with_geometry = |l: &usize| world.collision().has_geometry(*l);
         let tool_links: Vec<usize> = match spec.carry {
             Carry::Resting(_) | Carry::HeldByOther { .. } => group
                 .moving_links
@@ -184,7 +184,7 @@ impl<'w> ArmChecker<'w> {
         let tool_pose = self.spec.carry.still_pose()?;
         let world = self.world;
         let still: Vec<usize> = (0..world.robot.links().len())
-            .filter(|&l| !moving.contains(l) && world.collision.has_geometry(l))
+            .filter(|&l| !moving.contains(l) && world.collision().has_geometry(l))
             .collect();
         let holder_gripper: &[usize] = match self.spec.carry {
             Carry::HeldByOther { holder, .. } => {
@@ -197,7 +197,7 @@ impl<'w> ArmChecker<'w> {
             .copied()
             .filter(|l| !holder_gripper.contains(l))
             .collect();
-        if let Some(l) = world.collision.shape_collision(
+        if let Some(l) = world.collision().shape_collision(
             &self.base_poses,
             &touchable,
             &self.tool_shape,
@@ -210,7 +210,7 @@ impl<'w> ArmChecker<'w> {
         }
         if self.spec.cable != CableRule::Ignore {
             if let Some((a, b)) = self.cable_segment(&tool_pose) {
-                if let Some(l) = world.collision.capsule_collision(
+                if let Some(l) = world.collision().capsule_collision(
                     &self.base_poses,
                     &still,
                     a,
@@ -248,7 +248,7 @@ impl<'w> ArmChecker<'w> {
                 self.group.chain.dof()
             ),
             Rejection::Theta => format!("θ above {:.1}°", self.world.tether.threshold.to_degrees()),
-            Rejection::Robot(contact) => self.world.collision.describe(&contact),
+            Rejection::Robot(contact) => self.world.collision().describe(&contact),
             Rejection::Tool(l) => format!("the tool hits {}", names(l)),
             Rejection::ToolObstacle(name) => format!("the tool hits {name}"),
             Rejection::Cable(l) => format!("{} touches the cable", names(l)),
@@ -295,14 +295,14 @@ impl<'w> ArmChecker<'w> {
         }
         if let Some(l) =
             world
-                .collision
+                .collision()
                 .shape_collision(poses, &self.tool_links, &self.tool_shape, &tool_pose)
         {
             return Some(Rejection::Tool(l));
         }
         if held {
             let shape = self.tool_shape.shape();
-            let hit = world.collision.obstacles().find(|o| {
+            let hit = world.collision().obstacles().find(|o| {
                 query::intersection_test(&tool_pose, &**shape, &o.pose, &*o.shape).unwrap_or(true)
             });
             if let Some(obstacle) = hit {
@@ -311,7 +311,7 @@ impl<'w> ArmChecker<'w> {
         }
         let (a, b) = self.cable_segment(&tool_pose)?;
         world
-            .collision
+            .collision()
             .capsule_collision(
                 poses,
                 &self.cable_links,

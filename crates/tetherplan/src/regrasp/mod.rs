@@ -16,12 +16,12 @@ pub mod graph;
 pub mod handover;
 
 use crate::error::{Error, Result};
-use crate::grasp::Gripper;
+use crate::grasp::{Grasp, Gripper};
 use crate::math::Iso3;
 use crate::motion::checker::ArmChecker;
 use crate::plan::Plan;
 use crate::task::steps::{Stepper, ToolAt};
-use crate::task::{Grasp, PlanSettings, Task};
+use crate::task::{PlanSettings, Task};
 use crate::world::{Group, World};
 use graph::{Costs, Edge, Graph, Node, Place};
 use handover::HandoverSettings;

@@ -4,13 +4,13 @@
 use super::schema::{SceneConfig, TaskMode};
 use crate::collision::{Acm, Obstacle};
 use crate::error::{Error, Result};
-use crate::grasp::{combine, sample_grasps, GraspSamplerSettings, Gripper};
+use crate::grasp::{combine, sample_grasps, Grasp, GraspSamplerSettings, Gripper};
 use crate::math::{Iso3, Vec3};
 use crate::motion::certify::CertifySettings;
 use crate::motion::ompl::PlannerSettings;
 use crate::robot::urdf::load_urdf;
 use crate::robot::LinkShape;
-use crate::task::{Grasp, PlanSettings, Task};
+use crate::task::{PlanSettings, Task};
 use crate::tether::{Tether, ToolMass};
 use crate::world::{Group, Tool, World};
 use std::path::Path;

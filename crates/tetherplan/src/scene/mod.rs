@@ -29,10 +29,10 @@ use std::path::Path;
 pub use build::{Scene, ACM_SAMPLES};
 pub use schema::deserialize_params;
 pub use schema::{
-    BalancerConfig, CertifyConfig, Grasp, GroupConfig, IkKind, PlannerConfig, ReferenceDirection,
-    RobotConfig, SceneConfig, TaskConfig, TaskMode, ToolConfig,
+    BalancerConfig, CertifyConfig, GraspConfig, GroupConfig, IkKind, PlannerConfig,
+    ReferenceDirection, RobotConfig, SceneConfig, TaskConfig, TaskMode, ToolConfig,
 };
-pub use shape::{Obstacle, Pose, Shape, ToolShape};
+pub use shape::{ObstacleConfig, Pose, Shape, ToolShape};
 
 use crate::error::{Error, Result};
 

@@ -9,7 +9,7 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Deserializer, Serialize};
 
-use super::shape::{Obstacle, Pose, ToolShape};
+use super::shape::{ObstacleConfig, Pose, ToolShape};
 pub use crate::robot::ik::IkKind;
 pub use crate::tether::ReferenceDirection;
 
@@ -28,7 +28,7 @@ pub struct SceneConfig {
     pub balancer: BalancerConfig,
     /// `[[environment]]`: extra static obstacles in the world (default: none).
     #[serde(default)]
-    pub environment: Vec<Obstacle>,
+    pub environment: Vec<ObstacleConfig>,
     /// `[task]`: what to do with the tool (required).
     pub task: TaskConfig,
     /// `[planner]`: OMPL settings (default: every field at its default).
@@ -164,7 +164,7 @@ pub struct TaskConfig {
     pub goal: Pose,
     /// `[[task.grasps]]`: candidate grasps, names unique (default: none).
     #[serde(default)]
-    pub grasps: Vec<Grasp>,
+    pub grasps: Vec<GraspConfig>,
     /// How many antipodal grasps to sample on the tool's geometry, with the first group's
     /// gripper and the planner's seed (default: 0, none).
     #[serde(default)]
@@ -197,7 +197,7 @@ pub enum TaskMode {
 /// `[[task.grasps]]`: one grasp, the TCP (group tip link) pose in the tool frame.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Grasp {
+pub struct GraspConfig {
     /// Grasp name, unique among the grasps.
     pub name: String,
     /// TCP pose in the tool frame (default: identity).

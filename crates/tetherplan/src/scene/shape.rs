@@ -57,7 +57,7 @@ pub struct ToolShape {
 /// A named static obstacle, placed in the world frame.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "RawShape")]
-pub struct Obstacle {
+pub struct ObstacleConfig {
     /// Name, unique among the obstacles.
     pub name: String,
     /// The geometry (TOML keys `type` and the kind's own keys).
@@ -189,12 +189,12 @@ impl TryFrom<RawShape> for ToolShape {
     }
 }
 
-impl TryFrom<RawShape> for Obstacle {
+impl TryFrom<RawShape> for ObstacleConfig {
     type Error = String;
 
     fn try_from(raw: RawShape) -> Result<Self, String> {
         let (name, shape, pose) = raw.into_parts(true)?;
         let name = name.ok_or_else(|| missing("name", shape.type_name()))?;
-        Ok(Obstacle { name, shape, pose })
+        Ok(ObstacleConfig { name, shape, pose })
     }
 }

@@ -5,23 +5,17 @@
 //!
 //! [`Plan`]: crate::plan::Plan
 
+mod policy;
+mod profile;
 pub mod single_arm;
 pub mod steps;
 
 use crate::error::{Error, Result};
+use crate::grasp::Grasp;
 use crate::math::Iso3;
 use crate::motion::certify::CertifySettings;
 use crate::motion::ompl::PlannerSettings;
 use crate::world::World;
-
-/// A named grasp: the gripper's centre frame (TCP) in the tool frame.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Grasp {
-    /// Name, for reports.
-    pub name: String,
-    /// TCP pose in the tool frame.
-    pub pose: Iso3,
-}
 
 /// Pick the hanging tool and bring it to a goal pose.
 #[derive(Debug, Clone, PartialEq)]

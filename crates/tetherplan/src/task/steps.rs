@@ -1,22 +1,26 @@
-//! The motion steps every task is made of — reach (transit and straight approach), carry
-//! (transfer), release (straight retreat) and return home — planned one after the other from
-//! the robot's current configuration, and turned into a certified [`Plan`].
+//! Task sequencing: the motion steps every task is made of — reach (transit and straight
+//! approach), carry (transfer), release (straight retreat) and return home — planned one after
+//! the other from the robot's current configuration ([`FreeMotion`]s), each certified as it is
+//! planned (the task's certification policy), and turned into a [`Plan`] with times, θ and
+//! torques.
 //!
 //! Each step picks its IK branch through OMPL's goal set: the reach's goals are the pre-grasp
 //! branches whose straight approach is valid, a carry that ends in a release takes the goal
 //! branches whose straight retreat is valid.
 
-use super::{Grasp, PlanSettings};
+use super::policy::{certify_step, joined};
+use super::profile::{profiles, velocity_limits};
+use super::PlanSettings;
 use crate::error::{Error, Result};
+use crate::grasp::Grasp;
 use crate::math::{Iso3, Vec3};
-use crate::motion::certify::{certify_motion, discontinuity, refused};
 use crate::motion::checker::{ArmChecker, CableRule, Carry, MotionSpec};
+use crate::motion::description::Motion;
+use crate::motion::free::{closest, planner_settings, FreeMotion};
 use crate::motion::interpolate::densify;
 use crate::motion::linear::straight_line;
-use crate::motion::ompl::{self, MotionQuery, PlannerSettings};
 use crate::motion::timing::waypoint_times;
-use crate::plan::{Certificate, CheckKind, Plan, Segment, SegmentKind, ToolState};
-use crate::tether::{joint_torques, Wrench};
+use crate::plan::{Certificate, Plan, Segment, SegmentKind, ToolState};
 use crate::world::{arm_values, set_arm, Group, World};
 use nalgebra::Translation3;
 use std::time::Instant;
@@ -33,73 +37,6 @@ pub enum ToolAt {
         /// Its grasp: TCP pose in the tool frame.
         grasp: Iso3,
     },
-}
-
-/// One free motion ready for OMPL: start, goal set, validity checker and settings.
-pub struct FreeMotion<'w> {
-    /// The moving arm.
-    pub group: &'w Group,
-    /// Start configuration of the arm.
-    pub start: Vec<f64>,
-    /// Goal configurations of the arm (the path ends exactly on one of them).
-    pub goals: Vec<Vec<f64>>,
-    /// Validity of the motion's states.
-    pub checker: ArmChecker<'w>,
-    /// Planner settings, checking motions no coarser than the certifier's joint step.
-    pub planner: PlannerSettings,
-    /// The certifier's joint step (rad): the straight motion to a goal is checked at it.
-    pub joint_step: f64,
-    /// Whether to try the straight motion to the nearest goal before OMPL.
-    pub straight_first: bool,
-    /// What the motion is, for failure reports (for example `left_arm transfer`).
-    pub what: String,
-}
-
-impl FreeMotion<'_> {
-    /// Plans the motion; the path ends exactly on one of the goals. The straight joint-space
-    /// motion to the nearest goal that it reaches validly (every state at the certifier's
-    /// joint step) is taken when there is one: no path is shorter; otherwise OMPL plans.
-    ///
-    /// # Errors
-    /// Settings that OMPL would refuse are refused either way ([`ompl::check`]).
-    pub fn plan(&self) -> Result<Vec<Vec<f64>>> {
-        let chain = &self.group.chain;
-        let query = MotionQuery {
-            lower: &chain.lower,
-            upper: &chain.upper,
-            start: &self.start,
-            goals: &self.goals,
-        };
-        ompl::check(&query, &self.planner)?;
-        if let Some(direct) = self.straight_first.then(|| self.direct()).flatten() {
-            return Ok(direct);
-        }
-        let mut path = ompl::plan(&query, &self.checker, &self.planner).map_err(|e| match e {
-            Error::NoPlan(why) => Error::NoPlan(format!("{}: {why}", self.what)),
-            other => other,
-        })?;
-        let end = self.goals[closest(&self.goals, path.last())].clone();
-        match path.last_mut() {
-            Some(last) => *last = end,
-            None => path.push(end),
-        }
-        Ok(path)
-    }
-}
-
-impl FreeMotion<'_> {
-    /// The straight motion from the start to the nearest goal it reaches validly.
-    fn direct(&self) -> Option<Vec<Vec<f64>>> {
-        let mut goals: Vec<&Vec<f64>> = self.goals.iter().collect();
-        goals.sort_by(|a, b| distance(a, &self.start).total_cmp(&distance(b, &self.start)));
-        goals.into_iter().find_map(|goal| {
-            let path = vec![self.start.clone(), goal.clone()];
-            densify(&path, self.joint_step)
-                .iter()
-                .all(|q| self.checker.check(q))
-                .then_some(path)
-        })
-    }
 }
 
 /// A segment before certification.
@@ -518,9 +455,7 @@ impl<'w> Stepper<'w> {
     }
 
     /// Certifies the motion of `group` along `arm_path` (the other joints where they are) and
-    /// appends it as the next segment. A motion the certifier refuses is a failed motion
-    /// ([`Error::NoPlan`]), except that an unconstrained task keeps motions whose only fault is
-    /// θ or the cable: reporting those is what the unconstrained mode is for.
+    /// appends it as the next segment; fails as [`certify_step`] does.
     fn push(
         &mut self,
         group: &Group,
@@ -538,30 +473,21 @@ impl<'w> Stepper<'w> {
                 q
             })
             .collect();
-        // The certifier's own rule for when the grasp clearance of the cable applies: from
-        // the first transfer on.
-        let transferred = kind == SegmentKind::Transfer
-            || self.drafts.iter().any(|d| d.kind == SegmentKind::Transfer);
-        let certificate = certify_motion(
+        let tool_was_grasped =
+            SegmentKind::grasped_after(self.drafts.iter().map(|d| d.kind).chain([kind]));
+        let motion = Motion {
+            waypoints: &waypoints,
+            tool: &tool,
+            tool_was_grasped,
+        };
+        let certificate = certify_step(
             self.world,
             self.drafts.len(),
-            &waypoints,
-            &tool,
-            transferred,
+            &motion,
             &self.settings.certify,
-        );
-        if let Some(failure) = &certificate.failure {
-            let tether_only = matches!(
-                failure.check,
-                CheckKind::Theta | CheckKind::CableBeforeGrasp | CheckKind::CableAfterGrasp
-            );
-            if self.constrained || !tether_only {
-                return Err(Error::NoPlan(format!(
-                    "the certifier refused the {name} ({:?} at waypoint {:.2}: {})",
-                    failure.check, failure.waypoint, failure.detail
-                )));
-            }
-        }
+            self.constrained,
+            &name,
+        )?;
         if let Some(last) = waypoints.last() {
             self.q.clone_from(last);
         }
@@ -581,12 +507,7 @@ impl<'w> Stepper<'w> {
     /// with the certificate the independent checker gave it when it was planned.
     pub fn finish(self, started: Instant) -> Plan {
         let world = self.world;
-        let velocity: Vec<f64> = world
-            .robot
-            .dof_joints()
-            .iter()
-            .map(|&j| world.robot.joints()[j].max_velocity)
-            .collect();
+        let velocity = velocity_limits(world);
         let mut t0 = 0.0;
         let mut previous_end: Option<Vec<f64>> = None;
         let segments: Vec<Segment> = self
@@ -594,11 +515,12 @@ impl<'w> Stepper<'w> {
             .into_iter()
             .enumerate()
             .map(|(index, draft)| {
-                let certificate =
-                    match discontinuity(index, previous_end.as_ref(), draft.waypoints.first()) {
-                        Some(failure) => refused(failure),
-                        None => draft.certificate,
-                    };
+                let certificate = joined(
+                    index,
+                    previous_end.as_ref(),
+                    draft.waypoints.first(),
+                    draft.certificate,
+                );
                 previous_end = draft.waypoints.last().cloned();
                 let times = waypoint_times(&draft.waypoints, &velocity, t0);
                 t0 = times.last().copied().unwrap_or(t0);
@@ -653,77 +575,4 @@ fn usable<T>(
     } else {
         Ok(ok)
     }
-}
-
-/// The configured planner settings, checking motions no coarser than the certifier's joint
-/// step (OMPL's resolution is a fraction of the space's extent).
-fn planner_settings(
-    configured: &PlannerSettings,
-    lower: &[f64],
-    upper: &[f64],
-    max_joint_step: f64,
-) -> PlannerSettings {
-    let extent = lower
-        .iter()
-        .zip(upper)
-        .map(|(l, u)| (u - l).powi(2))
-        .sum::<f64>()
-        .sqrt();
-    let mut settings = configured.clone();
-    if extent > 0.0 {
-        settings.resolution = settings.resolution.min(max_joint_step / extent);
-    }
-    settings
-}
-
-/// Index of the configuration in `candidates` nearest to `q` (0 when `q` is `None`).
-fn closest(candidates: &[Vec<f64>], q: Option<&Vec<f64>>) -> usize {
-    let Some(q) = q else { return 0 };
-    (0..candidates.len())
-        .min_by(|&a, &b| distance(&candidates[a], q).total_cmp(&distance(&candidates[b], q)))
-        .unwrap_or(0)
-}
-
-/// Squared joint-space distance between `a` and `b`.
-fn distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum()
-}
-
-/// θ (degrees) at every waypoint, and the joint torques that the cable and the tool's weight
-/// put on the arm holding the tool (empty while no arm holds it).
-fn profiles(world: &World, tool: &ToolState, waypoints: &[Vec<f64>]) -> (Vec<f64>, Vec<Vec<f64>>) {
-    let mut theta = Vec::with_capacity(waypoints.len());
-    let mut torques = Vec::with_capacity(waypoints.len());
-    for q in waypoints {
-        match tool {
-            ToolState::Resting { pose } => {
-                theta.push(world.tether.theta(pose).to_degrees());
-                torques.push(Vec::new());
-            }
-            ToolState::Held { arm, grasp } => {
-                let Some(group) = world.group(arm) else {
-                    theta.push(f64::NAN);
-                    torques.push(Vec::new());
-                    continue;
-                };
-                let poses = world.link_poses(q);
-                let tcp = poses[group.chain.tip_link];
-                let tool_pose = tcp * grasp.inverse();
-                theta.push(world.tether.theta(&tool_pose).to_degrees());
-                let wrench = world.tether.gripper_wrench(
-                    &world.tool.mass,
-                    &tool_pose,
-                    &tcp.translation.vector,
-                );
-                let to_base = poses[group.chain.base_link].rotation.inverse();
-                let in_base = Wrench {
-                    force: to_base * wrench.force,
-                    moment: to_base * wrench.moment,
-                };
-                let jacobian = group.chain.jacobian(&arm_values(q, &group.chain));
-                torques.push(joint_torques(&jacobian, &in_base).iter().copied().collect());
-            }
-        }
-    }
-    (theta, torques)
 }

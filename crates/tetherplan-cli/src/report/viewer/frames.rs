@@ -181,7 +181,7 @@ pub(super) fn sample(world: &World, plan: &Plan, moving: &[usize]) -> Result<Fra
         };
         let touching = checked.and_then(|(a, b)| {
             world
-                .collision
+                .collision()
                 .capsule_collision(&poses, &all_links, a, b, tether.cable_radius)
         });
         frames.contact.push(match touching {

@@ -3,11 +3,11 @@
 //! their convex hulls, sent as triangle lists).
 
 use super::encode::{floats_base64, pose_array};
+use parry3d_f64::shape::{Shape, TypedShape};
+use serde::Serialize;
 use tetherplan::error::{Error, Result};
 use tetherplan::math::{Iso3, UnitQuat, Vec3};
 use tetherplan::world::World;
-use parry3d_f64::shape::{Shape, TypedShape};
-use serde::Serialize;
 
 /// What a body is, which decides its colour on the page.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -98,7 +98,7 @@ pub(super) fn bodies(world: &World, q: &[f64]) -> Result<(Vec<Body>, Vec<usize>)
         pose: None,
         shapes,
     });
-    for obstacle in &world.obstacles {
+    for obstacle in world.obstacles() {
         let mut shapes = Vec::new();
         push_shape(
             &*obstacle.shape,
@@ -169,7 +169,11 @@ fn push_shape(shape: &dyn Shape, pose: &Iso3, owner: &str, out: &mut Vec<ShapeJs
     Ok(())
 }
 
-fn mesh(vertices: &[tetherplan::math::Point3], triangles: &[[u32; 3]], pose: [f64; 7]) -> ShapeJson {
+fn mesh(
+    vertices: &[tetherplan::math::Point3],
+    triangles: &[[u32; 3]],
+    pose: [f64; 7],
+) -> ShapeJson {
     let corners = triangles
         .iter()
         .flatten()

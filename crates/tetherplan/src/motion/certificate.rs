@@ -1,0 +1,48 @@
+//! The independent certifier's verdict on a motion: which check failed, where, and what it
+//! met.
+
+use serde::{Deserialize, Serialize};
+
+/// Which check of the independent checker failed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CheckKind {
+    /// A joint value outside its limits.
+    JointLimits,
+    /// Two consecutive waypoints are not connected (a jump larger than the planner allows).
+    Continuity,
+    /// Robot–robot, robot–environment or tool–environment/robot collision.
+    Collision,
+    /// θ above the threshold while the tool moves.
+    Theta,
+    /// The robot touched the cable before grasping the tool.
+    CableBeforeGrasp,
+    /// The robot touched the moving cable while carrying the tool (entanglement).
+    CableAfterGrasp,
+}
+
+/// A failed check, and where.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Violation {
+    /// The check that failed.
+    pub check: CheckKind,
+    /// Index of the segment in [`Plan::segments`](crate::plan::Plan::segments).
+    pub segment: usize,
+    /// Position along the segment, in waypoints (fractional between two waypoints).
+    pub waypoint: f64,
+    /// What touched what, or the value that is out of range.
+    pub detail: String,
+}
+
+/// The independent checker's verdict.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Certificate {
+    /// `true` only when the independent dense re-check passed.
+    pub certified: bool,
+    /// The first failed check, when not certified.
+    pub failure: Option<Violation>,
+    /// Largest θ (degrees) met while the tool moved; 0 when it did not move.
+    pub max_theta_deg: f64,
+    /// Number of states re-checked.
+    pub states_checked: usize,
+}

@@ -1,0 +1,51 @@
+//! The task planner's certification policy: every step is certified by the independent
+//! checker as it is planned, and which refusals end the step.
+
+use crate::error::{Error, Result};
+use crate::motion::certify::{certify_motion, discontinuity, refused, CertifySettings};
+use crate::motion::description::Motion;
+use crate::plan::{Certificate, CheckKind};
+use crate::world::World;
+
+/// Certifies `motion`, the step called `name` that becomes segment `index` of the plan. A
+/// motion the certifier refuses is a failed motion ([`Error::NoPlan`]), except that an
+/// unconstrained task keeps motions whose only fault is θ or the cable: reporting those is
+/// what the unconstrained mode is for.
+pub(super) fn certify_step(
+    world: &World,
+    index: usize,
+    motion: &Motion,
+    settings: &CertifySettings,
+    constrained: bool,
+    name: &str,
+) -> Result<Certificate> {
+    let certificate = certify_motion(world, index, motion, settings);
+    if let Some(failure) = &certificate.failure {
+        let tether_only = matches!(
+            failure.check,
+            CheckKind::Theta | CheckKind::CableBeforeGrasp | CheckKind::CableAfterGrasp
+        );
+        if constrained || !tether_only {
+            return Err(Error::NoPlan(format!(
+                "the certifier refused the {name} ({:?} at waypoint {:.2}: {})",
+                failure.check, failure.waypoint, failure.detail
+            )));
+        }
+    }
+    Ok(certificate)
+}
+
+/// The certificate of segment `index` of a finished plan: refused when it does not start at
+/// `start` where the previous one ended (`previous_end`), else `planned`, the one it was
+/// given when it was planned.
+pub(super) fn joined(
+    index: usize,
+    previous_end: Option<&Vec<f64>>,
+    start: Option<&Vec<f64>>,
+    planned: Certificate,
+) -> Certificate {
+    match discontinuity(index, previous_end, start) {
+        Some(failure) => refused(failure),
+        None => planned,
+    }
+}

@@ -1,0 +1,59 @@
+//! The physics along a plan's segments: waypoint times under the joints' speed limits, θ, and
+//! the joint torques that the cable and the tool's weight put on the arm holding the tool.
+
+use crate::plan::ToolState;
+use crate::tether::{joint_torques, Wrench};
+use crate::world::{arm_values, World};
+
+/// The speed limit of every movable joint (order of the plan's joint names).
+pub(super) fn velocity_limits(world: &World) -> Vec<f64> {
+    world
+        .robot
+        .dof_joints()
+        .iter()
+        .map(|&j| world.robot.joints()[j].max_velocity)
+        .collect()
+}
+
+/// θ (degrees) at every waypoint, and the joint torques that the cable and the tool's weight
+/// put on the arm holding the tool (empty while no arm holds it).
+pub(super) fn profiles(
+    world: &World,
+    tool: &ToolState,
+    waypoints: &[Vec<f64>],
+) -> (Vec<f64>, Vec<Vec<f64>>) {
+    let mut theta = Vec::with_capacity(waypoints.len());
+    let mut torques = Vec::with_capacity(waypoints.len());
+    for q in waypoints {
+        match tool {
+            ToolState::Resting { pose } => {
+                theta.push(world.tether.theta(pose).to_degrees());
+                torques.push(Vec::new());
+            }
+            ToolState::Held { arm, grasp } => {
+                let Some(group) = world.group(arm) else {
+                    theta.push(f64::NAN);
+                    torques.push(Vec::new());
+                    continue;
+                };
+                let poses = world.link_poses(q);
+                let tcp = poses[group.chain.tip_link];
+                let tool_pose = tcp * grasp.inverse();
+                theta.push(world.tether.theta(&tool_pose).to_degrees());
+                let wrench = world.tether.gripper_wrench(
+                    &world.tool.mass,
+                    &tool_pose,
+                    &tcp.translation.vector,
+                );
+                let to_base = poses[group.chain.base_link].rotation.inverse();
+                let in_base = Wrench {
+                    force: to_base * wrench.force,
+                    moment: to_base * wrench.moment,
+                };
+                let jacobian = group.chain.jacobian(&arm_values(q, &group.chain));
+                torques.push(joint_torques(&jacobian, &in_base).iter().copied().collect());
+            }
+        }
+    }
+    (theta, torques)
+}
