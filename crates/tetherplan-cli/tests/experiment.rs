@@ -109,3 +109,36 @@ fn the_published_tables_match_the_published_rates() {
     assert_eq!(table::median(&[3.0, 1.0, 2.0]), 2.0);
     assert_eq!(table::median(&[4.0, 1.0, 2.0, 3.0]), 2.5);
 }
+
+/// The handover layout keeps to its rule with the planner's own grasps: in every row only
+/// the right arm can pick, in every column only the left arm can place, so every plan of it
+/// needs a handover.
+#[test]
+fn the_handover_layout_needs_a_handover() {
+    let scene = Scene::load(
+        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+            .join("assets/scenes/paper_handover.toml"),
+    )
+    .expect("the handover layout loads");
+    let reach = experiment::reach::reach(&scene).expect("the reach test runs");
+    assert_eq!(reach.pick.len(), experiment::START_ROLLS_DEG.len());
+    assert_eq!(reach.place.len(), experiment::GOAL_PITCHES_DEG.len());
+    assert!(
+        reach.pick.iter().all(|arms| arms == &["right_arm"]),
+        "{}",
+        reach.render()
+    );
+    assert!(
+        reach
+            .place
+            .iter()
+            .all(|arms| !arms.iter().any(|a| a == "right_arm")),
+        "{}",
+        reach.render()
+    );
+    assert!(
+        reach.place.iter().any(|arms| arms == &["left_arm"]),
+        "{}",
+        reach.render()
+    );
+}

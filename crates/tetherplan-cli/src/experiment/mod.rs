@@ -10,6 +10,7 @@
 //! with one edge-cost model of the regrasp graph ([`CostModel`]): Wan et al.'s, as the
 //! paper's baseline planner searched, or tetherplan's.
 
+pub mod reach;
 pub mod soak;
 pub mod table;
 
