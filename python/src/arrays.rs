@@ -3,7 +3,7 @@
 
 use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion};
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray2, PyArrayLike2, PyArrayMethods, AllowTypeChange};
+use numpy::{AllowTypeChange, IntoPyArray, PyArray2, PyArrayLike2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use tetherplan::math::Iso3;
@@ -20,7 +20,10 @@ pub fn pose_matrix<'py>(py: Python<'py>, pose: &Iso3) -> Bound<'py, PyArray2<f64
 
 /// The pose of a 4×4 homogeneous matrix (anything numpy turns into one); `what` names the
 /// argument in the error.
-pub fn pose_from_matrix(matrix: PyArrayLike2<'_, f64, AllowTypeChange>, what: &str) -> PyResult<Iso3> {
+pub fn pose_from_matrix(
+    matrix: PyArrayLike2<'_, f64, AllowTypeChange>,
+    what: &str,
+) -> PyResult<Iso3> {
     let view = matrix.as_array();
     if view.dim() != (4, 4) {
         return Err(PyValueError::new_err(format!(
@@ -29,7 +32,9 @@ pub fn pose_from_matrix(matrix: PyArrayLike2<'_, f64, AllowTypeChange>, what: &s
         )));
     }
     if view.iter().any(|v| !v.is_finite()) {
-        return Err(PyValueError::new_err(format!("{what}: a pose must be finite")));
+        return Err(PyValueError::new_err(format!(
+            "{what}: a pose must be finite"
+        )));
     }
     let last_row = [view[(3, 0)], view[(3, 1)], view[(3, 2)], view[(3, 3)] - 1.0];
     let rotation = Matrix3::from_fn(|r, c| view[(r, c)]);
@@ -73,7 +78,9 @@ pub fn configuration(values: Vec<f64>, len: usize, what: &str) -> PyResult<Vec<f
         )));
     }
     if values.iter().any(|v| !v.is_finite()) {
-        return Err(PyValueError::new_err(format!("{what}: values must be finite")));
+        return Err(PyValueError::new_err(format!(
+            "{what}: values must be finite"
+        )));
     }
     Ok(values)
 }

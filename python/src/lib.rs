@@ -27,11 +27,7 @@ fn planner_parameters(name: &str) -> PyResult<Vec<String>> {
 /// A pose as a 4×4 homogeneous matrix, from a translation (m) and URDF-style roll, pitch, yaw
 /// (rad, fixed axes x, then y, then z).
 #[pyfunction]
-fn pose<'py>(
-    py: Python<'py>,
-    xyz: [f64; 3],
-    rpy: [f64; 3],
-) -> Bound<'py, numpy::PyArray2<f64>> {
+fn pose<'py>(py: Python<'py>, xyz: [f64; 3], rpy: [f64; 3]) -> Bound<'py, numpy::PyArray2<f64>> {
     arrays::pose_matrix(py, &tetherplan::math::iso_xyz_rpy(xyz, rpy))
 }
 

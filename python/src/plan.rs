@@ -235,7 +235,11 @@ impl Segment {
             "<tetherplan.Segment {}: {} waypoints, certified={}>",
             s.name,
             s.waypoints.len(),
-            if s.certificate.certified { "True" } else { "False" }
+            if s.certificate.certified {
+                "True"
+            } else {
+                "False"
+            }
         )
     }
 }

@@ -34,7 +34,12 @@ impl Request {
         if self.single_arm {
             single_arm::plan(world, &self.task, &self.settings)
         } else {
-            regrasp::plan(world, &self.task, &self.settings, &RegraspSettings::default())
+            regrasp::plan(
+                world,
+                &self.task,
+                &self.settings,
+                &RegraspSettings::default(),
+            )
         }
     }
 }
@@ -63,7 +68,12 @@ impl Scene {
     /// The arms (planning group names).
     #[getter]
     fn arms(&self) -> Vec<String> {
-        self.scene.world.groups.iter().map(|g| g.name.clone()).collect()
+        self.scene
+            .world
+            .groups
+            .iter()
+            .map(|g| g.name.clone())
+            .collect()
     }
 
     /// The robot's movable joint names, the order of every full configuration.
@@ -98,7 +108,12 @@ impl Scene {
     /// The task's candidate grasps (names), in the order they are tried.
     #[getter]
     fn grasps(&self) -> Vec<String> {
-        self.scene.task.grasps.iter().map(|g| g.name.clone()).collect()
+        self.scene
+            .task
+            .grasps
+            .iter()
+            .map(|g| g.name.clone())
+            .collect()
     }
 
     /// The cable's bending threshold θ (degrees).
@@ -214,7 +229,9 @@ impl Scene {
             settings,
             single_arm,
         };
-        py.detach(move || request.run()).map(Plan::new).map_err(to_py)
+        py.detach(move || request.run())
+            .map(Plan::new)
+            .map_err(to_py)
     }
 
     fn __repr__(&self) -> String {

@@ -9,7 +9,7 @@ use std::sync::Arc;
 use tetherplan::error::{Error, Result};
 use tetherplan::motion::certify::certify_motion;
 use tetherplan::motion::checker::{ArmChecker, CableRule, Carry as CoreCarry, MotionSpec};
-use tetherplan::plan::ToolState;
+use tetherplan::motion::description::{Motion as CertifiedMotion, ToolState};
 use tetherplan::scene::Scene;
 use tetherplan::world::{set_arm, Group};
 
@@ -131,14 +131,12 @@ impl ArmValidity {
             })
             .collect();
         let certificate = self.checker.with_dependent(|scene, _| {
-            certify_motion(
-                &scene.world,
-                0,
-                &waypoints,
-                &self.tool,
-                self.tool_was_grasped,
-                &scene.settings.certify,
-            )
+            let motion = CertifiedMotion {
+                waypoints: &waypoints,
+                tool: &self.tool,
+                tool_was_grasped: self.tool_was_grasped,
+            };
+            certify_motion(&scene.world, 0, &motion, &scene.settings.certify)
         });
         Ok(Verdict {
             certified: certificate.certified,

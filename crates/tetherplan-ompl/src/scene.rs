@@ -86,7 +86,12 @@ impl SceneHandle {
 
     /// The arms (planning group names).
     pub fn arms(&self) -> Vec<String> {
-        self.scene.world.groups.iter().map(|g| g.name.clone()).collect()
+        self.scene
+            .world
+            .groups
+            .iter()
+            .map(|g| g.name.clone())
+            .collect()
     }
 
     /// The robot's movable joints, the order of a full configuration.
@@ -116,7 +121,12 @@ impl SceneHandle {
 
     /// The task's grasps, in the order the planner tries them.
     pub fn grasp_names(&self) -> Vec<String> {
-        self.scene.task.grasps.iter().map(|g| g.name.clone()).collect()
+        self.scene
+            .task
+            .grasps
+            .iter()
+            .map(|g| g.name.clone())
+            .collect()
     }
 
     /// The grasp `name`: the TCP pose in the tool frame.
