@@ -133,7 +133,8 @@ impl Scene {
     ///   starts from that planner's own defaults, not the scene's parameters.
     /// - `seed`, `time_limit_s`, `max_iterations` (0: none), `simplify`, `straight_first`:
     ///   as the scene file's `[planner]`.
-    /// - `start`: the robot's start configuration (full, in `joint_names` order).
+    /// - `start`: the robot's start configuration (full, in `joint_names` order); for now
+    ///   only `home` (another start raises NotImplementedError: the core plans from home).
     /// - `goal`: the tool's goal pose (4×4) instead of the scene's.
     ///
     /// The GIL is released while planning. Raises `NoPlanError` when there is no plan,
