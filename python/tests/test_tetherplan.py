@@ -176,3 +176,9 @@ def test_planners_and_their_parameters():
     assert "range" in tetherplan.planner_parameters("RRTConnect")
     with pytest.raises(tetherplan.PlannerError, match="unknown planner `Nope`"):
         tetherplan.planner_parameters("Nope")
+
+
+def test_a_start_at_home_plans_and_another_start_is_refused_until_the_core_plans_from_it(scene):
+    assert scene.plan(start=scene.home).certified
+    with pytest.raises(NotImplementedError, match="start: the core plans from the home configuration only"):
+        scene.plan(start=scene.home + 0.1)
