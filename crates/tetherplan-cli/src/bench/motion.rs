@@ -4,8 +4,8 @@
 use super::problems::{task_motions, BenchTask};
 use std::path::{Path, PathBuf};
 use tetherplan::error::{Error, Result};
+use tetherplan::motion::free::FreeMotion;
 use tetherplan::motion::ompl::{self, BenchmarkPlanner, BenchmarkSettings, MotionQuery};
-use tetherplan::task::steps::FreeMotion;
 use tetherplan::task::PlanSettings;
 use tetherplan::world::World;
 

@@ -11,6 +11,7 @@
 //! paper's baseline planner searched, or tetherplan's.
 
 pub mod oracle;
+pub mod reach;
 pub mod soak;
 pub mod table;
 

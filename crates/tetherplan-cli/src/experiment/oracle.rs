@@ -181,7 +181,7 @@ impl StateCheck<'_> {
         for s in &world.tool.shapes {
             placed.push(place(Body::Tool, &*s.shape, tool_pose * s.origin));
         }
-        for (o, obstacle) in world.obstacles.iter().enumerate() {
+        for (o, obstacle) in world.obstacles().iter().enumerate() {
             placed.push(place(Body::Obstacle(o), &*obstacle.shape, obstacle.pose));
         }
         if let Some(capsule) = &cable {
@@ -241,7 +241,7 @@ impl StateCheck<'_> {
             (Body::Link(a), Body::Link(b)) => {
                 a != b
                     && !matches!(
-                        self.world.acm.reason(a, b),
+                        self.world.acm().reason(a, b),
                         Some(r) if r != AllowReason::Never
                     )
             }
@@ -258,7 +258,7 @@ impl StateCheck<'_> {
             Body::Link(l) => self.world.robot.links()[l].name.clone(),
             Body::Tool => "the tool".into(),
             Body::Cable => "the cable".into(),
-            Body::Obstacle(o) => self.world.obstacles[o].name.clone(),
+            Body::Obstacle(o) => self.world.obstacles()[o].name.clone(),
         }
     }
 }

@@ -4,7 +4,7 @@
 use super::schema::{SceneConfig, TaskMode};
 use crate::collision::{Acm, Obstacle};
 use crate::error::{Error, Result};
-use crate::grasp::{combine, sample_grasps, GraspSamplerSettings, Gripper};
+use crate::grasp::{combine, sample_grasps, Grasp, GraspSamplerSettings, Gripper};
 use crate::math::{Iso3, Vec3};
 use crate::motion::certify::CertifySettings;
 use crate::motion::ompl::PlannerSettings;
@@ -12,7 +12,7 @@ use crate::regrasp::handover::{HandoverSettings, Orientations};
 use crate::regrasp::RegraspSettings;
 use crate::robot::urdf::load_urdf;
 use crate::robot::LinkShape;
-use crate::task::{Grasp, PlanSettings, Task};
+use crate::task::{PlanSettings, Task};
 use crate::tether::{Tether, ToolMass};
 use crate::world::{Group, Tool, World};
 use std::path::Path;
