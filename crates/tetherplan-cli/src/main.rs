@@ -59,6 +59,13 @@ enum Command {
         /// Write the plan's viewer page (one self-contained HTML file) here.
         #[arg(long)]
         html: Option<PathBuf>,
+        /// Write the timed trajectory (positions and velocities sampled every
+        /// --trajectory-period s) here: JSON for a `.json` file, else CSV.
+        #[arg(long)]
+        trajectory: Option<PathBuf>,
+        /// The trajectory's sampling period (s).
+        #[arg(long, default_value_t = 0.01)]
+        trajectory_period: f64,
     },
     /// Writes the viewer page of a plan JSON file: one self-contained HTML file that draws
     /// the scene in 3D and plays the plan.
@@ -256,6 +263,8 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
             sampled_grasps,
             plots: plot_dir,
             html,
+            trajectory,
+            trajectory_period,
         } => {
             let scene_path = scene;
             let mut scene = load(&scene_path, sampled_grasps)?;
@@ -267,7 +276,17 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
                 scene.task.constrained = matches!(mode, Mode::Constrained);
             }
             if let Some(planner) = planner {
-                scene.settings.planner.planner = planner;
+                let dropped = scene.settings.switch_planner(&planner)?;
+                if !dropped.is_empty() {
+                    eprintln!(
+                        "note: planner `{planner}` has no parameter {}: dropped from the scene's [planner.params]",
+                        dropped
+                            .iter()
+                            .map(|k| format!("`{k}`"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    );
+                }
             }
             if let Some(seed) = seed {
                 scene.settings.planner.seed = seed;
@@ -289,6 +308,16 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
             if let Some(out) = out {
                 write_plan_json(&plan, &out)?;
                 println!("plan written to {}", out.display());
+            }
+            if let Some(path) = trajectory {
+                let timed = tetherplan::trajectory::Trajectory::of(&plan, trajectory_period)?;
+                let text = if path.extension().is_some_and(|e| e == "json") {
+                    timed.to_json()?
+                } else {
+                    timed.to_csv()
+                };
+                std::fs::write(&path, text).map_err(|e| tetherplan::Error::io(&path, e))?;
+                println!("trajectory written to {}", path.display());
             }
             if let Some(html) = html {
                 let mode = if plan.constrained {

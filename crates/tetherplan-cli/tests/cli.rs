@@ -99,3 +99,29 @@ fn an_unknown_planner_lists_the_valid_ones() {
         "{stderr}"
     );
 }
+
+#[test]
+fn another_planner_drops_the_scene_parameters_it_lacks_and_plans() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let csv = dir.path().join("trajectory.csv");
+    let run = tetherplan()
+        .arg("plan")
+        .arg(paper())
+        .args(["--planner", "PRM", "--trajectory"])
+        .arg(&csv)
+        .output()
+        .expect("runs");
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success(), "{stdout}\n{stderr}");
+    assert!(
+        stderr.contains("`PRM` has no parameter `range`"),
+        "{stderr}"
+    );
+    assert!(stdout.contains("certified: yes"), "{stdout}");
+    let text = std::fs::read_to_string(&csv).expect("trajectory written");
+    assert!(
+        text.starts_with("t,") && text.lines().count() > 10,
+        "{text}"
+    );
+}

@@ -67,6 +67,15 @@ pub enum Error {
         /// What is wrong.
         message: String,
     },
+    /// A value given to the library (a part of a world, a setting) is missing or out of
+    /// range; `field` is named as the scene file spells it, for example `balancer.tension_n`.
+    #[error("field `{field}`: {message}")]
+    Invalid {
+        /// Dotted path of the offending field.
+        field: String,
+        /// What is wrong.
+        message: String,
+    },
     /// A kinematic chain or planning group is invalid (unknown link, not a chain, ...).
     #[error("robot model: {0}")]
     Robot(String),
@@ -125,6 +134,15 @@ impl Error {
             file: file.into(),
             field: field.into(),
             message: message.into(),
+        }
+    }
+
+    /// The error as one of the scene file `file`: an [`Error::Invalid`] becomes the
+    /// [`Error::Scene`] of the same field and message; other errors stay as they are.
+    pub fn in_scene(self, file: impl Into<PathBuf>) -> Self {
+        match self {
+            Error::Invalid { field, message } => Error::scene(file, field, message),
+            other => other,
         }
     }
 

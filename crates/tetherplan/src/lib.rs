@@ -2,11 +2,83 @@
 //!
 //! Rust owns the world model ([`robot`], [`collision`], [`tether`]), the state validity
 //! checker and the task planner; OMPL's sampling planners, reached through a `cxx` bridge
-//! ([`motion::ompl`]), plan each arm motion.
+//! ([`motion::ompl`]), plan each arm motion. Every returned plan carries the verdict of an
+//! independent certifier ([`motion::certify`]).
+//!
+//! # Using it
+//!
+//! A [`world::World`] is built once, by [`world::WorldBuilder`] (or from a scene file by
+//! [`scene::Scene::load`], which uses the builder): the robot from a URDF file or string, its
+//! planning groups, the tool, the balancer and the static obstacles, all validated with the
+//! scene file's checks. A [`task::Task`] says where the tool is and where it goes, and with
+//! which grasps; [`task::single_arm::plan`] (one arm) or [`regrasp::plan`] (both arms, with
+//! handovers) returns a [`plan::Plan`]: segments of waypoints with times, joint velocities,
+//! θ, torques and a certificate each. [`plan::Plan::sample`] gives the configuration and
+//! velocity at any time.
+//!
+//! ```
+//! use tetherplan::grasp::Grasp;
+//! use tetherplan::math::iso_xyz_rpy;
+//! use tetherplan::scene::{
+//!     BalancerConfig, GroupConfig, IkKind, ObstacleConfig, Pose, Shape, ToolConfig, ToolShape,
+//! };
+//! use tetherplan::task::{single_arm, PlanSettings, Task};
+//! use tetherplan::world::WorldBuilder;
+//!
+//! # fn main() -> tetherplan::Result<()> {
+//! let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/robots/ur3_dual.urdf");
+//! let start = Pose { xyz: [0.38, 0.0, 1.32], rpy_deg: [0.0; 3] };
+//! let world = WorldBuilder::new()
+//!     .urdf_file(urdf)
+//!     .group(GroupConfig {
+//!         name: "left_arm".into(),
+//!         base_link: "left_base_link".into(),
+//!         tip_link: "left_tcp".into(),
+//!         ik: IkKind::Ur,
+//!         home_deg: vec![15.0, -60.0, -120.0, -180.0, -120.0, 0.0],
+//!         max_acceleration_deg_s2: 180.0,
+//!     })
+//!     .tool(ToolConfig {
+//!         name: "screwdriver".into(),
+//!         mass_kg: 0.3,
+//!         center_of_mass: [0.0, 0.0, -0.03],
+//!         connection_point: [0.0, 0.0, 0.075],
+//!         shapes: vec![ToolShape {
+//!             shape: Shape::Cylinder { radius: 0.016, length: 0.15 },
+//!             pose: Pose::default(),
+//!         }],
+//!         start,
+//!     })
+//!     .balancer(BalancerConfig::new([0.38, 0.0, 1.85]))
+//!     .obstacle(ObstacleConfig {
+//!         name: "pillar".into(),
+//!         shape: Shape::Box { size: [0.1, 0.1, 2.0] },
+//!         pose: Pose { xyz: [1.5, 1.5, 1.0], rpy_deg: [0.0; 3] },
+//!     })
+//!     .build()?;
+//! let deg = f64::to_radians;
+//! let task = Task {
+//!     arm: "left_arm".into(),
+//!     constrained: true,
+//!     approach_distance: 0.08,
+//!     start: start.to_iso(),
+//!     goal: iso_xyz_rpy([0.42, 0.12, 1.36], [0.0; 3]),
+//!     grasps: vec![Grasp {
+//!         name: "front".into(),
+//!         pose: iso_xyz_rpy([0.0; 3], [deg(90.0), 0.0, deg(90.0)]),
+//!     }],
+//! };
+//! let plan = single_arm::plan(&world, &task, &PlanSettings::default())?;
+//! assert!(plan.certified);
+//! let (q, _velocity) = plan.sample(plan.duration() / 2.0).expect("a plan with motion");
+//! assert_eq!(q.len(), plan.joint_names.len());
+//! # Ok(()) }
+//! ```
 #![warn(missing_docs)]
 
 pub mod collision;
 pub mod error;
+mod fields;
 pub mod grasp;
 pub mod markup;
 pub mod math;
@@ -17,6 +89,7 @@ pub mod robot;
 pub mod scene;
 pub mod task;
 pub mod tether;
+pub mod trajectory;
 pub mod world;
 
 pub use error::{Error, Result};

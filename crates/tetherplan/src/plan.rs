@@ -5,6 +5,7 @@ pub use crate::motion::certificate::{Certificate, CheckKind, Violation};
 pub use crate::motion::description::ToolState;
 
 use crate::motion::description::Motion;
+use crate::motion::timing;
 use serde::{Deserialize, Serialize};
 
 /// What a motion segment does.
@@ -46,6 +47,11 @@ pub struct Segment {
     pub waypoints: Vec<Vec<f64>>,
     /// Time (s) of each waypoint from the start of the plan.
     pub times: Vec<f64>,
+    /// Joint velocity (rad/s or m/s, order of [`Plan::joint_names`]) at each waypoint; the
+    /// acceleration is constant between two waypoints (see [`Plan::sample`]). Empty in plans
+    /// written before velocities were.
+    #[serde(default)]
+    pub velocities: Vec<Vec<f64>>,
     /// θ (degrees) of the tool at each waypoint.
     pub theta_deg: Vec<f64>,
     /// Joint torques (N·m) that the cable and the tool's weight put on the arm holding the
@@ -106,6 +112,18 @@ impl Plan {
             .last()
             .and_then(|s| s.times.last().copied())
             .unwrap_or(0.0)
+    }
+
+    /// The configuration and joint velocity at time `t` (s from the start, clamped to the
+    /// plan's duration): exact, the acceleration being constant between two waypoints. `None`
+    /// for a plan with no waypoints, or one whose segments carry no velocities.
+    pub fn sample(&self, t: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+        let segment = self
+            .segments
+            .iter()
+            .find(|s| s.times.last().is_some_and(|&end| t <= end))
+            .or(self.segments.last())?;
+        timing::sample(&segment.waypoints, &segment.times, &segment.velocities, t)
     }
 
     /// Largest θ (degrees) over all segments in which the tool moves.

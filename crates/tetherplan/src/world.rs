@@ -1,9 +1,14 @@
 //! The physical model a plan is made in: the robot and its arms, the allowed-collision
 //! matrix and collision model, the static obstacles, the tool and the balancer's cable.
 
+pub mod builder;
+
+pub use builder::WorldBuilder;
+
 use crate::collision::{grown_shape, Acm, CollisionModel, Obstacle};
 use crate::error::{Error, Result};
 use crate::math::Iso3;
+use crate::motion::timing::JointLimits;
 use crate::robot::ik::{self, Ik, IkKind};
 use crate::robot::{Chain, LinkShape, Robot};
 use crate::tether::{Tether, ToolMass};
@@ -27,6 +32,8 @@ pub struct Group {
     pub ik: Ik,
     /// Home configuration (rad), one value per chain joint.
     pub home: Vec<f64>,
+    /// Acceleration limit (rad/s² or m/s²) of each of the chain's joints.
+    pub max_acceleration: f64,
     /// Links carried by the arm's last joint (wrist, flange, gripper, fingers, TCP): the ones
     /// that may touch the tool while this arm holds it.
     pub gripper_links: Vec<usize>,
@@ -45,6 +52,7 @@ impl Group {
         tip: &str,
         ik_kind: IkKind,
         home: Vec<f64>,
+        max_acceleration: f64,
     ) -> Result<Self> {
         let chain = Chain::new(robot, name, base, tip)?;
         if home.len() != chain.dof() {
@@ -77,6 +85,7 @@ impl Group {
             chain,
             ik,
             home,
+            max_acceleration,
             gripper_links,
             moving_links,
             moving_joints,
@@ -113,6 +122,8 @@ pub struct World {
     collision: CollisionModel,
     /// The planning margin (m) `collision` was built with.
     planning_margin: f64,
+    /// Velocity and acceleration limits of the movable joints.
+    joint_limits: JointLimits,
     /// The tool.
     pub tool: Tool,
     /// The balancer and its cable.
@@ -120,25 +131,28 @@ pub struct World {
 }
 
 impl World {
-    /// Assembles a world; builds the planner's collision model from the parts, with the
-    /// static scene grown by [`PLANNING_MARGIN`].
-    pub fn new(
+    /// Assembles a world from parts [`WorldBuilder`] validated; builds the planner's
+    /// collision model from them, with the static scene grown by `planning_margin`.
+    fn new(
         robot: Robot,
         groups: Vec<Group>,
         acm: Acm,
         obstacles: Vec<Obstacle>,
         tool: Tool,
         tether: Tether,
+        planning_margin: f64,
     ) -> Result<Self> {
-        let collision = planning_collision(&robot, &acm, &obstacles, PLANNING_MARGIN)?;
+        let collision = planning_collision(&robot, &acm, &obstacles, planning_margin)?;
+        let joint_limits = joint_limits(&robot, &groups)?;
         Ok(World {
+            joint_limits,
             robot,
             root_pose: Iso3::identity(),
             groups,
             acm,
             obstacles,
             collision,
-            planning_margin: PLANNING_MARGIN,
+            planning_margin,
             tool,
             tether,
         })
@@ -157,17 +171,6 @@ impl World {
         Ok(self)
     }
 
-    /// Adds a static obstacle; the planner's collision model is rebuilt with it, so the
-    /// planner and the certifier see the same obstacles.
-    pub fn add_obstacle(&mut self, obstacle: Obstacle) -> Result<()> {
-        let mut obstacles = self.obstacles.clone();
-        obstacles.push(obstacle);
-        self.collision =
-            planning_collision(&self.robot, &self.acm, &obstacles, self.planning_margin)?;
-        self.obstacles = obstacles;
-        Ok(())
-    }
-
     /// Link pairs never checked against each other.
     pub fn acm(&self) -> &Acm {
         &self.acm
@@ -182,6 +185,12 @@ impl World {
     /// scene grown by the planning margin.
     pub fn collision(&self) -> &CollisionModel {
         &self.collision
+    }
+
+    /// Velocity (the URDF's) and acceleration (the groups') limits of the movable joints, in
+    /// configuration order.
+    pub fn joint_limits(&self) -> &JointLimits {
+        &self.joint_limits
     }
 
     /// How much (m) the planner's checker grows the static scene and the cable.
@@ -256,6 +265,23 @@ fn planning_collision(
             })
         })?;
     CollisionModel::new(&planning_robot, acm, grown)
+}
+
+/// The movable joints' limits: each joint's URDF velocity, and the smallest acceleration limit
+/// of the groups it is in (none for joints no group moves).
+fn joint_limits(robot: &Robot, groups: &[Group]) -> Result<JointLimits> {
+    let mut acceleration = vec![f64::INFINITY; robot.dof()];
+    for group in groups {
+        for &i in &group.chain.dof_indices {
+            acceleration[i] = acceleration[i].min(group.max_acceleration);
+        }
+    }
+    let velocity = robot
+        .dof_joints()
+        .iter()
+        .map(|&j| robot.joints()[j].max_velocity)
+        .collect();
+    JointLimits::new(velocity, acceleration)
 }
 
 /// The arm's joint values within a full configuration.

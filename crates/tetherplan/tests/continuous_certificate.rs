@@ -2,12 +2,11 @@
 //! an obstacle that only the motion between them meets still fails the certificate.
 
 use std::path::Path;
-use tetherplan::collision::Obstacle;
 use tetherplan::math::Iso3;
 use tetherplan::motion::certify::{certify_motion, CertifySettings};
 use tetherplan::plan::{Certificate, CheckKind, Segment, SegmentKind, ToolState};
-use tetherplan::scene::Scene;
-use tetherplan::world::{set_arm, World};
+use tetherplan::scene::{ObstacleConfig, Pose, Scene, Shape};
+use tetherplan::world::{set_arm, World, WorldBuilder};
 
 /// The left arm turning its first joint by 40° from home, the tool resting at the start.
 fn turn_from_home(world: &World, start: Iso3) -> Segment {
@@ -25,6 +24,7 @@ fn turn_from_home(world: &World, start: Iso3) -> Segment {
         gripper_closed: false,
         waypoints: vec![from, to],
         times: vec![0.0, 1.0],
+        velocities: Vec::new(),
         theta_deg: vec![0.0, 0.0],
         torques: vec![Vec::new(), Vec::new()],
         certificate: Certificate {
@@ -49,9 +49,9 @@ fn an_obstacle_met_only_between_two_checked_states_fails_the_certificate() {
         &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
     )
     .expect("paper scene");
-    let mut world = scene.world.clone();
-    let segment = turn_from_home(&world, scene.task.start);
-    let clear = certify_motion(&world, 0, &segment.motion(false), &one_step());
+    let world = &scene.world;
+    let segment = turn_from_home(world, scene.task.start);
+    let clear = certify_motion(world, 0, &segment.motion(false), &one_step());
     assert!(clear.certified, "{:?}", clear.failure);
     // The proof between the two ends needed states in between.
     assert!(clear.states_checked > 2, "{clear:?}");
@@ -81,14 +81,18 @@ fn an_obstacle_met_only_between_two_checked_states_fails_the_certificate() {
             "the ends are clear"
         );
     }
-    world
-        .add_obstacle(Obstacle {
+    let with_pebble = WorldBuilder::from_config(&scene.config)
+        .obstacle(ObstacleConfig {
             name: "pebble".into(),
-            pose: Iso3::translation(centre.x, centre.y, centre.z),
-            shape: parry3d_f64::shape::SharedShape::ball(0.01),
+            shape: Shape::Sphere { radius: 0.01 },
+            pose: Pose {
+                xyz: centre.coords.into(),
+                rpy_deg: [0.0; 3],
+            },
         })
-        .expect("a ball obstacle");
-    let met = certify_motion(&world, 0, &segment.motion(false), &one_step());
+        .build()
+        .expect("the paper world with a pebble");
+    let met = certify_motion(&with_pebble, 0, &segment.motion(false), &one_step());
     assert!(!met.certified);
     let failure = met.failure.expect("a failure");
     assert_eq!(failure.check, CheckKind::Collision, "{failure:?}");

@@ -90,6 +90,7 @@ fn certify_with(setup: &Setup, arm_path: &[Vec<f64>], settings: &CertifySettings
         gripper_closed: true,
         waypoints,
         times: vec![0.0; n],
+        velocities: Vec::new(),
         theta_deg: vec![0.0; n],
         torques: vec![Vec::new(); n],
         certificate: Certificate {

@@ -381,7 +381,7 @@ pub fn plan(
     regrasp: &RegraspSettings,
 ) -> Result<Plan> {
     let started = Instant::now();
-    task.check_goal(world)?;
+    task.check(world, settings)?;
     if !grasps_left_out(task, regrasp).is_empty() {
         tracing::info!(
             "the regrasp graph uses the first {} of the task's {} grasps",

@@ -9,7 +9,8 @@
 //!   roll, then pitch, then yaw), which is nalgebra's `UnitQuaternion::from_euler_angles`.
 //! - Axes are normalized; a zero axis on a movable joint is an error.
 //! - Continuous joints get the limits [−2π, 2π]; fixed joints [0, 0] with zero velocity and
-//!   effort.
+//!   effort. A movable joint's velocity limit must be positive (URDF's default, 0, is refused:
+//!   it is not "no limit").
 //! - Boxes become cuboids with half the URDF size; spheres balls; capsules (`<capsule radius
 //!   length>`, `length` between the hemisphere centres, along local z) parry capsules along
 //!   z; meshes the convex hull of the file ([`super::mesh`]).
@@ -140,10 +141,13 @@ fn joint(j: &urdf_rs::Joint, index: &HashMap<&str, usize>) -> std::result::Resul
             (limit.lower, limit.upper, limit.velocity, limit.effort)
         }
     };
-    for (field, v) in [("velocity", max_velocity), ("effort", max_effort)] {
-        if v.is_nan() || v < 0.0 {
-            return Err(format!("limit {field} {v} must be non-negative"));
-        }
+    if kind != JointKind::Fixed && !(max_velocity.is_finite() && max_velocity > 0.0) {
+        return Err(format!(
+            "limit velocity {max_velocity} must be positive: a plan's timing needs every movable joint's speed limit"
+        ));
+    }
+    if max_effort.is_nan() || max_effort < 0.0 {
+        return Err(format!("limit effort {max_effort} must be non-negative"));
     }
     Ok(Joint {
         name: j.name.clone(),

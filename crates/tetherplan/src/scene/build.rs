@@ -2,22 +2,13 @@
 //! and the [`PlanSettings`].
 
 use super::schema::{SceneConfig, TaskMode};
-use crate::collision::{Acm, Obstacle};
 use crate::error::{Error, Result};
 use crate::grasp::{combine, sample_grasps, Grasp, GraspSamplerSettings, Gripper};
-use crate::math::{Iso3, Vec3};
 use crate::motion::certify::CertifySettings;
 use crate::motion::ompl::PlannerSettings;
-use crate::robot::urdf::load_urdf;
-use crate::robot::LinkShape;
 use crate::task::{PlanSettings, Task};
-use crate::tether::{Tether, ToolMass};
-use crate::world::{Group, Tool, World};
+use crate::world::{World, WorldBuilder};
 use std::path::Path;
-
-/// Configurations sampled to find link pairs that never collide, when the scene gives no
-/// SRDF (MoveIt's setup assistant uses 10,000 too).
-pub const ACM_SAMPLES: usize = 10_000;
 
 /// A loaded scene, ready to plan.
 #[derive(Debug, Clone)]
@@ -38,70 +29,15 @@ impl Scene {
         Self::from_config(super::load_scene(path)?)
     }
 
-    /// Builds the robot, world and task that `config` describes. Errors name the scene
-    /// file and field (a group whose links do not exist, a mesh that cannot be used, a
-    /// cable of zero length, ...).
+    /// Builds the robot, world ([`WorldBuilder::from_config`]) and task that `config`
+    /// describes. Errors name the scene file and field (a group whose links do not exist, a
+    /// mesh that cannot be used, a cable of zero length, ...).
     pub fn from_config(config: SceneConfig) -> Result<Self> {
         let file = config.file.clone();
-        let robot = load_urdf(&config.robot.urdf)?;
-        let mut acm = Acm::adjacent(&robot);
-        match &config.robot.srdf {
-            Some(srdf) => acm.union_with(&Acm::from_srdf_file(&robot, srdf)?),
-            None => acm = Acm::sampled_cached(&robot, acm, ACM_SAMPLES, 0)?,
-        }
-        let mut groups = Vec::new();
-        for (i, g) in config.robot.groups.iter().enumerate() {
-            let group = Group::new(
-                &robot,
-                &g.name,
-                &g.base_link,
-                &g.tip_link,
-                g.ik,
-                g.home_rad(),
-            )
-            .map_err(|e| Error::scene(&file, format!("robot.groups[{i}]"), e.to_string()))?;
-            groups.push(group);
-        }
-        let mut obstacles = Vec::new();
-        for (i, o) in config.environment.iter().enumerate() {
-            let field = format!("environment[{i}]");
-            let placed = LinkShape::from_source(o.shape.clone(), o.pose.to_iso())
-                .map_err(|e| Error::scene(&file, &field, e.to_string()))?;
-            obstacles.push(Obstacle {
-                name: o.name.clone(),
-                pose: placed.origin,
-                shape: placed.shape,
-            });
-        }
-        let mut shapes = Vec::new();
-        for (i, s) in config.tool.shapes.iter().enumerate() {
-            let field = format!("tool.shapes[{i}]");
-            shapes.push(
-                LinkShape::from_source(s.shape.clone(), s.pose.to_iso())
-                    .map_err(|e| Error::scene(&file, &field, e.to_string()))?,
-            );
-        }
-        let tool = Tool {
-            name: config.tool.name.clone(),
-            shapes,
-            mass: ToolMass {
-                mass: config.tool.mass_kg,
-                center_of_mass: Vec3::from(config.tool.center_of_mass),
-            },
-        };
-        let b = &config.balancer;
-        let tether = Tether {
-            anchor: Vec3::from(b.anchor),
-            connection_point: Vec3::from(config.tool.connection_point),
-            reference: b.reference,
-            threshold: b.threshold_rad(),
-            tension: b.tension_n,
-            cable_radius: b.cable_radius,
-            grasp_clearance: b.grasp_clearance,
-        };
+        let world = WorldBuilder::from_config(&config)
+            .build()
+            .map_err(|e| e.in_scene(&file))?;
         let start = config.tool.start.to_iso();
-        check_cable(&file, &tether, &start)?;
-        let world = World::new(robot, groups, acm, obstacles, tool, tether)?;
         let scene_grasps: Vec<Grasp> = config
             .task
             .grasps
@@ -166,23 +102,4 @@ fn sampled_grasps(world: &World, count: usize, seed: u64) -> Result<Vec<Grasp>> 
         ..GraspSamplerSettings::default()
     };
     sample_grasps(&world.tool.shapes, &gripper, &settings)
-}
-
-/// The cable must hang: the anchor strictly above the tool's connection point at the start.
-fn check_cable(file: &Path, tether: &Tether, start: &Iso3) -> Result<()> {
-    let connection = tether.connection_world(start);
-    let along = tether.anchor - connection;
-    if !(along.norm() > tether.grasp_clearance && along.z > 0.0) {
-        return Err(Error::scene(
-            file,
-            "balancer.anchor",
-            format!(
-                "the anchor {:?} must be above the tool's connection point {:?} at the start, by more than the grasp clearance ({} m)",
-                tether.anchor.as_slice(),
-                connection.as_slice(),
-                tether.grasp_clearance
-            ),
-        ));
-    }
-    Ok(())
 }

@@ -26,7 +26,8 @@ mod validate;
 
 use std::path::Path;
 
-pub use build::{Scene, ACM_SAMPLES};
+pub use crate::world::builder::ACM_SAMPLES;
+pub use build::Scene;
 pub use schema::deserialize_params;
 pub use schema::{
     BalancerConfig, CertifyConfig, GraspConfig, GroupConfig, IkKind, PlannerConfig,

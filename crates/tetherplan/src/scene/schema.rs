@@ -75,6 +75,14 @@ pub struct GroupConfig {
     /// Home configuration (degrees), one value per joint of the chain (the count is checked
     /// against the robot model by whoever builds the group, not here).
     pub home_deg: Vec<f64>,
+    /// Acceleration limit of each of the chain's joints (degrees/s²), positive; URDF has
+    /// none (default: 180).
+    #[serde(default = "default_max_acceleration_deg_s2")]
+    pub max_acceleration_deg_s2: f64,
+}
+
+fn default_max_acceleration_deg_s2() -> f64 {
+    180.0
 }
 
 impl GroupConfig {
@@ -128,6 +136,19 @@ pub struct BalancerConfig {
 }
 
 impl BalancerConfig {
+    /// A balancer whose cable leaves at `anchor` (world, m), every other field at the scene
+    /// file's default.
+    pub fn new(anchor: [f64; 3]) -> Self {
+        BalancerConfig {
+            anchor,
+            reference: ReferenceDirection::default(),
+            threshold_deg: default_threshold_deg(),
+            tension_n: default_tension_n(),
+            cable_radius: default_cable_radius(),
+            grasp_clearance: default_grasp_clearance(),
+        }
+    }
+
     /// The threshold angle θ in radians.
     pub fn threshold_rad(&self) -> f64 {
         self.threshold_deg.to_radians()

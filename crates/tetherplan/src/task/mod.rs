@@ -11,7 +11,15 @@ pub mod single_arm;
 pub mod steps;
 
 use crate::error::{Error, Result};
+use crate::fields;
 use crate::grasp::Grasp;
+use std::f64::consts::PI;
+
+/// Smallest joint step (rad) of the output paths and of the certifier's re-check.
+pub const MIN_JOINT_STEP: f64 = 1e-4;
+
+/// Longest straight approach and retreat (m).
+pub const MAX_APPROACH_DISTANCE_M: f64 = 1.0;
 use crate::math::Iso3;
 use crate::motion::certify::CertifySettings;
 use crate::motion::ompl::PlannerSettings;
@@ -35,6 +43,33 @@ pub struct Task {
 }
 
 impl Task {
+    /// Checks the task and the settings before planning: [`PlanSettings::check`], a finite
+    /// approach distance in [0, 1] m, finite start, goal and grasp poses, then
+    /// [`Task::check_goal`].
+    pub fn check(&self, world: &World, settings: &PlanSettings) -> Result<()> {
+        settings.check()?;
+        fields::within(
+            "task.approach_distance",
+            self.approach_distance,
+            0.0,
+            MAX_APPROACH_DISTANCE_M,
+            "m",
+        )?;
+        let finite = |pose: &Iso3| {
+            pose.translation.vector.iter().all(|v| v.is_finite())
+                && pose.rotation.coords.iter().all(|v| v.is_finite())
+        };
+        for (field, pose) in [("task.start", &self.start), ("task.goal", &self.goal)]
+            .into_iter()
+            .chain(self.grasps.iter().map(|g| ("task.grasps", &g.pose)))
+        {
+            if !finite(pose) {
+                return Err(fields::invalid(field, "the pose is not finite"));
+            }
+        }
+        self.check_goal(world)
+    }
+
     /// Fails with [`Error::NoPlan`] when no plan can exist whatever the grasp or the arm: no
     /// grasps, or (constrained) θ above the threshold at the goal.
     pub fn check_goal(&self, world: &World) -> Result<()> {
@@ -66,6 +101,41 @@ pub struct PlanSettings {
     /// Take the straight joint-space motion to the nearest goal when it is valid, before
     /// asking OMPL (default: true; no path is shorter). Off, every free motion is OMPL's.
     pub straight_first: bool,
+}
+
+impl PlanSettings {
+    /// Checks every step: `linear_step` in [10 µm, 0.1 m], `output_step` and
+    /// `certify.max_joint_step` in [1e-4, π] rad. A step of 0 (or a tiny one) would make
+    /// a path of unbounded length.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] naming the field.
+    pub fn check(&self) -> Result<()> {
+        fields::within("linear_step", self.linear_step, 1e-5, 0.1, "m")?;
+        fields::within("output_step", self.output_step, MIN_JOINT_STEP, PI, "rad")?;
+        fields::within(
+            "certify.max_joint_step",
+            self.certify.max_joint_step,
+            MIN_JOINT_STEP,
+            PI,
+            "rad",
+        )
+    }
+
+    /// Switches every free motion to OMPL planner `name`, keeping the parameters it has and
+    /// dropping the others (another planner's `range`, say); returns the dropped keys.
+    ///
+    /// # Errors
+    /// [`Error::UnknownPlanner`] for a name OMPL does not have.
+    pub fn switch_planner(&mut self, name: &str) -> Result<Vec<String>> {
+        let known = crate::motion::ompl::planner_parameters(name)?;
+        let (kept, dropped): (Vec<_>, Vec<_>) = std::mem::take(&mut self.planner.params)
+            .into_iter()
+            .partition(|(key, _)| known.contains(key));
+        self.planner.params = kept;
+        self.planner.planner = name.to_string();
+        Ok(dropped.into_iter().map(|(key, _)| key).collect())
+    }
 }
 
 impl Default for PlanSettings {

@@ -1,19 +1,9 @@
-//! The physics along a plan's segments: waypoint times under the joints' speed limits, θ, and
-//! the joint torques that the cable and the tool's weight put on the arm holding the tool.
+//! The physics along a plan's segments: θ, and the joint torques that the cable and the
+//! tool's weight put on the arm holding the tool (the timing is [`crate::motion::timing`]'s).
 
 use crate::plan::ToolState;
 use crate::tether::{joint_torques, Wrench};
 use crate::world::{arm_values, World};
-
-/// The speed limit of every movable joint (order of the plan's joint names).
-pub(super) fn velocity_limits(world: &World) -> Vec<f64> {
-    world
-        .robot
-        .dof_joints()
-        .iter()
-        .map(|&j| world.robot.joints()[j].max_velocity)
-        .collect()
-}
 
 /// θ (degrees) at every waypoint, and the joint torques that the cable and the tool's weight
 /// put on the arm holding the tool (empty while no arm holds it).

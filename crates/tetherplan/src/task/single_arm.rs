@@ -26,7 +26,7 @@ pub fn plan(world: &World, task: &Task, settings: &PlanSettings) -> Result<Plan>
             task.arm
         ))
     })?;
-    task.check_goal(world)?;
+    task.check(world, settings)?;
     let mut reasons = Vec::new();
     for grasp in &task.grasps {
         let mut stepper = Stepper::new(world, settings, task.constrained, task.approach_distance);

@@ -9,7 +9,7 @@
 //! branches whose straight retreat is valid.
 
 use super::policy::{certify_step, joined};
-use super::profile::{profiles, velocity_limits};
+use super::profile::profiles;
 use super::PlanSettings;
 use crate::error::{Error, Result};
 use crate::grasp::Grasp;
@@ -19,7 +19,7 @@ use crate::motion::description::Motion;
 use crate::motion::free::{closest, planner_settings, FreeMotion};
 use crate::motion::interpolate::densify;
 use crate::motion::linear::straight_line;
-use crate::motion::timing::waypoint_times;
+use crate::motion::timing::time_path;
 use crate::plan::{Certificate, Plan, Segment, SegmentKind, ToolState};
 use crate::world::{arm_values, set_arm, Group, World};
 use nalgebra::Translation3;
@@ -503,11 +503,11 @@ impl<'w> Stepper<'w> {
         Ok(())
     }
 
-    /// The plan of the steps so far: time-parameterized, with θ and torques, and each segment
-    /// with the certificate the independent checker gave it when it was planned.
+    /// The plan of the steps so far: time-parameterized under the joints' velocity and
+    /// acceleration limits along the certified path ([`time_path`]), with θ and torques, and
+    /// each segment with the certificate the independent checker gave it when it was planned.
     pub fn finish(self, started: Instant) -> Plan {
         let world = self.world;
-        let velocity = velocity_limits(world);
         let mut t0 = 0.0;
         let mut previous_end: Option<Vec<f64>> = None;
         let segments: Vec<Segment> = self
@@ -522,17 +522,22 @@ impl<'w> Stepper<'w> {
                     draft.certificate,
                 );
                 previous_end = draft.waypoints.last().cloned();
-                let times = waypoint_times(&draft.waypoints, &velocity, t0);
-                t0 = times.last().copied().unwrap_or(t0);
-                let (theta_deg, torques) = profiles(world, &draft.tool, &draft.waypoints);
+                let timed = time_path(&draft.waypoints, world.joint_limits(), t0);
+                t0 = timed.times.last().copied().unwrap_or(t0);
+                let (theta_deg, torques) = profiles(world, &draft.tool, &timed.waypoints);
+                let mut certificate = certificate;
+                if let Some(failure) = &mut certificate.failure {
+                    failure.waypoint = timed.position_of(failure.waypoint);
+                }
                 Segment {
                     name: draft.name,
                     kind: draft.kind,
                     arm: draft.arm,
                     tool: draft.tool,
                     gripper_closed: draft.gripper_closed,
-                    waypoints: draft.waypoints,
-                    times,
+                    waypoints: timed.waypoints,
+                    times: timed.times,
+                    velocities: timed.velocities,
                     theta_deg,
                     torques,
                     certificate,

@@ -1,0 +1,166 @@
+//! Executable trajectories: the timed plan respects the joints' velocity and acceleration
+//! limits when sampled, stays on the certified path, and exports as JSON and CSV.
+
+use std::path::Path;
+use tetherplan::motion::certify::certify_sequence;
+use tetherplan::regrasp::{self, RegraspSettings};
+use tetherplan::robot::urdf::parse_urdf;
+use tetherplan::scene::Scene;
+use tetherplan::trajectory::Trajectory;
+use tetherplan::Error;
+
+fn paper() -> Scene {
+    Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/paper.toml"))
+        .expect("paper scene")
+}
+
+#[test]
+fn the_sampled_trajectory_keeps_the_velocity_and_acceleration_limits_and_stays_certified() {
+    let scene = paper();
+    let plan = regrasp::plan(
+        &scene.world,
+        &scene.task,
+        &scene.settings,
+        &RegraspSettings::default(),
+    )
+    .expect("the paper task plans");
+    assert!(plan.certified, "{:?}", plan.failure);
+    let limits = scene.world.joint_limits();
+    let period = 1e-3;
+    let trajectory = Trajectory::of(&plan, period).expect("a trajectory");
+    assert!(
+        trajectory.samples.len() > 100,
+        "{} samples",
+        trajectory.samples.len()
+    );
+    let mut moving = 0;
+    let mut fastest = 0.0f64;
+    for pair in trajectory.samples.windows(2) {
+        let (a, b) = (&pair[0], &pair[1]);
+        let dt = b.t - a.t;
+        if dt <= 0.0 {
+            continue;
+        }
+        for j in 0..a.positions.len() {
+            let (v, vmax, amax) = (
+                b.velocities[j],
+                limits.velocity()[j],
+                limits.acceleration()[j],
+            );
+            assert!(
+                v.abs() <= vmax * (1.0 + 1e-9),
+                "joint {j} at {} s: {v} rad/s > {vmax}",
+                b.t
+            );
+            let accel = (b.velocities[j] - a.velocities[j]) / dt;
+            assert!(
+                accel.abs() <= amax * (1.0 + 1e-6),
+                "joint {j} at {} s: {accel} rad/s² > {amax}",
+                b.t
+            );
+            // Positions follow the velocities (no jump): the trapezoidal rule is exact at a
+            // constant acceleration, and off by at most amax·dt²/4 where it switches.
+            let mean = 0.5 * (a.velocities[j] + b.velocities[j]);
+            let drift = (b.positions[j] - a.positions[j] - mean * dt).abs();
+            assert!(
+                drift <= amax * dt * dt / 4.0 + 1e-12,
+                "joint {j} jumps by {drift} at {} s",
+                b.t
+            );
+            fastest = fastest.max(v.abs() / vmax).max(accel.abs() / amax);
+        }
+        moving += usize::from(b.velocities.iter().any(|v| v.abs() > 1e-9));
+    }
+    assert!(moving > 10, "the robot moves");
+    // The profile reaches a limit somewhere (it is time-optimal along each stretch).
+    assert!(fastest > 0.99, "no limit is ever reached: {fastest}");
+    // Each segment starts and ends at rest, and the timed path is still certified.
+    for s in &plan.segments {
+        assert_eq!(s.velocities.len(), s.waypoints.len());
+        for v in [s.velocities.first(), s.velocities.last()]
+            .into_iter()
+            .flatten()
+        {
+            assert!(v.iter().all(|x| x.abs() < 1e-12), "{}: {v:?}", s.name);
+        }
+    }
+    let certificates = certify_sequence(&scene.world, &plan.motions(), &scene.settings.certify);
+    assert_eq!(certificates.len(), plan.segments.len());
+    for (i, c) in certificates.iter().enumerate() {
+        assert!(c.certified, "segment {i}: {:?}", c.failure);
+    }
+    // Sampling at a waypoint's time gives the waypoint.
+    let s = &plan.segments[0];
+    let k = s.waypoints.len() / 2;
+    let (q, _) = plan.sample(s.times[k]).expect("a sample");
+    let gap = q
+        .iter()
+        .zip(&s.waypoints[k])
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(gap < 1e-9, "{gap}");
+}
+
+#[test]
+fn the_trajectory_exports_as_json_and_csv() {
+    let scene = paper();
+    let plan = regrasp::plan(
+        &scene.world,
+        &scene.task,
+        &scene.settings,
+        &RegraspSettings::default(),
+    )
+    .expect("the paper task plans");
+    let trajectory = Trajectory::of(&plan, 0.01).expect("a trajectory");
+    let csv = trajectory.to_csv();
+    let mut lines = csv.lines();
+    let header = lines.next().expect("a header");
+    let columns = 1 + 2 * plan.joint_names.len();
+    assert_eq!(header.split(',').count(), columns, "{header}");
+    assert!(header.starts_with("t,") && header.contains("_velocity"));
+    assert_eq!(lines.clone().count(), trajectory.samples.len());
+    assert!(
+        lines
+            .all(|l| l.split(',').count() == columns
+                && l.split(',').all(|v| v.parse::<f64>().is_ok()))
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&trajectory.to_json().expect("JSON")).expect("valid JSON");
+    assert_eq!(
+        json["samples"].as_array().map(Vec::len),
+        Some(trajectory.samples.len())
+    );
+    let end = json["samples"][trajectory.samples.len() - 1]["t"]
+        .as_f64()
+        .unwrap_or(-1.0);
+    assert!((end - plan.duration()).abs() < 1e-12);
+}
+
+#[test]
+fn a_period_of_zero_or_too_small_is_refused() {
+    let scene = paper();
+    let plan = regrasp::plan(
+        &scene.world,
+        &scene.task,
+        &scene.settings,
+        &RegraspSettings::default(),
+    )
+    .expect("the paper task plans");
+    for period in [0.0, -1.0, f64::NAN, 1e-300] {
+        match Trajectory::of(&plan, period) {
+            Err(Error::Invalid { field, .. }) => assert_eq!(field, "trajectory.period_s"),
+            other => panic!("period {period}: {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn a_velocity_limit_of_zero_is_an_error() {
+    let urdf = r#"<robot name="r"><link name="a"/><link name="b"/>
+        <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+        <axis xyz="0 0 1"/><limit lower="-1" upper="1" velocity="0" effort="1"/></joint></robot>"#;
+    match parse_urdf(urdf, Path::new(".")) {
+        Err(Error::Urdf { message, .. }) => assert!(message.contains("velocity"), "{message}"),
+        other => panic!("{other:?}"),
+    }
+}
