@@ -19,25 +19,28 @@
 //! ```
 //! use tetherplan::grasp::Grasp;
 //! use tetherplan::math::iso_xyz_rpy;
+//! use tetherplan::regrasp::{self, RegraspSettings};
 //! use tetherplan::scene::{
 //!     BalancerConfig, GroupConfig, IkKind, ObstacleConfig, Pose, Shape, ToolConfig, ToolShape,
 //! };
-//! use tetherplan::task::{single_arm, PlanSettings, Task};
+//! use tetherplan::task::{PlanSettings, Task};
 //! use tetherplan::world::WorldBuilder;
 //!
 //! # fn main() -> tetherplan::Result<()> {
 //! let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/robots/ur3_dual.urdf");
+//! let arm = |side: &str, home_deg: [f64; 6]| GroupConfig {
+//!     name: format!("{side}_arm"),
+//!     base_link: format!("{side}_base_link"),
+//!     tip_link: format!("{side}_tcp"),
+//!     ik: IkKind::Ur,
+//!     home_deg: home_deg.to_vec(),
+//!     max_acceleration_deg_s2: 180.0,
+//! };
 //! let start = Pose { xyz: [0.38, 0.0, 1.32], rpy_deg: [0.0; 3] };
 //! let world = WorldBuilder::new()
 //!     .urdf_file(urdf)
-//!     .group(GroupConfig {
-//!         name: "left_arm".into(),
-//!         base_link: "left_base_link".into(),
-//!         tip_link: "left_tcp".into(),
-//!         ik: IkKind::Ur,
-//!         home_deg: vec![15.0, -60.0, -120.0, -180.0, -120.0, 0.0],
-//!         max_acceleration_deg_s2: 180.0,
-//!     })
+//!     .group(arm("left", [15.0, -60.0, -120.0, -180.0, -120.0, 0.0]))
+//!     .group(arm("right", [-15.0, -120.0, 120.0, 0.0, 120.0, 180.0]))
 //!     .tool(ToolConfig {
 //!         name: "screwdriver".into(),
 //!         mass_kg: 0.3,
@@ -57,20 +60,22 @@
 //!     })
 //!     .build()?;
 //! let deg = f64::to_radians;
+//! let grasp = |name: &str, yaw_deg: f64| Grasp {
+//!     name: name.into(),
+//!     pose: iso_xyz_rpy([0.0; 3], [deg(90.0), 0.0, deg(yaw_deg)]),
+//! };
 //! let task = Task {
 //!     arm: "left_arm".into(),
 //!     constrained: true,
 //!     approach_distance: 0.08,
 //!     start: start.to_iso(),
 //!     goal: iso_xyz_rpy([0.42, 0.12, 1.36], [0.0; 3]),
-//!     grasps: vec![Grasp {
-//!         name: "front".into(),
-//!         pose: iso_xyz_rpy([0.0; 3], [deg(90.0), 0.0, deg(90.0)]),
-//!     }],
+//!     grasps: vec![grasp("front", 90.0), grasp("from_left", 0.0)],
 //! };
-//! let plan = single_arm::plan(&world, &task, &PlanSettings::default())?;
+//! let settings = PlanSettings::default();
+//! let plan = regrasp::plan(&world, &task, &settings, &RegraspSettings::default())?;
 //! assert!(plan.certified);
-//! let (q, _velocity) = plan.sample(plan.duration() / 2.0).expect("a plan with motion");
+//! let (q, _velocity) = plan.sample(plan.duration() / 2.0).expect("a timed plan");
 //! assert_eq!(q.len(), plan.joint_names.len());
 //! # Ok(()) }
 //! ```
