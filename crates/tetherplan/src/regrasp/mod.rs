@@ -639,7 +639,7 @@ fn search_and_follow(
     end: Option<&[f64]>,
 ) -> Result<std::result::Result<Plan, NoPlan>> {
     let started = Instant::now();
-    match task.check_goal(world) {
+    match task.check(world, settings) {
         Ok(()) => {}
         Err(Error::NoPlan(why)) => {
             let cause = if task.grasps.is_empty() {
