@@ -2,7 +2,8 @@
 # Installs what tetherplan needs on a Debian 12 machine with Rust and is missing:
 # pkg-config and OMPL (Debian's libompl-dev); Node.js and npm, which install three.js (pinned
 # by viewer/package-lock.json) for the HTML viewer; and Chromium, in which the viewer's test
-# runs; valgrind, under which CI runs the OMPL bridge's tests; python3 and its venv module
+# runs; valgrind, under which CI runs the OMPL bridge's tests; urdfdom's check_urdf
+# (liburdfdom-tools), which a test runs on every bundled URDF; python3 and its venv module
 # (python3-venv), in which scripts/test-python.sh builds and tests the Python bindings (PyO3
 # needs no Python headers for an extension module). Safe to run again: it
 # installs nothing that is already there.
@@ -17,6 +18,7 @@ command -v node >/dev/null 2>&1 || need+=(nodejs)
 command -v npm >/dev/null 2>&1 || need+=(npm)
 [ -x /usr/bin/chromium ] || need+=(chromium)
 command -v valgrind >/dev/null 2>&1 || need+=(valgrind)
+command -v check_urdf >/dev/null 2>&1 || need+=(liburdfdom-tools)
 command -v python3 >/dev/null 2>&1 || need+=(python3)
 python3 -c 'import ensurepip' >/dev/null 2>&1 || need+=(python3-venv)
 

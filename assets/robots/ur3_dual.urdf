@@ -106,7 +106,15 @@
   <link name="left_upper_arm_link">
     <visual>
       <origin xyz="-0.121825 0 0.1198" rpy="0 1.5707963267948966 0"/>
-      <geometry><capsule radius="0.045" length="0.24365"/></geometry>
+      <geometry><cylinder radius="0.045" length="0.24365"/></geometry>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0.1198" rpy="0 0 0"/>
+      <geometry><sphere radius="0.045"/></geometry>
+    </visual>
+    <visual>
+      <origin xyz="-0.24365 0 0.1198" rpy="0 0 0"/>
+      <geometry><sphere radius="0.045"/></geometry>
     </visual>
     <visual>
       <origin xyz="-0.24365 0 0.0649" rpy="0 0 0"/>
@@ -114,7 +122,15 @@
     </visual>
     <collision>
       <origin xyz="-0.121825 0 0.1198" rpy="0 1.5707963267948966 0"/>
-      <geometry><capsule radius="0.045" length="0.24365"/></geometry>
+      <geometry><cylinder radius="0.045" length="0.24365"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0.1198" rpy="0 0 0"/>
+      <geometry><sphere radius="0.045"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="-0.24365 0 0.1198" rpy="0 0 0"/>
+      <geometry><sphere radius="0.045"/></geometry>
     </collision>
     <collision>
       <origin xyz="-0.24365 0 0.0649" rpy="0 0 0"/>
@@ -125,11 +141,27 @@
   <link name="left_forearm_link">
     <visual>
       <origin xyz="-0.106625 0 0.0273" rpy="0 1.5707963267948966 0"/>
-      <geometry><capsule radius="0.038" length="0.21325"/></geometry>
+      <geometry><cylinder radius="0.038" length="0.21325"/></geometry>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0.0273" rpy="0 0 0"/>
+      <geometry><sphere radius="0.038"/></geometry>
+    </visual>
+    <visual>
+      <origin xyz="-0.21325 0 0.0273" rpy="0 0 0"/>
+      <geometry><sphere radius="0.038"/></geometry>
     </visual>
     <collision>
       <origin xyz="-0.106625 0 0.0273" rpy="0 1.5707963267948966 0"/>
-      <geometry><capsule radius="0.038" length="0.21325"/></geometry>
+      <geometry><cylinder radius="0.038" length="0.21325"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0.0273" rpy="0 0 0"/>
+      <geometry><sphere radius="0.038"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="-0.21325 0 0.0273" rpy="0 0 0"/>
+      <geometry><sphere radius="0.038"/></geometry>
     </collision>
   </link>
   <!-- DH frame 3 turned by joint 4: housing along the joint 4 axis up to joint 5 at z = d4 -->
@@ -325,7 +357,15 @@
   <link name="right_upper_arm_link">
     <visual>
       <origin xyz="-0.121825 0 0.1198" rpy="0 1.5707963267948966 0"/>
-      <geometry><capsule radius="0.045" length="0.24365"/></geometry>
+      <geometry><cylinder radius="0.045" length="0.24365"/></geometry>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0.1198" rpy="0 0 0"/>
+      <geometry><sphere radius="0.045"/></geometry>
+    </visual>
+    <visual>
+      <origin xyz="-0.24365 0 0.1198" rpy="0 0 0"/>
+      <geometry><sphere radius="0.045"/></geometry>
     </visual>
     <visual>
       <origin xyz="-0.24365 0 0.0649" rpy="0 0 0"/>
@@ -333,7 +373,15 @@
     </visual>
     <collision>
       <origin xyz="-0.121825 0 0.1198" rpy="0 1.5707963267948966 0"/>
-      <geometry><capsule radius="0.045" length="0.24365"/></geometry>
+      <geometry><cylinder radius="0.045" length="0.24365"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0.1198" rpy="0 0 0"/>
+      <geometry><sphere radius="0.045"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="-0.24365 0 0.1198" rpy="0 0 0"/>
+      <geometry><sphere radius="0.045"/></geometry>
     </collision>
     <collision>
       <origin xyz="-0.24365 0 0.0649" rpy="0 0 0"/>
@@ -344,11 +392,27 @@
   <link name="right_forearm_link">
     <visual>
       <origin xyz="-0.106625 0 0.0273" rpy="0 1.5707963267948966 0"/>
-      <geometry><capsule radius="0.038" length="0.21325"/></geometry>
+      <geometry><cylinder radius="0.038" length="0.21325"/></geometry>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0.0273" rpy="0 0 0"/>
+      <geometry><sphere radius="0.038"/></geometry>
+    </visual>
+    <visual>
+      <origin xyz="-0.21325 0 0.0273" rpy="0 0 0"/>
+      <geometry><sphere radius="0.038"/></geometry>
     </visual>
     <collision>
       <origin xyz="-0.106625 0 0.0273" rpy="0 1.5707963267948966 0"/>
-      <geometry><capsule radius="0.038" length="0.21325"/></geometry>
+      <geometry><cylinder radius="0.038" length="0.21325"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0.0273" rpy="0 0 0"/>
+      <geometry><sphere radius="0.038"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="-0.21325 0 0.0273" rpy="0 0 0"/>
+      <geometry><sphere radius="0.038"/></geometry>
     </collision>
   </link>
   <!-- DH frame 3 turned by joint 4: housing along the joint 4 axis up to joint 5 at z = d4 -->

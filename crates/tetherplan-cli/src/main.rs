@@ -173,6 +173,7 @@ enum Mode {
 }
 
 fn main() -> ExitCode {
+    tetherplan::motion::ompl::forward_logs_to_tracing();
     tracing_subscriber::fmt()
         .with_env_filter(
             tracing_subscriber::EnvFilter::try_from_default_env()

@@ -383,10 +383,13 @@ class TracingOutputHandler : public ompl::msg::OutputHandler {
 // ---------------------------------------------------------------------------------------
 // Bridge functions
 
-void init_process(std::uint64_t seed) {
+void install_log_handler() {
   static TracingOutputHandler handler;  // OMPL keeps the raw pointer: it must live forever
   ompl::msg::useOutputHandler(&handler);
   ompl::msg::setLogLevel(ompl::msg::LOG_DEBUG);  // tracing's subscriber does the filtering
+}
+
+void init_process(std::uint64_t seed) {
   auto global = static_cast<std::uint32_t>(detail::mix_seed(seed, 0));
   ompl::RNG::setSeed(global == 0 ? 1 : global);  // OMPL ignores a zero seed
 }

@@ -19,6 +19,7 @@ struct PlanOutcome;
 // Installs the tracing output handler and seeds OMPL's process-global RNG. Rust calls it
 // exactly once per process, before anything that creates an OMPL RNG.
 void init_process(std::uint64_t seed);
+void install_log_handler();
 
 // Names of the planners in the planner table, in table order.
 rust::Vec<rust::String> planner_names();

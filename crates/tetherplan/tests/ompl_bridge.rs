@@ -561,6 +561,7 @@ impl std::io::Write for Captured {
 
 #[test]
 fn ompl_log_goes_to_tracing() {
+    tetherplan::motion::ompl::forward_logs_to_tracing();
     let captured = Captured::default();
     let writer = captured.clone();
     let subscriber = tracing_subscriber::fmt()

@@ -62,8 +62,10 @@
 //! from several threads at once. Hence `StateValidity: Send + Sync`.
 //!
 //! # Logging
-//! OMPL's messages go to `tracing` with target `"ompl"` (OMPL's debug, info, warn and error
-//! levels map to the same `tracing` levels), with the C++ file and line as fields.
+//! After [`forward_logs_to_tracing`] (the application's choice: it replaces OMPL's output
+//! handler for the whole process), OMPL's messages go to `tracing` with target `"ompl"`
+//! (OMPL's debug, info, warn and error levels map to the same `tracing` levels), with the C++
+//! file and line as fields. Without it OMPL keeps its own handler.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -154,6 +156,7 @@ mod ffi {
         include!("tetherplan/cpp/bridge.h");
 
         fn init_process(seed: u64);
+        fn install_log_handler();
         fn planner_names() -> Vec<String>;
         fn planner_params(name: &str) -> Result<Vec<String>>;
         fn plan(checker: &CheckerHandle<'_>, request: &PlanRequest<'_>) -> Result<PlanOutcome>;
@@ -383,10 +386,20 @@ pub fn check(query: &MotionQuery, settings: &PlannerSettings) -> Result<()> {
     }
 }
 
-/// Installs the OMPL log handler and seeds OMPL's global RNG, once per process.
+/// Seeds OMPL's global RNG, once per process.
 fn init_process(seed: u64) {
     static INIT: Once = Once::new();
     INIT.call_once(|| ffi::init_process(seed));
+}
+
+/// Sends OMPL's log messages to `tracing` (target `ompl`, OMPL's level, file and line), for
+/// the whole process: OMPL has one output handler. The library never installs it by itself,
+/// so a host with its own OMPL handler (MoveIt, say) keeps it; an application calls this
+/// when it wants OMPL's messages among its own (the `tetherplan` binary does). Calling it
+/// again does nothing.
+pub fn forward_logs_to_tracing() {
+    static INSTALL: Once = Once::new();
+    INSTALL.call_once(ffi::install_log_handler);
 }
 
 /// The parameters as the bridge takes them.
