@@ -23,8 +23,12 @@ fn random_tasks_return_only_safe_plans_and_are_reproducible() {
     let lines: Vec<&str> = report.lines().collect();
     let last = format!("plans: {}/4, violations: 0", counts.plans);
     assert_eq!(lines.last().copied(), Some(last.as_str()));
-    assert!(lines.iter().any(|l| l.starts_with("failures by cause: no IK at the start ")));
-    assert!(lines.iter().any(|l| l.starts_with("time per task: median ")));
+    assert!(lines
+        .iter()
+        .any(|l| l.starts_with("failures by cause: no IK at the start ")));
+    assert!(lines
+        .iter()
+        .any(|l| l.starts_with("time per task: median ")));
 }
 
 /// Asserts that the soak's tasks of `seeds` each return a plan, and that it re-checks clean.

@@ -127,7 +127,9 @@ fn every_failed_motion_is_repaired_or_reported() {
     assert!(plan.certified, "{:?}", plan.failure);
     for repair in &plan.repairs {
         assert!(
-            [" by ", "handover at "].iter().any(|edge| repair.contains(edge)),
+            [" by ", "handover at "]
+                .iter()
+                .any(|edge| repair.contains(edge)),
             "{repair}"
         );
     }
@@ -150,11 +152,21 @@ fn a_task_plans_from_any_start_configuration_and_returns_to_an_end() {
     assert!(plan.certified, "{:?}", plan.failure);
     let first = &plan.segments[0].waypoints[0];
     assert!(first.iter().zip(&start).all(|(a, b)| (a - b).abs() < 1e-12));
-    let last = plan.segments.last().and_then(|s| s.waypoints.last()).expect("a waypoint");
-    assert!(last.iter().zip(&home).all(|(a, b)| (a - b).abs() < 1e-9), "{last:?}");
+    let last = plan
+        .segments
+        .last()
+        .and_then(|s| s.waypoints.last())
+        .expect("a waypoint");
+    assert!(
+        last.iter().zip(&home).all(|(a, b)| (a - b).abs() < 1e-9),
+        "{last:?}"
+    );
     // From home, the plan is the one of `regrasp::plan`.
     let from_home = planner.plan(&scene.task, &home).expect("plans");
-    assert_eq!(paths(&from_home), paths(&plan_both_arms(&scene).expect("plans")));
+    assert_eq!(
+        paths(&from_home),
+        paths(&plan_both_arms(&scene).expect("plans"))
+    );
     // A configuration of the wrong size or outside the limits is refused by name.
     match planner.plan(&scene.task, &start[..3]) {
         Err(Error::Query(why)) => assert!(why.contains("start configuration"), "{why}"),
@@ -162,7 +174,10 @@ fn a_task_plans_from_any_start_configuration_and_returns_to_an_end() {
     }
     let mut outside = start.clone();
     outside[0] = 100.0;
-    assert!(matches!(planner.plan(&scene.task, &outside), Err(Error::Query(_))));
+    assert!(matches!(
+        planner.plan(&scene.task, &outside),
+        Err(Error::Query(_))
+    ));
 }
 
 #[test]

@@ -69,7 +69,10 @@ pub fn recheck(world: &World, plan: &Plan, settings: &OracleSettings) -> Option<
                 .map(|(a, b)| (a - b).abs())
                 .fold(0.0, f64::max);
             if !(gap <= 1e-9) {
-                return Some(fault(0.0, format!("starts {gap:.2e} rad from the last end")));
+                return Some(fault(
+                    0.0,
+                    format!("starts {gap:.2e} rad from the last end"),
+                ));
             }
         }
         previous_end = segment.waypoints.last();
@@ -145,7 +148,10 @@ impl StateCheck<'_> {
             let joint = &robot.joints()[j];
             let v = joint.dof_index.map_or(0.0, |i| q[i]);
             if !(v >= joint.lower - 1e-9 && v <= joint.upper + 1e-9) {
-                return Some(format!("joint `{}` at {v:.4} outside its limits", joint.name));
+                return Some(format!(
+                    "joint `{}` at {v:.4} outside its limits",
+                    joint.name
+                ));
             }
         }
         let poses = own_forward_kinematics(world, q);

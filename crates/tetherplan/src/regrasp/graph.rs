@@ -244,8 +244,8 @@ fn out_edges<'a>(
         .same_hold(&n)
         .iter()
         .filter(move |m| {
-            let between_handovers = matches!(n.place, Place::Handover(_))
-                && matches!(m.place, Place::Handover(_));
+            let between_handovers =
+                matches!(n.place, Place::Handover(_)) && matches!(m.place, Place::Handover(_));
             **m != n && m.place != Place::Start && n.place != Place::Goal && !between_handovers
         })
         .map(move |&m| {
@@ -332,7 +332,10 @@ impl Graph {
                 self.costs
                     .tie_rank(v, v.checked_sub(2).map(|i| &self.nodes[i]))
             },
-            |v| self.costs.remaining(v, v.checked_sub(2).map(|i| &self.nodes[i])),
+            |v| {
+                self.costs
+                    .remaining(v, v.checked_sub(2).map(|i| &self.nodes[i]))
+            },
         )
     }
 }

@@ -160,10 +160,10 @@ pub fn default_positions(world: &World) -> Result<Vec<[f64; 3]>> {
         let base_pose = poses[g.chain.base_link];
         let mut count = 0;
         for z in &directions {
-            let rotation = UnitQuat::rotation_between(&Vec3::z(), z)
-                .unwrap_or_else(|| UnitQuat::from_axis_angle(&Vec3::x_axis(), std::f64::consts::PI));
-            let target = base_pose.inverse()
-                * Iso3::from_parts(Translation3::from(*p), rotation);
+            let rotation = UnitQuat::rotation_between(&Vec3::z(), z).unwrap_or_else(|| {
+                UnitQuat::from_axis_angle(&Vec3::x_axis(), std::f64::consts::PI)
+            });
+            let target = base_pose.inverse() * Iso3::from_parts(Translation3::from(*p), rotation);
             if !g.ik.solve_all(&target, &g.home)?.is_empty() {
                 count += 1;
             }

@@ -576,14 +576,7 @@ impl<'w> Planner<'w> {
         if let Some(end) = end {
             check_configuration(self.world, end, "end")?;
         }
-        search_and_follow(
-            self.world,
-            task,
-            &self.settings,
-            &self.regrasp,
-            start,
-            end,
-        )
+        search_and_follow(self.world, task, &self.settings, &self.regrasp, start, end)
     }
 }
 

@@ -101,8 +101,15 @@ impl Scene {
         let file = &self.config.file;
         let h = &self.config.handover;
         if let Some(positions) = &h.positions {
-            if let Some(i) = positions.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
-                return Err(Error::scene(file, format!("handover.positions[{i}]"), "must be finite"));
+            if let Some(i) = positions
+                .iter()
+                .position(|p| !p.iter().all(|v| v.is_finite()))
+            {
+                return Err(Error::scene(
+                    file,
+                    format!("handover.positions[{i}]"),
+                    "must be finite",
+                ));
             }
         }
         let orientations = match (&h.orientations_rpy_deg, h.spins) {

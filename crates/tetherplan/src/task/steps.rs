@@ -493,7 +493,13 @@ impl<'w> Stepper<'w> {
 
     /// Transit of `group`, gripper open, to arm configuration `arm_q` (a segment named
     /// `what`, for example `return home`).
-    pub fn go_to(&mut self, group: &'w Group, tool: ToolAt, arm_q: &[f64], what: &str) -> Result<()> {
+    pub fn go_to(
+        &mut self,
+        group: &'w Group,
+        tool: ToolAt,
+        arm_q: &[f64],
+        what: &str,
+    ) -> Result<()> {
         let (_, carry, tool_state) = self.still_tool(tool)?;
         let checker = self.checker(group, carry)?;
         let motion = self.free_motion(group, vec![arm_q.to_vec()], checker, what);

@@ -123,7 +123,10 @@ pub fn into_reach(walls: &Walls, paths: Vec<Vec<Vec<f64>>>) -> Vec<Vec<Vec<f64>>
                 .into_iter()
                 .map(|q| q.iter().zip(&turns).map(|(v, t)| v + t).collect())
                 .collect();
-            moved.iter().all(|q| walls.within_limits(q)).then_some(moved)
+            moved
+                .iter()
+                .all(|q| walls.within_limits(q))
+                .then_some(moved)
         })
         .collect()
 }
