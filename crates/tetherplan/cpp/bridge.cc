@@ -107,6 +107,20 @@ og::PathSimplifierPtr make_simplifier(const ob::SpaceInformationPtr &si, std::ui
   return std::make_shared<SeededSimplifier>(si, seed);
 }
 
+// Shortens `path` as OMPL's PathSimplifier::simplify does (vertex reduction, collapsing close
+// vertices, then rounds of shortcutting), until `stop` holds, but without its last step, a
+// B-spline smoothing: that step costs more than all the others together (it checks ever
+// finer subdivisions of the whole path), shortens little, and can leave the path touching
+// an invalid region.
+void shorten(og::PathSimplifier &simplifier, og::PathGeometric &path,
+             const ob::PlannerTerminationCondition &stop) {
+  bool more = !stop && simplifier.reduceVertices(path);
+  if (!stop) simplifier.collapseCloseVertices(path);
+  for (int round = 0; more && round < 5 && !stop; ++round) more = simplifier.reduceVertices(path);
+  more = true;
+  for (int round = 0; more && round < 5 && !stop; ++round) more = simplifier.shortcutPath(path);
+}
+
 // ---------------------------------------------------------------------------------------
 // Joint space
 
@@ -456,10 +470,9 @@ PlanOutcome plan(const CheckerHandle &checker, const PlanRequest &request) {
   if (request.simplify) {
     SeededSimplifier simplifier(si, mix_seed(seed, 0));
     // The remaining time only; not even one round once it is over.
-    simplifier.simplify(path, stop, false);
-    // OMPL's smoothing can leave a path that touches an invalid region (it only warns):
-    // keep the planner's own, checked path then. After the deadline every check fails,
-    // which also keeps the planner's path.
+    shorten(simplifier, path, stop);
+    // Should the shortened path fail OMPL's own check, keep the planner's checked path.
+    // After the deadline every check fails, which also keeps the planner's path.
     if (!path.check()) path = solution;
   }
   for (const ob::State *state : path.getStates()) {

@@ -10,7 +10,7 @@ use super::{cell_task, GOAL_PITCHES_DEG, START_ROLLS_DEG};
 use tetherplan::error::Result;
 use tetherplan::regrasp::graph::Place;
 use tetherplan::regrasp::handover::{HandoverSettings, Orientations};
-use tetherplan::regrasp::{build_graph, RegraspSettings};
+use tetherplan::regrasp::{arms_with_a_node, RegraspSettings};
 use tetherplan::scene::Scene;
 
 /// The arms that can pick and place in each row and column of the experiment on a layout.
@@ -45,15 +45,11 @@ fn arms_at(scene: &Scene, roll: f64, pitch: f64, place: Place) -> Result<Vec<Str
         },
         ..RegraspSettings::default()
     };
-    let graph = build_graph(&scene.world, &task, &scene.settings, &settings)?;
-    let mut arms: Vec<String> = graph
-        .graph
-        .nodes
-        .iter()
-        .filter(|n| n.place == place)
-        .map(|n| scene.world.groups[n.arm].name.clone())
+    let arms = arms_with_a_node(&scene.world, &task, &scene.settings, &settings, place)?;
+    let arms = arms
+        .into_iter()
+        .map(|arm| scene.world.groups[arm].name.clone())
         .collect();
-    arms.dedup();
     Ok(arms)
 }
 

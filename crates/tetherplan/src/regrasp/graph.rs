@@ -403,29 +403,31 @@ fn dijkstra(
 ) -> Option<Vec<Edge>> {
     let mut settled = vec![false; vertices];
     let mut via: Vec<Option<(usize, Edge)>> = vec![None; vertices];
+    // The way of each queue entry (previous vertex and edge), by the entry's `order`: the
+    // queue holds only small entries, as it moves them at every push and pop.
+    let mut ways: Vec<(usize, Edge)> = Vec::new();
     let mut queue = BinaryHeap::new();
     let mut edges = Vec::new();
-    let mut order = 0;
     queue.push(Entry {
         priority: remaining(0),
         cost: 0.0,
         rank: tie_rank(0),
         vertex: 0,
-        order,
-        via: None,
+        order: usize::MAX,
     });
     while let Some(entry) = queue.pop() {
         let vertex = entry.vertex;
         if settled[vertex] {
             continue;
         }
-        if let Some((_, edge)) = &entry.via {
+        let way = ways.get(entry.order).copied();
+        if let Some((_, edge)) = &way {
             if !exists(edge) {
                 continue;
             }
         }
         settled[vertex] = true;
-        via[vertex] = entry.via;
+        via[vertex] = way;
         if vertex == 1 {
             break;
         }
@@ -433,15 +435,14 @@ fn dijkstra(
         out(vertex, &mut edges);
         for &(to, step, edge) in &edges {
             if !settled[to] {
-                order += 1;
                 queue.push(Entry {
                     priority: entry.cost + step + remaining(to),
                     cost: entry.cost + step,
                     rank: tie_rank(to),
                     vertex: to,
-                    order,
-                    via: Some((vertex, edge)),
+                    order: ways.len(),
                 });
+                ways.push((vertex, edge));
             }
         }
     }
@@ -456,10 +457,10 @@ fn dijkstra(
     Some(path)
 }
 
-/// A queue entry of the search: a way to reach `vertex` (of tie rank `rank`) at `cost`,
-/// through `via` (the previous vertex and the edge), found as the `order`-th; smallest
-/// `priority` (the cost plus the bound on the cost left) first, then smallest rank, then the
-/// way found first.
+/// A queue entry of the search: a way to reach `vertex` (of tie rank `rank`) at `cost`, the
+/// `order`-th found (its previous vertex and edge are the search's `ways[order]`; none for
+/// the start); smallest `priority` (the cost plus the bound on the cost left) first, then
+/// smallest rank, then the way found first.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Entry {
     priority: f64,
@@ -467,7 +468,6 @@ struct Entry {
     rank: u64,
     vertex: usize,
     order: usize,
-    via: Option<(usize, Edge)>,
 }
 
 impl Eq for Entry {}

@@ -20,10 +20,10 @@ use crate::grasp::{Grasp, Gripper};
 use crate::math::Iso3;
 use crate::motion::checker::ArmChecker;
 use crate::plan::Plan;
-use crate::task::steps::{Stepper, ToolAt};
+use crate::task::steps::{Branches, Stepper, ToolAt};
 use crate::task::{PlanSettings, Task};
 use crate::world::{Group, World};
-use graph::{Costs, Edge, Graph, Node, Place};
+use graph::{Costs, Edge, Node, Place};
 use handover::HandoverSettings;
 use std::cell::{OnceCell, RefCell};
 use std::collections::{HashMap, HashSet};
@@ -60,23 +60,6 @@ impl Default for RegraspSettings {
     }
 }
 
-/// The regrasp graph of a task, with the tool pose of every place.
-pub struct TaskGraph {
-    /// The graph.
-    pub graph: Graph,
-    /// Tool pose of each handover place kept after θ pruning.
-    pub handovers: Vec<Iso3>,
-    /// How many candidate handover poses θ pruned.
-    pub pruned_by_theta: usize,
-}
-
-impl TaskGraph {
-    /// The tool pose at `place`.
-    pub fn pose(&self, task: &Task, place: Place) -> Iso3 {
-        place_pose(task, &self.handovers, place)
-    }
-}
-
 fn place_pose(task: &Task, handovers: &[Iso3], place: Place) -> Iso3 {
     match place {
         Place::Start => task.start,
@@ -89,10 +72,13 @@ fn place_pose(task: &Task, handovers: &[Iso3], place: Place) -> Iso3 {
 /// first asked: with the other arm at home, a node is valid when its arm can reach the grasp
 /// with a valid straight approach (start), hold the tool there validly (handover), or hold it
 /// and retreat straight (goal); a handover needs the receiver to reach its grasp there with a
-/// straight approach, and the two grippers clear of each other and of the cable.
+/// straight approach, the two grippers clear of each other and of the cable, and the giver
+/// able to let go there; a transfer to the goal needs a goal branch that no joint wall
+/// separates from where the arm holds the tool.
 struct NodeTests<'w> {
     world: &'w World,
     task: &'w Task,
+    settings_plan: &'w PlanSettings,
     handovers: Vec<Iso3>,
     pruned_by_theta: usize,
     /// How many candidate handover poses there were before θ pruning.
@@ -107,6 +93,9 @@ struct NodeTests<'w> {
     grippers: Vec<Gripper>,
     valid: RefCell<HashMap<Node, bool>>,
     receiver: RefCell<HashMap<Node, bool>>,
+    reaches: RefCell<HashMap<Node, bool>>,
+    lets_go: RefCell<HashMap<Node, bool>>,
+    reaches_goal: RefCell<HashMap<Node, bool>>,
     /// Whether two grippers (arm and grasp each) can hold the tool together, decided once in
     /// the tool frame and reused at every pose.
     shareable: RefCell<HashMap<[(usize, usize); 2], bool>>,
@@ -180,6 +169,7 @@ impl<'w> NodeTests<'w> {
         Ok(NodeTests {
             world,
             task,
+            settings_plan,
             handovers,
             pruned_by_theta,
             candidate_handovers,
@@ -190,6 +180,9 @@ impl<'w> NodeTests<'w> {
             grippers,
             valid: RefCell::new(HashMap::new()),
             receiver: RefCell::new(HashMap::new()),
+            reaches: RefCell::new(HashMap::new()),
+            lets_go: RefCell::new(HashMap::new()),
+            reaches_goal: RefCell::new(HashMap::new()),
             shareable: RefCell::new(HashMap::new()),
         })
     }
@@ -258,19 +251,33 @@ impl<'w> NodeTests<'w> {
                     at_start.static_contact().is_none()
                         && self
                             .before
-                            .approaches(group, start, grasp, at_start)
+                            .approaches(group, start, grasp, at_start, Branches::First)
                             .is_ok()
                 }
                 Place::Goal => {
                     let goal = &self.task.goal;
                     let at_goal = built(&arm.at_goal, || self.after.resting_checker(group, goal))?;
                     self.after
-                        .target_branches_with(group, grasp, goal, hold()?, Some(at_goal))
+                        .target_branches_with(
+                            group,
+                            grasp,
+                            goal,
+                            hold()?,
+                            Some(at_goal),
+                            Branches::First,
+                        )
                         .is_ok()
                 }
                 Place::Handover(k) => self
                     .after
-                    .target_branches_with(group, grasp, &self.handovers[k], hold()?, None)
+                    .target_branches_with(
+                        group,
+                        grasp,
+                        &self.handovers[k],
+                        hold()?,
+                        None,
+                        Branches::First,
+                    )
                     .is_ok(),
             })
         })
@@ -290,8 +297,84 @@ impl<'w> NodeTests<'w> {
             })?;
             Ok(self
                 .after
-                .approaches(group, pose, self.grasp(node)?, at_handover)
+                .approaches(group, pose, self.grasp(node)?, at_handover, Branches::First)
                 .is_ok())
+        })
+    }
+
+    /// Whether the arm of the valid handover node `giver` can open its gripper there and
+    /// retreat straight, the tool left in place (tested with the receiver where
+    /// [`NodeTests::receiver`] tests it, at rest): a handover from a giver that cannot let go
+    /// would fail after the receiver's whole transit.
+    fn lets_go(&self, giver: &Node) -> Result<bool> {
+        let Place::Handover(k) = giver.place else {
+            return Ok(false);
+        };
+        Self::cached(&self.lets_go, giver, || {
+            let arm = self.arm(giver)?;
+            let (group, grasp, pose) = (arm.group, self.grasp(giver)?, &self.handovers[k]);
+            let hold = built(&arm.hold[giver.grasp], || {
+                self.after.holding_checker(group, grasp)
+            })?;
+            let at_handover = built(&arm.at_handover[k], || {
+                self.after.resting_checker(group, pose)
+            })?;
+            Ok(self
+                .after
+                .target_branches_with(group, grasp, pose, hold, Some(at_handover), Branches::First)
+                .is_ok())
+        })
+    }
+
+    /// Whether the arm of the valid node `from` (at the start or at a handover pose), once
+    /// it holds the tool there, has a goal branch that no joint wall separates from it
+    /// ([`crate::task::turns`]): from at least one of the configurations its straight
+    /// approach to the grasp ends in, the transfer to the goal has a goal to plan to. Such a
+    /// transfer would otherwise fail only after the motions before it were planned.
+    fn reaches_goal(&self, from: &Node) -> Result<bool> {
+        Self::cached(&self.reaches_goal, from, || {
+            let arm = self.arm(from)?;
+            let (group, grasp) = (arm.group, self.grasp(from)?);
+            let approaches = match from.place {
+                Place::Start => {
+                    let start = &self.task.start;
+                    let at_start =
+                        built(&arm.at_start, || self.before.resting_checker(group, start))?;
+                    self.before
+                        .approaches(group, start, grasp, at_start, Branches::All)
+                }
+                Place::Handover(k) => {
+                    let pose = &self.handovers[k];
+                    let at_handover = built(&arm.at_handover[k], || {
+                        self.after.resting_checker(group, pose)
+                    })?;
+                    self.after
+                        .approaches(group, pose, grasp, at_handover, Branches::All)
+                }
+                Place::Goal => return Ok(true),
+            };
+            let Ok(approaches) = approaches else {
+                return Ok(false);
+            };
+            for holding in approaches.iter().filter_map(|path| path.last()) {
+                let mut q = self.after.configuration().to_vec();
+                crate::world::set_arm(&mut q, &group.chain, holding);
+                let held_there = Stepper::starting_at(
+                    self.world,
+                    self.settings_plan,
+                    self.task.constrained,
+                    self.task.approach_distance,
+                    q,
+                )
+                .after_grasp();
+                if held_there
+                    .carry_motion(group, grasp, &self.task.goal, true)
+                    .is_ok()
+                {
+                    return Ok(true);
+                }
+            }
+            Ok(false)
         })
     }
 
@@ -339,14 +422,16 @@ impl<'w> NodeTests<'w> {
     /// for its grasp there: a necessary condition of [`NodeTests::valid`], a thousand times
     /// cheaper.
     fn reaches(&self, node: &Node) -> Result<bool> {
-        let group = self.arm(node)?.group;
-        let q = self.after.configuration();
-        let target = self.world.arm_base_pose(group, q).inverse()
-            * (self.pose(node.place) * self.grasp(node)?.pose);
-        Ok(!group
-            .ik
-            .solve_all(&target, &crate::world::arm_values(q, &group.chain))?
-            .is_empty())
+        Self::cached(&self.reaches, node, || {
+            let group = self.arm(node)?.group;
+            let q = self.after.configuration();
+            let target = self.world.arm_base_pose(group, q).inverse()
+                * (self.pose(node.place) * self.grasp(node)?.pose);
+            Ok(!group
+                .ik
+                .solve_all(&target, &crate::world::arm_values(q, &group.chain))?
+                .is_empty())
+        })
     }
 
     /// Whether `edge`, from a node reached by the search (or the virtual start), is an edge
@@ -358,8 +443,11 @@ impl<'w> NodeTests<'w> {
         let handover = |n: &Node| matches!(n.place, Place::Handover(_));
         Ok(match edge {
             Edge::Transfer(_, n) if handover(n) => self.reaches(n)?,
-            Edge::Transfer(from, n) if handover(from) => self.valid(from)? && self.valid(n)?,
-            Edge::Pick(n) | Edge::Transfer(_, n) => self.valid(n)?,
+            Edge::Transfer(from, n) if handover(from) => {
+                self.valid(from)? && self.valid(n)? && self.reaches_goal(from)?
+            }
+            Edge::Transfer(from, n) => self.valid(n)? && self.reaches_goal(from)?,
+            Edge::Pick(n) => self.valid(n)?,
             Edge::Handover(giver, receiver) => {
                 // The receiver carries the tool on to the goal with the grasp it takes.
                 let at_goal = Node {
@@ -372,6 +460,7 @@ impl<'w> NodeTests<'w> {
                     && self.valid(receiver)?
                     && self.grippers_clear(giver, receiver)
                     && self.receiver(receiver)?
+                    && self.lets_go(giver)?
             }
             Edge::Place(_) => true,
         })
@@ -387,55 +476,37 @@ impl<'w> NodeTests<'w> {
     }
 }
 
-/// Builds the whole regrasp graph of `task` (all arms of the world, the first
-/// [`RegraspSettings::max_grasps`] of the task's grasps),
-/// testing every node ([`plan`] tests only the nodes its search reaches): a node is kept
-/// when, with the other arm at home, its arm can reach the grasp with a valid straight
-/// approach (start), hold the tool there validly (handover), or hold it and retreat
-/// straight (goal); a handover edge needs the receiver to reach its grasp there with a
-/// straight approach, and the two grippers clear of each other and of the cable.
-pub fn build_graph(
+/// The arms (indices in the world's groups) with a valid node at `place` of `task`'s regrasp
+/// graph (its first [`RegraspSettings::max_grasps`] grasps, the handover poses of
+/// `regrasp`), every arm at home: at the start, the arms that can pick the tool (a grasp
+/// reached by a valid straight approach); at the goal, the arms that can place it (a grasp
+/// that holds it there validly and retreats straight). No motion is planned.
+pub fn arms_with_a_node(
     world: &World,
     task: &Task,
-    settings_plan: &PlanSettings,
-    settings: &RegraspSettings,
-) -> Result<TaskGraph> {
-    let tests = NodeTests::new(
-        world,
-        task,
-        settings_plan,
-        settings,
-        &world.home_configuration(),
-    )?;
-    let mut nodes = Vec::new();
-    let mut receivers = HashSet::new();
-    for node in tests.candidates() {
-        if tests.valid(&node)? {
-            nodes.push(node);
-            if tests.receiver(&node)? {
-                receivers.insert(node);
+    settings: &PlanSettings,
+    regrasp: &RegraspSettings,
+    place: Place,
+) -> Result<Vec<usize>> {
+    let tests = NodeTests::new(world, task, settings, regrasp, &world.home_configuration())?;
+    if let Place::Handover(k) = place {
+        if k >= tests.handovers.len() {
+            return Err(Error::Query(format!(
+                "handover pose {k} does not exist: the task has {} after θ pruning",
+                tests.handovers.len()
+            )));
+        }
+    }
+    let mut arms = Vec::new();
+    for arm in 0..tests.arms.len() {
+        for grasp in 0..task.grasps.len().min(regrasp.max_grasps) {
+            if tests.valid(&Node { arm, grasp, place })? {
+                arms.push(arm);
+                break;
             }
         }
     }
-    let graph = Graph::new(
-        nodes,
-        |p| tests.pose(p),
-        |giver, receiver| {
-            let at_goal = Node {
-                place: Place::Goal,
-                ..*receiver
-            };
-            receivers.contains(receiver)
-                && tests.valid(&at_goal).unwrap_or(false)
-                && tests.grippers_clear(giver, receiver)
-        },
-        &settings.costs,
-    );
-    Ok(TaskGraph {
-        graph,
-        pruned_by_theta: tests.pruned_by_theta,
-        handovers: tests.handovers,
-    })
+    Ok(arms)
 }
 
 /// Why the regrasp planner found no plan.
@@ -493,8 +564,9 @@ impl NoPlan {
 
 /// Plans `task` with both arms and handovers where needed.
 ///
-/// The graph's nodes and handovers are tested as its search reaches them, each once; the
-/// route is the one the whole graph of [`build_graph`] would give.
+/// The graph's nodes and edges are tested as its search reaches them, each once, so the
+/// route is a cheapest one of the graph of the valid nodes and edges
+/// ([`graph::lazy_shortest_path`]).
 ///
 /// Fails with [`Error::NoPlan`] saying why: θ above the threshold at the goal, no node at the
 /// start or the goal, every handover pose pruned, or motion planning failed on named edges
@@ -696,6 +768,13 @@ fn search_and_follow(
         )
     };
     let mut failures: Vec<String> = Vec::new();
+    let mut planned = PlannedPrefixes::new(Stepper::starting_at(
+        world,
+        settings,
+        task.constrained,
+        task.approach_distance,
+        start.to_vec(),
+    ));
     while failures.len() < regrasp.max_motion_failures {
         let cost = |edge: &Edge, base: f64| match edge {
             _ if removed.contains(edge) => None,
@@ -733,17 +812,13 @@ fn search_and_follow(
                 no_route(task, &tests, regrasp, &failures),
             )));
         };
-        let mut stepper = Stepper::starting_at(
-            world,
-            settings,
-            task.constrained,
-            task.approach_distance,
-            start.to_vec(),
-        );
-        let followed = follow(&mut stepper, world, task, &tests.handovers, &route)
-            .and_then(|()| return_to(&mut stepper, world, task, &route, end));
+        let followed = planned
+            .follow(world, task, &tests.handovers, &route)
+            .and_then(|mut stepper| {
+                return_to(&mut stepper, world, task, &route, end).map(|()| stepper)
+            });
         match followed.map_err(|e| *e) {
-            Ok(()) => {
+            Ok(stepper) => {
                 return Ok(Ok(Plan {
                     repairs: failures,
                     ..stepper.finish(started)
@@ -804,49 +879,92 @@ fn grasps_left_out(task: &Task, regrasp: &RegraspSettings) -> String {
     }
 }
 
-/// Plans the motions of `route` one by one; on failure returns the edge whose motion failed.
-fn follow<'w>(
+/// The motions planned so far for a task's routes, by route prefix: a route found after a
+/// repair resumes after the longest prefix it shares with the routes tried before it.
+/// Re-planning that prefix would give the same motions (each motion planner query is seeded
+/// by the settings alone, and a prefix's motions depend only on the configuration it starts
+/// from), so this saves the time and changes nothing else.
+struct PlannedPrefixes<'w> {
+    /// The stepper at the task's start, before any motion.
+    start: Stepper<'w>,
+    /// The stepper after each route prefix (one or more edges) whose motions were planned.
+    after: HashMap<Vec<Edge>, Stepper<'w>>,
+}
+
+impl<'w> PlannedPrefixes<'w> {
+    fn new(start: Stepper<'w>) -> Self {
+        PlannedPrefixes {
+            start,
+            after: HashMap::new(),
+        }
+    }
+
+    /// Plans the motions of `route` one by one, from the longest prefix already planned; on
+    /// failure returns the edge whose motion failed.
+    fn follow(
+        &mut self,
+        world: &'w World,
+        task: &Task,
+        handovers: &[Iso3],
+        route: &[Edge],
+    ) -> std::result::Result<Stepper<'w>, Box<(Edge, Error)>> {
+        let done = (1..=route.len())
+            .rev()
+            .find(|&k| self.after.contains_key(&route[..k]))
+            .unwrap_or(0);
+        let mut stepper = match done {
+            0 => self.start.clone(),
+            k => self.after[&route[..k]].clone(),
+        };
+        for k in done..route.len() {
+            follow_edge(&mut stepper, world, task, handovers, &route[k])?;
+            self.after.insert(route[..=k].to_vec(), stepper.clone());
+        }
+        Ok(stepper)
+    }
+}
+
+/// Plans the motions of `edge`; on failure returns the edge with the error.
+fn follow_edge<'w>(
     stepper: &mut Stepper<'w>,
     world: &'w World,
     task: &Task,
     handovers: &[Iso3],
-    route: &[Edge],
+    edge: &Edge,
 ) -> std::result::Result<(), Box<(Edge, Error)>> {
     let group = |n: &Node| &world.groups[n.arm];
     let grasp = |n: &Node| -> &Grasp { &task.grasps[n.grasp] };
-    for edge in route {
-        let fail = |e: Error| Box::new((*edge, e));
-        match *edge {
-            Edge::Pick(n) => stepper
-                .reach(group(&n), ToolAt::Free(task.start), grasp(&n))
-                .map_err(fail)?,
-            Edge::Transfer(_, to) => {
-                let pose = place_pose(task, handovers, to.place);
-                stepper
-                    .carry(group(&to), grasp(&to), &pose, to.place == Place::Goal)
-                    .map_err(fail)?;
-            }
-            Edge::Handover(giver, receiver) => {
-                let held_by_giver = ToolAt::HeldBy {
-                    group: giver.arm,
-                    grasp: grasp(&giver).pose,
-                };
-                let held_by_receiver = ToolAt::HeldBy {
-                    group: receiver.arm,
-                    grasp: grasp(&receiver).pose,
-                };
-                stepper
-                    .reach(group(&receiver), held_by_giver, grasp(&receiver))
-                    .map_err(fail)?;
-                stepper
-                    .release(group(&giver), held_by_receiver)
-                    .map_err(fail)?;
-                stepper
-                    .go_home(group(&giver), held_by_receiver)
-                    .map_err(fail)?;
-            }
-            Edge::Place(_) => {}
+    let fail = |e: Error| Box::new((*edge, e));
+    match *edge {
+        Edge::Pick(n) => stepper
+            .reach(group(&n), ToolAt::Free(task.start), grasp(&n))
+            .map_err(fail)?,
+        Edge::Transfer(_, to) => {
+            let pose = place_pose(task, handovers, to.place);
+            stepper
+                .carry(group(&to), grasp(&to), &pose, to.place == Place::Goal)
+                .map_err(fail)?;
         }
+        Edge::Handover(giver, receiver) => {
+            let held_by_giver = ToolAt::HeldBy {
+                group: giver.arm,
+                grasp: grasp(&giver).pose,
+            };
+            let held_by_receiver = ToolAt::HeldBy {
+                group: receiver.arm,
+                grasp: grasp(&receiver).pose,
+            };
+            stepper
+                .reach(group(&receiver), held_by_giver, grasp(&receiver))
+                .map_err(fail)?;
+            stepper
+                .release(group(&giver), held_by_receiver)
+                .map_err(fail)?;
+            stepper
+                .go_home(group(&giver), held_by_receiver)
+                .map_err(fail)?;
+        }
+        Edge::Place(_) => {}
     }
     Ok(())
 }

@@ -39,6 +39,16 @@ pub enum ToolAt {
     },
 }
 
+/// How many of a target's usable IK branches a search for them returns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Branches {
+    /// Every usable branch (the goals of a motion).
+    All,
+    /// The first usable one only: enough to tell whether there is one, and the branches
+    /// after it are not tested.
+    First,
+}
+
 /// A segment before certification.
 #[derive(Debug, Clone)]
 struct Draft {
@@ -52,6 +62,7 @@ struct Draft {
 }
 
 /// Plans steps one after the other from the robot's current configuration.
+#[derive(Clone)]
 pub struct Stepper<'w> {
     world: &'w World,
     settings: &'w PlanSettings,
@@ -257,7 +268,7 @@ impl<'w> Stepper<'w> {
                 group.name
             )));
         }
-        let approaches = self.approaches(group, &pose, grasp, &checker)?;
+        let approaches = self.approaches(group, &pose, grasp, &checker, Branches::All)?;
         let approaches = self.into_reach(group, carry, approaches, "transit to the pre-grasp")?;
         let goals = approaches.iter().map(|p| p[0].clone()).collect();
         Ok((
@@ -267,13 +278,15 @@ impl<'w> Stepper<'w> {
     }
 
     /// The straight approaches of `group` to `grasp` on the tool at world pose `pose`, one per
-    /// pre-grasp IK branch whose approach is valid under `checker` (pre-grasp first).
+    /// pre-grasp IK branch whose approach is valid under `checker` (pre-grasp first), all of
+    /// them or the first (`wanted`).
     pub fn approaches(
         &self,
         group: &Group,
         pose: &Iso3,
         grasp: &Grasp,
         checker: &ArmChecker,
+        wanted: Branches,
     ) -> Result<Vec<Vec<Vec<f64>>>> {
         let d = self.approach_distance;
         let pregrasp =
@@ -291,6 +304,7 @@ impl<'w> Stepper<'w> {
             branches
                 .iter()
                 .map(|q| self.straight(group, &pregrasp, q, d, checker)),
+            wanted,
         )
         .map_err(|why| {
             Error::NoPlan(format!(
@@ -344,11 +358,12 @@ impl<'w> Stepper<'w> {
         } else {
             None
         };
-        self.target_branches_with(group, grasp, to, &hold, leave.as_ref())
+        self.target_branches_with(group, grasp, to, &hold, leave.as_ref(), Branches::All)
     }
 
     /// [`Stepper::target_branches`] with the checkers given: `hold` from
-    /// [`Stepper::holding_checker`], `leave` (the retreat) from [`Stepper::resting_checker`].
+    /// [`Stepper::holding_checker`], `leave` (the retreat) from [`Stepper::resting_checker`];
+    /// all usable branches or the first (`wanted`).
     pub fn target_branches_with(
         &self,
         group: &Group,
@@ -356,6 +371,7 @@ impl<'w> Stepper<'w> {
         to: &Iso3,
         hold: &ArmChecker,
         leave: Option<&ArmChecker>,
+        wanted: Branches,
     ) -> Result<Vec<Vec<Vec<f64>>>> {
         let target = self.in_arm_base(group, &(to * grasp.pose));
         let branches = group
@@ -367,11 +383,16 @@ impl<'w> Stepper<'w> {
                 group.name, grasp.name
             )));
         }
-        usable(branches.iter().map(|q| match (hold.explain(q), leave) {
-            (Some(why), _) => Err(format!("holding the tool there: {why}")),
-            (None, Some(leave)) => self.straight(group, &target, q, -self.approach_distance, leave),
-            (None, None) => Ok(vec![q.clone()]),
-        }))
+        usable(
+            branches.iter().map(|q| match (hold.explain(q), leave) {
+                (Some(why), _) => Err(format!("holding the tool there: {why}")),
+                (None, Some(leave)) => {
+                    self.straight(group, &target, q, -self.approach_distance, leave)
+                }
+                (None, None) => Ok(vec![q.clone()]),
+            }),
+            wanted,
+        )
         .map_err(|why| {
             Error::NoPlan(format!(
                 "no IK branch of {} is usable at the target ({why})",
@@ -623,14 +644,17 @@ impl<'w> Stepper<'w> {
     }
 }
 
-/// The successful results, or (when there is none) the distinct reasons of the failures.
+/// The successful results (all, or the first: `wanted`), or (when there is none) the
+/// distinct reasons of the failures.
 fn usable<T>(
     results: impl Iterator<Item = std::result::Result<T, String>>,
+    wanted: Branches,
 ) -> std::result::Result<Vec<T>, String> {
     let mut ok = Vec::new();
     let mut reasons: Vec<String> = Vec::new();
     for result in results {
         match result {
+            Ok(value) if wanted == Branches::First => return Ok(vec![value]),
             Ok(value) => ok.push(value),
             Err(why) if !reasons.contains(&why) => reasons.push(why),
             Err(_) => {}
