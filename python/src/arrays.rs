@@ -1,5 +1,5 @@
 //! Conversions between the library's types and numpy arrays: poses as 4×4 homogeneous
-//! matrices, lists of configurations as 2-D arrays.
+//! matrices (and as a scene file writes them), lists of configurations as 2-D arrays.
 
 use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion};
 use numpy::ndarray::Array2;
@@ -7,10 +7,21 @@ use numpy::{AllowTypeChange, IntoPyArray, PyArray2, PyArrayLike2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use tetherplan::math::Iso3;
+use tetherplan::scene::Pose;
 
 /// How far a pose's rotation block may be from orthonormal (Frobenius norm of RᵀR − I), and
 /// its last row from (0, 0, 0, 1).
 const POSE_TOLERANCE: f64 = 1e-6;
+
+/// `pose` as a scene file writes it: translation and roll, pitch, yaw in degrees.
+pub fn scene_pose(pose: &Iso3) -> Pose {
+    let (roll, pitch, yaw) = pose.rotation.euler_angles();
+    let t = pose.translation.vector;
+    Pose {
+        xyz: [t.x, t.y, t.z],
+        rpy_deg: [roll, pitch, yaw].map(f64::to_degrees),
+    }
+}
 
 /// `pose` as a 4×4 homogeneous matrix.
 pub fn pose_matrix<'py>(py: Python<'py>, pose: &Iso3) -> Bound<'py, PyArray2<f64>> {
@@ -66,21 +77,4 @@ pub fn rows_array<'py>(
     Array2::from_shape_vec((rows.len(), columns), flat)
         .map(|a| a.into_pyarray(py))
         .map_err(|e| PyValueError::new_err(format!("rows of unequal length: {e}")))
-}
-
-/// A configuration (one value per joint) from anything numpy turns into a 1-D array of
-/// `len` finite values; `what` names the argument in the error.
-pub fn configuration(values: Vec<f64>, len: usize, what: &str) -> PyResult<Vec<f64>> {
-    if values.len() != len {
-        return Err(PyValueError::new_err(format!(
-            "{what}: {} values, the robot has {len} joints",
-            values.len()
-        )));
-    }
-    if values.iter().any(|v| !v.is_finite()) {
-        return Err(PyValueError::new_err(format!(
-            "{what}: values must be finite"
-        )));
-    }
-    Ok(values)
 }

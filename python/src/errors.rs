@@ -2,10 +2,11 @@
 //!
 //! `tetherplan.Error` is the base of them all; its subclasses sort the library's errors by
 //! what the caller can do about them: fix the input (`SceneError`), fix the planner's
-//! settings or query (`PlannerError`), accept that there is no plan (`NoPlanError`).
+//! settings or query (`PlannerError`), accept that there is no plan (`NoPlanError`). A
+//! malformed argument of a Python call is a `ValueError`.
 
 use pyo3::create_exception;
-use pyo3::exceptions::PyException;
+use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
 use tetherplan::Error;
 
@@ -60,6 +61,7 @@ pub fn to_py(err: Error) -> PyErr {
         | Error::Srdf { .. }
         | Error::Mesh { .. }
         | Error::Scene { .. }
+        | Error::Invalid { .. }
         | Error::PlannerConfig { .. }
         | Error::Robot(_)
         | Error::Ik(_) => SceneError::new_err(message),
@@ -71,5 +73,15 @@ pub fn to_py(err: Error) -> PyErr {
         Error::NoPlan(_) => NoPlanError::new_err(message),
         Error::Cancelled => CancelledError::new_err(message),
         _ => TetherplanError::new_err(message),
+    }
+}
+
+/// The Python exception of a library error about an argument the caller passed (`what`):
+/// `ValueError` with the library's message for a malformed query, after the argument's name
+/// (as `"start: the start configuration puts joint …"`); any other error as [`to_py`].
+pub fn argument_error(err: Error, what: &str) -> PyErr {
+    match err {
+        Error::Query(message) => PyValueError::new_err(format!("{what}: {message}")),
+        other => to_py(other),
     }
 }

@@ -1,11 +1,13 @@
-//! Python bindings of tetherplan (`import tetherplan`): load a scene, plan with the dual-arm
-//! regrasp planner or one arm, read the certified plan's arrays with numpy.
+//! Python bindings of tetherplan (`import tetherplan`): load a scene or build one from its
+//! parts, plan with the dual-arm regrasp planner (from any start configuration) or one arm,
+//! read the certified plan's arrays with numpy.
 //!
 //! The extension module is `tetherplan._native`; the Python package `tetherplan` re-exports
 //! it. Planning releases the GIL, so Python threads plan in parallel.
 #![warn(missing_docs)]
 
 mod arrays;
+mod builder;
 mod errors;
 mod plan;
 mod scene;
@@ -35,6 +37,7 @@ fn pose<'py>(py: Python<'py>, xyz: [f64; 3], rpy: [f64; 3]) -> Bound<'py, numpy:
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     m.add_class::<scene::Scene>()?;
+    m.add_class::<builder::WorldBuilder>()?;
     m.add_class::<plan::Plan>()?;
     m.add_class::<plan::Segment>()?;
     m.add_function(wrap_pyfunction!(planners, m)?)?;

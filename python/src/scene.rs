@@ -1,46 +1,136 @@
-//! A loaded scene and planning on it.
+//! A scene (loaded from a file or made by the builder) and planning on it.
 
-use crate::arrays::{configuration, pose_from_matrix, pose_matrix};
-use crate::errors::to_py;
+use crate::arrays::{pose_from_matrix, pose_matrix};
+use crate::errors::{argument_error, to_py};
 use crate::plan::Plan;
-use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike2};
+use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2};
 use pyo3::exceptions::{PyNotImplementedError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict};
 use std::path::PathBuf;
 use std::sync::Arc;
-use tetherplan::regrasp::{self, RegraspSettings};
+use tetherplan::regrasp::{Planner, RegraspSettings};
 use tetherplan::scene::Scene as CoreScene;
 use tetherplan::task::{single_arm, PlanSettings, Task};
+use tetherplan::world::{set_arm, World};
+
+/// What a scene plans with, wherever it came from.
+pub struct SceneParts {
+    /// Robot, collision, tool and cable.
+    pub world: World,
+    /// The task planned by default.
+    pub task: Task,
+    /// Planner and certifier settings.
+    pub settings: PlanSettings,
+    /// The regrasp planner's settings (handover poses).
+    pub regrasp: RegraspSettings,
+    /// Where the scene came from, for `repr`: its file, or "built".
+    pub origin: String,
+}
 
 /// A scene: the robot, its arms, the tool, the balancer and its cable, the obstacles, the
-/// scene file's task and planner settings. Immutable; share it between threads freely.
+/// task and planner settings; from a scene file (`Scene.load`) or from `WorldBuilder.build`.
+/// Immutable; share it between threads freely.
 #[pyclass(frozen, module = "tetherplan")]
 pub struct Scene {
-    scene: Arc<CoreScene>,
+    scene: Arc<SceneParts>,
+}
+
+impl Scene {
+    /// Wraps a scene's parts.
+    pub fn new(parts: SceneParts) -> Self {
+        Scene {
+            scene: Arc::new(parts),
+        }
+    }
 }
 
 /// One planning call, ready to run without the GIL.
 struct Request {
-    scene: Arc<CoreScene>,
+    scene: Arc<SceneParts>,
     task: Task,
     settings: PlanSettings,
+    /// Plan with `task.arm` alone, from home (no handover).
     single_arm: bool,
+    /// The robot's full configuration at the start.
+    start: Vec<f64>,
+    /// The full configuration every arm moves to at the end, if any.
+    end: Option<Vec<f64>>,
 }
 
 impl Request {
-    fn run(&self) -> tetherplan::Result<tetherplan::plan::Plan> {
+    fn run(self) -> tetherplan::Result<tetherplan::plan::Plan> {
         let world = &self.scene.world;
         if self.single_arm {
-            single_arm::plan(world, &self.task, &self.settings)
-        } else {
-            regrasp::plan(
-                world,
-                &self.task,
-                &self.settings,
-                &RegraspSettings::default(),
-            )
+            return single_arm::plan(world, &self.task, &self.settings);
         }
+        let planner = Planner::new(world, self.settings).with_regrasp(self.scene.regrasp.clone());
+        match &self.end {
+            None => planner.plan(&self.task, &self.start),
+            Some(end) => planner.plan_returning(&self.task, &self.start, end),
+        }
+    }
+}
+
+/// A full robot configuration from `value` (`what` names the argument): either every joint's
+/// value in `joint_names` order (a 1-D array-like), or a dict from arm names to that arm's
+/// values, every other joint at home. Checked: the length, each value finite and within its
+/// joint's limits.
+fn robot_configuration(world: &World, value: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<f64>> {
+    let q = if let Ok(arms) = value.cast::<PyDict>() {
+        let mut q = world.home_configuration();
+        for (name, values) in arms.iter() {
+            let name: String = name.extract().map_err(|_| {
+                PyValueError::new_err(format!("{what}: the keys are arm names (strings)"))
+            })?;
+            let group = world.arm(&name).map_err(|e| argument_error(e, what))?;
+            let values = vector(
+                &values,
+                &format!("{what}['{name}']"),
+                "the arm's joint values",
+            )?;
+            let dof = group.chain.dof();
+            if values.len() != dof {
+                return Err(PyValueError::new_err(format!(
+                    "{what}['{name}']: {} values, the arm has {dof} joints",
+                    values.len()
+                )));
+            }
+            set_arm(&mut q, &group.chain, &values);
+        }
+        q
+    } else {
+        vector(
+            value,
+            what,
+            "a full robot configuration (in `joint_names` order) or a dict from arm names to their joint values",
+        )?
+    };
+    world
+        .check_configuration(&q, what)
+        .map_err(|e| argument_error(e, what))?;
+    Ok(q)
+}
+
+/// The values of a 1-D array-like of numbers; `what` names the argument and `expected` says
+/// what it should be, in the error.
+fn vector(value: &Bound<'_, PyAny>, what: &str, expected: &str) -> PyResult<Vec<f64>> {
+    let array: PyArrayLike1<'_, f64, AllowTypeChange> = value.extract().map_err(|_| {
+        PyValueError::new_err(format!(
+            "{what}: expected {expected}, as a 1-D array of numbers"
+        ))
+    })?;
+    Ok(array.as_array().to_vec())
+}
+
+/// Whether the tether constraints apply in `mode`: "constrained" or "unconstrained".
+pub fn constrained(mode: &str) -> PyResult<bool> {
+    match mode {
+        "constrained" => Ok(true),
+        "unconstrained" => Ok(false),
+        other => Err(PyValueError::new_err(format!(
+            "mode: `{other}` is neither \"constrained\" nor \"unconstrained\""
+        ))),
     }
 }
 
@@ -60,31 +150,26 @@ impl Scene {
     #[staticmethod]
     fn load(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
         let scene = py.detach(move || CoreScene::load(&path)).map_err(to_py)?;
-        Ok(Scene {
-            scene: Arc::new(scene),
-        })
+        let regrasp = scene.regrasp_settings().map_err(to_py)?;
+        Ok(Scene::new(SceneParts {
+            origin: scene.config.file.display().to_string(),
+            world: scene.world,
+            task: scene.task,
+            settings: scene.settings,
+            regrasp,
+        }))
     }
 
     /// The arms (planning group names).
     #[getter]
     fn arms(&self) -> Vec<String> {
-        self.scene
-            .world
-            .groups
-            .iter()
-            .map(|g| g.name.clone())
-            .collect()
+        self.scene.world.arm_names()
     }
 
     /// The robot's movable joint names, the order of every full configuration.
     #[getter]
     fn joint_names(&self) -> Vec<String> {
-        let robot = &self.scene.world.robot;
-        robot
-            .dof_joints()
-            .iter()
-            .map(|&j| robot.joints()[j].name.clone())
-            .collect()
+        self.scene.world.joint_names()
     }
 
     /// The robot's home configuration (rad): every arm at its home.
@@ -108,12 +193,7 @@ impl Scene {
     /// The task's candidate grasps (names), in the order they are tried.
     #[getter]
     fn grasps(&self) -> Vec<String> {
-        self.scene
-            .task
-            .grasps
-            .iter()
-            .map(|g| g.name.clone())
-            .collect()
+        self.scene.task.grasp_names()
     }
 
     /// The cable's bending threshold θ (degrees).
@@ -123,24 +203,32 @@ impl Scene {
     }
 
     /// Plans the scene's task and returns the certified (or, unconstrained, possibly
-    /// uncertified) plan. Every argument defaults to the scene file's value.
+    /// uncertified) plan. Every argument defaults to the scene's value.
     ///
-    /// - `arm`: plan with this arm alone (no handover); by default the dual-arm regrasp
-    ///   planner, which hands the tool over between the arms where it must.
+    /// - `arm`: plan with this arm alone (no handover, from home); by default the dual-arm
+    ///   regrasp planner, which hands the tool over between the arms where it must.
     /// - `mode`: "constrained" (θ and the cable checked while planning) or "unconstrained".
     /// - `planner`: an OMPL planner name (see `planners()`); `params` its parameters as a
     ///   dict (values as strings, numbers or booleans). A `planner` other than the scene's
     ///   starts from that planner's own defaults, not the scene's parameters.
     /// - `seed`, `time_limit_s`, `max_iterations` (0: none), `simplify`, `straight_first`:
     ///   as the scene file's `[planner]`.
-    /// - `start`: the robot's start configuration (full, in `joint_names` order); for now
-    ///   only `home` (another start raises NotImplementedError: the core plans from home).
+    /// - `start`: the robot's configuration at the start (rad; default `home`): every joint
+    ///   in `joint_names` order, or a dict from arm names to their joint values (the other
+    ///   arms at home). The plan's first waypoint is this configuration; the tool hangs at
+    ///   `tool_start` whatever the arms' start.
+    /// - `end`: a configuration (same forms) that every arm moves to after the tool is
+    ///   placed, one arm after the other, gripper open; by default the arms stay where they
+    ///   released the tool.
     /// - `goal`: the tool's goal pose (4×4) instead of the scene's.
     ///
     /// The GIL is released while planning. Raises `NoPlanError` when there is no plan,
     /// `PlannerError` for an unknown planner or parameter, `ValueError` for malformed
-    /// arguments.
-    #[pyo3(signature = (*, arm=None, mode=None, planner=None, params=None, seed=None, time_limit_s=None, max_iterations=None, simplify=None, straight_first=None, start=None, goal=None))]
+    /// arguments (a `start` or `end` of the wrong length, not finite or outside the joint
+    /// limits: the message names the argument and the joint), `NotImplementedError` for a
+    /// `start` other than home or an `end` together with `arm` (the single-arm planner plans
+    /// from home only).
+    #[pyo3(signature = (*, arm=None, mode=None, planner=None, params=None, seed=None, time_limit_s=None, max_iterations=None, simplify=None, straight_first=None, start=None, end=None, goal=None))]
     #[allow(clippy::too_many_arguments)]
     fn plan(
         &self,
@@ -154,31 +242,21 @@ impl Scene {
         max_iterations: Option<u32>,
         simplify: Option<bool>,
         straight_first: Option<bool>,
-        start: Option<Vec<f64>>,
+        start: Option<Bound<'_, PyAny>>,
+        end: Option<Bound<'_, PyAny>>,
         goal: Option<PyArrayLike2<'_, f64, AllowTypeChange>>,
     ) -> PyResult<Plan> {
         let scene = &self.scene;
+        let world = &scene.world;
         let mut task = scene.task.clone();
         let mut settings = scene.settings.clone();
         let single_arm = arm.is_some();
         if let Some(arm) = arm {
-            if scene.world.group(&arm).is_none() {
-                return Err(PyValueError::new_err(format!(
-                    "arm: `{arm}` is not an arm of the scene; its arms: {}",
-                    self.arms().join(", ")
-                )));
-            }
+            world.arm(&arm).map_err(|e| argument_error(e, "arm"))?;
             task.arm = arm;
         }
-        match mode {
-            None => {}
-            Some("constrained") => task.constrained = true,
-            Some("unconstrained") => task.constrained = false,
-            Some(other) => {
-                return Err(PyValueError::new_err(format!(
-                    "mode: `{other}` is neither \"constrained\" nor \"unconstrained\""
-                )))
-            }
+        if let Some(mode) = mode {
+            task.constrained = constrained(mode)?;
         }
         let p = &mut settings.planner;
         if let Some(name) = planner {
@@ -216,19 +294,26 @@ impl Scene {
         if let Some(goal) = goal {
             task.goal = pose_from_matrix(goal, "goal")?;
         }
-        if let Some(start) = start {
-            let start = configuration(start, scene.world.robot.dof(), "start")?;
-            if start != scene.world.home_configuration() {
-                return Err(PyNotImplementedError::new_err(
-                    "start: the core plans from the home configuration only (its entry point for another start is not there yet)",
-                ));
-            }
+        let home = world.home_configuration();
+        let start = match start {
+            Some(start) => robot_configuration(world, &start, "start")?,
+            None => home.clone(),
+        };
+        let end = end
+            .map(|end| robot_configuration(world, &end, "end"))
+            .transpose()?;
+        if single_arm && (start != home || end.is_some()) {
+            return Err(PyNotImplementedError::new_err(
+                "start, end: the single-arm planner (`arm=`) plans from home only, with no end configuration; plan without `arm` (the dual-arm planner) for another start or an end",
+            ));
         }
         let request = Request {
             scene: Arc::clone(scene),
             task,
             settings,
             single_arm,
+            start,
+            end,
         };
         py.detach(move || request.run())
             .map(Plan::new)
@@ -238,7 +323,7 @@ impl Scene {
     fn __repr__(&self) -> String {
         format!(
             "<tetherplan.Scene {}: arms {}>",
-            self.scene.config.file.display(),
+            self.scene.origin,
             self.arms().join(", ")
         )
     }

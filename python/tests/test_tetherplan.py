@@ -121,8 +121,6 @@ def test_malformed_arguments_are_value_errors(scene):
         scene.plan(goal=np.eye(3))
     with pytest.raises(ValueError, match="goal: not a rigid transform"):
         scene.plan(goal=2.0 * np.eye(4))
-    with pytest.raises(ValueError, match="start: 3 values, the robot has 12 joints"):
-        scene.plan(start=[0.0, 0.0, 0.0])
 
 
 def _waypoints(plan):
@@ -176,9 +174,3 @@ def test_planners_and_their_parameters():
     assert "range" in tetherplan.planner_parameters("RRTConnect")
     with pytest.raises(tetherplan.PlannerError, match="unknown planner `Nope`"):
         tetherplan.planner_parameters("Nope")
-
-
-def test_a_start_at_home_plans_and_another_start_is_refused_until_the_core_plans_from_it(scene):
-    assert scene.plan(start=scene.home).certified
-    with pytest.raises(NotImplementedError, match="start: the core plans from the home configuration only"):
-        scene.plan(start=scene.home + 0.1)

@@ -1,12 +1,13 @@
 """tetherplan: dual-arm regrasp planning of tethered tools hanging from a tool balancer.
 
-Load a scene, plan, read the certified plan's arrays::
+Load a scene (or build one with ``WorldBuilder``), plan, read the certified plan's arrays::
 
     import tetherplan
     scene = tetherplan.Scene.load("assets/scenes/paper.toml")
     plan = scene.plan(mode="constrained", planner="RRTConnect", seed=1)
     assert plan.certified
     q = plan.segments[0].waypoints   # numpy array, (waypoints, joints)
+    later = scene.plan(start=plan.segments[-1].waypoints[-1])   # from where the arms stopped
 
 Planning releases the GIL: Python threads plan in parallel. Errors are ``tetherplan.Error``
 (and its subclasses ``SceneError``, ``PlannerError``, ``NoPlanError``, ``CancelledError``)
@@ -22,6 +23,7 @@ from ._native import (
     Scene,
     SceneError,
     Segment,
+    WorldBuilder,
     planner_parameters,
     planners,
     pose,
@@ -36,6 +38,7 @@ __all__ = [
     "Scene",
     "SceneError",
     "Segment",
+    "WorldBuilder",
     "planner_parameters",
     "planners",
     "pose",

@@ -41,7 +41,7 @@ pub fn make_validity(
     robot_q: &[f64],
     motion: &Motion,
 ) -> Result<Box<ArmValidity>> {
-    let group = scene.group_index(arm)?;
+    let group = scene.scene.world.arm_index(arm)?;
     let robot_q = scene.robot_configuration(robot_q)?.to_vec();
     let pose = iso(&motion.pose)?;
     let (carry, tool) = match motion.carry {

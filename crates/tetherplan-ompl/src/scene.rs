@@ -56,52 +56,26 @@ pub(crate) fn pose(iso: &Iso3) -> Pose {
 }
 
 impl SceneHandle {
-    /// The index in the world's groups of the arm `name`, or an error listing the arms.
-    pub(crate) fn group_index(&self, name: &str) -> Result<usize> {
-        let groups = &self.scene.world.groups;
-        groups.iter().position(|g| g.name == name).ok_or_else(|| {
-            Error::Query(format!(
-                "`{name}` is not an arm of the scene; its arms: {}",
-                self.arms().join(", ")
-            ))
-        })
-    }
-
     /// The arm `name`, or an error listing the arms.
     fn group(&self, name: &str) -> Result<&Group> {
-        Ok(&self.scene.world.groups[self.group_index(name)?])
+        self.scene.world.arm(name)
     }
 
-    /// A full robot configuration (one value per robot joint), checked.
+    /// A full robot configuration (one value per robot joint, within the joint limits),
+    /// checked.
     pub(crate) fn robot_configuration<'q>(&self, robot_q: &'q [f64]) -> Result<&'q [f64]> {
-        let dof = self.scene.world.robot.dof();
-        if robot_q.len() != dof || robot_q.iter().any(|v| !v.is_finite()) {
-            return Err(Error::Query(format!(
-                "robot configuration: {} values, the robot has {dof} joints (all finite)",
-                robot_q.len()
-            )));
-        }
+        self.scene.world.check_configuration(robot_q, "robot")?;
         Ok(robot_q)
     }
 
     /// The arms (planning group names).
     pub fn arms(&self) -> Vec<String> {
-        self.scene
-            .world
-            .groups
-            .iter()
-            .map(|g| g.name.clone())
-            .collect()
+        self.scene.world.arm_names()
     }
 
     /// The robot's movable joints, the order of a full configuration.
     pub fn joint_names(&self) -> Vec<String> {
-        let robot = &self.scene.world.robot;
-        robot
-            .dof_joints()
-            .iter()
-            .map(|&j| robot.joints()[j].name.clone())
-            .collect()
+        self.scene.world.joint_names()
     }
 
     /// Every arm at home: a full configuration.
@@ -121,27 +95,12 @@ impl SceneHandle {
 
     /// The task's grasps, in the order the planner tries them.
     pub fn grasp_names(&self) -> Vec<String> {
-        self.scene
-            .task
-            .grasps
-            .iter()
-            .map(|g| g.name.clone())
-            .collect()
+        self.scene.task.grasp_names()
     }
 
     /// The grasp `name`: the TCP pose in the tool frame.
     pub fn grasp(&self, name: &str) -> Result<Pose> {
-        let grasps = &self.scene.task.grasps;
-        grasps
-            .iter()
-            .find(|g| g.name == name)
-            .map(|g| pose(&g.pose))
-            .ok_or_else(|| {
-                Error::Query(format!(
-                    "no grasp `{name}` in the task; its grasps: {}",
-                    self.grasp_names().join(", ")
-                ))
-            })
+        Ok(pose(&self.scene.task.grasp(name)?.pose))
     }
 
     /// The cable's bending threshold θ (degrees).

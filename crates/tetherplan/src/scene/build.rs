@@ -1,8 +1,10 @@
 //! From a validated [`SceneConfig`] to the runtime [`Scene`]: the [`World`], the [`Task`]
 //! and the [`PlanSettings`].
 
-use super::schema::{SceneConfig, TaskMode};
+use super::schema::{SceneConfig, TaskConfig, TaskMode};
+use super::shape::Pose;
 use crate::error::{Error, Result};
+use crate::fields::invalid;
 use crate::grasp::{combine, sample_grasps, Grasp, GraspSamplerSettings, Gripper};
 use crate::motion::certify::CertifySettings;
 use crate::motion::ompl::PlannerSettings;
@@ -39,26 +41,13 @@ impl Scene {
         let world = WorldBuilder::from_config(&config)
             .build()
             .map_err(|e| e.in_scene(&file))?;
-        let start = config.tool.start.to_iso();
-        let scene_grasps: Vec<Grasp> = config
-            .task
-            .grasps
-            .iter()
-            .map(|g| Grasp {
-                name: g.name.clone(),
-                pose: g.pose.to_iso(),
-            })
-            .collect();
-        let sampled = sampled_grasps(&world, config.task.sampled_grasps, config.planner.seed)
-            .map_err(|e| Error::scene(&file, "task.sampled_grasps", e.to_string()))?;
-        let task = Task {
-            arm: config.task.arm.clone(),
-            constrained: config.task.mode == TaskMode::Constrained,
-            approach_distance: config.task.approach_distance,
-            start,
-            goal: config.task.goal.to_iso(),
-            grasps: combine(&scene_grasps, sampled, config.task.scene_grasps),
-        };
+        let task = build_task(
+            &world,
+            &config.task,
+            &config.tool.start,
+            config.planner.seed,
+        )
+        .map_err(|e| e.in_scene(&file))?;
         let p = &config.planner;
         let settings = PlanSettings {
             planner: PlannerSettings {
@@ -138,6 +127,39 @@ impl Scene {
             ..RegraspSettings::default()
         })
     }
+}
+
+/// The task `config` describes in `world`, the tool hanging at `tool_start`: the task's
+/// grasps, with (as `config.sampled_grasps` and `config.scene_grasps` say) antipodal grasps
+/// sampled on the world's tool with `seed`. A scene file's `[task]` becomes its task so; a
+/// world built otherwise ([`WorldBuilder`]) gets its task the same way.
+///
+/// # Errors
+/// [`Error::Invalid`] naming `task.sampled_grasps` when the grasps cannot be sampled.
+pub fn build_task(
+    world: &World,
+    config: &TaskConfig,
+    tool_start: &Pose,
+    seed: u64,
+) -> Result<Task> {
+    let scene_grasps: Vec<Grasp> = config
+        .grasps
+        .iter()
+        .map(|g| Grasp {
+            name: g.name.clone(),
+            pose: g.pose.to_iso(),
+        })
+        .collect();
+    let sampled = sampled_grasps(world, config.sampled_grasps, seed)
+        .map_err(|e| invalid("task.sampled_grasps", e.to_string()))?;
+    Ok(Task {
+        arm: config.arm.clone(),
+        constrained: config.mode == TaskMode::Constrained,
+        approach_distance: config.approach_distance,
+        start: tool_start.to_iso(),
+        goal: config.goal.to_iso(),
+        grasps: combine(&scene_grasps, sampled, config.scene_grasps),
+    })
 }
 
 /// Antipodal grasps on the world's tool for the first arm's gripper (the arms carry the

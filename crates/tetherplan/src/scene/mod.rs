@@ -20,6 +20,7 @@
 
 mod build;
 mod files;
+mod lookup;
 mod schema;
 mod shape;
 mod validate;
@@ -27,7 +28,7 @@ mod validate;
 use std::path::Path;
 
 pub use crate::world::builder::ACM_SAMPLES;
-pub use build::Scene;
+pub use build::{build_task, Scene};
 pub use schema::deserialize_params;
 pub use schema::{
     BalancerConfig, CertifyConfig, GraspConfig, GroupConfig, HandoverConfig, IkKind, PlannerConfig,
