@@ -87,7 +87,7 @@ fn robot_configuration(world: &World, value: &Bound<'_, PyAny>, what: &str) -> P
             let values = vector(
                 &values,
                 &format!("{what}['{name}']"),
-                "the arm's joint values",
+                "the arm's joint values, a 1-D array of numbers",
             )?;
             let dof = group.chain.dof();
             if values.len() != dof {
@@ -103,7 +103,7 @@ fn robot_configuration(world: &World, value: &Bound<'_, PyAny>, what: &str) -> P
         vector(
             value,
             what,
-            "a full robot configuration (in `joint_names` order) or a dict from arm names to their joint values",
+            "a full robot configuration (a 1-D array of numbers, in `joint_names` order) or a dict from arm names to their joint values",
         )?
     };
     world
@@ -116,9 +116,7 @@ fn robot_configuration(world: &World, value: &Bound<'_, PyAny>, what: &str) -> P
 /// what it should be, in the error.
 fn vector(value: &Bound<'_, PyAny>, what: &str, expected: &str) -> PyResult<Vec<f64>> {
     let array: PyArrayLike1<'_, f64, AllowTypeChange> = value.extract().map_err(|_| {
-        PyValueError::new_err(format!(
-            "{what}: expected {expected}, as a 1-D array of numbers"
-        ))
+        PyValueError::new_err(format!("{what}: expected {expected}"))
     })?;
     Ok(array.as_array().to_vec())
 }
