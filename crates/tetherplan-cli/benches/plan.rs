@@ -3,6 +3,10 @@
 //! task. Start and goal configurations are computed once, as `single_arm::plan` does. The
 //! task's own motions (`FreeMotion::plan`) try the straight motion to a goal first.
 //!
+//! With the real UR3 of `scripts/fetch-robots.sh` (STL meshes), also its query from
+//! q0 = (0, −1.57, 1.57, −1.57, −1.57, 0) to q1 = (1.5, −1, 1, −1, −1.5, 0.5) with RRTConnect,
+//! no obstacles: the query `benches/peers/mplib_ur3.py` times in mplib.
+//!
 //! RRTConnect is deterministic for a given seed, so each iteration uses the next of
 //! `SEEDS` seeds: the median is over different (reproducible) planning runs, not one run.
 
@@ -140,6 +144,20 @@ fn bench_plan(c: &mut Criterion) {
     c.bench_function("single-arm task (paper scene)", |b| {
         b.iter(|| black_box(single_arm::plan(world, task, &scene.settings)))
     });
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    if let Some(mesh) = support::mesh_ur3_scene(dir.path()) {
+        let checker = support::mesh_ur3_checker(&mesh);
+        let group = mesh.world.group("arm").expect("the arm group");
+        let goals = vec![support::MESH_Q1.to_vec()];
+        let query = MotionQuery {
+            lower: &group.chain.lower,
+            upper: &group.chain.upper,
+            start: &support::MESH_Q0,
+            goals: &goals,
+        };
+        let settings = support::mesh_ur3_planner(&mesh);
+        bench_motion(c, "mesh UR3 q0 → q1, RRTConnect", &query, &checker, &settings);
+    }
 }
 
 criterion_group! {

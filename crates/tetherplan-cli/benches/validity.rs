@@ -1,6 +1,8 @@
 //! Cost of one state validity check of the paper scene (dual-arm UR3, left arm moving): the
 //! transit checker (tool resting, whole cable) and the transfer checker (tool held, θ and
-//! the cable after the grasp), on random configurations and on valid ones only.
+//! the cable after the grasp), on random configurations and on valid ones only; and, when
+//! `scripts/fetch-robots.sh` has fetched it, of the real UR3 with its STL collision meshes
+//! (one convex hull per link), with a transit checker of its own.
 
 mod support;
 
@@ -72,6 +74,24 @@ fn bench_validity(c: &mut Criterion) {
         bench_checker(c, &format!("{label} check, random states"), checker, &mixed);
         bench_checker(c, &format!("{label} check, valid states"), checker, &valid);
     }
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let Some(mesh) = support::mesh_ur3_scene(dir.path()) else {
+        return;
+    };
+    let checker = support::mesh_ur3_checker(&mesh);
+    let group = mesh.world.group("arm").expect("the arm group");
+    // The same joint ranges as the bundled arm's, so that the states are alike.
+    let (lower, upper) = (&group.chain.lower, &group.chain.upper);
+    let mixed: Vec<Vec<f64>> = random_states(lower, upper, 3).take(256).collect();
+    let valid = valid_states(&checker, lower, upper);
+    println!(
+        "mesh UR3 transit checker: {} of {} random states valid; {} valid states",
+        mixed.iter().filter(|q| checker.check(q)).count(),
+        mixed.len(),
+        valid.len()
+    );
+    bench_checker(c, "mesh UR3 transit check, random states", &checker, &mixed);
+    bench_checker(c, "mesh UR3 transit check, valid states", &checker, &valid);
 }
 
 criterion_group!(benches, bench_validity);

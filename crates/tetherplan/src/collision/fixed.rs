@@ -8,8 +8,9 @@
 //! before them.
 
 use super::geometry::{
-    exact, segments_distance_squared, sphere_near_box, spheres_overlap, LinkGeometry, PlacedShape,
+    segments_distance_squared, sphere_near_box, spheres_overlap, LinkGeometry, PlacedShape,
 };
+use super::spheres::{SphereSet, Verdict};
 use crate::math::{Iso3, Point3};
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 
@@ -40,6 +41,8 @@ pub(super) struct FixedLink {
     /// World box of all its shapes.
     pub(super) aabb: Aabb,
     shapes: Vec<FixedShape>,
+    /// The link's sphere model, in the world.
+    spheres: SphereSet,
 }
 
 impl FixedLink {
@@ -70,6 +73,7 @@ impl FixedLink {
             radius: geometry.radius,
             aabb,
             shapes,
+            spheres: geometry.spheres.placed(pose),
         }
     }
 
@@ -84,9 +88,17 @@ impl FixedLink {
         centre: &Point3,
         link_first: bool,
     ) -> bool {
-        spheres_overlap(centre, link.radius, &self.centre, self.radius)
-            && sphere_touches_box(centre, link.radius, &self.aabb)
-            && link.shapes.iter().any(|a| {
+        if !(spheres_overlap(centre, link.radius, &self.centre, self.radius)
+            && sphere_touches_box(centre, link.radius, &self.aabb))
+        {
+            return false;
+        }
+        match self.spheres.against(&link.spheres, pose) {
+            Verdict::Apart => return false,
+            Verdict::Hit => return true,
+            Verdict::Unknown => {}
+        }
+        link.shapes.iter().any(|a| {
                 let ca = link.shape_centre(a, pose, centre);
                 self.shapes
                     .iter()
@@ -125,9 +137,9 @@ impl FixedShape {
         sphere_near_box(&self.centre, b.radius, &wa, &a.aabb)
             && sphere_near_box(ca, a.radius, &self.pose, &b.aabb)
             && if a_first {
-                exact(&wa, &**a.shape(), &self.pose, &**b.shape())
+                a.exact_with(&wa, b, &self.pose)
             } else {
-                exact(&self.pose, &**b.shape(), &wa, &**a.shape())
+                b.exact_with(&self.pose, a, &wa)
             }
     }
 }

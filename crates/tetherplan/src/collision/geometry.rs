@@ -7,8 +7,11 @@
 //! sphere, then (unless the shape is a capsule: exact segment distance) by the capsule's box
 //! in the shape's frame against the shape's box, before parry.
 
+use super::hull::{exact_intersection, HullSupport};
+use super::spheres::{cover, Primitive, SphereSet, Verdict};
 use super::world::Obstacle;
 use crate::math::{Iso3, Point3};
+use std::sync::Arc;
 use parry3d_f64::bounding_volume::{Aabb, BoundingSphere, BoundingVolume};
 use parry3d_f64::query;
 use parry3d_f64::query::details::closest_points_segment_segment_with_locations_nD;
@@ -32,10 +35,22 @@ pub(super) struct PlacedShape {
     pub(super) radius: f64,
     pub(super) aabb: Aabb,
     pub(super) capsule: Option<SweptSegment>,
+    /// The hill-climbing support map, for a convex hull.
+    hull: Option<Arc<HullSupport>>,
+    /// The shape's parts in closed form (in the frame it is placed in), when they all have one.
+    primitives: Option<Vec<(Iso3, Primitive)>>,
 }
 
 impl PlacedShape {
     pub(super) fn new(origin: Iso3, shape: SharedShape) -> Self {
+        let primitives = match shape.as_compound() {
+            Some(compound) => compound
+                .shapes()
+                .iter()
+                .map(|(pose, part)| Some((origin * pose, Primitive::of(&**part)?)))
+                .collect(),
+            None => Primitive::of(&*shape).map(|p| vec![(origin, p)]),
+        };
         let sphere = shape.compute_bounding_sphere(&origin);
         let capsule = shape.as_capsule().map(|c| SweptSegment {
             a: origin * c.segment.a,
@@ -45,11 +60,33 @@ impl PlacedShape {
         PlacedShape {
             origin,
             aabb: shape.compute_local_aabb(),
+            hull: HullSupport::of(&*shape).map(Arc::new),
             shape,
             centre: sphere.center,
             radius: sphere.radius,
             capsule,
+            primitives,
         }
+    }
+
+    /// The exact test of this shape at world pose `pa` against `b` at `pb` (world poses of
+    /// the shapes themselves): GJK on the hill-climbing support map when either is a hull,
+    /// parry's test otherwise.
+    #[inline]
+    pub(super) fn exact_with(&self, pa: &Iso3, b: &PlacedShape, pb: &Iso3) -> bool {
+        if self.hull.is_some() || b.hull.is_some() {
+            if let Some(hit) = exact_intersection(
+                pa,
+                &*self.shape,
+                self.hull.as_deref(),
+                pb,
+                &*b.shape,
+                b.hull.as_deref(),
+            ) {
+                return hit;
+            }
+        }
+        exact(pa, &*self.shape, pb, &*b.shape)
     }
 
     pub(super) fn shape(&self) -> &SharedShape {
@@ -81,7 +118,7 @@ pub(super) fn shapes_intersect(
         return false;
     }
     let wb = pb * b.origin;
-    sphere_near_box(ca, a.radius, &wb, &b.aabb) && exact(&wa, &*a.shape, &wb, &*b.shape)
+    sphere_near_box(ca, a.radius, &wb, &b.aabb) && a.exact_with(&wa, b, &wb)
 }
 
 /// Whether shape `a` in frame `pa` intersects the world capsule `capsule`, given the squared
@@ -101,18 +138,25 @@ fn shape_intersects_capsule(a: &PlacedShape, pa: &Iso3, d2: f64, capsule: &Capsu
         None => {
             let placed = pa * a.origin;
             capsule_near_box(ca, cb, capsule.radius, &placed, &a.aabb)
-                && exact(&placed, &*a.shape, &Iso3::identity(), capsule)
+                && match &a.hull {
+                    Some(hull) => {
+                        exact_intersection(&placed, &*a.shape, Some(hull), &Iso3::identity(), capsule, None)
+                            .unwrap_or(true)
+                    }
+                    None => exact(&placed, &*a.shape, &Iso3::identity(), capsule),
+                }
         }
     }
 }
 
-/// The collision geometry of one link: its shapes and a sphere bounding all of them, in the
-/// link frame.
+/// The collision geometry of one link: its shapes, a sphere bounding all of them and the
+/// conservative sphere model covering them ([`super::spheres`]), in the link frame.
 #[derive(Debug, Clone)]
 pub(super) struct LinkGeometry {
     pub(super) shapes: Vec<PlacedShape>,
     pub(super) centre: Point3,
     pub(super) radius: f64,
+    pub(super) spheres: Arc<SphereSet>,
 }
 
 impl LinkGeometry {
@@ -128,11 +172,39 @@ impl LinkGeometry {
         for s in &shapes[1..] {
             sphere.merge(&BoundingSphere::new(s.centre, s.radius));
         }
+        let balls: Vec<_> = shapes
+            .iter()
+            .flat_map(|s| cover(&**s.shape(), &s.origin))
+            .collect();
         Some(LinkGeometry {
             shapes,
             centre: sphere.center,
             radius: sphere.radius,
+            spheres: Arc::new(SphereSet::new(&balls)),
         })
+    }
+
+    /// What this link's spheres at `pose` prove against `shape` at `shape_pose` (apart when
+    /// the shape has no closed form: unknown).
+    #[inline]
+    fn spheres_against_shape(&self, pose: &Iso3, shape: &PlacedShape, shape_pose: &Iso3) -> Verdict {
+        let Some(parts) = &shape.primitives else {
+            return Verdict::Unknown;
+        };
+        let relative = pose.inv_mul(shape_pose);
+        let mut all_apart = true;
+        for (origin, primitive) in parts {
+            match self.spheres.against_primitive(primitive, &(relative * origin)) {
+                Verdict::Hit => return Verdict::Hit,
+                Verdict::Unknown => all_apart = false,
+                Verdict::Apart => {}
+            }
+        }
+        if all_apart {
+            Verdict::Apart
+        } else {
+            Verdict::Unknown
+        }
     }
 
     /// World bounding-sphere centre of shape `s` of this link at `pose`, given the link's
@@ -157,6 +229,11 @@ impl LinkGeometry {
         other_pose: &Iso3,
         other_centre: &Point3,
     ) -> bool {
+        match self.spheres.against(&other.spheres, &pose.inv_mul(other_pose)) {
+            Verdict::Apart => return false,
+            Verdict::Hit => return true,
+            Verdict::Unknown => {}
+        }
         self.shapes.iter().any(|a| {
             let ca = self.shape_centre(a, pose, centre);
             other.shapes.iter().any(|b| {
@@ -177,8 +254,15 @@ impl LinkGeometry {
         shape_pose: &Iso3,
         shape_centre: &Point3,
     ) -> bool {
-        spheres_overlap(centre, self.radius, shape_centre, shape.radius)
-            && self.shapes.iter().any(|a| {
+        if !spheres_overlap(centre, self.radius, shape_centre, shape.radius) {
+            return false;
+        }
+        match self.spheres_against_shape(pose, shape, shape_pose) {
+            Verdict::Apart => return false,
+            Verdict::Hit => return true,
+            Verdict::Unknown => {}
+        }
+        self.shapes.iter().any(|a| {
                 let ca = self.shape_centre(a, pose, centre);
                 shapes_intersect(a, pose, &ca, shape, shape_pose, shape_centre)
             })
@@ -199,6 +283,12 @@ impl LinkGeometry {
         if d2 > reach * reach {
             return false;
         }
+        let (la, lb) = (pose.inverse_transform_point(a), pose.inverse_transform_point(b));
+        match self.spheres.against_capsule(&la, &lb, capsule.radius) {
+            Verdict::Apart => return false,
+            Verdict::Hit => return true,
+            Verdict::Unknown => {}
+        }
         let single = self.shapes.len() == 1;
         self.shapes.iter().any(|s| {
             let d2 = if single {
@@ -216,25 +306,38 @@ impl LinkGeometry {
 pub(super) struct ObstacleGeometry {
     pub(super) obstacle: Obstacle,
     aabb: Aabb,
+    placed: PlacedShape,
 }
 
 impl ObstacleGeometry {
     pub(super) fn new(obstacle: Obstacle) -> Self {
         let aabb = obstacle.shape.compute_local_aabb();
-        ObstacleGeometry { obstacle, aabb }
+        let placed = PlacedShape::new(Iso3::identity(), obstacle.shape.clone());
+        ObstacleGeometry {
+            obstacle,
+            aabb,
+            placed,
+        }
     }
 
     /// Whether `link` at `pose`, whose world sphere centre is `centre`, intersects the obstacle.
     #[inline]
     pub(super) fn hits_link(&self, link: &LinkGeometry, pose: &Iso3, centre: &Point3) -> bool {
-        let (op, oshape) = (&self.obstacle.pose, &*self.obstacle.shape);
-        sphere_near_box(centre, link.radius, op, &self.aabb)
-            && link.shapes.iter().any(|s| {
-                let cs = link.shape_centre(s, pose, centre);
-                let ws = pose * s.origin;
-                (link.shapes.len() == 1 || sphere_near_box(&cs, s.radius, op, &self.aabb))
-                    && exact(&ws, &*s.shape, op, oshape)
-            })
+        let op = &self.obstacle.pose;
+        if !sphere_near_box(centre, link.radius, op, &self.aabb) {
+            return false;
+        }
+        match link.spheres_against_shape(pose, &self.placed, op) {
+            Verdict::Apart => return false,
+            Verdict::Hit => return true,
+            Verdict::Unknown => {}
+        }
+        link.shapes.iter().any(|s| {
+            let cs = link.shape_centre(s, pose, centre);
+            let ws = pose * s.origin;
+            (link.shapes.len() == 1 || sphere_near_box(&cs, s.radius, op, &self.aabb))
+                && s.exact_with(&ws, &self.placed, op)
+        })
     }
 }
 

@@ -8,15 +8,21 @@
 //! - [`PreparedCheck`]: the check of one motion (one [`LinkMask`] of moving links) with its
 //!   pair lists prebuilt, for the hot path.
 //!
+//! - [`spheres`]: the conservative sphere model of each link (balls covering its shapes,
+//!   with inner balls inside them), which proves most pairs apart or touching before any
+//!   exact test; [`hull`]: a hill-climbing support map for convex hulls, for those tests.
+//!
 //! No padding is applied here: inflate shapes before building the model if a margin is
 //! wanted.
 
 mod acm;
 mod fixed;
 mod geometry;
+pub mod hull;
 mod mask;
 mod prepared;
 mod sampling;
+pub mod spheres;
 mod world;
 
 pub use acm::{Acm, AllowReason};

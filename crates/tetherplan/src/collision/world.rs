@@ -196,6 +196,13 @@ impl CollisionModel {
             .map(|g| (g.centre, g.radius))
     }
 
+    /// The conservative sphere model of link `link` ([`super::spheres`]), in the link frame:
+    /// balls that cover all its shapes, with inner balls inside them; `None` if it has no
+    /// geometry (or is out of range).
+    pub fn sphere_model(&self, link: usize) -> Option<&super::spheres::SphereSet> {
+        self.geometry(link).map(|g| &*g.spheres)
+    }
+
     /// The static obstacles, in the order they were given (their indices in query results).
     pub fn obstacles(&self) -> impl ExactSizeIterator<Item = &Obstacle> + '_ {
         self.obstacles.iter().map(|o| &o.obstacle)

@@ -23,13 +23,15 @@
 //! exact distances are computed only where the known bound and the bounding balls fall short.
 
 use super::sweep::{self, SweepBounds};
+use crate::collision::hull::{exact_intersection, HullSupport};
 use crate::collision::AllowReason;
 use crate::math::{Iso3, Point3, Vec3};
 use crate::plan::{Certificate, CheckKind, Segment, SegmentKind, ToolState, Violation};
 use crate::tether::ReferenceDirection;
 use crate::world::World;
 use parry3d_f64::query;
-use parry3d_f64::shape::{Capsule, Shape};
+use parry3d_f64::query::details::distance_support_map_support_map;
+use parry3d_f64::shape::{Capsule, Shape, SupportMap};
 
 /// The smallest joint step (rad) down to which the certifier halves a segment to prove a pair
 /// apart or θ below the threshold between two checked states; what is still unproven at this
@@ -141,7 +143,8 @@ pub fn certify_motion(
     tool_was_grasped: bool,
     settings: &CertifySettings,
 ) -> Certificate {
-    let mut checker = DenseChecker::new(world, tool, tool_was_grasped);
+    let hulls = Hulls::new(world);
+    let mut checker = DenseChecker::new(world, &hulls, tool, tool_was_grasped);
     let mut tally = Tally::default();
     let outcome = checker.walk(waypoints, settings.max_joint_step, &mut tally);
     Certificate {
@@ -243,20 +246,48 @@ impl ShapeOf<'_> {
     }
 }
 
+/// The hill-climbing support maps of the model's convex hulls (the exact hulls: a faster
+/// way to the same support points), built once per certified motion.
+struct Hulls {
+    /// Per link, per shape.
+    links: Vec<Vec<Option<HullSupport>>>,
+    tool: Vec<Option<HullSupport>>,
+    obstacles: Vec<Option<HullSupport>>,
+}
+
+impl Hulls {
+    fn new(world: &World) -> Self {
+        Hulls {
+            links: world
+                .robot
+                .links()
+                .iter()
+                .map(|l| l.collision.iter().map(|s| HullSupport::of(&*s.shape)).collect())
+                .collect(),
+            tool: world.tool.shapes.iter().map(|s| HullSupport::of(&*s.shape)).collect(),
+            obstacles: world.obstacles.iter().map(|o| HullSupport::of(&*o.shape)).collect(),
+        }
+    }
+}
+
 /// A shape placed in the world at one state, with its bound.
 #[derive(Clone, Copy)]
 struct Placement<'a> {
     shape: ShapeOf<'a>,
+    /// The shape's hill-climbing support map, for a convex hull.
+    hull: Option<&'a HullSupport>,
     pose: Iso3,
     bound: Bound,
 }
 
 impl<'a> Placement<'a> {
-    /// `shape` at `pose`, bounded by parry's bounding sphere of it.
-    fn of(shape: &'a dyn Shape, pose: Iso3) -> Self {
+    /// `shape` (with its hull support map, if a hull) at `pose`, bounded by parry's bounding
+    /// sphere of it.
+    fn of(shape: &'a dyn Shape, hull: &'a Option<HullSupport>, pose: Iso3) -> Self {
         let local = shape.compute_local_bounding_sphere();
         Placement {
             shape: ShapeOf::Model(shape),
+            hull: hull.as_ref(),
             pose,
             bound: Bound::Ball {
                 centre: pose * local.center,
@@ -269,6 +300,7 @@ impl<'a> Placement<'a> {
     fn cable(a: Point3, b: Point3, radius: f64) -> Self {
         Placement {
             shape: ShapeOf::Cable(Capsule::new(a, b, radius)),
+            hull: None,
             pose: Iso3::identity(),
             bound: Bound::Capsule { a, b, radius },
         }
@@ -337,6 +369,7 @@ struct Unproven {
 /// The checks of one segment.
 struct DenseChecker<'a> {
     world: &'a World,
+    hulls: &'a Hulls,
     tool_was_grasped: bool,
     /// The arm holding the tool: its TCP link and the tool's pose in that link's frame.
     holder: Option<(usize, Iso3)>,
@@ -361,7 +394,7 @@ struct DenseChecker<'a> {
 }
 
 impl<'a> DenseChecker<'a> {
-    fn new(world: &'a World, tool: &ToolState, tool_was_grasped: bool) -> Self {
+    fn new(world: &'a World, hulls: &'a Hulls, tool: &ToolState, tool_was_grasped: bool) -> Self {
         let (holder, resting, unknown_arm, gripper_links) = match tool {
             ToolState::Held { arm, grasp } => match world.group(arm) {
                 Some(group) => (
@@ -378,6 +411,7 @@ impl<'a> DenseChecker<'a> {
         let pairs = pairs(world, gripper_links);
         DenseChecker {
             world,
+            hulls,
             tool_was_grasped,
             holder,
             resting,
@@ -390,7 +424,8 @@ impl<'a> DenseChecker<'a> {
             obstacles: world
                 .obstacles
                 .iter()
-                .map(|o| Placement::of(&*o.shape, o.pose))
+                .zip(&hulls.obstacles)
+                .map(|(o, hull)| Placement::of(&*o.shape, hull, o.pose))
                 .collect(),
             clearance: vec![f64::NEG_INFINITY; pairs.len()],
             next_clearance: vec![f64::NEG_INFINITY; pairs.len()],
@@ -518,10 +553,12 @@ impl<'a> DenseChecker<'a> {
             .links()
             .iter()
             .zip(&self.poses)
-            .map(|(link, pose)| {
+            .zip(&self.hulls.links)
+            .map(|((link, pose), hulls)| {
                 link.collision
                     .iter()
-                    .map(|s| Placement::of(&*s.shape, pose * s.origin))
+                    .zip(hulls)
+                    .map(|(s, hull)| Placement::of(&*s.shape, hull, pose * s.origin))
                     .collect()
             })
             .collect();
@@ -530,7 +567,8 @@ impl<'a> DenseChecker<'a> {
             .tool
             .shapes
             .iter()
-            .map(|s| Placement::of(&*s.shape, tool_pose * s.origin))
+            .zip(&self.hulls.tool)
+            .map(|(s, hull)| Placement::of(&*s.shape, hull, tool_pose * s.origin))
             .collect();
         let tether = &world.tether;
         let connection = tool_pose * Point3::from(tether.connection_point);
@@ -818,42 +856,111 @@ fn prove_apart(ends: [(&[Placement], &[Placement]); 2], known: f64, reach: f64) 
 }
 
 /// The smallest lower bound on the distance between the shapes of `x` and those of `y` from
-/// their bounds; +∞ when either has none.
+/// their bounds; +∞ when either has none, NaN when any bound is NaN (which proves nothing).
 fn ball_gap(x: &[Placement], y: &[Placement]) -> f64 {
     x.iter()
         .flat_map(|p| y.iter().map(move |q| p.bound.gap(&q.bound)))
-        .fold(f64::INFINITY, f64::min)
+        .fold(f64::INFINITY, nan_min)
 }
 
-/// The distance (m) between the shapes of `x` and those of `y`: parry's exact distance of
-/// each shape pair whose bounds could be nearer than the nearest pair so far.
+/// The smaller of `a` and `b`, NaN if either is (unlike `f64::min`, which drops a NaN).
+fn nan_min(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b.is_nan() {
+        f64::NAN
+    } else {
+        a.min(b)
+    }
+}
+
+/// The distance (m) between the shapes of `x` and those of `y`: the exact distance of each
+/// shape pair whose bounds could be nearer than the nearest pair so far (a NaN bound could
+/// be: it is measured); NaN if any measured distance is.
 fn exact_gap(x: &[Placement], y: &[Placement]) -> f64 {
     let mut nearest = f64::INFINITY;
     for p in x {
         for q in y {
-            if p.bound.gap(&q.bound) < nearest {
-                nearest = nearest.min(distance(p, q));
+            if !(p.bound.gap(&q.bound) >= nearest) {
+                nearest = nan_min(nearest, distance(p, q));
             }
         }
     }
     nearest
 }
 
-/// Whether any shape of `x` touches any of `y`.
+/// Whether any shape of `x` touches any of `y`. A NaN bound never counts as apart.
 fn touch(x: &[Placement], y: &[Placement]) -> bool {
     x.iter().any(|p| {
-        y.iter().any(|q| {
-            p.bound.gap(&q.bound) <= 0.0
-                // An unsupported shape pair is treated as touching: the certifier never passes
-                // what it cannot check.
-                && query::intersection_test(&p.pose, p.shape.get(), &q.pose, q.shape.get())
-                    .unwrap_or(true)
-        })
+        y.iter()
+            .any(|q| !(p.bound.gap(&q.bound) > 0.0) && exact_touch(p, q))
     })
 }
 
-/// The distance (m) between two placed shapes; 0 for an unsupported pair, which is then never
-/// proven apart.
+/// parry's exact intersection test of two placed shapes (GJK on the hill-climbing support
+/// map where one is a hull; a GJK that stalls counts as touching). An unsupported shape pair
+/// is treated as touching: the certifier never passes what it cannot check.
+fn exact_touch(p: &Placement, q: &Placement) -> bool {
+    if p.hull.is_some() || q.hull.is_some() {
+        if let Some(hit) = exact_intersection(&p.pose, p.shape.get(), p.hull, &q.pose, q.shape.get(), q.hull) {
+            return hit;
+        }
+    }
+    query::intersection_test(&p.pose, p.shape.get(), &q.pose, q.shape.get()).unwrap_or(true)
+}
+
+/// The distance (m) between two placed shapes (GJK on the hill-climbing support map where
+/// one is a hull); 0 for an unsupported pair, which is then never proven apart.
 fn distance(p: &Placement, q: &Placement) -> f64 {
+    if p.hull.is_some() || q.hull.is_some() {
+        let gp: Option<&dyn SupportMap> = match p.hull {
+            Some(h) => Some(h),
+            None => p.shape.get().as_support_map(),
+        };
+        let gq: Option<&dyn SupportMap> = match q.hull {
+            Some(h) => Some(h),
+            None => q.shape.get().as_support_map(),
+        };
+        if let (Some(gp), Some(gq)) = (gp, gq) {
+            return distance_support_map_support_map(&p.pose.inv_mul(&q.pose), gp, gq);
+        }
+    }
     query::distance(&p.pose, p.shape.get(), &q.pose, q.shape.get()).unwrap_or(0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use parry3d_f64::shape::Ball;
+
+    fn ball_at(shape: &Ball, centre: Point3, radius: f64) -> Placement<'_> {
+        Placement {
+            shape: ShapeOf::Model(shape),
+            hull: None,
+            pose: Iso3::translation(centre.x, centre.y, centre.z),
+            bound: Bound::Ball { centre, radius },
+        }
+    }
+
+    #[test]
+    fn a_nan_bound_never_proves_apart() {
+        let shape = Ball::new(0.1);
+        let far = ball_at(&shape, Point3::new(5.0, 0.0, 0.0), 0.1);
+        let near = ball_at(&shape, Point3::new(0.0, 0.0, 0.0), 0.1);
+        // Overlapping `near`, with a bound that went NaN.
+        let lost = Placement {
+            bound: Bound::Ball {
+                centre: Point3::new(f64::NAN, 0.0, 0.0),
+                radius: 0.1,
+            },
+            ..ball_at(&shape, Point3::new(0.05, 0.0, 0.0), 0.1)
+        };
+        assert!(ball_gap(&[near], &[far]) > 4.0);
+        assert!(ball_gap(&[near], &[lost, far]).is_nan());
+        assert!(ball_gap(&[near], &[far, lost]).is_nan());
+        // A NaN bound is not "apart": the exact test runs, and finds the overlap.
+        assert!(touch(&[lost], &[near]));
+        assert!(!touch(&[far], &[near]));
+        assert!(!(exact_gap(&[near], &[lost]) > 0.0));
+        assert_eq!(prove_apart([(&[near], &[lost]), (&[near], &[lost])], f64::NEG_INFINITY, 0.01), None);
+        assert!(prove_apart([(&[near], &[far]), (&[near], &[far])], f64::NEG_INFINITY, 0.01).is_some());
+    }
 }

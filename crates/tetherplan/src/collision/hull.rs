@@ -1,0 +1,221 @@
+//! [`HullSupport`]: the exact support map of a convex hull by hill climbing over its
+//! vertex adjacency, and [`exact_intersection`], parry's GJK run on it.
+//!
+//! parry 0.25's `ConvexPolyhedron` support map scans every vertex, and GJK calls it at every
+//! step; a mesh hull has hundreds of vertices. On a convex polytope the vertices whose
+//! value along a direction is at least `v` form a connected subgraph of its edge graph, so
+//! walking from any vertex to a neighbour that is strictly farther along the direction ends
+//! at a farthest vertex: the same support value as the scan, in a few steps. The walk starts
+//! from the precomputed farthest vertex along the axis nearest the direction.
+
+use crate::math::{Iso3, Point3, Vec3};
+use parry3d_f64::query::gjk::{self, CSOPoint, GJKResult, VoronoiSimplex};
+use parry3d_f64::shape::{ConvexPolyhedron, Shape, SupportMap, TypedShape};
+
+/// A convex hull's vertices with their neighbours, for a hill-climbing support map, and an
+/// optional border radius (a round hull: the hull grown by a ball).
+#[derive(Debug, Clone)]
+pub struct HullSupport {
+    points: Vec<Point3>,
+    /// Neighbours of vertex `i`: `neighbours[first[i]..first[i + 1]]`.
+    first: Vec<u32>,
+    neighbours: Vec<u32>,
+    /// The farthest vertex along +x, −x, +y, −y, +z, −z.
+    axis_start: [u32; 6],
+    border: f64,
+}
+
+impl HullSupport {
+    /// The support map of `hull` grown by `border` (m, 0 for the hull itself).
+    pub fn new(hull: &ConvexPolyhedron, border: f64) -> Self {
+        let points = hull.points().to_vec();
+        let n = points.len();
+        let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(hull.edges().len() * 2);
+        for edge in hull.edges() {
+            let (a, b) = (edge.vertices[0], edge.vertices[1]);
+            pairs.push((a, b));
+            pairs.push((b, a));
+        }
+        // Face loops too: every edge of the polytope lies on a face's boundary.
+        let adj = hull.vertices_adj_to_face();
+        for face in hull.faces() {
+            let start = face.first_vertex_or_edge as usize;
+            let count = face.num_vertices_or_edges as usize;
+            for k in 0..count {
+                let (a, b) = (adj[start + k], adj[start + (k + 1) % count]);
+                pairs.push((a, b));
+                pairs.push((b, a));
+            }
+        }
+        pairs.sort_unstable();
+        pairs.dedup();
+        pairs.retain(|&(a, b)| a != b && (a as usize) < n && (b as usize) < n);
+        let mut first = vec![0u32; n + 1];
+        for &(a, _) in &pairs {
+            first[a as usize + 1] += 1;
+        }
+        for i in 0..n {
+            first[i + 1] += first[i];
+        }
+        let neighbours = pairs.iter().map(|&(_, b)| b).collect();
+        let mut axis_start = [0u32; 6];
+        for (k, start) in axis_start.iter_mut().enumerate() {
+            let mut dir = Vec3::zeros();
+            dir[k / 2] = if k % 2 == 0 { 1.0 } else { -1.0 };
+            *start = scan(&points, &dir) as u32;
+        }
+        HullSupport {
+            points,
+            first,
+            neighbours,
+            axis_start,
+            border,
+        }
+    }
+
+    /// The support map of a convex hull shape (plain or round), `None` for other shapes.
+    pub fn of(shape: &dyn Shape) -> Option<Self> {
+        match shape.as_typed_shape() {
+            TypedShape::ConvexPolyhedron(hull) => Some(HullSupport::new(hull, 0.0)),
+            TypedShape::RoundConvexPolyhedron(round) => Some(HullSupport::new(
+                &round.inner_shape,
+                round.border_radius,
+            )),
+            _ => None,
+        }
+    }
+
+    /// The hull's vertices.
+    pub fn points(&self) -> &[Point3] {
+        &self.points
+    }
+
+    /// The border radius (m).
+    pub fn border(&self) -> f64 {
+        self.border
+    }
+
+    /// Index of a vertex farthest along `dir`.
+    #[inline]
+    pub fn support_index(&self, dir: &Vec3) -> usize {
+        let a = dir.abs();
+        let axis = if a.x >= a.y && a.x >= a.z {
+            0
+        } else if a.y >= a.z {
+            1
+        } else {
+            2
+        };
+        let k = 2 * axis + usize::from(dir[axis] < 0.0);
+        let mut current = self.axis_start[k] as usize;
+        let mut value = self.points[current].coords.dot(dir);
+        loop {
+            let mut best = current;
+            let range = self.first[current] as usize..self.first[current + 1] as usize;
+            for &n in &self.neighbours[range] {
+                let v = self.points[n as usize].coords.dot(dir);
+                if v > value {
+                    value = v;
+                    best = n as usize;
+                }
+            }
+            if best == current {
+                return current;
+            }
+            current = best;
+        }
+    }
+}
+
+/// Index of the point of non-empty `points` farthest along `dir`, by scanning.
+fn scan(points: &[Point3], dir: &Vec3) -> usize {
+    let mut best = (0, f64::NEG_INFINITY);
+    for (i, p) in points.iter().enumerate() {
+        let v = p.coords.dot(dir);
+        if v > best.1 {
+            best = (i, v);
+        }
+    }
+    best.0
+}
+
+impl SupportMap for HullSupport {
+    #[inline]
+    fn local_support_point(&self, dir: &Vec3) -> Point3 {
+        let p = self.points[self.support_index(dir)];
+        if self.border > 0.0 {
+            let norm = dir.norm();
+            if norm > 0.0 {
+                return p + dir * (self.border / norm);
+            }
+        }
+        p
+    }
+}
+
+/// Whether `a` at `pa` and `b` at `pb` intersect, by GJK with the hull support maps where
+/// given (`hull_a`, `hull_b`, the hills of the shapes' own hulls) and the shapes' own
+/// support maps otherwise; touching counts. `None` when a shape has no support map.
+///
+/// GJK that stalls before deciding (parry's `Proximity`) counts as intersecting: this never
+/// reports two intersecting shapes apart.
+#[inline]
+pub fn exact_intersection(
+    pa: &Iso3,
+    a: &dyn Shape,
+    hull_a: Option<&HullSupport>,
+    pb: &Iso3,
+    b: &dyn Shape,
+    hull_b: Option<&HullSupport>,
+) -> Option<bool> {
+    let ga: &dyn SupportMap = match hull_a {
+        Some(h) => h,
+        None => a.as_support_map()?,
+    };
+    let gb: &dyn SupportMap = match hull_b {
+        Some(h) => h,
+        None => b.as_support_map()?,
+    };
+    let pos12 = pa.inv_mul(pb);
+    let dir = nalgebra::Unit::try_new(pos12.translation.vector, 1e-12).unwrap_or(Vec3::x_axis());
+    let mut simplex = VoronoiSimplex::new();
+    simplex.reset(CSOPoint::from_shapes(&pos12, ga, gb, &dir));
+    Some(match gjk::closest_points(&pos12, ga, gb, 0.0, false, &mut simplex) {
+        GJKResult::NoIntersection(_) => false,
+        _ => true,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn hill_climbing_finds_the_farthest_vertex() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let cloud: Vec<Point3> = (0..400)
+            .map(|_| {
+                Point3::new(
+                    rng.random_range(-0.1..0.1),
+                    rng.random_range(-0.02..0.02),
+                    rng.random_range(-0.3..0.3),
+                )
+            })
+            .collect();
+        let hull = ConvexPolyhedron::from_convex_hull(&cloud).expect("hull");
+        let support = HullSupport::new(&hull, 0.0);
+        assert!(hull.points().len() > 30, "{} vertices", hull.points().len());
+        for _ in 0..5000 {
+            let dir = Vec3::new(
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+            );
+            let climbed = support.points()[support.support_index(&dir)].coords.dot(&dir);
+            let scanned = hull.points()[scan(hull.points(), &dir)].coords.dot(&dir);
+            assert_eq!(climbed, scanned, "{dir:?}");
+        }
+    }
+}
