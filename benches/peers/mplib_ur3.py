@@ -24,9 +24,42 @@ from pathlib import Path
 
 import numpy as np
 import mplib
+from scipy.spatial import ConvexHull
 
 Q0 = np.array([0.0, -1.57, 1.57, -1.57, -1.57, 0.0])
 Q1 = np.array([1.5, -1.0, 1.0, -1.0, -1.5, 0.5])
+
+
+def read_stl_vertices(path: Path) -> np.ndarray:
+    """The vertices of a binary or ASCII STL file."""
+    data = path.read_bytes()
+    if data[:5] == b"solid" and b"facet" in data[:400]:
+        rows = [line.split()[1:4] for line in data.decode().splitlines() if line.strip().startswith("vertex")]
+        return np.array(rows, dtype=float)
+    count = int.from_bytes(data[80:84], "little")
+    records = np.frombuffer(data[84:84 + 50 * count], dtype=np.dtype([
+        ("normal", "<f4", 3), ("v", "<f4", (3, 3)), ("attr", "<u2")]))
+    return records["v"].reshape(-1, 3).astype(float)
+
+
+def write_hull_stl(mesh: Path, out: Path) -> None:
+    """Writes the convex hull of `mesh`'s vertices as an ASCII STL, outward facing."""
+    points = np.unique(read_stl_vertices(mesh), axis=0)
+    hull = ConvexHull(points)
+    centre = points[hull.vertices].mean(axis=0)
+    lines = ["solid hull"]
+    for simplex in hull.simplices:
+        a, b, c = points[simplex]
+        normal = np.cross(b - a, c - a)
+        if np.dot(normal, a - centre) < 0:
+            b, c = c, b
+            normal = -normal
+        normal = normal / (np.linalg.norm(normal) or 1.0)
+        lines.append(f"facet normal {normal[0]} {normal[1]} {normal[2]}\nouter loop")
+        lines += [f"vertex {v[0]} {v[1]} {v[2]}" for v in (a, b, c)]
+        lines.append("endloop\nendfacet")
+    lines.append("endsolid hull\n")
+    out.write_text("\n".join(lines))
 
 
 def default_cache() -> Path:
@@ -47,11 +80,19 @@ def main() -> None:
     urdf = version / "example-robot-data/robots/ur_description/urdf/ur3_robot.urdf"
     if not urdf.is_file():
         raise SystemExit(f"{urdf} missing: run scripts/fetch-robots.sh")
-    # The URDF names its meshes package://example-robot-data/...: the package's parent folder.
+    # With `use_convex`, mplib loads `NAME.stl.convex.stl` beside each collision mesh as an
+    # FCL convex shape (tetherplan too uses each mesh's convex hull). Write each mesh's hull
+    # (scipy's Qhull) under that name, in the cache.
+    for mesh in (version / "example-robot-data/robots/ur_description/meshes/ur3/collision").glob("*.stl"):
+        convex = mesh.with_name(mesh.name + ".convex.stl")
+        if not mesh.name.endswith(".convex.stl") and not convex.exists():
+            write_hull_stl(mesh, convex)
+    # The URDF names its meshes package://example-robot-data/...; mplib resolves the
+    # replaced name relative to the URDF's folder, four levels below the package's parent.
     planner = mplib.Planner(
         urdf=str(urdf),
         move_group="tool0",
-        new_package_keyword=str(version) + "/",
+        new_package_keyword="../../../../",
         use_convex=True,
     )
     times = []
