@@ -156,7 +156,13 @@ fn bench_plan(c: &mut Criterion) {
             goals: &goals,
         };
         let settings = support::mesh_ur3_planner(&mesh);
-        bench_motion(c, "mesh UR3 q0 → q1, RRTConnect", &query, &checker, &settings);
+        bench_motion(
+            c,
+            "mesh UR3 q0 → q1, RRTConnect",
+            &query,
+            &checker,
+            &settings,
+        );
     }
 }
 

@@ -64,7 +64,12 @@ fn tube_stl(sides: usize, rings: usize, length: f64, radius: f64, twist: f64) ->
 /// A small four-link arm of STL tubes (a few dozen hull vertices per link), written into
 /// `dir`: links fold back onto each other, so that it can hit itself.
 fn mesh_robot(dir: &Path) -> Robot {
-    let links = [("base", 0.15, 0.06), ("upper", 0.35, 0.05), ("fore", 0.3, 0.04), ("hand", 0.12, 0.035)];
+    let links = [
+        ("base", 0.15, 0.06),
+        ("upper", 0.35, 0.05),
+        ("fore", 0.3, 0.04),
+        ("hand", 0.12, 0.035),
+    ];
     for (i, (name, length, radius)) in links.iter().enumerate() {
         std::fs::write(
             dir.join(format!("{name}.stl")),
@@ -144,7 +149,9 @@ fn assert_spheres_agree_with_hulls(robot: &Robot, states: usize) {
     let model = model(robot);
     let mut rng = ChaCha8Rng::seed_from_u64(9);
     let mut poses = vec![Iso3::identity(); robot.links().len()];
-    let shaped: Vec<usize> = (0..robot.links().len()).filter(|&l| model.has_geometry(l)).collect();
+    let shaped: Vec<usize> = (0..robot.links().len())
+        .filter(|&l| model.has_geometry(l))
+        .collect();
     let all = LinkMask::all(robot.links().len());
     let (mut apart, mut hit, mut touching) = (0, 0, 0);
     for _ in 0..states {
@@ -197,7 +204,10 @@ fn assert_spheres_agree_with_hulls(robot: &Robot, states: usize) {
             .find(|&(a, b)| exact(a, b));
         assert_eq!(model.self_collision(&poses, &all), expected, "at {q:?}");
     }
-    assert!(apart > 0 && hit > 0 && touching > 0, "{apart} apart, {hit} hit, {touching} touching");
+    assert!(
+        apart > 0 && hit > 0 && touching > 0,
+        "{apart} apart, {hit} hit, {touching} touching"
+    );
 }
 
 #[test]
@@ -230,10 +240,13 @@ fn fetched() -> Vec<Robot> {
         return Vec::new();
     };
     let robots = dir.join("6.0.0/example-robot-data/robots");
-    ["ur_description/urdf/ur3_robot.urdf", "panda_description/urdf/panda.urdf"]
-        .iter()
-        .map(|urdf| load_urdf(&robots.join(urdf)).expect("fetched robot loads"))
-        .collect()
+    [
+        "ur_description/urdf/ur3_robot.urdf",
+        "panda_description/urdf/panda.urdf",
+    ]
+    .iter()
+    .map(|urdf| load_urdf(&robots.join(urdf)).expect("fetched robot loads"))
+    .collect()
 }
 
 #[test]

@@ -5,10 +5,10 @@
 #![allow(dead_code)] // Each bench uses part of this module.
 
 use std::path::PathBuf;
+use tetherplan::math::Iso3;
 use tetherplan::motion::checker::{ArmChecker, CableRule, Carry, MotionSpec};
 use tetherplan::motion::ompl::PlannerSettings;
 use tetherplan::scene::Scene;
-use tetherplan::math::Iso3;
 use tetherplan_cli::bench::problems::{self, TaskMotions};
 
 /// The transit and transfer of the first usable grasp of the paper scene's task arm.
@@ -36,7 +36,10 @@ pub fn mesh_ur3_urdf() -> Option<PathBuf> {
     if urdf.is_file() {
         Some(urdf)
     } else {
-        println!("{} missing: run scripts/fetch-robots.sh for the mesh UR3 benches", urdf.display());
+        println!(
+            "{} missing: run scripts/fetch-robots.sh for the mesh UR3 benches",
+            urdf.display()
+        );
         None
     }
 }
@@ -144,6 +147,8 @@ pub fn mesh_ur3_planner(scene: &Scene) -> PlannerSettings {
         .sum::<f64>()
         .sqrt();
     let mut settings = scene.settings.planner.clone();
-    settings.resolution = settings.resolution.min(scene.settings.certify.max_joint_step / extent);
+    settings.resolution = settings
+        .resolution
+        .min(scene.settings.certify.max_joint_step / extent);
     settings
 }

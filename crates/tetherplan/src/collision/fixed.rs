@@ -10,7 +10,7 @@
 use super::geometry::{
     segments_distance_squared, sphere_near_box, spheres_overlap, LinkGeometry, PlacedShape,
 };
-use super::spheres::{SphereSet, Verdict};
+use super::spheres::Verdict;
 use crate::math::{Iso3, Point3};
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 
@@ -24,6 +24,8 @@ struct FixedShape {
     shape: PlacedShape,
     /// World pose of the shape (the link's pose times the shape's origin).
     pose: Iso3,
+    /// World pose of the link.
+    link_pose: Iso3,
     /// World centre of the shape's bounding sphere.
     centre: Point3,
     /// World end points of the axis, for a capsule.
@@ -41,8 +43,6 @@ pub(super) struct FixedLink {
     /// World box of all its shapes.
     pub(super) aabb: Aabb,
     shapes: Vec<FixedShape>,
-    /// The link's sphere model, in the world.
-    spheres: SphereSet,
 }
 
 impl FixedLink {
@@ -57,6 +57,7 @@ impl FixedLink {
                 FixedShape {
                     shape: s.clone(),
                     pose: world,
+                    link_pose: *pose,
                     centre: geometry.shape_centre(s, pose, &centre),
                     segment: s.capsule.as_ref().map(|c| (pose * c.a, pose * c.b)),
                     aabb: s.aabb.transform_by(&world).loosened(BOX_SLACK),
@@ -73,7 +74,6 @@ impl FixedLink {
             radius: geometry.radius,
             aabb,
             shapes,
-            spheres: geometry.spheres.placed(pose),
         }
     }
 
@@ -93,17 +93,12 @@ impl FixedLink {
         {
             return false;
         }
-        match self.spheres.against(&link.spheres, pose) {
-            Verdict::Apart => return false,
-            Verdict::Hit => return true,
-            Verdict::Unknown => {}
-        }
         link.shapes.iter().any(|a| {
-                let ca = link.shape_centre(a, pose, centre);
-                self.shapes
-                    .iter()
-                    .any(|b| b.hit_by(a, pose, &ca, link_first))
-            })
+            let ca = link.shape_centre(a, pose, centre);
+            self.shapes
+                .iter()
+                .any(|b| b.hit_by(a, pose, &ca, link_first))
+        })
     }
 }
 
@@ -136,10 +131,11 @@ impl FixedShape {
         let wa = pa * a.origin;
         sphere_near_box(&self.centre, b.radius, &wa, &a.aabb)
             && sphere_near_box(ca, a.radius, &self.pose, &b.aabb)
-            && if a_first {
-                a.exact_with(&wa, b, &self.pose)
-            } else {
-                b.exact_with(&self.pose, a, &wa)
+            && match a.sphere_verdict(pa, b, &self.link_pose) {
+                Verdict::Apart => false,
+                Verdict::Hit => true,
+                Verdict::Unknown if a_first => a.exact_with(&wa, b, &self.pose),
+                Verdict::Unknown => b.exact_with(&self.pose, a, &wa),
             }
     }
 }

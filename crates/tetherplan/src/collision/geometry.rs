@@ -11,11 +11,11 @@ use super::hull::{exact_intersection, HullSupport};
 use super::spheres::{cover, Primitive, SphereSet, Verdict};
 use super::world::Obstacle;
 use crate::math::{Iso3, Point3};
-use std::sync::Arc;
 use parry3d_f64::bounding_volume::{Aabb, BoundingSphere, BoundingVolume};
 use parry3d_f64::query;
 use parry3d_f64::query::details::closest_points_segment_segment_with_locations_nD;
 use parry3d_f64::shape::{Capsule, Segment, Shape, SharedShape};
+use std::sync::Arc;
 
 /// The axis segment and radius of a capsule, in the frame it is placed in.
 #[derive(Debug, Clone, Copy)]
@@ -39,6 +39,8 @@ pub(super) struct PlacedShape {
     hull: Option<Arc<HullSupport>>,
     /// The shape's parts in closed form (in the frame it is placed in), when they all have one.
     primitives: Option<Vec<(Iso3, Primitive)>>,
+    /// The balls covering the shape, in the frame it is placed in.
+    pub(super) spheres: SphereSet,
 }
 
 impl PlacedShape {
@@ -61,11 +63,39 @@ impl PlacedShape {
             origin,
             aabb: shape.compute_local_aabb(),
             hull: HullSupport::of(&*shape).map(Arc::new),
+            spheres: SphereSet::new(&cover(&*shape, &origin)),
             shape,
             centre: sphere.center,
             radius: sphere.radius,
             capsule,
             primitives,
+        }
+    }
+
+    /// What the spheres prove about this shape in frame `pa` against `b` in frame `pb`: this
+    /// shape's balls against `b`'s parts in closed form (or the other way round), else ball
+    /// against ball.
+    #[inline]
+    pub(super) fn sphere_verdict(&self, pa: &Iso3, b: &PlacedShape, pb: &Iso3) -> Verdict {
+        let against_parts = |balls: &SphereSet, parts: &[(Iso3, Primitive)], relative: Iso3| {
+            let mut all_apart = true;
+            for (origin, primitive) in parts {
+                match balls.against_primitive(primitive, &(relative * origin)) {
+                    Verdict::Hit => return Verdict::Hit,
+                    Verdict::Unknown => all_apart = false,
+                    Verdict::Apart => {}
+                }
+            }
+            if all_apart {
+                Verdict::Apart
+            } else {
+                Verdict::Unknown
+            }
+        };
+        match (&self.primitives, &b.primitives) {
+            (_, Some(parts)) => against_parts(&self.spheres, parts, pa.inv_mul(pb)),
+            (Some(parts), None) => against_parts(&b.spheres, parts, pb.inv_mul(pa)),
+            (None, None) => self.spheres.against(&b.spheres, &pa.inv_mul(pb)),
         }
     }
 
@@ -118,7 +148,12 @@ pub(super) fn shapes_intersect(
         return false;
     }
     let wb = pb * b.origin;
-    sphere_near_box(ca, a.radius, &wb, &b.aabb) && a.exact_with(&wa, b, &wb)
+    sphere_near_box(ca, a.radius, &wb, &b.aabb)
+        && match a.sphere_verdict(pa, b, pb) {
+            Verdict::Apart => false,
+            Verdict::Hit => true,
+            Verdict::Unknown => a.exact_with(&wa, b, &wb),
+        }
 }
 
 /// Whether shape `a` in frame `pa` intersects the world capsule `capsule`, given the squared
@@ -138,11 +173,25 @@ fn shape_intersects_capsule(a: &PlacedShape, pa: &Iso3, d2: f64, capsule: &Capsu
         None => {
             let placed = pa * a.origin;
             capsule_near_box(ca, cb, capsule.radius, &placed, &a.aabb)
+                && match a.spheres.against_capsule(
+                    &pa.inverse_transform_point(ca),
+                    &pa.inverse_transform_point(cb),
+                    capsule.radius,
+                ) {
+                    Verdict::Apart => return false,
+                    Verdict::Hit => return true,
+                    Verdict::Unknown => true,
+                }
                 && match &a.hull {
-                    Some(hull) => {
-                        exact_intersection(&placed, &*a.shape, Some(hull), &Iso3::identity(), capsule, None)
-                            .unwrap_or(true)
-                    }
+                    Some(hull) => exact_intersection(
+                        &placed,
+                        &*a.shape,
+                        Some(hull),
+                        &Iso3::identity(),
+                        capsule,
+                        None,
+                    )
+                    .unwrap_or(true),
                     None => exact(&placed, &*a.shape, &Iso3::identity(), capsule),
                 }
         }
@@ -174,7 +223,7 @@ impl LinkGeometry {
         }
         let balls: Vec<_> = shapes
             .iter()
-            .flat_map(|s| cover(&**s.shape(), &s.origin))
+            .flat_map(|s| (0..s.spheres.len()).map(|i| s.spheres.ball(i)))
             .collect();
         Some(LinkGeometry {
             shapes,
@@ -182,29 +231,6 @@ impl LinkGeometry {
             radius: sphere.radius,
             spheres: Arc::new(SphereSet::new(&balls)),
         })
-    }
-
-    /// What this link's spheres at `pose` prove against `shape` at `shape_pose` (apart when
-    /// the shape has no closed form: unknown).
-    #[inline]
-    fn spheres_against_shape(&self, pose: &Iso3, shape: &PlacedShape, shape_pose: &Iso3) -> Verdict {
-        let Some(parts) = &shape.primitives else {
-            return Verdict::Unknown;
-        };
-        let relative = pose.inv_mul(shape_pose);
-        let mut all_apart = true;
-        for (origin, primitive) in parts {
-            match self.spheres.against_primitive(primitive, &(relative * origin)) {
-                Verdict::Hit => return Verdict::Hit,
-                Verdict::Unknown => all_apart = false,
-                Verdict::Apart => {}
-            }
-        }
-        if all_apart {
-            Verdict::Apart
-        } else {
-            Verdict::Unknown
-        }
     }
 
     /// World bounding-sphere centre of shape `s` of this link at `pose`, given the link's
@@ -229,11 +255,6 @@ impl LinkGeometry {
         other_pose: &Iso3,
         other_centre: &Point3,
     ) -> bool {
-        match self.spheres.against(&other.spheres, &pose.inv_mul(other_pose)) {
-            Verdict::Apart => return false,
-            Verdict::Hit => return true,
-            Verdict::Unknown => {}
-        }
         self.shapes.iter().any(|a| {
             let ca = self.shape_centre(a, pose, centre);
             other.shapes.iter().any(|b| {
@@ -257,15 +278,10 @@ impl LinkGeometry {
         if !spheres_overlap(centre, self.radius, shape_centre, shape.radius) {
             return false;
         }
-        match self.spheres_against_shape(pose, shape, shape_pose) {
-            Verdict::Apart => return false,
-            Verdict::Hit => return true,
-            Verdict::Unknown => {}
-        }
         self.shapes.iter().any(|a| {
-                let ca = self.shape_centre(a, pose, centre);
-                shapes_intersect(a, pose, &ca, shape, shape_pose, shape_centre)
-            })
+            let ca = self.shape_centre(a, pose, centre);
+            shapes_intersect(a, pose, &ca, shape, shape_pose, shape_centre)
+        })
     }
 
     /// Whether this link at `pose` (world sphere centre `centre`) intersects the world
@@ -282,12 +298,6 @@ impl LinkGeometry {
         let reach = self.radius + capsule.radius;
         if d2 > reach * reach {
             return false;
-        }
-        let (la, lb) = (pose.inverse_transform_point(a), pose.inverse_transform_point(b));
-        match self.spheres.against_capsule(&la, &lb, capsule.radius) {
-            Verdict::Apart => return false,
-            Verdict::Hit => return true,
-            Verdict::Unknown => {}
         }
         let single = self.shapes.len() == 1;
         self.shapes.iter().any(|s| {
@@ -327,16 +337,15 @@ impl ObstacleGeometry {
         if !sphere_near_box(centre, link.radius, op, &self.aabb) {
             return false;
         }
-        match link.spheres_against_shape(pose, &self.placed, op) {
-            Verdict::Apart => return false,
-            Verdict::Hit => return true,
-            Verdict::Unknown => {}
-        }
         link.shapes.iter().any(|s| {
             let cs = link.shape_centre(s, pose, centre);
             let ws = pose * s.origin;
             (link.shapes.len() == 1 || sphere_near_box(&cs, s.radius, op, &self.aabb))
-                && s.exact_with(&ws, &self.placed, op)
+                && match s.sphere_verdict(pose, &self.placed, op) {
+                    Verdict::Apart => false,
+                    Verdict::Hit => true,
+                    Verdict::Unknown => s.exact_with(&ws, &self.placed, op),
+                }
         })
     }
 }

@@ -77,10 +77,9 @@ impl HullSupport {
     pub fn of(shape: &dyn Shape) -> Option<Self> {
         match shape.as_typed_shape() {
             TypedShape::ConvexPolyhedron(hull) => Some(HullSupport::new(hull, 0.0)),
-            TypedShape::RoundConvexPolyhedron(round) => Some(HullSupport::new(
-                &round.inner_shape,
-                round.border_radius,
-            )),
+            TypedShape::RoundConvexPolyhedron(round) => {
+                Some(HullSupport::new(&round.inner_shape, round.border_radius))
+            }
             _ => None,
         }
     }
@@ -180,10 +179,10 @@ pub fn exact_intersection(
     let dir = nalgebra::Unit::try_new(pos12.translation.vector, 1e-12).unwrap_or(Vec3::x_axis());
     let mut simplex = VoronoiSimplex::new();
     simplex.reset(CSOPoint::from_shapes(&pos12, ga, gb, &dir));
-    Some(match gjk::closest_points(&pos12, ga, gb, 0.0, false, &mut simplex) {
-        GJKResult::NoIntersection(_) => false,
-        _ => true,
-    })
+    Some(!matches!(
+        gjk::closest_points(&pos12, ga, gb, 0.0, false, &mut simplex),
+        GJKResult::NoIntersection(_)
+    ))
 }
 
 #[cfg(test)]
@@ -213,7 +212,9 @@ mod tests {
                 rng.random_range(-1.0..1.0),
                 rng.random_range(-1.0..1.0),
             );
-            let climbed = support.points()[support.support_index(&dir)].coords.dot(&dir);
+            let climbed = support.points()[support.support_index(&dir)]
+                .coords
+                .dot(&dir);
             let scanned = hull.points()[scan(hull.points(), &dir)].coords.dot(&dir);
             assert_eq!(climbed, scanned, "{dir:?}");
         }

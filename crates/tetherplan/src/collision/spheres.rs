@@ -139,7 +139,10 @@ fn cylinder(half_height: f64, radius: f64, border: f64, origin: &Iso3, out: &mut
 /// A box of half extents `h`, grown by `border`.
 fn cuboid(h: &Vec3, border: f64, origin: &Iso3, out: &mut Vec<CoverBall>) {
     let long = h.imax();
-    let width = (0..3).filter(|&i| i != long).map(|i| h[i]).fold(0.0, f64::max);
+    let width = (0..3)
+        .filter(|&i| i != long)
+        .map(|i| h[i])
+        .fold(0.0, f64::max);
     let n = slab_count(2.0 * h[long], 2.0 * width);
     let t = 2.0 * h[long] / n as f64;
     let mut half = *h;
@@ -164,9 +167,11 @@ fn hull(h: &ConvexPolyhedron, border: f64, origin: &Iso3, out: &mut Vec<CoverBal
     let Some(first) = points.first() else {
         return;
     };
-    let (lo, hi) = points.iter().fold((first.coords, first.coords), |(lo, hi), p| {
-        (lo.inf(&p.coords), hi.sup(&p.coords))
-    });
+    let (lo, hi) = points
+        .iter()
+        .fold((first.coords, first.coords), |(lo, hi), p| {
+            (lo.inf(&p.coords), hi.sup(&p.coords))
+        });
     let extent = hi - lo;
     let long = extent.imax();
     let mut others: Vec<f64> = (0..3).filter(|&i| i != long).map(|i| extent[i]).collect();
@@ -349,20 +354,8 @@ impl SphereSet {
         }
     }
 
-    /// This set's balls placed at `pose`.
-    pub fn placed(&self, pose: &Iso3) -> SphereSet {
-        let balls: Vec<CoverBall> = (0..self.len())
-            .map(|i| {
-                let b = self.ball(i);
-                CoverBall {
-                    centre: pose * b.centre,
-                    ..b
-                }
-            })
-            .collect();
-        SphereSet::new(&balls)
-    }
-
+    // `!(d > reach)`: a NaN distance is near, never apart.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     /// What the balls of `self` and those of `other` prove, with `other`'s frame placed at
     /// `other_to_self` in this set's frame.
     #[inline]
@@ -400,6 +393,8 @@ impl SphereSet {
         }
     }
 
+    // `!(d > radius)`: a NaN distance is near, never apart.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     /// What the balls prove against `primitive` placed at `pose`.
     #[inline]
     pub fn against_primitive(&self, primitive: &Primitive, pose: &Iso3) -> Verdict {
@@ -422,7 +417,11 @@ impl SphereSet {
     /// What the balls prove against the capsule of `radius` around the segment `a`–`b`.
     #[inline]
     pub fn against_capsule(&self, a: &Point3, b: &Point3, radius: f64) -> Verdict {
-        let capsule = Primitive::Capsule { a: *a, b: *b, radius };
+        let capsule = Primitive::Capsule {
+            a: *a,
+            b: *b,
+            radius,
+        };
         self.against_primitive(&capsule, &Iso3::identity())
     }
 }
@@ -467,7 +466,10 @@ mod tests {
         // (A ball's inner ball is the ball itself; its centre has no surface projection.
         // parry projects points inside a round shape onto themselves: use the inner shape.)
         let (core, border) = core_of(&**shape);
-        for b in balls.iter().filter(|b| b.inner > 0.0 && shape.as_ball().is_none()) {
+        for b in balls
+            .iter()
+            .filter(|b| b.inner > 0.0 && shape.as_ball().is_none())
+        {
             let local = origin.inverse_transform_point(&b.centre);
             let projection = core.project_local_point(&local, false);
             let depth = if projection.is_inside {
@@ -475,7 +477,12 @@ mod tests {
             } else {
                 border - (projection.point - local).norm()
             };
-            assert!(b.inner <= depth + 1e-9, "{:?}: inner {} > {depth}", shape.shape_type(), b.inner);
+            assert!(
+                b.inner <= depth + 1e-9,
+                "{:?}: inner {} > {depth}",
+                shape.shape_type(),
+                b.inner
+            );
         }
     }
 
@@ -513,7 +520,8 @@ mod tests {
             .map(|_| {
                 let z: f64 = rng.random_range(-0.2..0.2);
                 let a = z * 4.0;
-                let (u, v): (f64, f64) = (rng.random_range(-0.05..0.05), rng.random_range(-0.02..0.02));
+                let (u, v): (f64, f64) =
+                    (rng.random_range(-0.05..0.05), rng.random_range(-0.02..0.02));
                 Point3::new(u * a.cos() - v * a.sin(), u * a.sin() + v * a.cos(), z)
             })
             .collect();
@@ -543,7 +551,11 @@ mod tests {
                 let (core, border) = core_of(&*shape);
                 let expected = (core.distance_to_local_point(&p, true) - border).max(0.0);
                 let got = primitive.distance(&p);
-                assert!((got - expected).abs() < 1e-9, "{:?} at {p:?}: {got} vs {expected}", shape.shape_type());
+                assert!(
+                    (got - expected).abs() < 1e-9,
+                    "{:?} at {p:?}: {got} vs {expected}",
+                    shape.shape_type()
+                );
             }
         }
     }

@@ -262,10 +262,24 @@ impl Hulls {
                 .robot
                 .links()
                 .iter()
-                .map(|l| l.collision.iter().map(|s| HullSupport::of(&*s.shape)).collect())
+                .map(|l| {
+                    l.collision
+                        .iter()
+                        .map(|s| HullSupport::of(&*s.shape))
+                        .collect()
+                })
                 .collect(),
-            tool: world.tool.shapes.iter().map(|s| HullSupport::of(&*s.shape)).collect(),
-            obstacles: world.obstacles.iter().map(|o| HullSupport::of(&*o.shape)).collect(),
+            tool: world
+                .tool
+                .shapes
+                .iter()
+                .map(|s| HullSupport::of(&*s.shape))
+                .collect(),
+            obstacles: world
+                .obstacles
+                .iter()
+                .map(|o| HullSupport::of(&*o.shape))
+                .collect(),
         }
     }
 }
@@ -872,6 +886,8 @@ fn nan_min(a: f64, b: f64) -> f64 {
     }
 }
 
+// `!(gap >= nearest)`: a NaN bound is measured, never skipped.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
 /// The distance (m) between the shapes of `x` and those of `y`: the exact distance of each
 /// shape pair whose bounds could be nearer than the nearest pair so far (a NaN bound could
 /// be: it is measured); NaN if any measured distance is.
@@ -887,6 +903,8 @@ fn exact_gap(x: &[Placement], y: &[Placement]) -> f64 {
     nearest
 }
 
+// `!(gap > 0.0)`: a NaN bound never counts as apart.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
 /// Whether any shape of `x` touches any of `y`. A NaN bound never counts as apart.
 fn touch(x: &[Placement], y: &[Placement]) -> bool {
     x.iter().any(|p| {
@@ -900,7 +918,14 @@ fn touch(x: &[Placement], y: &[Placement]) -> bool {
 /// is treated as touching: the certifier never passes what it cannot check.
 fn exact_touch(p: &Placement, q: &Placement) -> bool {
     if p.hull.is_some() || q.hull.is_some() {
-        if let Some(hit) = exact_intersection(&p.pose, p.shape.get(), p.hull, &q.pose, q.shape.get(), q.hull) {
+        if let Some(hit) = exact_intersection(
+            &p.pose,
+            p.shape.get(),
+            p.hull,
+            &q.pose,
+            q.shape.get(),
+            q.hull,
+        ) {
             return hit;
         }
     }
@@ -959,8 +984,20 @@ mod tests {
         // A NaN bound is not "apart": the exact test runs, and finds the overlap.
         assert!(touch(&[lost], &[near]));
         assert!(!touch(&[far], &[near]));
-        assert!(!(exact_gap(&[near], &[lost]) > 0.0));
-        assert_eq!(prove_apart([(&[near], &[lost]), (&[near], &[lost])], f64::NEG_INFINITY, 0.01), None);
-        assert!(prove_apart([(&[near], &[far]), (&[near], &[far])], f64::NEG_INFINITY, 0.01).is_some());
+        assert!(exact_gap(&[near], &[lost]).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater));
+        assert_eq!(
+            prove_apart(
+                [(&[near], &[lost]), (&[near], &[lost])],
+                f64::NEG_INFINITY,
+                0.01
+            ),
+            None
+        );
+        assert!(prove_apart(
+            [(&[near], &[far]), (&[near], &[far])],
+            f64::NEG_INFINITY,
+            0.01
+        )
+        .is_some());
     }
 }
