@@ -17,15 +17,21 @@
 //! - a rounded shape: the inner shape's balls grown by the border radius; a compound: its
 //!   parts' balls; any other shape: parry's bounding sphere of it.
 //!
-//! Every radius is then grown by [`SLACK`] plus a relative 1e-9 against rounding. A ball's
+//! Every radius is then grown by [`SLACK`] plus a relative 1e-9 against rounding; a contact
+//! is proven only by an overlap deeper than [`HIT_DEPTH`]. A ball's
 //! inner radius is the distance from its centre to the shape's surface when the centre is
 //! inside (0 otherwise): two inner balls that overlap prove that the shapes intersect.
 
 use crate::math::{Iso3, Point3, Vec3};
 use parry3d_f64::shape::{ConvexPolyhedron, Shape, TypedShape};
 
-/// Absolute growth (m) of every covering radius, against rounding.
-pub const SLACK: f64 = 1e-9;
+/// Absolute growth (m) of every covering radius, against rounding: pairs nearer than this
+/// always go to the exact test.
+pub const SLACK: f64 = 1e-7;
+
+/// How deep (m) two inner balls (or an inner ball and a shape) must overlap to prove a
+/// contact: exact tests may call shallower overlaps apart.
+pub const HIT_DEPTH: f64 = 1e-7;
 
 /// Most balls one shape is cut into along its longest axis.
 const MAX_SLABS: usize = 8;
@@ -377,9 +383,9 @@ impl SphereSet {
                 let (dx, dy, dz) = (self.x[i] - cx, self.y[i] - cy, self.z[i] - cz);
                 let d2 = dx * dx + dy * dy + dz * dz;
                 let reach = r + self.r[i];
-                let core = ri + self.inner[i];
+                let core = ri + self.inner[i] - HIT_DEPTH;
                 any_near |= !(d2 > reach * reach);
-                any_hit |= ri > 0.0 && self.inner[i] > 0.0 && d2 < core * core;
+                any_hit |= ri > 0.0 && self.inner[i] > 0.0 && core > 0.0 && d2 < core * core;
             }
             if any_hit {
                 return Verdict::Hit;
@@ -402,7 +408,7 @@ impl SphereSet {
         for i in 0..self.len() {
             let p = pose.inverse_transform_point(&Point3::new(self.x[i], self.y[i], self.z[i]));
             let d = primitive.distance(&p);
-            if d < self.inner[i] {
+            if d < self.inner[i] - HIT_DEPTH {
                 return Verdict::Hit;
             }
             near |= !(d > self.r[i]);
