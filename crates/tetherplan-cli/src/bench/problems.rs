@@ -3,8 +3,9 @@
 
 use crate::experiment::{cell_task, GOAL_PITCHES_DEG, START_ROLLS_DEG};
 use tetherplan::error::{Error, Result};
+use tetherplan::motion::free::FreeMotion;
 use tetherplan::scene::Scene;
-use tetherplan::task::steps::{FreeMotion, Stepper, ToolAt};
+use tetherplan::task::steps::{Stepper, ToolAt};
 use tetherplan::task::{PlanSettings, Task};
 use tetherplan::world::World;
 

@@ -16,12 +16,12 @@ pub mod graph;
 pub mod handover;
 
 use crate::error::{Error, Result};
-use crate::grasp::Gripper;
+use crate::grasp::{Grasp, Gripper};
 use crate::math::Iso3;
 use crate::motion::checker::ArmChecker;
 use crate::plan::Plan;
 use crate::task::steps::{Stepper, ToolAt};
-use crate::task::{Grasp, PlanSettings, Task};
+use crate::task::{PlanSettings, Task};
 use crate::world::{Group, World};
 use graph::{Costs, Edge, Graph, Node, Place};
 use handover::HandoverSettings;
@@ -381,7 +381,7 @@ pub fn plan(
     regrasp: &RegraspSettings,
 ) -> Result<Plan> {
     let started = Instant::now();
-    task.check_goal(world)?;
+    task.check(world, settings)?;
     if !grasps_left_out(task, regrasp).is_empty() {
         tracing::info!(
             "the regrasp graph uses the first {} of the task's {} grasps",

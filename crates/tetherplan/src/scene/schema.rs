@@ -9,7 +9,7 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Deserializer, Serialize};
 
-use super::shape::{Obstacle, Pose, ToolShape};
+use super::shape::{ObstacleConfig, Pose, ToolShape};
 pub use crate::robot::ik::IkKind;
 pub use crate::tether::ReferenceDirection;
 
@@ -28,7 +28,7 @@ pub struct SceneConfig {
     pub balancer: BalancerConfig,
     /// `[[environment]]`: extra static obstacles in the world (default: none).
     #[serde(default)]
-    pub environment: Vec<Obstacle>,
+    pub environment: Vec<ObstacleConfig>,
     /// `[task]`: what to do with the tool (required).
     pub task: TaskConfig,
     /// `[planner]`: OMPL settings (default: every field at its default).
@@ -75,6 +75,14 @@ pub struct GroupConfig {
     /// Home configuration (degrees), one value per joint of the chain (the count is checked
     /// against the robot model by whoever builds the group, not here).
     pub home_deg: Vec<f64>,
+    /// Acceleration limit of each of the chain's joints (degrees/s²), positive; URDF has
+    /// none (default: 180).
+    #[serde(default = "default_max_acceleration_deg_s2")]
+    pub max_acceleration_deg_s2: f64,
+}
+
+fn default_max_acceleration_deg_s2() -> f64 {
+    180.0
 }
 
 impl GroupConfig {
@@ -128,6 +136,19 @@ pub struct BalancerConfig {
 }
 
 impl BalancerConfig {
+    /// A balancer whose cable leaves at `anchor` (world, m), every other field at the scene
+    /// file's default.
+    pub fn new(anchor: [f64; 3]) -> Self {
+        BalancerConfig {
+            anchor,
+            reference: ReferenceDirection::default(),
+            threshold_deg: default_threshold_deg(),
+            tension_n: default_tension_n(),
+            cable_radius: default_cable_radius(),
+            grasp_clearance: default_grasp_clearance(),
+        }
+    }
+
     /// The threshold angle θ in radians.
     pub fn threshold_rad(&self) -> f64 {
         self.threshold_deg.to_radians()
@@ -164,7 +185,7 @@ pub struct TaskConfig {
     pub goal: Pose,
     /// `[[task.grasps]]`: candidate grasps, names unique (default: none).
     #[serde(default)]
-    pub grasps: Vec<Grasp>,
+    pub grasps: Vec<GraspConfig>,
     /// How many antipodal grasps to sample on the tool's geometry, with the first group's
     /// gripper and the planner's seed (default: 0, none).
     #[serde(default)]
@@ -197,7 +218,7 @@ pub enum TaskMode {
 /// `[[task.grasps]]`: one grasp, the TCP (group tip link) pose in the tool frame.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Grasp {
+pub struct GraspConfig {
     /// Grasp name, unique among the grasps.
     pub name: String,
     /// TCP pose in the tool frame (default: identity).

@@ -98,7 +98,7 @@ pub(super) fn bodies(world: &World, q: &[f64]) -> Result<(Vec<Body>, Vec<usize>)
         pose: None,
         shapes,
     });
-    for obstacle in &world.obstacles {
+    for obstacle in world.obstacles() {
         let mut shapes = Vec::new();
         push_shape(
             &*obstacle.shape,
