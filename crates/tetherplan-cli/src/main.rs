@@ -52,6 +52,10 @@ enum Command {
         /// Override the scene's number of sampled grasps (`task.sampled_grasps`).
         #[arg(long)]
         sampled_grasps: Option<usize>,
+        /// Override the scene's handover positions (`handover.positions`): world x,y,z in
+        /// metres, positions separated by `;`, e.g. `0.4,0,1.3;0.4,0,1.4`.
+        #[arg(long)]
+        handover_positions: Option<String>,
         /// Write `theta.png`/`.svg` here, and for a constrained plan `torques.png`/`.svg`
         /// beside the unconstrained plan of the same task.
         #[arg(long)]
@@ -109,8 +113,9 @@ enum Command {
         #[arg(long)]
         html: Option<PathBuf>,
     },
-    /// Plans random constrained tasks and re-checks every returned plan with the independent
-    /// checker; the last line reads `plans: P/N, violations: V`. Exits 1 on any violation.
+    /// Plans random constrained tasks and re-checks every returned plan with an independent
+    /// oracle; prints the failures by cause and the time per task, and last
+    /// `plans: P/N, violations: V`. Exits 1 on any violation.
     Soak {
         /// The scene whose robot, tool and balancer the tasks use.
         #[arg(long, default_value = "assets/scenes/paper.toml")]
@@ -173,6 +178,7 @@ enum Mode {
 }
 
 fn main() -> ExitCode {
+    tetherplan::motion::ompl::forward_logs_to_tracing();
     tracing_subscriber::fmt()
         .with_env_filter(
             tracing_subscriber::EnvFilter::try_from_default_env()
@@ -189,11 +195,32 @@ fn main() -> ExitCode {
     }
 }
 
+/// Handover positions written `x,y,z;x,y,z;…` (metres).
+fn parse_positions(text: &str) -> tetherplan::Result<Vec<[f64; 3]>> {
+    text.split(';')
+        .map(|p| {
+            let values: Vec<f64> = p
+                .split(',')
+                .map(|v| v.trim().parse::<f64>())
+                .collect::<Result<_, _>>()
+                .map_err(|e| {
+                    tetherplan::Error::Query(format!("--handover-positions: `{p}`: {e}"))
+                })?;
+            match values.as_slice() {
+                [x, y, z] if values.iter().all(|v| v.is_finite()) => Ok([*x, *y, *z]),
+                _ => Err(tetherplan::Error::Query(format!(
+                    "--handover-positions: `{p}` is not three finite numbers x,y,z"
+                ))),
+            }
+        })
+        .collect()
+}
+
 /// Loads a scene file, with the number of sampled grasps overridden when given.
 fn load(path: &std::path::Path, sampled_grasps: Option<usize>) -> tetherplan::Result<Scene> {
     let mut config = tetherplan::scene::load_scene(path)?;
     if let Some(count) = sampled_grasps {
-        config.task.sampled_grasps = count;
+        config.task.sampled_grasps = Some(count);
     }
     Scene::from_config(config)
 }
@@ -261,6 +288,7 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
             planner,
             seed,
             sampled_grasps,
+            handover_positions,
             plots: plot_dir,
             html,
             trajectory,
@@ -291,19 +319,33 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
             if let Some(seed) = seed {
                 scene.settings.planner.seed = seed;
             }
+            let mut regrasp_settings = scene.regrasp_settings()?;
+            if let Some(positions) = handover_positions {
+                regrasp_settings.handover.positions = Some(parse_positions(&positions)?);
+            }
             let plan_task = |task: &tetherplan::task::Task| {
                 if alone {
                     single_arm::plan(&scene.world, task, &scene.settings)
                 } else {
-                    regrasp::plan(
-                        &scene.world,
-                        task,
-                        &scene.settings,
-                        &RegraspSettings::default(),
-                    )
+                    regrasp::plan(&scene.world, task, &scene.settings, &regrasp_settings)
                 }
             };
             let plan = plan_task(&scene.task)?;
+            let from_scene = scene.config.task.grasps.len().min(scene.task.grasps.len());
+            println!(
+                "grasps: {} ({} from the scene, {} sampled){}",
+                scene.task.grasps.len(),
+                from_scene,
+                scene.task.grasps.len() - from_scene,
+                if alone {
+                    String::new()
+                } else {
+                    format!(
+                        "; the regrasp graph uses the first {}",
+                        regrasp_settings.max_grasps.min(scene.task.grasps.len())
+                    )
+                }
+            );
             print!("{}", plan_summary(&plan));
             if let Some(out) = out {
                 write_plan_json(&plan, &out)?;
@@ -380,7 +422,7 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
                         layout,
                         costs: model,
                     };
-                    cells.extend(experiment::run(&setup, &RegraspSettings::default())?);
+                    cells.extend(experiment::run(&setup, &scene.regrasp_settings()?)?);
                 }
             }
             let Some((_, first_scene)) = layouts.first() else {
@@ -471,13 +513,7 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
         Command::Soak { scene, tasks, seed } => {
             let scene = Scene::load(&scene)?;
             let counts = experiment::soak::soak(&scene, tasks, seed)?;
-            for (task_seed, why) in &counts.violating {
-                println!("violation in the task of seed {task_seed}: {why}");
-            }
-            println!(
-                "plans: {}/{}, violations: {}",
-                counts.plans, counts.tasks, counts.violations
-            );
+            print!("{}", counts.report());
             Ok(if counts.violations == 0 {
                 ExitCode::SUCCESS
             } else {

@@ -9,7 +9,7 @@
 use super::{cell_task, GOAL_PITCHES_DEG, START_ROLLS_DEG};
 use tetherplan::error::Result;
 use tetherplan::regrasp::graph::Place;
-use tetherplan::regrasp::handover::HandoverSettings;
+use tetherplan::regrasp::handover::{HandoverSettings, Orientations};
 use tetherplan::regrasp::{build_graph, RegraspSettings};
 use tetherplan::scene::Scene;
 
@@ -40,8 +40,8 @@ fn arms_at(scene: &Scene, roll: f64, pitch: f64, place: Place) -> Result<Vec<Str
     let task = cell_task(scene, true, roll, pitch);
     let settings = RegraspSettings {
         handover: HandoverSettings {
-            positions: Vec::new(),
-            orientations_rpy_deg: Vec::new(),
+            positions: Some(Vec::new()),
+            orientations: Orientations::RpyDeg(Vec::new()),
         },
         ..RegraspSettings::default()
     };

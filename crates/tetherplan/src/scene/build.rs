@@ -6,6 +6,8 @@ use crate::error::{Error, Result};
 use crate::grasp::{combine, sample_grasps, Grasp, GraspSamplerSettings, Gripper};
 use crate::motion::certify::CertifySettings;
 use crate::motion::ompl::PlannerSettings;
+use crate::regrasp::handover::{HandoverSettings, Orientations};
+use crate::regrasp::RegraspSettings;
 use crate::task::{PlanSettings, Task};
 use crate::world::{World, WorldBuilder};
 use std::path::Path;
@@ -88,15 +90,65 @@ impl Scene {
     }
 }
 
-/// `count` antipodal grasps on the world's tool for the first arm's gripper (the arms carry
-/// the same gripper model), sampled with `seed`.
-fn sampled_grasps(world: &World, count: usize, seed: u64) -> Result<Vec<Grasp>> {
-    let Some(group) = world.groups.first().filter(|_| count > 0) else {
+impl Scene {
+    /// The regrasp planner's settings of this scene: the candidate handover poses of its
+    /// `[handover]` table, every other field at its default.
+    ///
+    /// # Errors
+    /// [`Error::Scene`] naming the field: a position that is not finite, an orientation that
+    /// is not finite, or `spins = 0`.
+    pub fn regrasp_settings(&self) -> Result<RegraspSettings> {
+        let file = &self.config.file;
+        let h = &self.config.handover;
+        if let Some(positions) = &h.positions {
+            if let Some(i) = positions
+                .iter()
+                .position(|p| !p.iter().all(|v| v.is_finite()))
+            {
+                return Err(Error::scene(
+                    file,
+                    format!("handover.positions[{i}]"),
+                    "must be finite",
+                ));
+            }
+        }
+        let orientations = match (&h.orientations_rpy_deg, h.spins) {
+            (Some(list), _) => {
+                if let Some(i) = list.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
+                    return Err(Error::scene(
+                        file,
+                        format!("handover.orientations_rpy_deg[{i}]"),
+                        "must be finite",
+                    ));
+                }
+                Orientations::RpyDeg(list.clone())
+            }
+            (None, Some(0)) => {
+                return Err(Error::scene(file, "handover.spins", "must be at least 1"))
+            }
+            (None, spins) => Orientations::Icosphere {
+                spins: spins.unwrap_or(8),
+            },
+        };
+        Ok(RegraspSettings {
+            handover: HandoverSettings {
+                positions: h.positions.clone(),
+                orientations,
+            },
+            ..RegraspSettings::default()
+        })
+    }
+}
+
+/// Antipodal grasps on the world's tool for the first arm's gripper (the arms carry the
+/// same gripper model), sampled with `seed`: at most `count`, every one found when `None`.
+fn sampled_grasps(world: &World, count: Option<usize>, seed: u64) -> Result<Vec<Grasp>> {
+    let Some(group) = world.groups.first().filter(|_| count != Some(0)) else {
         return Ok(Vec::new());
     };
     let gripper = Gripper::from_robot(&world.robot, group.chain.tip_link, &group.gripper_links)?;
     let settings = GraspSamplerSettings {
-        max_grasps: count,
+        max_grasps: count.unwrap_or(usize::MAX),
         seed,
         reference: Some(world.tool.mass.center_of_mass),
         ..GraspSamplerSettings::default()

@@ -30,7 +30,7 @@ pub use crate::world::builder::ACM_SAMPLES;
 pub use build::Scene;
 pub use schema::deserialize_params;
 pub use schema::{
-    BalancerConfig, CertifyConfig, GraspConfig, GroupConfig, IkKind, PlannerConfig,
+    BalancerConfig, CertifyConfig, GraspConfig, GroupConfig, HandoverConfig, IkKind, PlannerConfig,
     ReferenceDirection, RobotConfig, SceneConfig, TaskConfig, TaskMode, ToolConfig,
 };
 pub use shape::{ObstacleConfig, Pose, Shape, ToolShape};

@@ -9,6 +9,7 @@ mod policy;
 mod profile;
 pub mod single_arm;
 pub mod steps;
+pub mod turns;
 
 use crate::error::{Error, Result};
 use crate::fields;

@@ -10,7 +10,7 @@
 
 use super::policy::{certify_step, joined};
 use super::profile::profiles;
-use super::PlanSettings;
+use super::{turns, PlanSettings};
 use crate::error::{Error, Result};
 use crate::grasp::Grasp;
 use crate::math::{Iso3, Vec3};
@@ -70,12 +70,30 @@ impl<'w> Stepper<'w> {
         constrained: bool,
         approach_distance: f64,
     ) -> Self {
+        Self::starting_at(
+            world,
+            settings,
+            constrained,
+            approach_distance,
+            world.home_configuration(),
+        )
+    }
+
+    /// A stepper with the robot at full configuration `q` and the tool not yet grasped.
+    /// `q` is taken as given: [`crate::regrasp::Planner::plan`] checks it.
+    pub fn starting_at(
+        world: &'w World,
+        settings: &'w PlanSettings,
+        constrained: bool,
+        approach_distance: f64,
+        q: Vec<f64>,
+    ) -> Self {
         Stepper {
             world,
             settings,
             constrained,
             approach_distance,
-            q: world.home_configuration(),
+            q,
             grasped: false,
             drafts: Vec::new(),
         }
@@ -101,6 +119,35 @@ impl<'w> Stepper<'w> {
             check_theta: self.constrained,
         };
         ArmChecker::new(self.world, group, &self.q, spec)
+    }
+
+    /// `paths` (each starting at a goal of a motion of `group` with the tool `carry`) moved
+    /// by whole joint turns into the start's reach, without the goals walled off from it
+    /// ([`turns::into_reach`]); `what` names the motion for the error when none is left.
+    fn into_reach(
+        &self,
+        group: &'w Group,
+        carry: Carry,
+        paths: Vec<Vec<Vec<f64>>>,
+        what: &str,
+    ) -> Result<Vec<Vec<Vec<f64>>>> {
+        let spec = MotionSpec {
+            carry,
+            cable: CableRule::Ignore,
+            check_theta: false,
+        };
+        let collisions = ArmChecker::new(self.world, group, &self.q, spec)?;
+        let start = arm_values(&self.q, &group.chain);
+        let walls = turns::Walls::new(&collisions, &start, &group.chain.lower, &group.chain.upper);
+        let count = paths.len();
+        let reached = turns::into_reach(&walls, paths);
+        if reached.is_empty() {
+            return Err(Error::NoPlan(format!(
+                "{} {what}: a joint wall (a turn no state can pass) separates all {count} goal branches from the start",
+                group.name
+            )));
+        }
+        Ok(reached)
     }
 
     fn group(&self, index: usize) -> Result<&'w Group> {
@@ -211,6 +258,7 @@ impl<'w> Stepper<'w> {
             )));
         }
         let approaches = self.approaches(group, &pose, grasp, &checker)?;
+        let approaches = self.into_reach(group, carry, approaches, "transit to the pre-grasp")?;
         let goals = approaches.iter().map(|p| p[0].clone()).collect();
         Ok((
             self.free_motion(group, goals, checker, "transit to the pre-grasp"),
@@ -366,6 +414,7 @@ impl<'w> Stepper<'w> {
             )));
         }
         let retreats = self.target_branches(group, grasp, to, then_release)?;
+        let retreats = self.into_reach(group, Carry::Held(grasp.pose), retreats, "transfer")?;
         let goals = retreats.iter().map(|p| p[0].clone()).collect();
         Ok((
             self.free_motion(group, goals, checker, "transfer"),
@@ -439,13 +488,25 @@ impl<'w> Stepper<'w> {
 
     /// Transit of `group`, gripper open, back to its home configuration.
     pub fn go_home(&mut self, group: &'w Group, tool: ToolAt) -> Result<()> {
+        self.go_to(group, tool, &group.home, "return home")
+    }
+
+    /// Transit of `group`, gripper open, to arm configuration `arm_q` (a segment named
+    /// `what`, for example `return home`).
+    pub fn go_to(
+        &mut self,
+        group: &'w Group,
+        tool: ToolAt,
+        arm_q: &[f64],
+        what: &str,
+    ) -> Result<()> {
         let (_, carry, tool_state) = self.still_tool(tool)?;
         let checker = self.checker(group, carry)?;
-        let motion = self.free_motion(group, vec![group.home.clone()], checker, "return home");
+        let motion = self.free_motion(group, vec![arm_q.to_vec()], checker, what);
         let path = motion.plan()?;
         self.push(
             group,
-            format!("{} return home", group.name),
+            format!("{} {what}", group.name),
             SegmentKind::Transit,
             tool_state,
             false,
