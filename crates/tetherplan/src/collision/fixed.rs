@@ -131,11 +131,18 @@ impl FixedShape {
         let wa = pa * a.origin;
         sphere_near_box(&self.centre, b.radius, &wa, &a.aabb)
             && sphere_near_box(ca, a.radius, &self.pose, &b.aabb)
-            && match a.sphere_verdict(pa, b, &self.link_pose) {
-                Verdict::Apart => false,
-                Verdict::Hit => true,
-                Verdict::Unknown if a_first => a.exact_with(&wa, b, &self.pose),
-                Verdict::Unknown => b.exact_with(&self.pose, a, &wa),
+            && if a_first {
+                match a.sphere_verdict(pa, b, &self.link_pose) {
+                    Verdict::Apart => false,
+                    Verdict::Hit => true,
+                    Verdict::Unknown => a.exact_with(&wa, b, &self.pose),
+                }
+            } else {
+                match b.sphere_verdict(&self.link_pose, a, pa) {
+                    Verdict::Apart => false,
+                    Verdict::Hit => true,
+                    Verdict::Unknown => b.exact_with(&self.pose, a, &wa),
+                }
             }
     }
 }

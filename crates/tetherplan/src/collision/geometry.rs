@@ -75,6 +75,11 @@ impl PlacedShape {
     /// What the spheres prove about this shape in frame `pa` against `b` in frame `pb`: this
     /// shape's balls against `b`'s parts in closed form (or the other way round), else ball
     /// against ball.
+    ///
+    /// Not symmetric: `a.sphere_verdict(pa, b, pb)` and `b.sphere_verdict(pb, a, pa)` may
+    /// differ near a contact, where one closed form proves an overlap of [`HIT_DEPTH`](super::spheres::HIT_DEPTH) that
+    /// parry's exact test on the other order misses (its support-map projection onto a round
+    /// cylinder errs by about 2e-7 m). Callers test a pair in one order: its lower link first.
     #[inline]
     pub(super) fn sphere_verdict(&self, pa: &Iso3, b: &PlacedShape, pb: &Iso3) -> Verdict {
         let against_parts = |balls: &SphereSet, parts: &[(Iso3, Primitive)], relative: Iso3| {
