@@ -116,7 +116,8 @@ struct Certificate {
 };
 
 // tetherplan's validity checker for motions of `arm` with the rest of the robot at `robot_q`
-// (a full configuration). The space must be a RealVectorStateSpace with one dimension per arm
+// (a full configuration; as everywhere here, one value per joint within its limits, or
+// tetherplan::Error names the first joint that is not). The space must be a RealVectorStateSpace with one dimension per arm
 // joint; a state is valid when it is within the arm's joint limits and passes the motion's
 // checks. Thread-safe: multi-threaded planners may call it from several threads.
 class ValidityChecker : public ompl::base::StateValidityChecker {
