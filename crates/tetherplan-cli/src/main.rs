@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use tetherplan::plan::Plan;
 use tetherplan::regrasp::graph::CostModel;
-use tetherplan::regrasp::{self, RegraspSettings};
+use tetherplan::regrasp;
 use tetherplan::scene::Scene;
 use tetherplan::task::single_arm;
 use tetherplan_cli::experiment::{self, table};
@@ -93,8 +93,9 @@ enum Command {
         scenes: Vec<PathBuf>,
         /// The regrasp graph's edge-cost models, comma separated: `tetherplan` (handovers
         /// cost more, transfers more the more the tool turns) and `wan` (Wan et al.'s: every
-        /// edge 1, ties shuffled by the scene's planner seed).
-        #[arg(long, value_delimiter = ',', default_value = "tetherplan", value_parser = parse_cost_model)]
+        /// edge 1, ties shuffled by the scene's planner seed) [default: each scene's
+        /// `[regrasp] costs`].
+        #[arg(long, value_delimiter = ',', value_parser = parse_cost_model)]
         costs: Vec<CostModel>,
         /// Write `experiment.csv` and `experiment.json` (with the plans) into this folder.
         #[arg(long)]
@@ -416,7 +417,12 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
             }
             let mut cells = Vec::new();
             for (layout, scene) in &layouts {
-                for &model in &costs {
+                let models = if costs.is_empty() {
+                    vec![scene.config.regrasp.costs]
+                } else {
+                    costs.clone()
+                };
+                for model in models {
                     let setup = experiment::Setup {
                         scene,
                         layout,
@@ -435,7 +441,7 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
                 .map(|g| g.name.as_str())
                 .collect();
             print!("{}", table::render_runs(&cells, &arms));
-            if costs.contains(&CostModel::Wan) {
+            if cells.iter().any(|c| c.costs == CostModel::Wan) {
                 println!(
                     "(wan: ties shuffled with each scene's planner seed, {})",
                     layouts
@@ -568,7 +574,7 @@ fn bench(args: BenchArgs) -> tetherplan::Result<ExitCode> {
         &scene.world,
         &tasks,
         &scene.settings,
-        &RegraspSettings::default(),
+        &scene.regrasp_settings()?,
         &settings,
     )?;
     for (task, logs) in &results.motion_logs {

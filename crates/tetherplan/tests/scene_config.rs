@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use tetherplan::scene::{
     load_scene, parse_scene, IkKind, ReferenceDirection, SceneConfig, Shape, TaskMode,
 };
+use tetherplan::regrasp::graph::{CostModel, Costs};
 use tetherplan::Error;
 
 /// A complete scene that leaves every optional field out.
@@ -460,6 +461,32 @@ fn wrong_types_and_enum_values_are_named() {
         "balancer.anchor",
     );
     assert_field(&append("[planner]\nseed = -1"), "planner.seed");
+    let message = assert_field(&append("[regrasp]\ncosts = \"fewest\""), "regrasp.costs");
+    assert!(message.contains("wan"), "{message}");
+}
+
+#[test]
+fn the_regrasp_cost_model_is_read_from_the_scene() {
+    let fixture = Fixture::new();
+    let default = fixture.parse(MINIMAL).expect("parses");
+    assert_eq!(default.regrasp.costs, CostModel::Tetherplan);
+    let wan = fixture
+        .parse(&append("[planner]\nseed = 9\n[regrasp]\ncosts = \"wan\""))
+        .expect("parses");
+    assert_eq!(wan.regrasp.costs, CostModel::Wan);
+}
+
+#[test]
+fn the_scenes_cost_model_reaches_the_regrasp_settings() {
+    let path =
+        Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml");
+    let mut config = load_scene(&path).expect("paper.toml loads");
+    config.regrasp.costs = CostModel::Wan;
+    let seed = config.planner.seed;
+    let scene = tetherplan::scene::Scene::from_config(config).expect("builds");
+    let costs = scene.regrasp_settings().expect("settings").costs;
+    assert_eq!(costs, Costs::wan(seed));
+    assert_ne!(costs, Costs::default());
 }
 
 #[test]

@@ -145,11 +145,14 @@ fn splitmix64(x: u64) -> u64 {
 }
 
 /// The named edge-cost models (the scene's `[regrasp] costs`, `tetherplan paper --costs`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Deserialize, serde::Serialize)]
+#[derive(
+    Debug, Clone, Copy, Default, PartialEq, Eq, Hash, serde::Deserialize, serde::Serialize,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum CostModel {
     /// tetherplan's costs ([`Costs::default`]): handovers cost two transfers, and a
     /// transfer costs more the more the tool turns.
+    #[default]
     Tetherplan,
     /// Wan et al.'s ([`Costs::wan`]): every edge 1, ties shuffled by the seed.
     Wan,

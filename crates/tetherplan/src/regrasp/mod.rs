@@ -644,35 +644,12 @@ impl<'w> Planner<'w> {
         start: &[f64],
         end: Option<&[f64]>,
     ) -> Result<std::result::Result<Plan, NoPlan>> {
-        check_configuration(self.world, start, "start")?;
+        self.world.check_configuration(start, "start")?;
         if let Some(end) = end {
-            check_configuration(self.world, end, "end")?;
+            self.world.check_configuration(end, "end")?;
         }
         search_and_follow(self.world, task, &self.settings, &self.regrasp, start, end)
     }
-}
-
-/// Fails with [`Error::Query`] unless `q` is a full configuration of `world`'s robot within
-/// its joint limits; `what` names it.
-fn check_configuration(world: &World, q: &[f64], what: &str) -> Result<()> {
-    let robot = &world.robot;
-    if q.len() != robot.dof() {
-        return Err(Error::Query(format!(
-            "the {what} configuration has {} values, the robot has {} joints",
-            q.len(),
-            robot.dof()
-        )));
-    }
-    for (&j, &v) in robot.dof_joints().iter().zip(q) {
-        let joint = &robot.joints()[j];
-        if !(v >= joint.lower && v <= joint.upper) {
-            return Err(Error::Query(format!(
-                "the {what} configuration puts joint `{}` at {v}, outside [{}, {}]",
-                joint.name, joint.lower, joint.upper
-            )));
-        }
-    }
-    Ok(())
 }
 
 /// [`plan`], with a task that has no plan answered as `Ok(Err(NoPlan))`, its cause typed;

@@ -81,7 +81,8 @@ impl Scene {
 
 impl Scene {
     /// The regrasp planner's settings of this scene: the candidate handover poses of its
-    /// `[handover]` table, every other field at its default.
+    /// `[handover]` table, the edge costs of its `[regrasp]` table (the ties of `wan` shuffled
+    /// by `planner.seed`), every other field at its default.
     ///
     /// # Errors
     /// [`Error::Scene`] naming the field: a position that is not finite, an orientation that
@@ -124,6 +125,7 @@ impl Scene {
                 positions: h.positions.clone(),
                 orientations,
             },
+            costs: self.config.regrasp.costs.costs(self.config.planner.seed),
             ..RegraspSettings::default()
         })
     }

@@ -10,6 +10,7 @@ use std::path::PathBuf;
 use serde::{Deserialize, Deserializer, Serialize};
 
 use super::shape::{ObstacleConfig, Pose, ToolShape};
+use crate::regrasp::graph::CostModel;
 pub use crate::robot::ik::IkKind;
 pub use crate::tether::ReferenceDirection;
 
@@ -40,6 +41,20 @@ pub struct SceneConfig {
     /// `[handover]`: the regrasp planner's candidate handover poses (default: Wan's).
     #[serde(default)]
     pub handover: HandoverConfig,
+    /// `[regrasp]`: the regrasp graph's search (default: every field at its default).
+    #[serde(default)]
+    pub regrasp: RegraspConfig,
+}
+
+/// `[regrasp]`: how the regrasp planner weighs the routes of its graph.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RegraspConfig {
+    /// The edge-cost model: `"tetherplan"` (handovers cost two transfers, a transfer more
+    /// the more the tool turns) or `"wan"` (Wan et al.'s: every edge 1, ties between
+    /// equally short routes shuffled by `planner.seed`) (default: `"tetherplan"`).
+    #[serde(default)]
+    pub costs: CostModel,
 }
 
 /// `[handover]`: candidate tool poses for handing the tool between the arms: every position
