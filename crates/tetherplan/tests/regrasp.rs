@@ -23,6 +23,9 @@ fn across() -> Scene {
     scene.task.start = iso_xyz_rpy([0.36, 0.22, 1.32], [0.0; 3]);
     scene.world.tether.anchor = Vec3::new(0.36, 0.22, 1.85);
     scene.task.goal = iso_xyz_rpy([0.40, -0.30, 1.30], [0.0; 3]);
+    // The iteration limit, never the clock, ends a motion that fails, however loaded the
+    // machine: the same seed gives the same plan.
+    scene.settings.planner.time_limit_s = 60.0;
     scene
 }
 
@@ -89,8 +92,8 @@ fn a_goal_out_of_the_picking_arms_reach_is_handed_over_once() {
     assert!((pose.translation.vector - scene.task.goal.translation.vector).norm() < 1e-9);
     // Both arms bear the cable's load at some point; θ stays within the threshold.
     assert!(plan.max_theta_deg() <= 95.0);
-    // The scene's planner gives up on an iteration limit, not on time, so even the motions
-    // that fail on the way fail the same way: the same seed gives the same plan.
+    // The planner gives up on an iteration limit, not on time (`across`), so even the
+    // motions that fail on the way fail the same way: the same seed gives the same plan.
     let again = plan_both_arms(&scene).expect("plans");
     assert_eq!(paths(&plan), paths(&again));
     assert_eq!(plan.repairs.len(), again.repairs.len());

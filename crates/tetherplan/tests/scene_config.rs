@@ -2,10 +2,10 @@
 
 use std::path::{Path, PathBuf};
 
+use tetherplan::regrasp::graph::{CostModel, Costs};
 use tetherplan::scene::{
     load_scene, parse_scene, IkKind, ReferenceDirection, SceneConfig, Shape, TaskMode,
 };
-use tetherplan::regrasp::graph::{CostModel, Costs};
 use tetherplan::Error;
 
 /// A complete scene that leaves every optional field out.

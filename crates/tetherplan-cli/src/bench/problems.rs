@@ -5,7 +5,7 @@ use crate::experiment::{cell_task, GOAL_PITCHES_DEG, START_ROLLS_DEG};
 use tetherplan::error::{Error, Result};
 use tetherplan::motion::free::FreeMotion;
 use tetherplan::scene::Scene;
-use tetherplan::task::steps::{Stepper, ToolAt};
+use tetherplan::task::steps::{Stepper, ThenCarry, ToolAt};
 use tetherplan::task::{PlanSettings, Task};
 use tetherplan::world::World;
 
@@ -105,10 +105,15 @@ pub fn task_motions<'w>(
     for grasp in &task.grasps {
         let mut stepper = Stepper::new(world, settings, task.constrained, task.approach_distance);
         let start = ToolAt::Free(task.start);
+        let to_goal = ThenCarry {
+            to: &task.goal,
+            then_release: true,
+            home_first: None,
+        };
         let motions = stepper
-            .reach_motion(group, start, grasp)
+            .reach_motion(group, start, grasp, Some(to_goal))
             .and_then(|(transit, _)| {
-                stepper.reach(group, start, grasp)?;
+                stepper.reach(group, start, grasp, Some(to_goal))?;
                 let (transfer, _) = stepper.carry_motion(group, grasp, &task.goal, true)?;
                 Ok((transit, transfer))
             });

@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::motion::checker::ArmChecker;
-use crate::motion::interpolate::densify;
+use crate::motion::interpolate::{densify, spread_order};
 use crate::motion::ompl::{self, MotionQuery, PlannerSettings};
 use crate::world::Group;
 
@@ -64,9 +64,9 @@ impl FreeMotion<'_> {
         goals.sort_by(|a, b| distance(a, &self.start).total_cmp(&distance(b, &self.start)));
         goals.into_iter().find_map(|goal| {
             let path = vec![self.start.clone(), goal.clone()];
-            densify(&path, self.joint_step)
-                .iter()
-                .all(|q| self.checker.check(q))
+            let dense = densify(&path, self.joint_step);
+            spread_order(dense.len())
+                .all(|i| self.checker.check(&dense[i]))
                 .then_some(path)
         })
     }

@@ -28,9 +28,36 @@ pub fn densify(path: &[Vec<f64>], max_step: f64) -> Vec<Vec<f64>> {
     out
 }
 
+/// The indices `0..n` in an order that spreads the first ones over the whole range: the
+/// last, the first, then the odd multiples of each power of two, largest first (`n = 9`:
+/// 8, 0, 4, 2, 6, 1, 3, 5, 7). A path's states tested in this order meet an invalid stretch
+/// sooner than from one end, and a valid path costs the same.
+pub fn spread_order(n: usize) -> impl Iterator<Item = usize> {
+    let last = n.saturating_sub(1);
+    let ends = [last, 0].into_iter().take(n.min(2));
+    let strides = std::iter::successors(Some(last.next_power_of_two() / 2), |&s| {
+        (s > 1).then_some(s / 2)
+    })
+    .filter(|&s| s > 0);
+    ends.chain(strides.flat_map(move |s| (s..last).step_by(2 * s)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_spread_order_visits_every_index_once() {
+        assert_eq!(
+            spread_order(9).collect::<Vec<_>>(),
+            [8, 0, 4, 2, 6, 1, 3, 5, 7]
+        );
+        for n in 0..70 {
+            let mut seen: Vec<usize> = spread_order(n).collect();
+            seen.sort();
+            assert_eq!(seen, (0..n).collect::<Vec<_>>(), "n = {n}");
+        }
+    }
 
     #[test]
     fn inserts_states_up_to_the_step() {

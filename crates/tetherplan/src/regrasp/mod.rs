@@ -20,7 +20,7 @@ use crate::grasp::{Grasp, Gripper};
 use crate::math::Iso3;
 use crate::motion::checker::ArmChecker;
 use crate::plan::Plan;
-use crate::task::steps::{Branches, Stepper, ToolAt};
+use crate::task::steps::{Branches, Stepper, ThenCarry, ToolAt};
 use crate::task::{PlanSettings, Task};
 use crate::world::{Group, World};
 use graph::{Costs, Edge, Node, Place};
@@ -78,7 +78,6 @@ fn place_pose(task: &Task, handovers: &[Iso3], place: Place) -> Iso3 {
 struct NodeTests<'w> {
     world: &'w World,
     task: &'w Task,
-    settings_plan: &'w PlanSettings,
     handovers: Vec<Iso3>,
     pruned_by_theta: usize,
     /// How many candidate handover poses there were before θ pruning.
@@ -169,7 +168,6 @@ impl<'w> NodeTests<'w> {
         Ok(NodeTests {
             world,
             task,
-            settings_plan,
             handovers,
             pruned_by_theta,
             candidate_handovers,
@@ -356,25 +354,15 @@ impl<'w> NodeTests<'w> {
             let Ok(approaches) = approaches else {
                 return Ok(false);
             };
-            for holding in approaches.iter().filter_map(|path| path.last()) {
-                let mut q = self.after.configuration().to_vec();
-                crate::world::set_arm(&mut q, &group.chain, holding);
-                let held_there = Stepper::starting_at(
-                    self.world,
-                    self.settings_plan,
-                    self.task.constrained,
-                    self.task.approach_distance,
-                    q,
-                )
-                .after_grasp();
-                if held_there
-                    .carry_motion(group, grasp, &self.task.goal, true)
-                    .is_ok()
-                {
-                    return Ok(true);
-                }
-            }
-            Ok(false)
+            let to_goal = ThenCarry {
+                to: &self.task.goal,
+                then_release: true,
+                home_first: None,
+            };
+            Ok(approaches
+                .iter()
+                .filter_map(|path| path.last())
+                .any(|holding| self.after.can_carry_from(group, grasp, holding, to_goal)))
         })
     }
 
@@ -864,7 +852,8 @@ fn grasps_left_out(task: &Task, regrasp: &RegraspSettings) -> String {
 struct PlannedPrefixes<'w> {
     /// The stepper at the task's start, before any motion.
     start: Stepper<'w>,
-    /// The stepper after each route prefix (one or more edges) whose motions were planned.
+    /// The stepper after each route prefix whose motions were planned, by that prefix and the
+    /// edge after it (when there is one).
     after: HashMap<Vec<Edge>, Stepper<'w>>,
 }
 
@@ -885,36 +874,58 @@ impl<'w> PlannedPrefixes<'w> {
         handovers: &[Iso3],
         route: &[Edge],
     ) -> std::result::Result<Stepper<'w>, Box<(Edge, Error)>> {
-        let done = (1..=route.len())
+        // The motions of an edge depend on the edge after it too (`follow_edge`).
+        let key = |k: usize| &route[..(k + 2).min(route.len())];
+        let done = (0..route.len())
             .rev()
-            .find(|&k| self.after.contains_key(&route[..k]))
-            .unwrap_or(0);
+            .find(|&k| self.after.contains_key(key(k)))
+            .map_or(0, |k| k + 1);
         let mut stepper = match done {
             0 => self.start.clone(),
-            k => self.after[&route[..k]].clone(),
+            k => self.after[key(k - 1)].clone(),
         };
         for k in done..route.len() {
-            follow_edge(&mut stepper, world, task, handovers, &route[k])?;
-            self.after.insert(route[..=k].to_vec(), stepper.clone());
+            follow_edge(
+                &mut stepper,
+                world,
+                task,
+                handovers,
+                &route[k],
+                route.get(k + 1),
+            )?;
+            self.after.insert(key(k).to_vec(), stepper.clone());
         }
         Ok(stepper)
     }
 }
 
-/// Plans the motions of `edge`; on failure returns the edge with the error.
+/// Plans the motions of `edge`; on failure returns the edge with the error. A reach (a pick
+/// or a handover's) ends in a grasp branch from which the transfer of `next` can start.
 fn follow_edge<'w>(
     stepper: &mut Stepper<'w>,
     world: &'w World,
     task: &Task,
     handovers: &[Iso3],
     edge: &Edge,
+    next: Option<&Edge>,
 ) -> std::result::Result<(), Box<(Edge, Error)>> {
     let group = |n: &Node| &world.groups[n.arm];
     let grasp = |n: &Node| -> &Grasp { &task.grasps[n.grasp] };
     let fail = |e: Error| Box::new((*edge, e));
+    let next_pose = match next {
+        Some(Edge::Transfer(_, to)) => Some((place_pose(task, handovers, to.place), to.place)),
+        _ => None,
+    };
+    let then = |home_first: Option<&'w Group>| {
+        next_pose.as_ref().map(|(to, place)| ThenCarry {
+            to,
+            then_release: *place == Place::Goal,
+            home_first,
+        })
+    };
     match *edge {
         Edge::Pick(n) => stepper
-            .reach(group(&n), ToolAt::Free(task.start), grasp(&n))
+            .reach(group(&n), ToolAt::Free(task.start), grasp(&n), then(None))
             .map_err(fail)?,
         Edge::Transfer(_, to) => {
             let pose = place_pose(task, handovers, to.place);
@@ -932,7 +943,12 @@ fn follow_edge<'w>(
                 grasp: grasp(&receiver).pose,
             };
             stepper
-                .reach(group(&receiver), held_by_giver, grasp(&receiver))
+                .reach(
+                    group(&receiver),
+                    held_by_giver,
+                    grasp(&receiver),
+                    then(Some(group(&giver))),
+                )
                 .map_err(fail)?;
             stepper
                 .release(group(&giver), held_by_receiver)

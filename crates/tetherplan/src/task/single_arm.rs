@@ -6,7 +6,7 @@
 //! even when the certifier rejects it (the unconstrained baseline often is), with
 //! `certified = false` and the failed check.
 
-use super::steps::{Stepper, ToolAt};
+use super::steps::{Stepper, ThenCarry, ToolAt};
 use super::{PlanSettings, Task};
 use crate::error::{Error, Result};
 use crate::plan::Plan;
@@ -30,8 +30,13 @@ pub fn plan(world: &World, task: &Task, settings: &PlanSettings) -> Result<Plan>
     let mut reasons = Vec::new();
     for grasp in &task.grasps {
         let mut stepper = Stepper::new(world, settings, task.constrained, task.approach_distance);
+        let to_goal = ThenCarry {
+            to: &task.goal,
+            then_release: true,
+            home_first: None,
+        };
         let steps = stepper
-            .reach(group, ToolAt::Free(task.start), grasp)
+            .reach(group, ToolAt::Free(task.start), grasp, Some(to_goal))
             .and_then(|()| stepper.carry(group, grasp, &task.goal, true));
         match steps {
             Ok(()) => {

@@ -17,7 +17,7 @@ use crate::math::{Iso3, Vec3};
 use crate::motion::checker::{ArmChecker, CableRule, Carry, MotionSpec};
 use crate::motion::description::Motion;
 use crate::motion::free::{closest, planner_settings, FreeMotion};
-use crate::motion::interpolate::densify;
+use crate::motion::interpolate::{densify, spread_order};
 use crate::motion::linear::straight_line;
 use crate::motion::timing::time_path;
 use crate::plan::{Certificate, Plan, Segment, SegmentKind, ToolState};
@@ -47,6 +47,18 @@ pub enum Branches {
     /// The first usable one only: enough to tell whether there is one, and the branches
     /// after it are not tested.
     First,
+}
+
+/// The transfer that follows a reach, by which [`Stepper::reach`] chooses among the reach's
+/// IK branches.
+#[derive(Debug, Clone, Copy)]
+pub struct ThenCarry<'a> {
+    /// The tool pose the transfer carries the tool to.
+    pub to: &'a Iso3,
+    /// Whether the arm releases the tool there ([`Stepper::carry`]).
+    pub then_release: bool,
+    /// An arm that goes home before the transfer (the giver, after a handover).
+    pub home_first: Option<&'a Group>,
 }
 
 /// A segment before certification.
@@ -213,10 +225,8 @@ impl<'w> Stepper<'w> {
             |pose, reference| group.ik.solve_nearest(pose, reference).ok().flatten(),
         )
         .ok_or_else(|| "the IK branch breaks along the straight line".to_string())?;
-        match densify(&path, self.settings.certify.max_joint_step)
-            .iter()
-            .find_map(|q| checker.explain(q))
-        {
+        let dense = densify(&path, self.settings.certify.max_joint_step);
+        match spread_order(dense.len()).find_map(|i| checker.explain(&dense[i])) {
             Some(why) => Err(why),
             None => Ok(path),
         }
@@ -247,12 +257,15 @@ impl<'w> Stepper<'w> {
     }
 
     /// The transit of `group` to a pre-grasp configuration of `grasp` on the tool at `tool`,
-    /// and for each of its goals the straight approach to the grasp.
+    /// and for each of its goals the straight approach to the grasp; with `then`, only the
+    /// goals whose grasp configuration can start that transfer
+    /// ([`Stepper::can_carry_from`]).
     pub fn reach_motion(
         &self,
         group: &'w Group,
         tool: ToolAt,
         grasp: &Grasp,
+        then: Option<ThenCarry>,
     ) -> Result<(FreeMotion<'w>, Vec<Vec<Vec<f64>>>)> {
         let (pose, carry, _) = self.still_tool(tool)?;
         let checker = self.checker(group, carry)?;
@@ -269,7 +282,20 @@ impl<'w> Stepper<'w> {
             )));
         }
         let approaches = self.approaches(group, &pose, grasp, &checker, Branches::All)?;
-        let approaches = self.into_reach(group, carry, approaches, "transit to the pre-grasp")?;
+        let mut approaches =
+            self.into_reach(group, carry, approaches, "transit to the pre-grasp")?;
+        if let Some(then) = then {
+            approaches.retain(|path| {
+                path.last()
+                    .is_some_and(|holding| self.can_carry_from(group, grasp, holding, then))
+            });
+            if approaches.is_empty() {
+                return Err(Error::NoPlan(format!(
+                    "{} transit to the pre-grasp: from none of its grasp branches does the transfer that follows have a goal past the joint walls",
+                    group.name
+                )));
+            }
+        }
         let goals = approaches.iter().map(|p| p[0].clone()).collect();
         Ok((
             self.free_motion(group, goals, checker, "transit to the pre-grasp"),
@@ -314,11 +340,47 @@ impl<'w> Stepper<'w> {
         })
     }
 
+    /// Whether `group`, holding the tool with `grasp` at arm configuration `holding` (the
+    /// other arms where they are now, but `then.home_first` at home), has a goal for the
+    /// transfer `then` that no joint wall separates from it ([`crate::task::turns`]), and a
+    /// valid start: the pre-planning part of [`Stepper::carry`], no motion planned.
+    pub fn can_carry_from(
+        &self,
+        group: &'w Group,
+        grasp: &Grasp,
+        holding: &[f64],
+        then: ThenCarry,
+    ) -> bool {
+        let mut q = self.q.clone();
+        set_arm(&mut q, &group.chain, holding);
+        if let Some(home_first) = then.home_first {
+            set_arm(&mut q, &home_first.chain, &home_first.home);
+        }
+        let held = Stepper {
+            world: self.world,
+            settings: self.settings,
+            constrained: self.constrained,
+            approach_distance: self.approach_distance,
+            q,
+            grasped: true,
+            drafts: Vec::new(),
+        };
+        held.carry_motion(group, grasp, then.to, then.then_release)
+            .is_ok()
+    }
+
     /// Transit and straight approach of `group` to `grasp` on the tool at `tool`; the
-    /// gripper closes at the end.
-    pub fn reach(&mut self, group: &'w Group, tool: ToolAt, grasp: &Grasp) -> Result<()> {
+    /// gripper closes at the end. With `then`, the approach ends in a branch from which that
+    /// transfer can start ([`Stepper::reach_motion`]).
+    pub fn reach(
+        &mut self,
+        group: &'w Group,
+        tool: ToolAt,
+        grasp: &Grasp,
+        then: Option<ThenCarry>,
+    ) -> Result<()> {
         let (_, _, tool_state) = self.still_tool(tool)?;
-        let (motion, approaches) = self.reach_motion(group, tool, grasp)?;
+        let (motion, approaches) = self.reach_motion(group, tool, grasp, then)?;
         let transit = motion.plan()?;
         let approach = approaches[closest(&motion.goals, transit.last())].clone();
         self.push(
