@@ -107,9 +107,7 @@ fn an_unreachable_goal_names_the_missing_ik() {
     match single_arm::plan(&scene.world, &scene.task, &scene.settings) {
         Err(Error::NoPlan(why)) => {
             assert!(
-                why.contains(
-                    "grasp `from_left`: no IK for left_arm holding `from_left` at the target pose"
-                ),
+                why.contains("grasp `from_left`: left_arm can carry the tool on from none of its grasp branches: no IK for left_arm holding `from_left` at the target pose"),
                 "{why}"
             );
             assert!(why.contains("grasp `front`"), "{why}");

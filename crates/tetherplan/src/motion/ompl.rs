@@ -223,8 +223,10 @@ pub struct PlannerSettings {
     /// Wall-clock limit for planning and simplification together, in seconds, finite and
     /// positive (default: 1.0); see the module documentation on stopping.
     pub time_limit_s: f64,
-    /// Simplify the solution with OMPL's path simplifier (default: true). The path's states
-    /// are returned as OMPL gives them, without densification.
+    /// Shorten the solution with OMPL's path simplifier (default: true): vertex reduction
+    /// and rounds of shortcutting, without OMPL's final B-spline smoothing (which cost more
+    /// than the rest together and shortened little). The path's states are returned as OMPL
+    /// gives them, without densification.
     pub simplify: bool,
     /// OMPL's state validity checking resolution: the longest motion segment that is
     /// checked without intermediate states, as a fraction of the space's extent, strictly

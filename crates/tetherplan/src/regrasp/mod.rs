@@ -362,7 +362,11 @@ impl<'w> NodeTests<'w> {
             Ok(approaches
                 .iter()
                 .filter_map(|path| path.last())
-                .any(|holding| self.after.can_carry_from(group, grasp, holding, to_goal)))
+                .any(|holding| {
+                    self.after
+                        .carry_from(group, grasp, holding, to_goal)
+                        .is_ok()
+                }))
         })
     }
 

@@ -259,7 +259,7 @@ impl<'w> Stepper<'w> {
     /// The transit of `group` to a pre-grasp configuration of `grasp` on the tool at `tool`,
     /// and for each of its goals the straight approach to the grasp; with `then`, only the
     /// goals whose grasp configuration can start that transfer
-    /// ([`Stepper::can_carry_from`]).
+    /// ([`Stepper::carry_from`]).
     pub fn reach_motion(
         &self,
         group: &'w Group,
@@ -285,16 +285,24 @@ impl<'w> Stepper<'w> {
         let mut approaches =
             self.into_reach(group, carry, approaches, "transit to the pre-grasp")?;
         if let Some(then) = then {
-            approaches.retain(|path| {
-                path.last()
-                    .is_some_and(|holding| self.can_carry_from(group, grasp, holding, then))
-            });
-            if approaches.is_empty() {
+            let mut kept = Vec::new();
+            let mut why = String::new();
+            for path in approaches {
+                let Some(holding) = path.last() else { continue };
+                match self.carry_from(group, grasp, holding, then) {
+                    Ok(()) => kept.push(path),
+                    Err(Error::NoPlan(reason)) if why.is_empty() => why = reason,
+                    Err(Error::NoPlan(_)) => {}
+                    Err(other) => return Err(other),
+                }
+            }
+            if kept.is_empty() {
                 return Err(Error::NoPlan(format!(
-                    "{} transit to the pre-grasp: from none of its grasp branches does the transfer that follows have a goal past the joint walls",
+                    "{} can carry the tool on from none of its grasp branches: {why}",
                     group.name
                 )));
             }
+            approaches = kept;
         }
         let goals = approaches.iter().map(|p| p[0].clone()).collect();
         Ok((
@@ -341,16 +349,17 @@ impl<'w> Stepper<'w> {
     }
 
     /// Whether `group`, holding the tool with `grasp` at arm configuration `holding` (the
-    /// other arms where they are now, but `then.home_first` at home), has a goal for the
-    /// transfer `then` that no joint wall separates from it ([`crate::task::turns`]), and a
-    /// valid start: the pre-planning part of [`Stepper::carry`], no motion planned.
-    pub fn can_carry_from(
+    /// other arms where they are now, but `then.home_first` at home), has a valid start and
+    /// a goal for the transfer `then` that no joint wall separates from it
+    /// ([`crate::task::turns`]): the part of [`Stepper::carry`] before its motion is
+    /// planned, which fails as it would.
+    pub fn carry_from(
         &self,
         group: &'w Group,
         grasp: &Grasp,
         holding: &[f64],
         then: ThenCarry,
-    ) -> bool {
+    ) -> Result<()> {
         let mut q = self.q.clone();
         set_arm(&mut q, &group.chain, holding);
         if let Some(home_first) = then.home_first {
@@ -366,7 +375,7 @@ impl<'w> Stepper<'w> {
             drafts: Vec::new(),
         };
         held.carry_motion(group, grasp, then.to, then.then_release)
-            .is_ok()
+            .map(|_| ())
     }
 
     /// Transit and straight approach of `group` to `grasp` on the tool at `tool`; the
