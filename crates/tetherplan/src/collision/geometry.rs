@@ -7,6 +7,7 @@
 //! sphere, then (unless the shape is a capsule: exact segment distance) by the capsule's box
 //! in the shape's frame against the shape's box, before parry.
 
+use super::capsules::merge_capsules;
 use super::hull::{exact_intersection, HullSupport};
 use super::spheres::{cover, Primitive, SphereSet, Verdict};
 use super::world::Obstacle;
@@ -39,19 +40,22 @@ pub(super) struct PlacedShape {
     hull: Option<Arc<HullSupport>>,
     /// The shape's parts in closed form (in the frame it is placed in), when they all have one.
     primitives: Option<Vec<(Iso3, Primitive)>>,
+    /// The shape itself in closed form, in its own frame (not for a compound).
+    closed_form: Option<Primitive>,
     /// The balls covering the shape, in the frame it is placed in.
     pub(super) spheres: SphereSet,
 }
 
 impl PlacedShape {
     pub(super) fn new(origin: Iso3, shape: SharedShape) -> Self {
+        let closed_form = Primitive::of(&*shape);
         let primitives = match shape.as_compound() {
             Some(compound) => compound
                 .shapes()
                 .iter()
                 .map(|(pose, part)| Some((origin * pose, Primitive::of(&**part)?)))
                 .collect(),
-            None => Primitive::of(&*shape).map(|p| vec![(origin, p)]),
+            None => closed_form.map(|p| vec![(origin, p)]),
         };
         let sphere = shape.compute_bounding_sphere(&origin);
         let capsule = shape.as_capsule().map(|c| SweptSegment {
@@ -61,6 +65,7 @@ impl PlacedShape {
         });
         PlacedShape {
             origin,
+            closed_form,
             aabb: shape.compute_local_aabb(),
             hull: HullSupport::of(&*shape).map(Arc::new),
             spheres: SphereSet::new(&cover(&*shape, &origin)),
@@ -105,10 +110,13 @@ impl PlacedShape {
     }
 
     /// The exact test of this shape at world pose `pa` against `b` at `pb` (world poses of
-    /// the shapes themselves): GJK on the hill-climbing support map when either is a hull,
-    /// parry's test otherwise.
+    /// the shapes themselves): in closed form for a ball against a primitive, GJK on the
+    /// hill-climbing support map when either is a hull, parry's test otherwise.
     #[inline]
     pub(super) fn exact_with(&self, pa: &Iso3, b: &PlacedShape, pb: &Iso3) -> bool {
+        if let Some(hit) = ball_touches(self, pa, b, pb).or_else(|| ball_touches(b, pb, self, pa)) {
+            return hit;
+        }
         if self.hull.is_some() || b.hull.is_some() {
             if let Some(hit) = exact_intersection(
                 pa,
@@ -127,6 +135,20 @@ impl PlacedShape {
     pub(super) fn shape(&self) -> &SharedShape {
         &self.shape
     }
+}
+
+// `!(d > r)`: a NaN distance touches, never apart.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
+/// Whether `ball` at world pose `pb` touches `other` at `po` (world poses of the shapes),
+/// by the closed-form distance from the ball's centre: exact, where parry's GJK projection
+/// onto a round shape errs by up to about 2e-7 m. `None` unless `ball` is a ball and `other`
+/// a primitive.
+#[inline]
+fn ball_touches(ball: &PlacedShape, pb: &Iso3, other: &PlacedShape, po: &Iso3) -> Option<bool> {
+    let radius = ball.shape.as_ball()?.radius;
+    let primitive = other.closed_form.as_ref()?;
+    let centre = po.inverse_transform_point(&Point3::from(pb.translation.vector));
+    Some(!(primitive.distance(&centre) > radius))
 }
 
 /// Whether shape `a` in frame `pa` (world bounding-sphere centre `ca`) intersects shape `b`
@@ -215,9 +237,10 @@ pub(super) struct LinkGeometry {
 
 impl LinkGeometry {
     /// The geometry of a link with `shapes` (`(origin in the link frame, shape)`), or `None`
-    /// if it has none.
+    /// if it has none. A cylinder with a ball at each end is tested as their capsule
+    /// ([`super::capsules`]).
     pub(super) fn new(shapes: impl IntoIterator<Item = (Iso3, SharedShape)>) -> Option<Self> {
-        let shapes: Vec<PlacedShape> = shapes
+        let shapes: Vec<PlacedShape> = merge_capsules(shapes.into_iter().collect())
             .into_iter()
             .map(|(origin, shape)| PlacedShape::new(origin, shape))
             .collect();

@@ -8,6 +8,8 @@
 //! - [`PreparedCheck`]: the check of one motion (one [`LinkMask`] of moving links) with its
 //!   pair lists prebuilt, for the hot path.
 //!
+//! - A link's cylinder with a ball at each end (a capsule in standard URDF) is tested as
+//!   that capsule (`capsules`).
 //! - [`spheres`]: the conservative sphere model of each link (balls covering its shapes,
 //!   with inner balls inside them), which proves most pairs apart or touching before any
 //!   exact test; [`hull`]: a hill-climbing support map for convex hulls, for those tests.
@@ -16,6 +18,7 @@
 //! wanted.
 
 mod acm;
+mod capsules;
 mod fixed;
 mod geometry;
 pub mod hull;
