@@ -11,7 +11,7 @@ use super::geometry::{
     segments_distance_squared, sphere_near_box, spheres_overlap, LinkGeometry, PlacedShape,
 };
 use super::spheres::Verdict;
-use crate::math::{Iso3, Point3};
+use crate::math::{Iso3, Point3, Vec3};
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 
 /// How much the world boxes are grown (m), so that rounding never makes their rejection
@@ -79,7 +79,9 @@ impl FixedLink {
 
     /// Whether the moving `link` at `pose` (world sphere centre `centre`) intersects this
     /// link. `link_first`: whether the moving link has the lower index (the pair's order
-    /// in [`LinkGeometry::intersects`], which the asymmetric tests follow).
+    /// in [`LinkGeometry::intersects`], which the asymmetric tests follow). `axes`: the
+    /// remembered separating axes of the shape pairs (shape `i` of `link` and `j` of this
+    /// link at `i * shapes + j`), or empty.
     #[inline]
     pub(super) fn hit_by(
         &self,
@@ -87,18 +89,29 @@ impl FixedLink {
         pose: &Iso3,
         centre: &Point3,
         link_first: bool,
+        axes: &mut [Vec3],
     ) -> bool {
         if !(spheres_overlap(centre, link.radius, &self.centre, self.radius)
             && sphere_touches_box(centre, link.radius, &self.aabb))
         {
             return false;
         }
-        link.shapes.iter().any(|a| {
+        let mut k = 0;
+        for a in &link.shapes {
             let ca = link.shape_centre(a, pose, centre);
-            self.shapes
-                .iter()
-                .any(|b| b.hit_by(a, pose, &ca, link_first))
-        })
+            for b in &self.shapes {
+                if b.hit_by(a, pose, &ca, link_first, axes.get_mut(k)) {
+                    return true;
+                }
+                k += 1;
+            }
+        }
+        false
+    }
+
+    /// Number of shapes.
+    pub(super) fn shape_count(&self) -> usize {
+        self.shapes.len()
     }
 }
 
@@ -106,7 +119,14 @@ impl FixedShape {
     /// Whether the moving shape `a` of a link at `pa` (world sphere centre `ca`) intersects
     /// this shape: `shapes_intersect` with this shape's world values precomputed.
     #[inline]
-    fn hit_by(&self, a: &PlacedShape, pa: &Iso3, ca: &Point3, a_first: bool) -> bool {
+    fn hit_by(
+        &self,
+        a: &PlacedShape,
+        pa: &Iso3,
+        ca: &Point3,
+        a_first: bool,
+        axis: Option<&mut Vec3>,
+    ) -> bool {
         let b = &self.shape;
         if !spheres_overlap(ca, a.radius, &self.centre, b.radius)
             || !sphere_touches_box(ca, a.radius, &self.aabb)
@@ -135,13 +155,13 @@ impl FixedShape {
                 match a.sphere_verdict(pa, b, &self.link_pose) {
                     Verdict::Apart => false,
                     Verdict::Hit => true,
-                    Verdict::Unknown => a.exact_with(&wa, b, &self.pose),
+                    Verdict::Unknown => a.exact_with(&wa, b, &self.pose, axis),
                 }
             } else {
                 match b.sphere_verdict(&self.link_pose, a, pa) {
                     Verdict::Apart => false,
                     Verdict::Hit => true,
-                    Verdict::Unknown => b.exact_with(&self.pose, a, &wa),
+                    Verdict::Unknown => b.exact_with(&self.pose, a, &wa, axis),
                 }
             }
     }

@@ -11,7 +11,7 @@ use super::capsules::merge_capsules;
 use super::hull::{exact_intersection, HullSupport};
 use super::spheres::{cover, Primitive, SphereSet, Verdict};
 use super::world::Obstacle;
-use crate::math::{Iso3, Point3};
+use crate::math::{Iso3, Point3, Vec3};
 use parry3d_f64::bounding_volume::{Aabb, BoundingSphere, BoundingVolume};
 use parry3d_f64::query;
 use parry3d_f64::query::details::closest_points_segment_segment_with_locations_nD;
@@ -111,9 +111,16 @@ impl PlacedShape {
 
     /// The exact test of this shape at world pose `pa` against `b` at `pb` (world poses of
     /// the shapes themselves): in closed form for a ball against a primitive, GJK on the
-    /// hill-climbing support map when either is a hull, parry's test otherwise.
+    /// hill-climbing support map when either is a hull (from the pair's remembered
+    /// separating `axis`, if given: see [`exact_intersection`]), parry's test otherwise.
     #[inline]
-    pub(super) fn exact_with(&self, pa: &Iso3, b: &PlacedShape, pb: &Iso3) -> bool {
+    pub(super) fn exact_with(
+        &self,
+        pa: &Iso3,
+        b: &PlacedShape,
+        pb: &Iso3,
+        axis: Option<&mut Vec3>,
+    ) -> bool {
         if let Some(hit) = ball_touches(self, pa, b, pb).or_else(|| ball_touches(b, pb, self, pa)) {
             return hit;
         }
@@ -125,6 +132,7 @@ impl PlacedShape {
                 pb,
                 &*b.shape,
                 b.hull.as_deref(),
+                axis.unwrap_or(&mut Vec3::zeros()),
             ) {
                 return hit;
             }
@@ -152,7 +160,7 @@ fn ball_touches(ball: &PlacedShape, pb: &Iso3, other: &PlacedShape, po: &Iso3) -
 }
 
 /// Whether shape `a` in frame `pa` (world bounding-sphere centre `ca`) intersects shape `b`
-/// in frame `pb` (centre `cb`).
+/// in frame `pb` (centre `cb`); `axis`: the pair's remembered separating axis, if any.
 #[inline]
 pub(super) fn shapes_intersect(
     a: &PlacedShape,
@@ -161,6 +169,7 @@ pub(super) fn shapes_intersect(
     b: &PlacedShape,
     pb: &Iso3,
     cb: &Point3,
+    axis: Option<&mut Vec3>,
 ) -> bool {
     if !spheres_overlap(ca, a.radius, cb, b.radius) {
         return false;
@@ -179,7 +188,7 @@ pub(super) fn shapes_intersect(
         && match a.sphere_verdict(pa, b, pb) {
             Verdict::Apart => false,
             Verdict::Hit => true,
-            Verdict::Unknown => a.exact_with(&wa, b, &wb),
+            Verdict::Unknown => a.exact_with(&wa, b, &wb, axis),
         }
 }
 
@@ -217,6 +226,7 @@ fn shape_intersects_capsule(a: &PlacedShape, pa: &Iso3, d2: f64, capsule: &Capsu
                         &Iso3::identity(),
                         capsule,
                         None,
+                        &mut Vec3::zeros(),
                     )
                     .unwrap_or(true),
                     None => exact(&placed, &*a.shape, &Iso3::identity(), capsule),
@@ -274,6 +284,8 @@ impl LinkGeometry {
 
     /// Whether this link at `pose` (world sphere centre `centre`) intersects link `other` at
     /// `other_pose` (centre `other_centre`). The link spheres are assumed to overlap already.
+    /// `axes`: the remembered separating axes of the shape pairs (shape `i` of this link and
+    /// `j` of `other` at `i * other.shapes.len() + j`), or empty.
     #[inline]
     pub(super) fn intersects(
         &self,
@@ -282,14 +294,20 @@ impl LinkGeometry {
         other: &LinkGeometry,
         other_pose: &Iso3,
         other_centre: &Point3,
+        axes: &mut [Vec3],
     ) -> bool {
-        self.shapes.iter().any(|a| {
+        let mut k = 0;
+        for a in &self.shapes {
             let ca = self.shape_centre(a, pose, centre);
-            other.shapes.iter().any(|b| {
+            for b in &other.shapes {
                 let cb = other.shape_centre(b, other_pose, other_centre);
-                shapes_intersect(a, pose, &ca, b, other_pose, &cb)
-            })
-        })
+                if shapes_intersect(a, pose, &ca, b, other_pose, &cb, axes.get_mut(k)) {
+                    return true;
+                }
+                k += 1;
+            }
+        }
+        false
     }
 
     /// Whether this link at `pose` (world sphere centre `centre`) intersects `shape` placed
@@ -308,7 +326,7 @@ impl LinkGeometry {
         }
         self.shapes.iter().any(|a| {
             let ca = self.shape_centre(a, pose, centre);
-            shapes_intersect(a, pose, &ca, shape, shape_pose, shape_centre)
+            shapes_intersect(a, pose, &ca, shape, shape_pose, shape_centre, None)
         })
     }
 
@@ -359,20 +377,27 @@ impl ObstacleGeometry {
     }
 
     /// Whether `link` at `pose`, whose world sphere centre is `centre`, intersects the obstacle.
+    /// `axes`: the remembered separating axes of the link's shapes against it, or empty.
     #[inline]
-    pub(super) fn hits_link(&self, link: &LinkGeometry, pose: &Iso3, centre: &Point3) -> bool {
+    pub(super) fn hits_link(
+        &self,
+        link: &LinkGeometry,
+        pose: &Iso3,
+        centre: &Point3,
+        axes: &mut [Vec3],
+    ) -> bool {
         let op = &self.obstacle.pose;
         if !sphere_near_box(centre, link.radius, op, &self.aabb) {
             return false;
         }
-        link.shapes.iter().any(|s| {
+        link.shapes.iter().enumerate().any(|(k, s)| {
             let cs = link.shape_centre(s, pose, centre);
             let ws = pose * s.origin;
             (link.shapes.len() == 1 || sphere_near_box(&cs, s.radius, op, &self.aabb))
                 && match s.sphere_verdict(pose, &self.placed, op) {
                     Verdict::Apart => false,
                     Verdict::Hit => true,
-                    Verdict::Unknown => s.exact_with(&ws, &self.placed, op),
+                    Verdict::Unknown => s.exact_with(&ws, &self.placed, op, axes.get_mut(k)),
                 }
         })
     }
@@ -483,7 +508,7 @@ mod tests {
             let ca = pa * placed_a.centre;
             let cb = pb * placed_b.centre;
             let expected = exact(&wa, &**a, &wb, &**b);
-            let got = shapes_intersect(&placed_a, &pa, &ca, &placed_b, &pb, &cb);
+            let got = shapes_intersect(&placed_a, &pa, &ca, &placed_b, &pb, &cb, None);
             assert_eq!(
                 got,
                 expected,

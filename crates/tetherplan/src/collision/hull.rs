@@ -156,8 +156,14 @@ impl SupportMap for HullSupport {
 /// given (`hull_a`, `hull_b`, the hills of the shapes' own hulls) and the shapes' own
 /// support maps otherwise; touching counts. `None` when a shape has no support map.
 ///
-/// GJK that stalls before deciding (parry's `Proximity`) counts as intersecting: this never
-/// reports two intersecting shapes apart.
+/// `axis` (in `a`'s frame; zero for none) is the pair's separating axis from an earlier
+/// test: when it still separates the shapes, that is the answer, with two support points
+/// instead of a GJK run; otherwise GJK runs as without it (from the centres' offset: an
+/// axis of an unrelated state is a poor start). A separating axis found is written back.
+///
+/// Only a proven separating axis reports the shapes apart: GJK that stalls before deciding
+/// (parry's `Proximity`) or gives up (parry's `NoIntersection` after 100 iterations, with an
+/// axis that does not separate) counts as intersecting.
 #[inline]
 pub fn exact_intersection(
     pa: &Iso3,
@@ -166,6 +172,7 @@ pub fn exact_intersection(
     pb: &Iso3,
     b: &dyn Shape,
     hull_b: Option<&HullSupport>,
+    axis: &mut Vec3,
 ) -> Option<bool> {
     let ga: &dyn SupportMap = match hull_a {
         Some(h) => h,
@@ -176,13 +183,58 @@ pub fn exact_intersection(
         None => b.as_support_map()?,
     };
     let pos12 = pa.inv_mul(pb);
-    let dir = nalgebra::Unit::try_new(pos12.translation.vector, 1e-12).unwrap_or(Vec3::x_axis());
+    if let Some(remembered) = nalgebra::Unit::try_new(*axis, 0.0) {
+        if separates(
+            &remembered,
+            &CSOPoint::from_shapes(&pos12, ga, gb, &remembered),
+        ) {
+            return Some(false);
+        }
+    }
+    let start = nalgebra::Unit::try_new(pos12.translation.vector, 1e-12).unwrap_or(Vec3::x_axis());
     let mut simplex = VoronoiSimplex::new();
-    simplex.reset(CSOPoint::from_shapes(&pos12, ga, gb, &dir));
-    Some(!matches!(
-        gjk::closest_points(&pos12, ga, gb, 0.0, false, &mut simplex),
-        GJKResult::NoIntersection(_)
-    ))
+    simplex.reset(CSOPoint::from_shapes(&pos12, ga, gb, &start));
+    match gjk::closest_points(&pos12, ga, gb, 0.0, false, &mut simplex) {
+        GJKResult::NoIntersection(found)
+            if separates(&found, &CSOPoint::from_shapes(&pos12, ga, gb, &found)) =>
+        {
+            *axis = found.into_inner();
+            Some(false)
+        }
+        _ => Some(true),
+    }
+}
+
+/// The distance between `g1` and `g2` at `pos12` (`g2`'s pose in `g1`'s frame), by GJK
+/// from the support point along `axis` (in `g1`'s frame, towards `g2`; zero for none: from
+/// the centres' offset), which the direction found replaces. 0 when they intersect or GJK
+/// gives up: never a distance it did not prove.
+#[inline]
+pub fn distance_from(
+    pos12: &Iso3,
+    g1: &dyn SupportMap,
+    g2: &dyn SupportMap,
+    axis: &mut Vec3,
+) -> f64 {
+    let start = nalgebra::Unit::try_new(*axis, 0.0)
+        .or_else(|| nalgebra::Unit::try_new(pos12.translation.vector, 1e-12))
+        .unwrap_or(Vec3::x_axis());
+    let mut simplex = VoronoiSimplex::new();
+    simplex.reset(CSOPoint::from_shapes(pos12, g1, g2, &start));
+    match gjk::closest_points(pos12, g1, g2, f64::MAX, true, &mut simplex) {
+        GJKResult::ClosestPoints(p1, p2, found) => {
+            *axis = found.into_inner();
+            (p1 - p2).norm()
+        }
+        _ => 0.0,
+    }
+}
+
+/// Whether the support point `support` of the shapes' difference along `dir` proves them
+/// apart: the whole difference lies strictly on the far side of the origin's plane.
+#[inline]
+fn separates(dir: &nalgebra::Unit<Vec3>, support: &CSOPoint) -> bool {
+    dir.dot(&support.point.coords) < 0.0
 }
 
 #[cfg(test)]
@@ -218,5 +270,71 @@ mod tests {
             let scanned = hull.points()[scan(hull.points(), &dir)].coords.dot(&dir);
             assert_eq!(climbed, scanned, "{dir:?}");
         }
+    }
+
+    /// The remembered axis changes only the work, not the answer: on random placements of
+    /// two hulls (many touching), the test and the distance from any axis (none, the last
+    /// one found, a random one) agree with parry's on the same shapes.
+    #[test]
+    fn a_remembered_axis_gives_parrys_answers() {
+        let mut rng = ChaCha8Rng::seed_from_u64(8);
+        let mut cloud = |n: usize, size: f64| -> Vec<Point3> {
+            (0..n)
+                .map(|_| {
+                    Point3::new(
+                        rng.random_range(-size..size),
+                        rng.random_range(-size..size) * 0.5,
+                        rng.random_range(-size..size) * 2.0,
+                    )
+                })
+                .collect()
+        };
+        let a = ConvexPolyhedron::from_convex_hull(&cloud(200, 0.05)).expect("hull");
+        let b = ConvexPolyhedron::from_convex_hull(&cloud(80, 0.04)).expect("hull");
+        let (ha, hb) = (HullSupport::new(&a, 0.0), HullSupport::new(&b, 0.0));
+        let mut remembered = Vec3::zeros();
+        let (mut touching, mut apart) = (0, 0);
+        for _ in 0..3000 {
+            let pb = Iso3::from_parts(
+                Vec3::new(
+                    rng.random_range(-0.12..0.12),
+                    rng.random_range(-0.12..0.12),
+                    rng.random_range(-0.2..0.2),
+                )
+                .into(),
+                crate::math::UnitQuat::from_scaled_axis(Vec3::new(
+                    rng.random_range(-3.0..3.0),
+                    rng.random_range(-3.0..3.0),
+                    rng.random_range(-3.0..3.0),
+                )),
+            );
+            let pa = Iso3::identity();
+            let expected = parry3d_f64::query::intersection_test(&pa, &a, &pb, &b).expect("convex");
+            let random = Vec3::new(rng.random(), rng.random(), rng.random()) - Vec3::repeat(0.5);
+            for mut axis in [Vec3::zeros(), remembered, random] {
+                let got = exact_intersection(&pa, &a, Some(&ha), &pb, &b, Some(&hb), &mut axis);
+                assert_eq!(got, Some(expected), "{pb:?}");
+            }
+            let expected = parry3d_f64::query::distance(&pa, &a, &pb, &b).expect("convex");
+            for mut axis in [Vec3::zeros(), remembered, random] {
+                let got = distance_from(&pb, &ha, &hb, &mut axis);
+                assert!(
+                    (got - expected).abs() < 1e-9,
+                    "{got} vs {expected} at {pb:?}"
+                );
+                if got > 0.0 {
+                    remembered = axis;
+                }
+            }
+            if expected > 0.0 {
+                apart += 1;
+            } else {
+                touching += 1;
+            }
+        }
+        assert!(
+            apart > 500 && touching > 500,
+            "{apart} apart, {touching} touching"
+        );
     }
 }

@@ -5,7 +5,7 @@ use super::fixed::{sphere_touches_box, FixedLink};
 use super::geometry::{spheres_overlap, LinkGeometry, ObstacleGeometry};
 use super::mask::LinkMask;
 use super::world::{CollisionModel, PairList};
-use crate::math::{Iso3, Point3};
+use crate::math::{Iso3, Point3, Vec3};
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 
 /// What a collision check found.
@@ -48,11 +48,15 @@ impl CollisionModel {
     }
 }
 
-/// Working memory of [`PreparedCheck::check`]: the links' world sphere centres. Keep one per
-/// thread and reuse it; it grows once to the size a check needs and then never allocates.
+/// Working memory of [`PreparedCheck::check`]: the links' world sphere centres, and the
+/// separating axis each shape pair's exact test last found (its next test tries it first).
+/// Keep one per thread and reuse it; it grows once to the size a check needs and then never
+/// allocates. Axes left by another check only cost a failed try: any axis that separates
+/// two shapes proves them apart.
 #[derive(Debug, Clone, Default)]
 pub struct CheckScratch {
     centres: Vec<Point3>,
+    axes: Vec<Vec3>,
 }
 
 /// The collision check of one motion: self-collision pairs with at least one moving link,
@@ -71,15 +75,19 @@ pub struct PreparedCheck {
     slot_link: Vec<usize>,
     /// Geometry of each slot.
     slot_geometry: Vec<LinkGeometry>,
-    /// Self-collision pairs between slots.
-    slot_pairs: Vec<(usize, usize)>,
-    /// Slots tested against every obstacle.
-    env_slots: Vec<usize>,
+    /// Self-collision pairs between slots, with the index of their first shape pair's axis
+    /// in [`CheckScratch`].
+    slot_pairs: Vec<(usize, usize, usize)>,
+    /// Slots tested against every obstacle, with the index of their first shape's axis
+    /// against the first obstacle (then one per shape and obstacle, obstacle-major).
+    env_slots: Vec<(usize, usize)>,
     obstacles: Vec<ObstacleGeometry>,
     /// The links that do not move, placed in the world.
     fixed: Vec<FixedLink>,
     /// For each slot with fixed partners, those partners.
     fixed_groups: Vec<FixedGroup>,
+    /// Number of shape-pair axes in [`CheckScratch`].
+    axis_count: usize,
 }
 
 /// The fixed links one moving slot is tested against.
@@ -88,8 +96,9 @@ struct FixedGroup {
     slot: usize,
     /// World box of all the partners: a slot sphere missing it misses all of them.
     bound: Aabb,
-    /// `(index in PreparedCheck::fixed, link index)` of each partner.
-    partners: Vec<(usize, usize)>,
+    /// `(index in PreparedCheck::fixed, link index, index of its first shape pair's axis)`
+    /// of each partner.
+    partners: Vec<(usize, usize, usize)>,
 }
 
 impl PreparedCheck {
@@ -113,6 +122,7 @@ impl PreparedCheck {
             obstacles: model.obstacle_geometry().to_vec(),
             fixed: Vec::new(),
             fixed_groups: Vec::new(),
+            axis_count: 0,
         };
         let mut slot = |link: usize, check: &mut PreparedCheck| -> Option<usize> {
             if slot_of[link] == usize::MAX {
@@ -133,7 +143,9 @@ impl PreparedCheck {
                 (true, false) => (b, a, ga),
                 _ => {
                     if let (Some(sa), Some(sb)) = (slot(a, &mut check), slot(b, &mut check)) {
-                        check.slot_pairs.push((sa, sb));
+                        let axes = ga.shapes.len() * gb.shapes.len();
+                        check.slot_pairs.push((sa, sb, check.axis_count));
+                        check.axis_count += axes;
                     }
                     continue;
                 }
@@ -157,14 +169,18 @@ impl PreparedCheck {
                     partners: Vec::new(),
                 });
             }
+            let axes = ga.shapes.len() * gb.shapes.len();
             let group = &mut check.fixed_groups[group_of[mover]];
             group.bound.merge(&check.fixed[f].aabb);
-            group.partners.push((f, still));
+            group.partners.push((f, still, check.axis_count));
+            check.axis_count += axes;
         }
         if !check.obstacles.is_empty() {
             for &link in env_links {
                 if let Some(s) = slot(link, &mut check) {
-                    check.env_slots.push(s);
+                    let axes = check.slot_geometry[s].shapes.len() * check.obstacles.len();
+                    check.env_slots.push((s, check.axis_count));
+                    check.axis_count += axes;
                 }
             }
         }
@@ -175,6 +191,7 @@ impl PreparedCheck {
     pub fn scratch(&self) -> CheckScratch {
         CheckScratch {
             centres: vec![Point3::origin(); self.slot_link.len()],
+            axes: vec![Vec3::zeros(); self.axis_count],
         }
     }
 
@@ -185,7 +202,7 @@ impl PreparedCheck {
 
     /// The links this check tests against the static obstacles.
     pub fn env_links(&self) -> impl ExactSizeIterator<Item = usize> + '_ {
-        self.env_slots.iter().map(|&s| self.slot_link[s])
+        self.env_slots.iter().map(|&(s, _)| self.slot_link[s])
     }
 
     /// The first collision at link poses `poses` (world pose of every robot link): moving
@@ -205,6 +222,10 @@ impl PreparedCheck {
                 .centres
                 .resize(self.slot_link.len(), Point3::origin());
         }
+        if scratch.axes.len() < self.axis_count {
+            scratch.axes.resize(self.axis_count, Vec3::zeros());
+        }
+        let axes = &mut scratch.axes[..];
         let centres = &mut scratch.centres[..self.slot_link.len()];
         for ((centre, &link), geometry) in centres
             .iter_mut()
@@ -213,13 +234,18 @@ impl PreparedCheck {
         {
             *centre = poses[link] * geometry.centre;
         }
-        for &s in &self.env_slots {
+        for &(s, first_axis) in &self.env_slots {
             let (link, geometry) = (self.slot_link[s], &self.slot_geometry[s]);
-            if let Some(obstacle) = self
-                .obstacles
-                .iter()
-                .position(|o| o.hits_link(geometry, &poses[link], &centres[s]))
-            {
+            let shapes = geometry.shapes.len();
+            if let Some(obstacle) = self.obstacles.iter().enumerate().position(|(o, obstacle)| {
+                let first = first_axis + o * shapes;
+                obstacle.hits_link(
+                    geometry,
+                    &poses[link],
+                    &centres[s],
+                    &mut axes[first..first + shapes],
+                )
+            }) {
                 return Some(Contact::Obstacle { link, obstacle });
             }
         }
@@ -230,18 +256,21 @@ impl PreparedCheck {
                 continue;
             }
             let pose = &poses[link];
-            for &(f, other) in &group.partners {
-                if self.fixed[f].hit_by(geometry, pose, centre, link < other) {
+            for &(f, other, first) in &group.partners {
+                let count = geometry.shapes.len() * self.fixed[f].shape_count();
+                let axes = &mut axes[first..first + count];
+                if self.fixed[f].hit_by(geometry, pose, centre, link < other, axes) {
                     let (a, b) = (link.min(other), link.max(other));
                     return Some(Contact::SelfCollision { a, b });
                 }
             }
         }
-        for &(sa, sb) in &self.slot_pairs {
+        for &(sa, sb, first) in &self.slot_pairs {
             let (ga, gb) = (&self.slot_geometry[sa], &self.slot_geometry[sb]);
             if spheres_overlap(&centres[sa], ga.radius, &centres[sb], gb.radius) {
                 let (la, lb) = (self.slot_link[sa], self.slot_link[sb]);
-                if ga.intersects(&poses[la], &centres[sa], gb, &poses[lb], &centres[sb]) {
+                let axes = &mut axes[first..first + ga.shapes.len() * gb.shapes.len()];
+                if ga.intersects(&poses[la], &centres[sa], gb, &poses[lb], &centres[sb], axes) {
                     return Some(Contact::SelfCollision { a: la, b: lb });
                 }
             }

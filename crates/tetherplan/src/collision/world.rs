@@ -278,7 +278,7 @@ impl CollisionModel {
             (Some(ga), Some(gb)) => {
                 let (ca, cb) = (poses[a] * ga.centre, poses[b] * gb.centre);
                 spheres_overlap(&ca, ga.radius, &cb, gb.radius)
-                    && ga.intersects(&poses[a], &ca, gb, &poses[b], &cb)
+                    && ga.intersects(&poses[a], &ca, gb, &poses[b], &cb, &mut [])
             }
             _ => false,
         }
@@ -296,7 +296,7 @@ impl CollisionModel {
             let obstacle = self
                 .obstacles
                 .iter()
-                .position(|o| o.hits_link(g, &poses[l], &centre))?;
+                .position(|o| o.hits_link(g, &poses[l], &centre, &mut []))?;
             Some((l, obstacle))
         })
     }

@@ -25,14 +25,14 @@
 use super::certificate::{Certificate, CheckKind, Violation};
 use super::description::{Motion, ToolState};
 use super::sweep::{self, SweepBounds};
-use crate::collision::hull::{exact_intersection, HullSupport};
+use crate::collision::hull::{distance_from, exact_intersection, HullSupport};
 use crate::collision::AllowReason;
 use crate::math::{Iso3, Point3, Vec3};
 use crate::tether::ReferenceDirection;
 use crate::world::World;
 use parry3d_f64::query;
-use parry3d_f64::query::details::distance_support_map_support_map;
 use parry3d_f64::shape::{Capsule, Shape, SupportMap};
+use std::cell::Cell;
 
 /// The smallest joint step (rad) down to which the certifier halves a segment to prove a pair
 /// apart or θ below the threshold between two checked states; what is still unproven at this
@@ -377,6 +377,10 @@ struct DenseChecker<'a> {
     /// For each pair, a lower bound (m) on its clearance at the last state proven safe (the
     /// end of the last step proven); −∞ where not known.
     clearance: Vec<f64>,
+    /// For each pair, the separating axis each of its shape pairs' exact test last found
+    /// (shape `i` of `x` and `j` of `y` at `i * shapes of y + j`): the next test of that
+    /// pair starts from it.
+    axes: Vec<Vec<Cell<Vec3>>>,
     /// Scratch for the bounds at the end of the step being proven.
     next_clearance: Vec<f64>,
     /// Scratch link poses.
@@ -419,6 +423,13 @@ impl<'a> DenseChecker<'a> {
                 .collect(),
             clearance: vec![f64::NEG_INFINITY; pairs.len()],
             next_clearance: vec![f64::NEG_INFINITY; pairs.len()],
+            axes: pairs
+                .iter()
+                .map(|pair| {
+                    let count = shape_count(world, pair.x) * shape_count(world, pair.y);
+                    vec![Cell::new(Vec3::zeros()); count]
+                })
+                .collect(),
             pairs,
             poses: vec![Iso3::identity(); world.robot.links().len()],
         }
@@ -638,8 +649,8 @@ impl<'a> DenseChecker<'a> {
 
     /// The checks of one placed state: collisions, the cable and θ.
     fn check(&self, state: &Placed<'a>) -> Result<(), (CheckKind, String)> {
-        for pair in &self.pairs {
-            if touch(self.body(pair.x, state), self.body(pair.y, state)) {
+        for (pair, axes) in self.pairs.iter().zip(&self.axes) {
+            if touch(self.body(pair.x, state), self.body(pair.y, state), axes) {
                 let what = match pair.x {
                     Body::Cable => format!("{} touches the cable", self.name(pair.y)),
                     Body::Tool => format!("tool hits {}", self.name(pair.y)),
@@ -741,7 +752,7 @@ impl<'a> DenseChecker<'a> {
                     (self.body(pair.x, a), self.body(pair.y, a)),
                     (self.body(pair.x, b), self.body(pair.y, b)),
                 ];
-                match prove_apart(ends, known, reach) {
+                match prove_apart(ends, known, reach, &self.axes[i]) {
                     Some(clearance) => clearance,
                     None => {
                         return Some(Unproven {
@@ -817,8 +828,14 @@ fn pairs(world: &World, gripper_links: &[usize]) -> Vec<Pair> {
 /// clearance at its start. If their clearances at the two ends sum to more than `reach`, no
 /// state in between brings them together. Returns a lower bound on their clearance at the
 /// step's end, or `None` when not proven. Exact distances are computed only when the cheaper
-/// bounds (the known clearance, the bounding balls) do not prove it.
-fn prove_apart(ends: [(&[Placement], &[Placement]); 2], known: f64, reach: f64) -> Option<f64> {
+/// bounds (the known clearance, the bounding balls) do not prove it; `axes` as in
+/// [`exact_gap`].
+fn prove_apart(
+    ends: [(&[Placement], &[Placement]); 2],
+    known: f64,
+    reach: f64,
+    axes: &[Cell<Vec3>],
+) -> Option<f64> {
     let [(xa, ya), (xb, yb)] = ends;
     if [xa, ya, xb, yb].iter().any(|shapes| shapes.is_empty()) {
         // Only the cable can be missing, and [`DenseChecker::travel`] proves it missing all
@@ -838,11 +855,11 @@ fn prove_apart(ends: [(&[Placement], &[Placement]); 2], known: f64, reach: f64) 
     if start + end.max(0.0) > reach {
         return Some(end.max(known - reach));
     }
-    let end = exact_gap(xb, yb);
+    let end = exact_gap(xb, yb, axes);
     if start + end > reach {
         return Some(end);
     }
-    (exact_gap(xa, ya) + end > reach).then_some(end)
+    (exact_gap(xa, ya, axes) + end > reach).then_some(end)
 }
 
 /// The smallest lower bound on the distance between the shapes of `x` and those of `y` from
@@ -866,13 +883,15 @@ fn nan_min(a: f64, b: f64) -> f64 {
 #[allow(clippy::neg_cmp_op_on_partial_ord)]
 /// The distance (m) between the shapes of `x` and those of `y`: the exact distance of each
 /// shape pair whose bounds could be nearer than the nearest pair so far (a NaN bound could
-/// be: it is measured); NaN if any measured distance is.
-fn exact_gap(x: &[Placement], y: &[Placement]) -> f64 {
+/// be: it is measured); NaN if any measured distance is. `axes`: the shape pairs'
+/// remembered separating axes (`p` of `x` and `q` of `y` at `p * y.len() + q`; a missing
+/// one is none), which GJK starts from and updates.
+fn exact_gap(x: &[Placement], y: &[Placement], axes: &[Cell<Vec3>]) -> f64 {
     let mut nearest = f64::INFINITY;
-    for p in x {
-        for q in y {
+    for (i, p) in x.iter().enumerate() {
+        for (j, q) in y.iter().enumerate() {
             if !(p.bound.gap(&q.bound) >= nearest) {
-                nearest = nan_min(nearest, distance(p, q));
+                nearest = nan_min(nearest, distance(p, q, axes.get(i * y.len() + j)));
             }
         }
     }
@@ -881,19 +900,32 @@ fn exact_gap(x: &[Placement], y: &[Placement]) -> f64 {
 
 // `!(gap > 0.0)`: a NaN bound never counts as apart.
 #[allow(clippy::neg_cmp_op_on_partial_ord)]
-/// Whether any shape of `x` touches any of `y`. A NaN bound never counts as apart.
-fn touch(x: &[Placement], y: &[Placement]) -> bool {
-    x.iter().any(|p| {
-        y.iter()
-            .any(|q| !(p.bound.gap(&q.bound) > 0.0) && exact_touch(p, q))
+/// Whether any shape of `x` touches any of `y`. A NaN bound never counts as apart. `axes`
+/// as in [`exact_gap`].
+fn touch(x: &[Placement], y: &[Placement], axes: &[Cell<Vec3>]) -> bool {
+    x.iter().enumerate().any(|(i, p)| {
+        y.iter().enumerate().any(|(j, q)| {
+            !(p.bound.gap(&q.bound) > 0.0) && exact_touch(p, q, axes.get(i * y.len() + j))
+        })
     })
 }
 
+/// Number of shapes of `body` ([`DenseChecker::body`]; the cable is one capsule).
+fn shape_count(world: &World, body: Body) -> usize {
+    match body {
+        Body::Link(l) => world.robot.links()[l].collision.len(),
+        Body::Tool => world.tool.shapes.len(),
+        Body::Obstacle(_) | Body::Cable => 1,
+    }
+}
+
 /// parry's exact intersection test of two placed shapes (GJK on the hill-climbing support
-/// map where one is a hull; a GJK that stalls counts as touching). An unsupported shape pair
-/// is treated as touching: the certifier never passes what it cannot check.
-fn exact_touch(p: &Placement, q: &Placement) -> bool {
+/// map where one is a hull, from the pair's remembered separating `axis`; a GJK that stalls
+/// counts as touching). An unsupported shape pair is treated as touching: the certifier
+/// never passes what it cannot check.
+fn exact_touch(p: &Placement, q: &Placement, axis: Option<&Cell<Vec3>>) -> bool {
     if p.hull.is_some() || q.hull.is_some() {
+        let mut start = axis.map_or(Vec3::zeros(), Cell::get);
         if let Some(hit) = exact_intersection(
             &p.pose,
             p.shape.get(),
@@ -901,7 +933,11 @@ fn exact_touch(p: &Placement, q: &Placement) -> bool {
             &q.pose,
             q.shape.get(),
             q.hull,
+            &mut start,
         ) {
+            if let Some(axis) = axis {
+                axis.set(start);
+            }
             return hit;
         }
     }
@@ -909,8 +945,9 @@ fn exact_touch(p: &Placement, q: &Placement) -> bool {
 }
 
 /// The distance (m) between two placed shapes (GJK on the hill-climbing support map where
-/// one is a hull); 0 for an unsupported pair, which is then never proven apart.
-fn distance(p: &Placement, q: &Placement) -> f64 {
+/// one is a hull, from the pair's remembered separating `axis`); 0 for an unsupported pair,
+/// which is then never proven apart.
+fn distance(p: &Placement, q: &Placement, axis: Option<&Cell<Vec3>>) -> f64 {
     if p.hull.is_some() || q.hull.is_some() {
         let gp: Option<&dyn SupportMap> = match p.hull {
             Some(h) => Some(h),
@@ -921,7 +958,12 @@ fn distance(p: &Placement, q: &Placement) -> f64 {
             None => q.shape.get().as_support_map(),
         };
         if let (Some(gp), Some(gq)) = (gp, gq) {
-            return distance_support_map_support_map(&p.pose.inv_mul(&q.pose), gp, gq);
+            let mut start = axis.map_or(Vec3::zeros(), Cell::get);
+            let distance = distance_from(&p.pose.inv_mul(&q.pose), gp, gq, &mut start);
+            if let Some(axis) = axis {
+                axis.set(start);
+            }
+            return distance;
         }
     }
     query::distance(&p.pose, p.shape.get(), &q.pose, q.shape.get()).unwrap_or(0.0)
@@ -958,21 +1000,25 @@ mod tests {
         assert!(ball_gap(&[near], &[lost, far]).is_nan());
         assert!(ball_gap(&[near], &[far, lost]).is_nan());
         // A NaN bound is not "apart": the exact test runs, and finds the overlap.
-        assert!(touch(&[lost], &[near]));
-        assert!(!touch(&[far], &[near]));
-        assert!(exact_gap(&[near], &[lost]).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater));
+        assert!(touch(&[lost], &[near], &[]));
+        assert!(!touch(&[far], &[near], &[]));
+        assert!(
+            exact_gap(&[near], &[lost], &[]).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+        );
         assert_eq!(
             prove_apart(
                 [(&[near], &[lost]), (&[near], &[lost])],
                 f64::NEG_INFINITY,
-                0.01
+                0.01,
+                &[]
             ),
             None
         );
         assert!(prove_apart(
             [(&[near], &[far]), (&[near], &[far])],
             f64::NEG_INFINITY,
-            0.01
+            0.01,
+            &[]
         )
         .is_some());
     }
