@@ -48,27 +48,13 @@ fn paper() -> Scene {
     .expect("paper scene")
 }
 
-/// Tasks in which the soak once found a grazing contact with the table (the tool in a
-/// transfer, the left wrist returning home) that the certifier's 0.5° check had missed;
-/// the planner's margin around the static scene keeps their plans clear of it.
-#[test]
-fn the_tasks_that_once_grazed_the_table_now_plan_clear_of_it() {
-    each_plans_clean(&[47, 308]);
-}
-
 /// Tasks whose plans the soak once found touching the table or the torso in a transfer:
 /// OMPL's B-spline smoothing had left a path that touches an invalid region (OMPL only warns
-/// about it); the bridge now keeps the planner's own, checked path then.
+/// about it); the bridge now keeps the planner's own, checked path then. Replayed as seeds:
+/// their violating paths did not come back from `--tasks 1` at eb1422f's parent, so there is
+/// no fixture of them for the certifier (the others are in
+/// `crates/tetherplan/tests/past_violations.rs`).
 #[test]
 fn the_tasks_whose_smoothed_transfers_touched_the_scene_now_plan_clear_of_it() {
     each_plans_clean(&[1146, 1212, 1225, 1747]);
-}
-
-/// Tasks whose plans the soak once found with the giver's fingers grazing the receiver's as
-/// the giver returned home after a handover, between two states of the 0.5° certificate: the
-/// certifier now proves every pair apart between the states it checks, refuses that motion,
-/// and the regrasp planner plans another.
-#[test]
-fn the_tasks_whose_fingers_grazed_after_a_handover_now_plan_clear_of_them() {
-    each_plans_clean(&[3022, 8963]);
 }
