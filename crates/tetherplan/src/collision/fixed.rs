@@ -8,8 +8,9 @@
 //! before them.
 
 use super::geometry::{
-    exact, segments_distance_squared, sphere_near_box, spheres_overlap, LinkGeometry, PlacedShape,
+    segments_distance_squared, sphere_near_box, spheres_overlap, LinkGeometry, PlacedShape,
 };
+use super::spheres::Verdict;
 use crate::math::{Iso3, Point3};
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 
@@ -23,6 +24,8 @@ struct FixedShape {
     shape: PlacedShape,
     /// World pose of the shape (the link's pose times the shape's origin).
     pose: Iso3,
+    /// World pose of the link.
+    link_pose: Iso3,
     /// World centre of the shape's bounding sphere.
     centre: Point3,
     /// World end points of the axis, for a capsule.
@@ -54,6 +57,7 @@ impl FixedLink {
                 FixedShape {
                     shape: s.clone(),
                     pose: world,
+                    link_pose: *pose,
                     centre: geometry.shape_centre(s, pose, &centre),
                     segment: s.capsule.as_ref().map(|c| (pose * c.a, pose * c.b)),
                     aabb: s.aabb.transform_by(&world).loosened(BOX_SLACK),
@@ -84,14 +88,17 @@ impl FixedLink {
         centre: &Point3,
         link_first: bool,
     ) -> bool {
-        spheres_overlap(centre, link.radius, &self.centre, self.radius)
-            && sphere_touches_box(centre, link.radius, &self.aabb)
-            && link.shapes.iter().any(|a| {
-                let ca = link.shape_centre(a, pose, centre);
-                self.shapes
-                    .iter()
-                    .any(|b| b.hit_by(a, pose, &ca, link_first))
-            })
+        if !(spheres_overlap(centre, link.radius, &self.centre, self.radius)
+            && sphere_touches_box(centre, link.radius, &self.aabb))
+        {
+            return false;
+        }
+        link.shapes.iter().any(|a| {
+            let ca = link.shape_centre(a, pose, centre);
+            self.shapes
+                .iter()
+                .any(|b| b.hit_by(a, pose, &ca, link_first))
+        })
     }
 }
 
@@ -125,9 +132,17 @@ impl FixedShape {
         sphere_near_box(&self.centre, b.radius, &wa, &a.aabb)
             && sphere_near_box(ca, a.radius, &self.pose, &b.aabb)
             && if a_first {
-                exact(&wa, &**a.shape(), &self.pose, &**b.shape())
+                match a.sphere_verdict(pa, b, &self.link_pose) {
+                    Verdict::Apart => false,
+                    Verdict::Hit => true,
+                    Verdict::Unknown => a.exact_with(&wa, b, &self.pose),
+                }
             } else {
-                exact(&self.pose, &**b.shape(), &wa, &**a.shape())
+                match b.sphere_verdict(&self.link_pose, a, pa) {
+                    Verdict::Apart => false,
+                    Verdict::Hit => true,
+                    Verdict::Unknown => b.exact_with(&self.pose, a, &wa),
+                }
             }
     }
 }
