@@ -1,9 +1,9 @@
 //! The violations that earlier soak runs found, kept as the segments themselves: each file of
-//! `tests/fixtures/soak_violations/` holds one violating segment as the code of that time
-//! planned it (its waypoints at full precision), the random task's changes to the bundled
-//! scene, and what the soak found. Today's certifier must refuse every one of them, for the
-//! contact that was found; replaying the soak's seeds instead would only show that today's
-//! planner no longer plans those paths.
+//! `tests/fixtures/soak_violations/` holds the stretch of one violating segment around the
+//! contact, as the code of that time planned it (its joint waypoints at full precision), the
+//! random task's changes to the bundled scene, and what the soak found. Today's certifier must
+//! refuse every one of them, for the contact that was found; replaying the soak's seeds
+//! instead would only show that today's planner no longer plans those paths.
 
 use serde::Deserialize;
 use std::collections::BTreeSet;
