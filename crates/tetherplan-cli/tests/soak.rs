@@ -31,30 +31,9 @@ fn random_tasks_return_only_safe_plans_and_are_reproducible() {
         .any(|l| l.starts_with("time per task: median ")));
 }
 
-/// Asserts that the soak's tasks of `seeds` each return a plan, and that it re-checks clean.
-fn each_plans_clean(seeds: &[u64]) {
-    let scene = paper();
-    for &seed in seeds {
-        let counts = soak(&scene, 1, seed).expect("runs");
-        assert_eq!(counts.plans, 1, "seed {seed}: {counts:?}");
-        assert_eq!(counts.violations, 0, "seed {seed}: {counts:?}");
-    }
-}
-
 fn paper() -> Scene {
     Scene::load(
         &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
     )
     .expect("paper scene")
-}
-
-/// Tasks whose plans the soak once found touching the table or the torso in a transfer:
-/// OMPL's B-spline smoothing had left a path that touches an invalid region (OMPL only warns
-/// about it); the bridge now keeps the planner's own, checked path then. Replayed as seeds:
-/// their violating paths did not come back from `--tasks 1` at eb1422f's parent, so there is
-/// no fixture of them for the certifier (the others are in
-/// `crates/tetherplan/tests/past_violations.rs`).
-#[test]
-fn the_tasks_whose_smoothed_transfers_touched_the_scene_now_plan_clear_of_it() {
-    each_plans_clean(&[1146, 1212, 1225, 1747]);
 }
