@@ -7,10 +7,11 @@
 //! sphere, then (unless the shape is a capsule: exact segment distance) by the capsule's box
 //! in the shape's frame against the shape's box, before parry.
 
+use super::capsules::merge_capsules;
 use super::hull::{exact_intersection, HullSupport};
 use super::spheres::{cover, Primitive, SphereSet, Verdict};
 use super::world::Obstacle;
-use crate::math::{Iso3, Point3};
+use crate::math::{Iso3, Point3, Vec3};
 use parry3d_f64::bounding_volume::{Aabb, BoundingSphere, BoundingVolume};
 use parry3d_f64::query;
 use parry3d_f64::query::details::closest_points_segment_segment_with_locations_nD;
@@ -39,19 +40,22 @@ pub(super) struct PlacedShape {
     hull: Option<Arc<HullSupport>>,
     /// The shape's parts in closed form (in the frame it is placed in), when they all have one.
     primitives: Option<Vec<(Iso3, Primitive)>>,
+    /// The shape itself in closed form, in its own frame (not for a compound).
+    closed_form: Option<Primitive>,
     /// The balls covering the shape, in the frame it is placed in.
     pub(super) spheres: SphereSet,
 }
 
 impl PlacedShape {
     pub(super) fn new(origin: Iso3, shape: SharedShape) -> Self {
+        let closed_form = Primitive::of(&*shape);
         let primitives = match shape.as_compound() {
             Some(compound) => compound
                 .shapes()
                 .iter()
                 .map(|(pose, part)| Some((origin * pose, Primitive::of(&**part)?)))
                 .collect(),
-            None => Primitive::of(&*shape).map(|p| vec![(origin, p)]),
+            None => closed_form.map(|p| vec![(origin, p)]),
         };
         let sphere = shape.compute_bounding_sphere(&origin);
         let capsule = shape.as_capsule().map(|c| SweptSegment {
@@ -61,6 +65,7 @@ impl PlacedShape {
         });
         PlacedShape {
             origin,
+            closed_form,
             aabb: shape.compute_local_aabb(),
             hull: HullSupport::of(&*shape).map(Arc::new),
             spheres: SphereSet::new(&cover(&*shape, &origin)),
@@ -105,10 +110,20 @@ impl PlacedShape {
     }
 
     /// The exact test of this shape at world pose `pa` against `b` at `pb` (world poses of
-    /// the shapes themselves): GJK on the hill-climbing support map when either is a hull,
-    /// parry's test otherwise.
+    /// the shapes themselves): in closed form for a ball against a primitive, GJK on the
+    /// hill-climbing support map when either is a hull (from the pair's remembered
+    /// separating `axis`, if given: see [`exact_intersection`]), parry's test otherwise.
     #[inline]
-    pub(super) fn exact_with(&self, pa: &Iso3, b: &PlacedShape, pb: &Iso3) -> bool {
+    pub(super) fn exact_with(
+        &self,
+        pa: &Iso3,
+        b: &PlacedShape,
+        pb: &Iso3,
+        axis: Option<&mut Vec3>,
+    ) -> bool {
+        if let Some(hit) = ball_touches(self, pa, b, pb).or_else(|| ball_touches(b, pb, self, pa)) {
+            return hit;
+        }
         if self.hull.is_some() || b.hull.is_some() {
             if let Some(hit) = exact_intersection(
                 pa,
@@ -117,6 +132,7 @@ impl PlacedShape {
                 pb,
                 &*b.shape,
                 b.hull.as_deref(),
+                axis.unwrap_or(&mut Vec3::zeros()),
             ) {
                 return hit;
             }
@@ -129,8 +145,22 @@ impl PlacedShape {
     }
 }
 
+// `!(d > r)`: a NaN distance touches, never apart.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
+/// Whether `ball` at world pose `pb` touches `other` at `po` (world poses of the shapes),
+/// by the closed-form distance from the ball's centre: exact, where parry's GJK projection
+/// onto a round shape errs by up to about 2e-7 m. `None` unless `ball` is a ball and `other`
+/// a primitive.
+#[inline]
+fn ball_touches(ball: &PlacedShape, pb: &Iso3, other: &PlacedShape, po: &Iso3) -> Option<bool> {
+    let radius = ball.shape.as_ball()?.radius;
+    let primitive = other.closed_form.as_ref()?;
+    let centre = po.inverse_transform_point(&Point3::from(pb.translation.vector));
+    Some(!(primitive.distance(&centre) > radius))
+}
+
 /// Whether shape `a` in frame `pa` (world bounding-sphere centre `ca`) intersects shape `b`
-/// in frame `pb` (centre `cb`).
+/// in frame `pb` (centre `cb`); `axis`: the pair's remembered separating axis, if any.
 #[inline]
 pub(super) fn shapes_intersect(
     a: &PlacedShape,
@@ -139,6 +169,7 @@ pub(super) fn shapes_intersect(
     b: &PlacedShape,
     pb: &Iso3,
     cb: &Point3,
+    axis: Option<&mut Vec3>,
 ) -> bool {
     if !spheres_overlap(ca, a.radius, cb, b.radius) {
         return false;
@@ -157,7 +188,7 @@ pub(super) fn shapes_intersect(
         && match a.sphere_verdict(pa, b, pb) {
             Verdict::Apart => false,
             Verdict::Hit => true,
-            Verdict::Unknown => a.exact_with(&wa, b, &wb),
+            Verdict::Unknown => a.exact_with(&wa, b, &wb, axis),
         }
 }
 
@@ -195,6 +226,7 @@ fn shape_intersects_capsule(a: &PlacedShape, pa: &Iso3, d2: f64, capsule: &Capsu
                         &Iso3::identity(),
                         capsule,
                         None,
+                        &mut Vec3::zeros(),
                     )
                     .unwrap_or(true),
                     None => exact(&placed, &*a.shape, &Iso3::identity(), capsule),
@@ -215,9 +247,10 @@ pub(super) struct LinkGeometry {
 
 impl LinkGeometry {
     /// The geometry of a link with `shapes` (`(origin in the link frame, shape)`), or `None`
-    /// if it has none.
+    /// if it has none. A cylinder with a ball at each end is tested as their capsule
+    /// ([`super::capsules`]).
     pub(super) fn new(shapes: impl IntoIterator<Item = (Iso3, SharedShape)>) -> Option<Self> {
-        let shapes: Vec<PlacedShape> = shapes
+        let shapes: Vec<PlacedShape> = merge_capsules(shapes.into_iter().collect())
             .into_iter()
             .map(|(origin, shape)| PlacedShape::new(origin, shape))
             .collect();
@@ -251,6 +284,8 @@ impl LinkGeometry {
 
     /// Whether this link at `pose` (world sphere centre `centre`) intersects link `other` at
     /// `other_pose` (centre `other_centre`). The link spheres are assumed to overlap already.
+    /// `axes`: the remembered separating axes of the shape pairs (shape `i` of this link and
+    /// `j` of `other` at `i * other.shapes.len() + j`), or empty.
     #[inline]
     pub(super) fn intersects(
         &self,
@@ -259,14 +294,20 @@ impl LinkGeometry {
         other: &LinkGeometry,
         other_pose: &Iso3,
         other_centre: &Point3,
+        axes: &mut [Vec3],
     ) -> bool {
-        self.shapes.iter().any(|a| {
+        let mut k = 0;
+        for a in &self.shapes {
             let ca = self.shape_centre(a, pose, centre);
-            other.shapes.iter().any(|b| {
+            for b in &other.shapes {
                 let cb = other.shape_centre(b, other_pose, other_centre);
-                shapes_intersect(a, pose, &ca, b, other_pose, &cb)
-            })
-        })
+                if shapes_intersect(a, pose, &ca, b, other_pose, &cb, axes.get_mut(k)) {
+                    return true;
+                }
+                k += 1;
+            }
+        }
+        false
     }
 
     /// Whether this link at `pose` (world sphere centre `centre`) intersects `shape` placed
@@ -285,7 +326,7 @@ impl LinkGeometry {
         }
         self.shapes.iter().any(|a| {
             let ca = self.shape_centre(a, pose, centre);
-            shapes_intersect(a, pose, &ca, shape, shape_pose, shape_centre)
+            shapes_intersect(a, pose, &ca, shape, shape_pose, shape_centre, None)
         })
     }
 
@@ -336,20 +377,27 @@ impl ObstacleGeometry {
     }
 
     /// Whether `link` at `pose`, whose world sphere centre is `centre`, intersects the obstacle.
+    /// `axes`: the remembered separating axes of the link's shapes against it, or empty.
     #[inline]
-    pub(super) fn hits_link(&self, link: &LinkGeometry, pose: &Iso3, centre: &Point3) -> bool {
+    pub(super) fn hits_link(
+        &self,
+        link: &LinkGeometry,
+        pose: &Iso3,
+        centre: &Point3,
+        axes: &mut [Vec3],
+    ) -> bool {
         let op = &self.obstacle.pose;
         if !sphere_near_box(centre, link.radius, op, &self.aabb) {
             return false;
         }
-        link.shapes.iter().any(|s| {
+        link.shapes.iter().enumerate().any(|(k, s)| {
             let cs = link.shape_centre(s, pose, centre);
             let ws = pose * s.origin;
             (link.shapes.len() == 1 || sphere_near_box(&cs, s.radius, op, &self.aabb))
                 && match s.sphere_verdict(pose, &self.placed, op) {
                     Verdict::Apart => false,
                     Verdict::Hit => true,
-                    Verdict::Unknown => s.exact_with(&ws, &self.placed, op),
+                    Verdict::Unknown => s.exact_with(&ws, &self.placed, op, axes.get_mut(k)),
                 }
         })
     }
@@ -460,7 +508,7 @@ mod tests {
             let ca = pa * placed_a.centre;
             let cb = pb * placed_b.centre;
             let expected = exact(&wa, &**a, &wb, &**b);
-            let got = shapes_intersect(&placed_a, &pa, &ca, &placed_b, &pb, &cb);
+            let got = shapes_intersect(&placed_a, &pa, &ca, &placed_b, &pb, &cb, None);
             assert_eq!(
                 got,
                 expected,
