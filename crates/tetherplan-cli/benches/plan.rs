@@ -14,13 +14,11 @@ mod support;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
-use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Duration;
 use tetherplan::motion::checker::ArmChecker;
 use tetherplan::motion::ompl::{self, MotionQuery, PlannerSettings};
 use tetherplan::regrasp::{self, RegraspSettings};
-use tetherplan::scene::Scene;
 use tetherplan::task::single_arm;
 
 /// Number of distinct seeds cycled through.
@@ -71,7 +69,7 @@ fn bench_motion(
 }
 
 fn bench_plan(c: &mut Criterion) {
-    let scene = Scene::load(Path::new("assets/scenes/paper.toml")).expect("paper scene loads");
+    let scene = support::paper_scene();
     let (world, task) = (&scene.world, &scene.task);
     let group = world.group(&task.arm).expect("the task arm is a group");
     let motions = support::paper_motions(&scene);

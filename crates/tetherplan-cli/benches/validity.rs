@@ -10,9 +10,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
-use std::path::Path;
 use tetherplan::motion::checker::ArmChecker;
-use tetherplan::scene::Scene;
 
 /// Configurations drawn uniformly within the joint limits, seeded: an endless stream.
 fn random_states<'a>(
@@ -52,7 +50,7 @@ fn bench_checker(c: &mut Criterion, name: &str, checker: &ArmChecker, states: &[
 }
 
 fn bench_validity(c: &mut Criterion) {
-    let scene = Scene::load(Path::new("assets/scenes/paper.toml")).expect("paper scene loads");
+    let scene = support::paper_scene();
     let (world, task) = (&scene.world, &scene.task);
     let group = world.group(&task.arm).expect("the task arm is a group");
     let motions = support::paper_motions(&scene);

@@ -126,11 +126,15 @@ impl Plan {
         timing::sample(&segment.waypoints, &segment.times, &segment.velocities, t)
     }
 
-    /// Largest θ (degrees) over all segments in which the tool moves.
+    /// Largest θ (degrees) in the plan: the certifier's dense maximum over the segments in
+    /// which the tool moves, and θ at every waypoint, which also covers what follows a
+    /// refusal (the certifier stops at its first failure).
     pub fn max_theta_deg(&self) -> f64 {
         self.segments
             .iter()
-            .map(|s| s.certificate.max_theta_deg)
+            .flat_map(|s| {
+                std::iter::once(s.certificate.max_theta_deg).chain(s.theta_deg.iter().copied())
+            })
             .fold(0.0, f64::max)
     }
 }

@@ -4,12 +4,18 @@
 
 #![allow(dead_code)] // Each bench uses part of this module.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use tetherplan::math::Iso3;
 use tetherplan::motion::checker::{ArmChecker, CableRule, Carry, MotionSpec};
 use tetherplan::motion::ompl::PlannerSettings;
 use tetherplan::scene::Scene;
 use tetherplan_cli::bench::problems::{self, TaskMotions};
+
+/// The bundled paper scene, found from this crate's folder (benches run in it).
+pub fn paper_scene() -> Scene {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/paper.toml");
+    Scene::load(&path).expect("paper scene loads")
+}
 
 /// The transit and transfer of the first usable grasp of the paper scene's task arm.
 pub fn paper_motions(scene: &Scene) -> TaskMotions<'_> {
