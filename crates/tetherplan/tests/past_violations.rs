@@ -109,13 +109,12 @@ fn world_of(past: &PastViolation) -> World {
     let mut world = scene.world.clone();
     let [x, y, z] = past.task.anchor;
     world.tether.anchor = Vec3::new(x, y, z);
-    let robot = &world.robot;
-    let joints: Vec<&str> = robot
-        .dof_joints()
-        .iter()
-        .map(|&j| robot.joints()[j].name.as_str())
-        .collect();
-    assert_eq!(joints, past.segment.joint_names, "{}", past.found_at);
+    assert_eq!(
+        world.joint_names(),
+        past.segment.joint_names,
+        "{}",
+        past.found_at
+    );
     assert!(
         world.group(&past.segment.arm).is_some(),
         "{}: no arm {}",

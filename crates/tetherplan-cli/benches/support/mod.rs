@@ -7,6 +7,7 @@
 use std::path::{Path, PathBuf};
 use tetherplan::math::Iso3;
 use tetherplan::motion::checker::{ArmChecker, CableRule, Carry, MotionSpec};
+use tetherplan::motion::free::planner_settings;
 use tetherplan::motion::ompl::PlannerSettings;
 use tetherplan::scene::Scene;
 use tetherplan_cli::bench::problems::{self, TaskMotions};
@@ -145,16 +146,10 @@ pub fn mesh_ur3_checker(scene: &Scene) -> ArmChecker<'_> {
 /// (as the task's free motions do).
 pub fn mesh_ur3_planner(scene: &Scene) -> PlannerSettings {
     let group = scene.world.group("arm").expect("the arm group");
-    let (lower, upper) = (&group.chain.lower, &group.chain.upper);
-    let extent = lower
-        .iter()
-        .zip(upper)
-        .map(|(l, u)| (u - l).powi(2))
-        .sum::<f64>()
-        .sqrt();
-    let mut settings = scene.settings.planner.clone();
-    settings.resolution = settings
-        .resolution
-        .min(scene.settings.certify.max_joint_step / extent);
-    settings
+    planner_settings(
+        &scene.settings.planner,
+        &group.chain.lower,
+        &group.chain.upper,
+        scene.settings.certify.max_joint_step,
+    )
 }

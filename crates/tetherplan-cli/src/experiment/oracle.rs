@@ -68,7 +68,7 @@ pub fn recheck(world: &World, plan: &Plan, settings: &OracleSettings) -> Option<
                 .zip(first)
                 .map(|(a, b)| (a - b).abs())
                 .fold(0.0, f64::max);
-            if !(gap <= 1e-9) {
+            if gap.is_nan() || gap > 1e-9 {
                 return Some(fault(
                     0.0,
                     format!("starts {gap:.2e} rad from the last end"),
@@ -169,7 +169,7 @@ impl StateCheck<'_> {
             };
             let cos = a.dot(&b) / (a.norm() * b.norm());
             let theta = cos.clamp(-1.0, 1.0).acos();
-            if !(theta <= tether.threshold + 1e-9) {
+            if theta.is_nan() || theta > tether.threshold + 1e-9 {
                 return Some(format!(
                     "θ {:.3}° above the {:.1}° threshold",
                     theta.to_degrees(),

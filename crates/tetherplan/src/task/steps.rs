@@ -147,7 +147,7 @@ impl<'w> Stepper<'w> {
     /// `paths` (each starting at a goal of a motion of `group` with the tool `carry`) moved
     /// by whole joint turns into the start's reach, without the goals walled off from it
     /// ([`turns::into_reach`]); `what` names the motion for the error when none is left.
-    fn into_reach(
+    fn within_reach(
         &self,
         group: &'w Group,
         carry: Carry,
@@ -283,7 +283,7 @@ impl<'w> Stepper<'w> {
         }
         let approaches = self.approaches(group, &pose, grasp, &checker, Branches::All)?;
         let mut approaches =
-            self.into_reach(group, carry, approaches, "transit to the pre-grasp")?;
+            self.within_reach(group, carry, approaches, "transit to the pre-grasp")?;
         if let Some(then) = then {
             let mut kept = Vec::new();
             let mut why = String::new();
@@ -506,7 +506,7 @@ impl<'w> Stepper<'w> {
             )));
         }
         let retreats = self.target_branches(group, grasp, to, then_release)?;
-        let retreats = self.into_reach(group, Carry::Held(grasp.pose), retreats, "transfer")?;
+        let retreats = self.within_reach(group, Carry::Held(grasp.pose), retreats, "transfer")?;
         let goals = retreats.iter().map(|p| p[0].clone()).collect();
         Ok((
             self.free_motion(group, goals, checker, "transfer"),

@@ -31,12 +31,7 @@ pub(super) struct Frames {
 /// Checks that `plan` was made for `world`'s robot: same joints, known arms, waypoints and
 /// times that agree. Fails with [`Error::Plan`] naming the segment.
 pub(super) fn check_fits(world: &World, plan: &Plan) -> Result<()> {
-    let robot = &world.robot;
-    let joints: Vec<&str> = robot
-        .dof_joints()
-        .iter()
-        .map(|&j| robot.joints()[j].name.as_str())
-        .collect();
+    let joints = world.joint_names();
     if plan.joint_names != joints {
         return Err(Error::Plan(format!(
             "the plan's joints ({}) are not the robot's ({})",
