@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use tetherplan::plan::Plan;
 use tetherplan::regrasp;
 use tetherplan::regrasp::graph::CostModel;
+use tetherplan::regrasp::handover::Orientations;
 use tetherplan::scene::Scene;
 use tetherplan::task::single_arm;
 use tetherplan_cli::experiment::{self, table};
@@ -56,6 +57,10 @@ enum Command {
         /// metres, positions separated by `;`, e.g. `0.4,0,1.3;0.4,0,1.4`.
         #[arg(long)]
         handover_positions: Option<String>,
+        /// Override the scene's handover orientations with Wan's icosphere spun this many
+        /// times about the tool's axis (`handover.spins`; 8: 336 orientations), at least 1.
+        #[arg(long)]
+        handover_spins: Option<usize>,
         /// Write `theta.png`/`.svg` here, and for a constrained plan `torques.png`/`.svg`
         /// beside the unconstrained plan of the same task.
         #[arg(long)]
@@ -290,6 +295,7 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
             seed,
             sampled_grasps,
             handover_positions,
+            handover_spins,
             plots: plot_dir,
             html,
             trajectory,
@@ -323,6 +329,17 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
             let mut regrasp_settings = scene.regrasp_settings()?;
             if let Some(positions) = handover_positions {
                 regrasp_settings.handover.positions = Some(parse_positions(&positions)?);
+            }
+            match handover_spins {
+                Some(0) => {
+                    return Err(tetherplan::Error::Query(
+                        "--handover-spins must be at least 1".to_string(),
+                    ))
+                }
+                Some(spins) => {
+                    regrasp_settings.handover.orientations = Orientations::Icosphere { spins }
+                }
+                None => {}
             }
             let plan_task = |task: &tetherplan::task::Task| {
                 if alone {

@@ -125,3 +125,40 @@ fn another_planner_drops_the_scene_parameters_it_lacks_and_plans() {
         "{text}"
     );
 }
+
+#[test]
+fn the_handover_orientations_can_be_set_on_the_command_line() {
+    // The tool hangs where only the right arm reaches it and the goal is where only the left
+    // arm places it (with the scene's four grasps), so a plan needs a handover; at a
+    // handover position out of both arms' reach, the failure counts the candidate poses:
+    // 42 icosphere axes × the spins given.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let text = std::fs::read_to_string(paper())
+        .expect("paper scene")
+        .replace("xyz = [0.38, 0.0, 1.32]", "xyz = [0.36, 0.22, 1.32]")
+        .replace("anchor = [0.38, 0.0, 1.85]", "anchor = [0.36, 0.22, 1.85]")
+        .replace("xyz = [0.42, 0.12, 1.36]", "xyz = [0.40, -0.30, 1.30]")
+        .replace(
+            "../robots/",
+            &format!("{}/../../assets/robots/", env!("CARGO_MANIFEST_DIR")),
+        );
+    let scene = dir.path().join("across.toml");
+    std::fs::write(&scene, text).expect("write");
+    let run = |spins: &str| {
+        tetherplan()
+            .arg("plan")
+            .arg(&scene)
+            .args(["--sampled-grasps", "0", "--handover-positions", "3,3,3"])
+            .args(["--handover-spins", spins])
+            .output()
+            .expect("runs")
+    };
+    let two = run("2");
+    let stderr = String::from_utf8_lossy(&two.stderr);
+    assert_ne!(two.status.code(), Some(0), "{stderr}");
+    assert!(stderr.contains("of 84 handover poses"), "{stderr}");
+    let zero = run("0");
+    assert_eq!(zero.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&zero.stderr);
+    assert!(stderr.contains("--handover-spins"), "{stderr}");
+}
