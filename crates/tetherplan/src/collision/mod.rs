@@ -19,6 +19,7 @@
 
 mod acm;
 mod capsules;
+mod fit;
 mod fixed;
 mod geometry;
 pub mod hull;

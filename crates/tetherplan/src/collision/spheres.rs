@@ -22,8 +22,10 @@
 //! inner radius is the distance from its centre to the shape's surface when the centre is
 //! inside (0 otherwise): two inner balls that overlap prove that the shapes intersect.
 
+use super::fit::Polytope;
 use crate::math::{Iso3, Point3, Vec3};
 use parry3d_f64::shape::{ConvexPolyhedron, Shape, TypedShape};
+use parry3d_f64::transformation::convex_hull;
 
 /// Absolute growth (m) of every covering radius, against rounding: pairs nearer than this
 /// always go to the exact test.
@@ -169,76 +171,28 @@ fn cuboid(h: &Vec3, border: f64, origin: &Iso3, out: &mut Vec<CoverBall>) {
 
 /// A convex hull, grown by `border`.
 fn hull(h: &ConvexPolyhedron, border: f64, origin: &Iso3, out: &mut Vec<CoverBall>) {
-    let points = h.points();
-    let Some(first) = points.first() else {
-        return;
-    };
-    let (lo, hi) = points
-        .iter()
-        .fold((first.coords, first.coords), |(lo, hi), p| {
-            (lo.inf(&p.coords), hi.sup(&p.coords))
-        });
-    let extent = hi - lo;
-    let long = extent.imax();
-    let mut others: Vec<f64> = (0..3).filter(|&i| i != long).map(|i| extent[i]).collect();
-    others.sort_by(f64::total_cmp);
-    let n = slab_count(extent[long], others[1]);
-    let planes: Vec<(Vec3, f64)> = h
-        .faces()
-        .iter()
-        .map(|f| {
-            let vertex = points[h.vertices_adj_to_face()[f.first_vertex_or_edge as usize] as usize];
-            (f.normal.into_inner(), f.normal.dot(&vertex.coords))
-        })
-        .collect();
-    let mut slab_points: Vec<Point3> = Vec::new();
-    for k in 0..n {
-        let z0 = lo[long] + extent[long] * k as f64 / n as f64;
-        let z1 = if k + 1 == n {
-            hi[long]
-        } else {
-            lo[long] + extent[long] * (k + 1) as f64 / n as f64
-        };
-        slab_points.clear();
-        slab_points.extend(points.iter().filter(|p| p[long] >= z0 && p[long] <= z1));
-        for edge in h.edges() {
-            let (a, b) = (
-                points[edge.vertices[0] as usize],
-                points[edge.vertices[1] as usize],
-            );
-            for z in [z0, z1] {
-                if (a[long] - z) * (b[long] - z) < 0.0 {
-                    let t = (z - a[long]) / (b[long] - a[long]);
-                    let mut p = a + (b - a) * t;
-                    p[long] = z;
-                    slab_points.push(p);
-                }
-            }
-        }
-        let Some(first) = slab_points.first() else {
-            continue;
-        };
-        let (slo, shi) = slab_points
-            .iter()
-            .fold((first.coords, first.coords), |(lo, hi), p| {
-                (lo.inf(&p.coords), hi.sup(&p.coords))
-            });
-        let centre = Point3::from((slo + shi) / 2.0);
-        let radius = slab_points
-            .iter()
-            .map(|p| (p - centre).norm())
-            .fold(0.0, f64::max);
-        let inner = planes
-            .iter()
-            .map(|(normal, offset)| offset - normal.dot(&centre.coords))
-            .fold(f64::INFINITY, f64::min)
-            .max(0.0);
+    // Its triangles, from parry's hull of its vertices (the faces parry merged may be
+    // slightly out of plane).
+    let (points, triangles) = convex_hull(h.points());
+    if let Some(p) = Polytope::from_triangles(&points, &triangles) {
+        polytope(&p, border, origin, out);
+    } else {
+        let sphere = h.compute_bounding_sphere(origin);
         out.push(CoverBall {
-            centre: origin * centre,
-            radius: radius + border,
-            inner: inner + border,
+            centre: sphere.center,
+            radius: sphere.radius + border,
+            inner: 0.0,
         });
     }
+}
+
+/// The balls fitted to `p` ([`super::fit`]), grown by `border`.
+fn polytope(p: &Polytope, border: f64, origin: &Iso3, out: &mut Vec<CoverBall>) {
+    out.extend(p.cover().into_iter().map(|b| CoverBall {
+        centre: origin * b.centre,
+        radius: b.radius + border,
+        inner: b.depth + border,
+    }));
 }
 
 /// A shape with a closed-form distance from a point, in its own frame.
@@ -285,6 +239,21 @@ impl Primitive {
         })
     }
 
+    /// Centre and radius of a ball around the shape, in its frame.
+    pub fn bounding_ball(&self) -> (Point3, f64) {
+        match *self {
+            Primitive::Ball(r) => (Point3::origin(), r),
+            Primitive::Cuboid(h, border) => (Point3::origin(), h.norm() + border),
+            Primitive::Capsule { a, b, radius } => {
+                (nalgebra::center(&a, &b), (b - a).norm() / 2.0 + radius)
+            }
+            Primitive::Cylinder(half_height, radius, border) => (
+                Point3::origin(),
+                (half_height * half_height + radius * radius).sqrt() + border,
+            ),
+        }
+    }
+
     /// Distance (m) from `p` (in the shape's frame) to the shape; 0 inside. NaN in, NaN out.
     #[inline]
     pub fn distance(&self, p: &Point3) -> f64 {
@@ -327,17 +296,45 @@ pub struct SphereSet {
     z: Vec<f64>,
     r: Vec<f64>,
     inner: Vec<f64>,
+    /// Centre and radius of a ball around all the balls.
+    bound_centre: Point3,
+    bound_radius: f64,
 }
+
+/// Sets of at most this many balls are culled by a bit mask (larger ones are not culled).
+const MASKED: usize = 64;
 
 impl SphereSet {
     /// The set of `balls`.
     pub fn new(balls: &[CoverBall]) -> Self {
+        let (lo, hi) = balls.iter().fold(
+            (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)),
+            |(lo, hi), b| (lo.inf(&b.centre.coords), hi.sup(&b.centre.coords)),
+        );
+        let bound_centre = if balls.is_empty() {
+            Point3::origin()
+        } else {
+            Point3::from((lo + hi) / 2.0)
+        };
+        // A NaN centre or radius makes the bound NaN: then nothing is culled.
+        let bound_radius = balls
+            .iter()
+            .map(|b| (b.centre - bound_centre).norm() + b.radius)
+            .fold(0.0, |m: f64, d| {
+                if m.is_nan() || d.is_nan() {
+                    f64::NAN
+                } else {
+                    m.max(d)
+                }
+            });
         SphereSet {
             x: balls.iter().map(|b| b.centre.x).collect(),
             y: balls.iter().map(|b| b.centre.y).collect(),
             z: balls.iter().map(|b| b.centre.z).collect(),
             r: balls.iter().map(|b| b.radius).collect(),
             inner: balls.iter().map(|b| b.inner).collect(),
+            bound_centre,
+            bound_radius: bound_radius * (1.0 + 1e-12),
         }
     }
 
@@ -362,35 +359,81 @@ impl SphereSet {
 
     // `!(d > reach)`: a NaN distance is near, never apart.
     #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    /// The balls that may reach a ball of `radius` at `centre` (this set's frame), as a bit
+    /// mask; every bit for a set of more than [`MASKED`] balls.
+    #[inline]
+    fn near_mask(&self, centre: &Point3, radius: f64) -> u64 {
+        if self.len() > MASKED {
+            return u64::MAX;
+        }
+        let mut mask = 0u64;
+        for i in 0..self.len() {
+            let (dx, dy, dz) = (
+                self.x[i] - centre.x,
+                self.y[i] - centre.y,
+                self.z[i] - centre.z,
+            );
+            let reach = self.r[i] + radius;
+            let near = !(dx * dx + dy * dy + dz * dz > reach * reach);
+            mask |= u64::from(near) << i;
+        }
+        mask
+    }
+
+    /// The indices of the balls in `mask` (all of them beyond [`MASKED`] balls).
+    #[inline]
+    fn masked(&self, mask: u64) -> impl Iterator<Item = usize> + '_ {
+        let all = self.len() > MASKED;
+        let mut bits = mask;
+        let mut next = 0;
+        std::iter::from_fn(move || {
+            if all {
+                next += 1;
+                return (next <= self.len()).then_some(next - 1);
+            }
+            (bits != 0).then(|| {
+                let i = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                i
+            })
+        })
+    }
+
+    // `!(d > reach)`: a NaN distance is near, never apart.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     /// What the balls of `self` and those of `other` prove, with `other`'s frame placed at
-    /// `other_to_self` in this set's frame.
+    /// `other_to_self` in this set's frame. Each set's balls are first culled by the other's
+    /// bounding ball.
     #[inline]
     pub fn against(&self, other: &SphereSet, other_to_self: &Iso3) -> Verdict {
+        let mine = self.near_mask(&(other_to_self * other.bound_centre), other.bound_radius);
+        if mine == 0 {
+            return Verdict::Apart;
+        }
+        let theirs = other.near_mask(
+            &other_to_self.inverse_transform_point(&self.bound_centre),
+            self.bound_radius,
+        );
         let m = other_to_self.rotation.to_rotation_matrix();
         let m = m.matrix();
         let t = &other_to_self.translation.vector;
         let mut near = false;
-        for j in 0..other.len() {
+        for j in other.masked(theirs) {
             let (x, y, z) = (other.x[j], other.y[j], other.z[j]);
             let cx = m[(0, 0)] * x + m[(0, 1)] * y + m[(0, 2)] * z + t.x;
             let cy = m[(1, 0)] * x + m[(1, 1)] * y + m[(1, 2)] * z + t.y;
             let cz = m[(2, 0)] * x + m[(2, 1)] * y + m[(2, 2)] * z + t.z;
             let (r, ri) = (other.r[j], other.inner[j]);
-            // Lanes over `self`: no branch inside, so that it vectorizes.
-            let mut any_near = false;
-            let mut any_hit = false;
-            for i in 0..self.len() {
+            for i in self.masked(mine) {
                 let (dx, dy, dz) = (self.x[i] - cx, self.y[i] - cy, self.z[i] - cz);
                 let d2 = dx * dx + dy * dy + dz * dz;
-                let reach = r + self.r[i];
                 let core = ri + self.inner[i] - HIT_DEPTH;
-                any_near |= !(d2 > reach * reach);
-                any_hit |= ri > 0.0 && self.inner[i] > 0.0 && core > 0.0 && d2 < core * core;
+                if ri > 0.0 && self.inner[i] > 0.0 && core > 0.0 && d2 < core * core {
+                    return Verdict::Hit;
+                }
+                let reach = r + self.r[i];
+                near |= !(d2 > reach * reach);
             }
-            if any_hit {
-                return Verdict::Hit;
-            }
-            near |= any_near;
         }
         if near {
             Verdict::Unknown
@@ -401,11 +444,14 @@ impl SphereSet {
 
     // `!(d > radius)`: a NaN distance is near, never apart.
     #[allow(clippy::neg_cmp_op_on_partial_ord)]
-    /// What the balls prove against `primitive` placed at `pose`.
+    /// What the balls prove against `primitive` placed at `pose`. The balls are first culled
+    /// by the primitive's bounding ball.
     #[inline]
     pub fn against_primitive(&self, primitive: &Primitive, pose: &Iso3) -> Verdict {
+        let (centre, radius) = primitive.bounding_ball();
+        let mask = self.near_mask(&(pose * centre), radius);
         let mut near = false;
-        for i in 0..self.len() {
+        for i in self.masked(mask) {
             let p = pose.inverse_transform_point(&Point3::new(self.x[i], self.y[i], self.z[i]));
             let d = primitive.distance(&p);
             if d < self.inner[i] - HIT_DEPTH {
