@@ -5,7 +5,7 @@
 # and prints the two URDF paths. Running it again reuses the unpacked cache.
 #
 # The benches and the opt-in test `TETHERPLAN_ROBOTS=... cargo test -p tetherplan --test
-# mesh_robots` read the robots from that folder.
+# spheres` read the robots from that folder.
 set -euo pipefail
 
 VERSION="6.0.0"

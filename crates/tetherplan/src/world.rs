@@ -264,7 +264,7 @@ fn planning_collision(
                 ..shape.clone()
             })
         })?;
-    CollisionModel::new(&planning_robot, acm, grown)
+    CollisionModel::new_cached(&planning_robot, acm, grown)
 }
 
 /// The movable joints' limits: each joint's URDF velocity, and the smallest acceleration limit

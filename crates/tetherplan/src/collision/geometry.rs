@@ -7,9 +7,8 @@
 //! sphere, then (unless the shape is a capsule: exact segment distance) by the capsule's box
 //! in the shape's frame against the shape's box, before parry.
 
-use super::capsules::merge_capsules;
 use super::hull::{exact_intersection, HullSupport};
-use super::spheres::{cover, Primitive, SphereSet, Verdict};
+use super::spheres::{cover, CoverBall, Primitive, SphereSet, Verdict};
 use super::world::Obstacle;
 use crate::math::{Iso3, Point3, Vec3};
 use parry3d_f64::bounding_volume::{Aabb, BoundingSphere, BoundingVolume};
@@ -47,7 +46,14 @@ pub(super) struct PlacedShape {
 }
 
 impl PlacedShape {
+    /// `shape` at `origin`, with the balls [`cover`] fits to it.
     pub(super) fn new(origin: Iso3, shape: SharedShape) -> Self {
+        let balls = cover(&*shape, &origin);
+        Self::with_cover(origin, shape, &balls)
+    }
+
+    /// `shape` at `origin`, covered by `balls` (in the frame it is placed in).
+    pub(super) fn with_cover(origin: Iso3, shape: SharedShape, balls: &[CoverBall]) -> Self {
         let closed_form = Primitive::of(&*shape);
         let primitives = match shape.as_compound() {
             Some(compound) => compound
@@ -68,7 +74,7 @@ impl PlacedShape {
             closed_form,
             aabb: shape.compute_local_aabb(),
             hull: HullSupport::of(&*shape).map(Arc::new),
-            spheres: SphereSet::new(&cover(&*shape, &origin)),
+            spheres: SphereSet::new(balls),
             shape,
             centre: sphere.center,
             radius: sphere.radius,
@@ -246,23 +252,21 @@ pub(super) struct LinkGeometry {
 }
 
 impl LinkGeometry {
-    /// The geometry of a link with `shapes` (`(origin in the link frame, shape)`), or `None`
-    /// if it has none. A cylinder with a ball at each end is tested as their capsule
-    /// ([`super::capsules`]).
-    pub(super) fn new(shapes: impl IntoIterator<Item = (Iso3, SharedShape)>) -> Option<Self> {
-        let shapes: Vec<PlacedShape> = merge_capsules(shapes.into_iter().collect())
+    /// The geometry of a link with `shapes` (`(origin in the link frame, shape)`, capsules
+    /// already merged: see [`super::capsules`]) covered by `covers` (one list of balls per
+    /// shape, in the link frame), or `None` if it has no shape.
+    pub(super) fn new(shapes: Vec<(Iso3, SharedShape)>, covers: &[Vec<CoverBall>]) -> Option<Self> {
+        let shapes: Vec<PlacedShape> = shapes
             .into_iter()
-            .map(|(origin, shape)| PlacedShape::new(origin, shape))
+            .zip(covers)
+            .map(|((origin, shape), balls)| PlacedShape::with_cover(origin, shape, balls))
             .collect();
         let first = shapes.first()?;
         let mut sphere = BoundingSphere::new(first.centre, first.radius);
         for s in &shapes[1..] {
             sphere.merge(&BoundingSphere::new(s.centre, s.radius));
         }
-        let balls: Vec<_> = shapes
-            .iter()
-            .flat_map(|s| (0..s.spheres.len()).map(|i| s.spheres.ball(i)))
-            .collect();
+        let balls: Vec<CoverBall> = covers.iter().flatten().copied().collect();
         Some(LinkGeometry {
             shapes,
             centre: sphere.center,

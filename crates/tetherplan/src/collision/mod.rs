@@ -19,6 +19,7 @@
 
 mod acm;
 mod capsules;
+mod disk_cache;
 mod fit;
 mod fixed;
 mod geometry;
@@ -26,6 +27,7 @@ pub mod hull;
 mod mask;
 mod prepared;
 mod sampling;
+mod sphere_cache;
 pub mod spheres;
 mod world;
 

@@ -7,6 +7,7 @@
 //! 6-DoF arm) and review the result (see [`Acm::to_srdf`]) before trusting it.
 
 use super::acm::{Acm, AllowReason};
+use super::disk_cache::{cache_dir, describe_links, fnv1a, write_atomically};
 use super::world::CollisionModel;
 use crate::error::{Error, Result};
 use crate::math::Iso3;
@@ -14,7 +15,6 @@ use crate::robot::{JointKind, Robot};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
 
 /// Number of random configurations to sample by default.
 pub const DEFAULT_SAMPLES: usize = 10_000;
@@ -128,52 +128,12 @@ fn sampling_ranges(robot: &Robot) -> Result<Vec<(f64, f64)>> {
         .collect()
 }
 
-/// The cache directory, `$XDG_CACHE_HOME/tetherplan` or `$HOME/.cache/tetherplan`, if one of
-/// the variables is set to an absolute path.
-fn cache_dir() -> Option<PathBuf> {
-    let absolute = |var: &str| {
-        std::env::var_os(var)
-            .map(PathBuf::from)
-            .filter(|p| p.is_absolute())
-    };
-    let base =
-        absolute("XDG_CACHE_HOME").or_else(|| absolute("HOME").map(|home| home.join(".cache")))?;
-    Some(base.join("tetherplan"))
-}
-
-/// Writes `text` to `file` through a temporary file and a rename, so that a concurrent reader
-/// never sees a partial file.
-fn write_atomically(file: &Path, text: &str) -> std::io::Result<()> {
-    if let Some(dir) = file.parent() {
-        std::fs::create_dir_all(dir)?;
-    }
-    let tmp = file.with_extension(format!("tmp{}", std::process::id()));
-    std::fs::write(&tmp, text)?;
-    std::fs::rename(&tmp, file).inspect_err(|_| {
-        let _ = std::fs::remove_file(&tmp);
-    })
-}
-
 /// Stable hash of everything the sampled matrix depends on.
 fn cache_key(robot: &Robot, base: &Acm, samples: usize, seed: u64) -> u64 {
     // Writing to a String cannot fail; f64 `{:?}` is the shortest exact representation.
-    let mut s = String::from("tetherplan-acm-v1\n");
+    let mut s = String::from("tetherplan-acm-v2\n");
     let _ = writeln!(s, "robot {:?} samples {samples} seed {seed}", robot.name);
-    for link in robot.links() {
-        let _ = writeln!(s, "link {:?}", link.name);
-        for shape in &link.collision {
-            let aabb = shape.shape.compute_local_aabb();
-            let _ = writeln!(
-                s,
-                " shape {:?} at {:?} {:?} box {:?} {:?}",
-                shape.source,
-                shape.origin.translation.vector.as_slice(),
-                shape.origin.rotation.coords.as_slice(),
-                aabb.mins.coords.as_slice(),
-                aabb.maxs.coords.as_slice()
-            );
-        }
-    }
+    describe_links(robot, &mut s);
     for joint in robot.joints() {
         let _ = writeln!(
             s,
@@ -193,11 +153,4 @@ fn cache_key(robot: &Robot, base: &Acm, samples: usize, seed: u64) -> u64 {
         let _ = writeln!(s, "allowed {a} {b} {reason:?}");
     }
     fnv1a(s.as_bytes())
-}
-
-/// 64-bit FNV-1a.
-fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
-    })
 }

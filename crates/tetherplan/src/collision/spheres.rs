@@ -53,6 +53,15 @@ pub struct CoverBall {
 pub fn cover(shape: &dyn Shape, origin: &Iso3) -> Vec<CoverBall> {
     let mut balls = Vec::new();
     cover_into(shape, origin, 0.0, &mut balls);
+    if balls.is_empty() {
+        // (A compound of no parts.) An empty set would prove every pair apart.
+        let sphere = shape.compute_bounding_sphere(origin);
+        balls.push(CoverBall {
+            centre: sphere.center,
+            radius: sphere.radius,
+            inner: 0.0,
+        });
+    }
     for b in &mut balls {
         b.radius = b.radius * (1.0 + 1e-9) + SLACK;
     }

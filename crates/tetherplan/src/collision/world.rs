@@ -7,9 +7,11 @@
 //! the link's sphere to the obstacle's box in the obstacle frame. No query allocates.
 
 use super::acm::Acm;
+use super::capsules::merge_capsules;
 use super::geometry::{spheres_overlap, LinkGeometry, ObstacleGeometry, PlacedShape};
 use super::mask::LinkMask;
 use super::prepared::PreparedCheck;
+use super::sphere_cache::{cached_covers, covers_of};
 use crate::error::{Error, Result};
 use crate::math::{Iso3, Point3};
 use crate::robot::Robot;
@@ -131,9 +133,26 @@ pub struct CollisionModel {
 }
 
 impl CollisionModel {
-    /// Builds the model of `robot`: the links' shapes and bounding spheres, and the
-    /// self-collision pairs to test (both links have geometry and `acm` does not allow them).
+    /// Builds the model of `robot`: the links' shapes, bounding spheres and sphere models,
+    /// and the self-collision pairs to test (both links have geometry and `acm` does not
+    /// allow them).
     pub fn new(robot: &Robot, acm: &Acm, static_obstacles: Vec<Obstacle>) -> Result<Self> {
+        Self::build(robot, acm, static_obstacles, false)
+    }
+
+    /// [`CollisionModel::new`], with the links' sphere models read from the disk cache
+    /// (next to the sampled collision matrix's) when an entry for this robot's geometry is
+    /// there, and written to it otherwise. The same model either way.
+    pub fn new_cached(robot: &Robot, acm: &Acm, static_obstacles: Vec<Obstacle>) -> Result<Self> {
+        Self::build(robot, acm, static_obstacles, true)
+    }
+
+    fn build(
+        robot: &Robot,
+        acm: &Acm,
+        static_obstacles: Vec<Obstacle>,
+        cached: bool,
+    ) -> Result<Self> {
         let links = robot.links();
         if acm.link_count() != links.len() {
             return Err(Error::Robot(format!(
@@ -143,9 +162,26 @@ impl CollisionModel {
                 links.len()
             )));
         }
-        let geometry: Vec<Option<LinkGeometry>> = links
+        let shapes: Vec<Vec<(Iso3, SharedShape)>> = links
             .iter()
-            .map(|l| LinkGeometry::new(l.collision.iter().map(|s| (s.origin, s.shape.clone()))))
+            .map(|l| {
+                merge_capsules(
+                    l.collision
+                        .iter()
+                        .map(|s| (s.origin, s.shape.clone()))
+                        .collect(),
+                )
+            })
+            .collect();
+        let covers = if cached {
+            cached_covers(robot, &shapes)
+        } else {
+            covers_of(&shapes)
+        };
+        let geometry: Vec<Option<LinkGeometry>> = shapes
+            .into_iter()
+            .zip(&covers)
+            .map(|(shapes, covers)| LinkGeometry::new(shapes, covers))
             .collect();
         let with_geometry: Vec<usize> = (0..links.len())
             .filter(|&l| geometry[l].is_some())
