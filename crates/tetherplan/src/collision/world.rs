@@ -98,6 +98,11 @@ impl MovingShape {
     pub fn shape(&self) -> &SharedShape {
         self.placed.shape()
     }
+
+    /// Centre (in the shape's frame) and radius of a ball around the shape.
+    pub fn bounding_sphere(&self) -> (Point3, f64) {
+        (self.placed.centre, self.placed.radius)
+    }
 }
 
 /// Self-collision link pairs `(a, b)` with `a < b` to test for one moving set.

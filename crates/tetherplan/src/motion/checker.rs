@@ -11,9 +11,11 @@ use super::ompl::StateValidity;
 use crate::collision::{CheckScratch, Contact, LinkMask, MovingShape, PreparedCheck};
 use crate::error::{Error, Result};
 use crate::math::{Iso3, Point3};
+use crate::robot::JointKind;
 use crate::world::{set_arm, Group, World};
 use parry3d_f64::query;
-use parry3d_f64::shape::SharedShape;
+use parry3d_f64::query::PointQuery;
+use parry3d_f64::shape::{Segment, SharedShape};
 use std::cell::RefCell;
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -125,7 +127,7 @@ impl<'w> ArmChecker<'w> {
         let base_poses = world.link_poses(full_q);
         let robot_check = world.collision().prepare_at(&moving, &base_poses);
         let with_geometry = |l: &usize| world.collision().has_geometry(*l);
-        let tool_links: Vec<usize> = match spec.carry {
+        let mut tool_links: Vec<usize> = match spec.carry {
             Carry::Resting(_) | Carry::HeldByOther { .. } => group
                 .moving_links
                 .iter()
@@ -136,7 +138,7 @@ impl<'w> ArmChecker<'w> {
                 .filter(|l| with_geometry(l) && !group.gripper_links.contains(l))
                 .collect(),
         };
-        let cable_links: Vec<usize> = match (spec.cable, spec.carry) {
+        let mut cable_links: Vec<usize> = match (spec.cable, spec.carry) {
             (CableRule::Ignore, _) => Vec::new(),
             (_, Carry::Resting(_) | Carry::HeldByOther { .. }) => group
                 .moving_links
@@ -153,6 +155,21 @@ impl<'w> ArmChecker<'w> {
             .map(|s| (s.origin, s.shape.clone()))
             .collect();
         let tool_shape = MovingShape::new(SharedShape::compound(shapes));
+        if let (Carry::Resting(pose) | Carry::HeldByOther { pose, .. }, Some((centre, reach))) =
+            (spec.carry, reach_ball(world, group, &base_poses))
+        {
+            // The tool stays put: links that can never reach it or its cable are not tested.
+            let (tool_centre, tool_radius) = tool_shape.bounding_sphere();
+            if (pose * tool_centre - centre).norm() > reach + tool_radius {
+                tool_links.clear();
+            }
+            if let Some((a, b)) = cable_segment(world, spec.cable, &pose) {
+                let d = Segment::new(a, b).distance_to_local_point(&centre, true);
+                if d > reach + world.planning_cable_radius() {
+                    cable_links.clear();
+                }
+            }
+        }
         let mut checker = ArmChecker {
             world,
             group,
@@ -225,11 +242,7 @@ impl<'w> ArmChecker<'w> {
     }
 
     fn cable_segment(&self, tool_pose: &Iso3) -> Option<(Point3, Point3)> {
-        match self.spec.cable {
-            CableRule::Ignore => None,
-            CableRule::Whole => Some(self.world.tether.cable_segment(tool_pose)),
-            CableRule::AfterGrasp => self.world.tether.cable_segment_after_grasp(tool_pose),
-        }
+        cable_segment(self.world, self.spec.cable, tool_pose)
     }
 
     /// Checks the arm configuration `arm_q` (one value per chain joint).
@@ -323,6 +336,59 @@ impl<'w> ArmChecker<'w> {
     }
 }
 
+/// The part of the cable that `rule` tests, with the tool at `tool_pose`.
+fn cable_segment(world: &World, rule: CableRule, tool_pose: &Iso3) -> Option<(Point3, Point3)> {
+    match rule {
+        CableRule::Ignore => None,
+        CableRule::Whole => Some(world.tether.cable_segment(tool_pose)),
+        CableRule::AfterGrasp => world.tether.cable_segment_after_grasp(tool_pose),
+    }
+}
+
+/// A ball, in the world, that holds the geometry of every link `group` moves in any of its
+/// configurations, with the links it does not move at `base_poses`: centred on the origin of
+/// the group's first joint (which its motion leaves in place), of radius the longest chain of
+/// joint offsets and prismatic travels from there to a link, plus the link's bounding
+/// sphere. `None` when a prismatic joint's travel is infinite.
+fn reach_ball(world: &World, group: &Group, base_poses: &[Iso3]) -> Option<(Point3, f64)> {
+    let joints = world.robot.joints();
+    let first = *group.chain.robot_joints.first()?;
+    let travel = |j: usize| match joints[j].kind {
+        JointKind::Prismatic => {
+            let t = joints[j].lower.abs().max(joints[j].upper.abs());
+            t.is_finite().then_some(t)
+        }
+        _ => Some(0.0),
+    };
+    let mut parent_joint = vec![None; world.robot.links().len()];
+    for (j, joint) in joints.iter().enumerate() {
+        parent_joint[joint.child_link] = Some(j);
+    }
+    // How far link `l`'s frame origin can be from the first joint's origin.
+    let frame_reach = |l: usize| -> Option<f64> {
+        let (mut link, mut length) = (l, 0.0);
+        for _ in 0..joints.len() {
+            let j = parent_joint[link]?;
+            length += travel(j)?;
+            if j == first {
+                return Some(length);
+            }
+            length += joints[j].origin.translation.vector.norm();
+            link = joints[j].parent_link;
+        }
+        None
+    };
+    let mut radius: f64 = 0.0;
+    for &l in &group.moving_links {
+        if let Some((centre, r)) = world.collision().bounding_sphere(l) {
+            radius = radius.max(frame_reach(l)? + centre.coords.norm() + r);
+        }
+    }
+    let joint = &joints[first];
+    let centre = base_poses[joint.parent_link] * Point3::from(joint.origin.translation.vector);
+    Some((centre, radius * (1.0 + 1e-9) + 1e-9))
+}
+
 /// Why a state is invalid.
 enum Rejection {
     Static,
@@ -337,5 +403,51 @@ enum Rejection {
 impl StateValidity for ArmChecker<'_> {
     fn is_valid(&self, q: &[f64]) -> bool {
         self.check(q)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::Scene;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+    use std::path::Path;
+
+    /// In random configurations of each arm, every moving link's bounding sphere lies in the
+    /// arm's reach ball.
+    #[test]
+    fn the_reach_ball_holds_every_moving_link() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/paper.toml");
+        let scene = Scene::load(&path).expect("the paper scene loads");
+        let world = &scene.world;
+        let home = world.home_configuration();
+        let base = world.link_poses(&home);
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        for group in &world.groups {
+            let (centre, reach) = reach_ball(world, group, &base).expect("revolute arms");
+            let mut farthest: f64 = 0.0;
+            for _ in 0..2000 {
+                let mut q = home.clone();
+                let arm: Vec<f64> = (0..group.chain.dof())
+                    .map(|k| rng.random_range(group.chain.lower[k]..=group.chain.upper[k]))
+                    .collect();
+                set_arm(&mut q, &group.chain, &arm);
+                let poses = world.link_poses(&q);
+                for &l in &group.moving_links {
+                    if let Some((c, r)) = world.collision().bounding_sphere(l) {
+                        let d = (poses[l] * c - centre).norm() + r;
+                        assert!(d <= reach, "{}: {d} > {reach}", group.name);
+                        farthest = farthest.max(d);
+                    }
+                }
+            }
+            // Tight enough to be of use: a stretched arm comes near it.
+            assert!(
+                farthest > 0.8 * reach,
+                "{}: {farthest} of {reach}",
+                group.name
+            );
+        }
     }
 }
