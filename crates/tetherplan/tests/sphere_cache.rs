@@ -46,7 +46,7 @@ fn a_cached_model_is_the_computed_one_and_a_damaged_entry_is_rewritten() {
     assert!(text.lines().count() > robot.links().len(), "{text}");
     let read = balls(&CollisionModel::new_cached(&robot, &acm, Vec::new()).expect("model"));
     assert_eq!(read, computed);
-    std::fs::write(&entry, "tetherplan-spheres-v1\n0 0 1 2 3\n").expect("damage the entry");
+    std::fs::write(&entry, "tetherplan-spheres-v2\n0 0 1 2 3\n").expect("damage the entry");
     let repaired = balls(&CollisionModel::new_cached(&robot, &acm, Vec::new()).expect("model"));
     assert_eq!(repaired, computed);
     assert_eq!(std::fs::read_to_string(&entry).expect("entry"), text);

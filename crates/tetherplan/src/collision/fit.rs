@@ -7,9 +7,10 @@
 //! exactly those of the polytope intersected with a box, and the ball around them covers
 //! the piece (a ball is convex). The piece's ball centre minimises the ball's protrusion
 //! bound, its radius minus the depth of its centre in the polytope (no point of the ball
-//! lies farther than that outside the polytope). The piece of largest protrusion is cut
-//! across its longest extent until every protrusion is at most [`TOLERANCE`] or there are
-//! [`MAX_BALLS`] pieces.
+//! lies farther than that outside the polytope). The piece of largest protrusion is cut in
+//! two across the middle of its extent along the axis whose cut leaves the least protrusion
+//! (a piece no cut improves is kept whole), until every protrusion is at most [`TOLERANCE`]
+//! or there are [`MAX_BALLS`] pieces.
 
 use crate::math::{Point3, Vec3};
 
@@ -105,7 +106,9 @@ impl Polytope {
             return Vec::new();
         };
         let mut pieces = vec![whole];
-        while pieces.len() < MAX_BALLS {
+        // Pieces that no cut improves.
+        let mut kept: Vec<Piece> = Vec::new();
+        while pieces.len() + kept.len() < MAX_BALLS {
             let Some((worst, _)) = pieces
                 .iter()
                 .enumerate()
@@ -115,21 +118,42 @@ impl Polytope {
                 break;
             };
             let piece = pieces.swap_remove(worst);
-            let (axis, cut) = longest_extent_midpoint(&piece.faces);
-            let (mut below_hi, mut above_lo) = (piece.hi, piece.lo);
-            below_hi[axis] = cut;
-            above_lo[axis] = cut;
-            let below = self.piece(clip(&piece.faces, axis, cut, true), piece.lo, below_hi);
-            let above = self.piece(clip(&piece.faces, axis, cut, false), above_lo, piece.hi);
-            if below.is_none() && above.is_none() {
-                // Nothing left on either side (a degenerate piece): keep it whole.
-                pieces.push(piece);
-                break;
+            match self.best_cut(&piece) {
+                Some(parts) => pieces.extend(parts),
+                None => kept.push(piece),
             }
-            pieces.extend(below);
-            pieces.extend(above);
         }
-        pieces.into_iter().map(|p| p.ball).collect()
+        pieces.into_iter().chain(kept).map(|p| p.ball).collect()
+    }
+
+    /// The two parts of `piece` cut across the middle of its extent along the axis that
+    /// gives the least protrusion of the worse part, if that is less than the piece's own.
+    fn best_cut(&self, piece: &Piece) -> Option<Vec<Piece>> {
+        let mut lo = Vec3::repeat(f64::INFINITY);
+        let mut hi = Vec3::repeat(f64::NEG_INFINITY);
+        for p in piece.faces.iter().flatten() {
+            lo = lo.inf(&p.coords);
+            hi = hi.sup(&p.coords);
+        }
+        (0..3)
+            .filter(|&axis| hi[axis] > lo[axis])
+            .map(|axis| {
+                let cut = (lo[axis] + hi[axis]) / 2.0;
+                let (mut below_hi, mut above_lo) = (piece.hi, piece.lo);
+                below_hi[axis] = cut;
+                above_lo[axis] = cut;
+                let below = self.piece(clip(&piece.faces, axis, cut, true), piece.lo, below_hi);
+                let above = self.piece(clip(&piece.faces, axis, cut, false), above_lo, piece.hi);
+                let parts: Vec<Piece> = below.into_iter().chain(above).collect();
+                let worst = parts
+                    .iter()
+                    .map(Piece::protrusion)
+                    .fold(f64::NEG_INFINITY, f64::max);
+                (worst, parts)
+            })
+            .filter(|(worst, parts)| !parts.is_empty() && *worst < piece.protrusion())
+            .min_by(|(a, _), (b, _)| a.total_cmp(b))
+            .map(|(_, parts)| parts)
     }
 
     /// The piece bounded by `faces` within the box `lo`–`hi`, with its fitted ball; `None`
@@ -190,19 +214,6 @@ impl Polytope {
             depth: self.depth(&centre).max(0.0),
         })
     }
-}
-
-/// The axis along which the vertices of `faces` extend farthest, and the middle of that
-/// extent.
-fn longest_extent_midpoint(faces: &[Vec<Point3>]) -> (usize, f64) {
-    let mut lo = Vec3::repeat(f64::INFINITY);
-    let mut hi = Vec3::repeat(f64::NEG_INFINITY);
-    for p in faces.iter().flatten() {
-        lo = lo.inf(&p.coords);
-        hi = hi.sup(&p.coords);
-    }
-    let axis = (hi - lo).imax();
-    (axis, (lo[axis] + hi[axis]) / 2.0)
 }
 
 /// The boundary polygons of the part of the polytope bounded by `faces` on one side of the

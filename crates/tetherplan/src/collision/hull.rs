@@ -5,8 +5,9 @@
 //! step; a mesh hull has hundreds of vertices. On a convex polytope the vertices whose
 //! value along a direction is at least `v` form a connected subgraph of its edge graph, so
 //! walking from any vertex to a neighbour that is strictly farther along the direction ends
-//! at a farthest vertex: the same support value as the scan, in a few steps. The walk starts
-//! from the precomputed farthest vertex along the axis nearest the direction.
+//! at a farthest vertex: the same support value as the scan. The walk starts from the
+//! precomputed farthest vertex along the centre of the direction's cell in a cube map
+//! ([`CUBE_CELLS`]² cells a face), usually a step or two from the end.
 
 use crate::math::{Iso3, Point3, Vec3};
 use parry3d_f64::query::gjk::{self, CSOPoint, GJKResult, VoronoiSimplex};
@@ -20,8 +21,10 @@ pub struct HullSupport {
     /// Neighbours of vertex `i`: `neighbours[first[i]..first[i + 1]]`.
     first: Vec<u32>,
     neighbours: Vec<u32>,
-    /// The farthest vertex along +x, −x, +y, −y, +z, −z.
-    axis_start: [u32; 6],
+    /// The farthest vertex along the centre direction of each cell of a cube map
+    /// ([`CUBE_CELLS`]² cells on each of the faces +x, −x, +y, −y, +z, −z): where a climb
+    /// along a direction in the cell starts.
+    starts: Vec<u32>,
     border: f64,
 }
 
@@ -58,17 +61,14 @@ impl HullSupport {
             first[i + 1] += first[i];
         }
         let neighbours = pairs.iter().map(|&(_, b)| b).collect();
-        let mut axis_start = [0u32; 6];
-        for (k, start) in axis_start.iter_mut().enumerate() {
-            let mut dir = Vec3::zeros();
-            dir[k / 2] = if k % 2 == 0 { 1.0 } else { -1.0 };
-            *start = scan(&points, &dir) as u32;
-        }
+        let starts = (0..6 * CUBE_CELLS * CUBE_CELLS)
+            .map(|cell| scan(&points, &cell_direction(cell)) as u32)
+            .collect();
         HullSupport {
             points,
             first,
             neighbours,
-            axis_start,
+            starts,
             border,
         }
     }
@@ -97,16 +97,7 @@ impl HullSupport {
     /// Index of a vertex farthest along `dir`.
     #[inline]
     pub fn support_index(&self, dir: &Vec3) -> usize {
-        let a = dir.abs();
-        let axis = if a.x >= a.y && a.x >= a.z {
-            0
-        } else if a.y >= a.z {
-            1
-        } else {
-            2
-        };
-        let k = 2 * axis + usize::from(dir[axis] < 0.0);
-        let mut current = self.axis_start[k] as usize;
+        let mut current = self.starts[cube_cell(dir)] as usize;
         let mut value = self.points[current].coords.dot(dir);
         loop {
             let mut best = current;
@@ -124,6 +115,47 @@ impl HullSupport {
             current = best;
         }
     }
+}
+
+/// Cells along each side of a cube-map face.
+const CUBE_CELLS: usize = 8;
+
+/// The cube-map cell of direction `dir`: the face of its largest coordinate (sign included),
+/// then the cell of the other two coordinates divided by it. Any cell for a zero or NaN
+/// direction.
+#[inline]
+fn cube_cell(dir: &Vec3) -> usize {
+    let a = dir.abs();
+    let axis = if a.x >= a.y && a.x >= a.z {
+        0
+    } else if a.y >= a.z {
+        1
+    } else {
+        2
+    };
+    let face = 2 * axis + usize::from(dir[axis] < 0.0);
+    let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
+    let side = |c: f64| {
+        let t = (c / a[axis] + 1.0) * 0.5 * CUBE_CELLS as f64;
+        // `as` saturates, and maps NaN to 0.
+        (t as usize).min(CUBE_CELLS - 1)
+    };
+    (face * CUBE_CELLS + side(dir[u])) * CUBE_CELLS + side(dir[v])
+}
+
+/// The direction through the centre of cube-map cell `cell` (see [`cube_cell`]).
+fn cell_direction(cell: usize) -> Vec3 {
+    let (face, rest) = (
+        cell / (CUBE_CELLS * CUBE_CELLS),
+        cell % (CUBE_CELLS * CUBE_CELLS),
+    );
+    let centre = |k: usize| (k as f64 + 0.5) / CUBE_CELLS as f64 * 2.0 - 1.0;
+    let axis = face / 2;
+    let mut dir = Vec3::zeros();
+    dir[axis] = if face % 2 == 0 { 1.0 } else { -1.0 };
+    dir[(axis + 1) % 3] = centre(rest / CUBE_CELLS);
+    dir[(axis + 2) % 3] = centre(rest % CUBE_CELLS);
+    dir
 }
 
 /// Index of the point of non-empty `points` farthest along `dir`, by scanning.

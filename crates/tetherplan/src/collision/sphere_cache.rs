@@ -18,7 +18,7 @@ use parry3d_f64::shape::SharedShape;
 use std::fmt::Write as _;
 
 /// Bump when the way balls are fitted changes, so that older entries are not read.
-const FORMAT: &str = "tetherplan-spheres-v1";
+const FORMAT: &str = "tetherplan-spheres-v2";
 
 /// The collision shapes of each link, as the model tests them (capsules merged).
 pub(super) type LinkShapes = [Vec<(Iso3, SharedShape)>];
