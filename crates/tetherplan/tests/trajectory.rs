@@ -3,20 +3,18 @@
 
 use std::path::Path;
 use tetherplan::motion::certify::certify_sequence;
+use tetherplan::plan::Plan;
 use tetherplan::regrasp::{self, RegraspSettings};
 use tetherplan::robot::urdf::parse_urdf;
 use tetherplan::scene::Scene;
 use tetherplan::trajectory::Trajectory;
 use tetherplan::Error;
 
-fn paper() -> Scene {
-    Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/paper.toml"))
-        .expect("paper scene")
-}
-
-#[test]
-fn the_sampled_trajectory_keeps_the_velocity_and_acceleration_limits_and_stays_certified() {
-    let scene = paper();
+/// The paper scene and its task's plan.
+fn paper_plan() -> (Scene, Plan) {
+    let scene =
+        Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/paper.toml"))
+            .expect("paper scene");
     let plan = regrasp::plan(
         &scene.world,
         &scene.task,
@@ -24,6 +22,12 @@ fn the_sampled_trajectory_keeps_the_velocity_and_acceleration_limits_and_stays_c
         &RegraspSettings::default(),
     )
     .expect("the paper task plans");
+    (scene, plan)
+}
+
+#[test]
+fn the_sampled_trajectory_keeps_the_velocity_and_acceleration_limits_and_stays_certified() {
+    let (scene, plan) = paper_plan();
     assert!(plan.certified, "{:?}", plan.failure);
     let limits = scene.world.joint_limits();
     let period = 1e-3;
@@ -103,14 +107,7 @@ fn the_sampled_trajectory_keeps_the_velocity_and_acceleration_limits_and_stays_c
 
 #[test]
 fn the_trajectory_exports_as_json_and_csv() {
-    let scene = paper();
-    let plan = regrasp::plan(
-        &scene.world,
-        &scene.task,
-        &scene.settings,
-        &RegraspSettings::default(),
-    )
-    .expect("the paper task plans");
+    let (_, plan) = paper_plan();
     let trajectory = Trajectory::of(&plan, 0.01).expect("a trajectory");
     let csv = trajectory.to_csv();
     let mut lines = csv.lines();
@@ -138,14 +135,7 @@ fn the_trajectory_exports_as_json_and_csv() {
 
 #[test]
 fn a_period_of_zero_or_too_small_is_refused() {
-    let scene = paper();
-    let plan = regrasp::plan(
-        &scene.world,
-        &scene.task,
-        &scene.settings,
-        &RegraspSettings::default(),
-    )
-    .expect("the paper task plans");
+    let (_, plan) = paper_plan();
     for period in [0.0, -1.0, f64::NAN, 1e-300] {
         match Trajectory::of(&plan, period) {
             Err(Error::Invalid { field, .. }) => assert_eq!(field, "trajectory.period_s"),

@@ -1,5 +1,5 @@
-//! Balls fitted to a convex hull, tight enough that most pairs
-//! of links near each other are proven apart without an exact test.
+//! Balls fitted to a convex hull, tight enough that most pairs of links near each other are
+//! proven apart without an exact test.
 //!
 //! The polytope is cut by axis-aligned planes into convex pieces, each covered by one ball.
 //! A piece is kept as its boundary polygons: cutting it by a plane clips each polygon to one
