@@ -129,12 +129,7 @@ impl Polytope {
     /// The two parts of `piece` cut across the middle of its extent along the axis that
     /// gives the least protrusion of the worse part, if that is less than the piece's own.
     fn best_cut(&self, piece: &Piece) -> Option<Vec<Piece>> {
-        let mut lo = Vec3::repeat(f64::INFINITY);
-        let mut hi = Vec3::repeat(f64::NEG_INFINITY);
-        for p in piece.faces.iter().flatten() {
-            lo = lo.inf(&p.coords);
-            hi = hi.sup(&p.coords);
-        }
+        let (lo, hi) = bounds(piece.faces.iter().flatten())?;
         (0..3)
             .filter(|&axis| hi[axis] > lo[axis])
             .map(|axis| {
@@ -178,12 +173,7 @@ impl Polytope {
     /// The ball around `points` whose protrusion bound is least, by a compass search from
     /// the centre of their box.
     fn fit(&self, points: &[Point3]) -> Option<FittedBall> {
-        let first = points.first()?;
-        let (lo, hi) = points
-            .iter()
-            .fold((first.coords, first.coords), |(lo, hi), p| {
-                (lo.inf(&p.coords), hi.sup(&p.coords))
-            });
+        let (lo, hi) = bounds(points)?;
         let radius_at = |c: &Vec3| {
             points
                 .iter()
@@ -214,6 +204,15 @@ impl Polytope {
             depth: self.depth(&centre).max(0.0),
         })
     }
+}
+
+/// The corners of the box around `points`, `None` if there is none.
+fn bounds<'a>(points: impl IntoIterator<Item = &'a Point3>) -> Option<(Vec3, Vec3)> {
+    let mut points = points.into_iter();
+    let first = points.next()?.coords;
+    Some(points.fold((first, first), |(lo, hi), p| {
+        (lo.inf(&p.coords), hi.sup(&p.coords))
+    }))
 }
 
 /// The boundary polygons of the part of the polytope bounded by `faces` on one side of the

@@ -55,12 +55,7 @@ pub fn cover(shape: &dyn Shape, origin: &Iso3) -> Vec<CoverBall> {
     cover_into(shape, origin, 0.0, &mut balls);
     if balls.is_empty() {
         // (A compound of no parts.) An empty set would prove every pair apart.
-        let sphere = shape.compute_bounding_sphere(origin);
-        balls.push(CoverBall {
-            centre: sphere.center,
-            radius: sphere.radius,
-            inner: 0.0,
-        });
+        balls.push(bounding_ball(shape, origin, 0.0));
     }
     for b in &mut balls {
         b.radius = b.radius * (1.0 + 1e-9) + SLACK;
@@ -117,14 +112,18 @@ fn cover_into(shape: &dyn Shape, origin: &Iso3, border: f64, out: &mut Vec<Cover
                 cover_into(&**part, &(origin * pose), border, out);
             }
         }
-        _ => {
-            let sphere = shape.compute_bounding_sphere(origin);
-            out.push(CoverBall {
-                centre: sphere.center,
-                radius: sphere.radius + border,
-                inner: 0.0,
-            });
-        }
+        _ => out.push(bounding_ball(shape, origin, border)),
+    }
+}
+
+/// parry's bounding sphere of `shape` placed at `origin`, grown by `border`, as one ball with
+/// no inner ball.
+fn bounding_ball(shape: &dyn Shape, origin: &Iso3, border: f64) -> CoverBall {
+    let sphere = shape.compute_bounding_sphere(origin);
+    CoverBall {
+        centre: sphere.center,
+        radius: sphere.radius + border,
+        inner: 0.0,
     }
 }
 
@@ -183,15 +182,9 @@ fn hull(h: &ConvexPolyhedron, border: f64, origin: &Iso3, out: &mut Vec<CoverBal
     // Its triangles, from parry's hull of its vertices (the faces parry merged may be
     // slightly out of plane).
     let (points, triangles) = convex_hull(h.points());
-    if let Some(p) = Polytope::from_triangles(&points, &triangles) {
-        polytope(&p, border, origin, out);
-    } else {
-        let sphere = h.compute_bounding_sphere(origin);
-        out.push(CoverBall {
-            centre: sphere.center,
-            radius: sphere.radius + border,
-            inner: 0.0,
-        });
+    match Polytope::from_triangles(&points, &triangles) {
+        Some(p) => polytope(&p, border, origin, out),
+        None => out.push(bounding_ball(h, origin, border)),
     }
 }
 

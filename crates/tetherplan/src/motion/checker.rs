@@ -353,35 +353,26 @@ fn cable_segment(world: &World, rule: CableRule, tool_pose: &Iso3) -> Option<(Po
 fn reach_ball(world: &World, group: &Group, base_poses: &[Iso3]) -> Option<(Point3, f64)> {
     let joints = world.robot.joints();
     let first = *group.chain.robot_joints.first()?;
-    let travel = |j: usize| match joints[j].kind {
-        JointKind::Prismatic => {
-            let t = joints[j].lower.abs().max(joints[j].upper.abs());
-            t.is_finite().then_some(t)
-        }
-        _ => Some(0.0),
-    };
-    let mut parent_joint = vec![None; world.robot.links().len()];
-    for (j, joint) in joints.iter().enumerate() {
-        parent_joint[joint.child_link] = Some(j);
-    }
-    // How far link `l`'s frame origin can be from the first joint's origin.
-    let frame_reach = |l: usize| -> Option<f64> {
-        let (mut link, mut length) = (l, 0.0);
-        for _ in 0..joints.len() {
-            let j = parent_joint[link]?;
-            length += travel(j)?;
-            if j == first {
-                return Some(length);
-            }
-            length += joints[j].origin.translation.vector.norm();
-            link = joints[j].parent_link;
-        }
-        None
-    };
+    // How far each moving link's frame origin can be from the first joint's origin; the
+    // moving joints come parents first.
+    let mut frame_reach = vec![0.0; world.robot.links().len()];
     let mut radius: f64 = 0.0;
-    for &l in &group.moving_links {
-        if let Some((centre, r)) = world.collision().bounding_sphere(l) {
-            radius = radius.max(frame_reach(l)? + centre.coords.norm() + r);
+    for &j in &group.moving_joints {
+        let joint = &joints[j];
+        let travel = match joint.kind {
+            JointKind::Prismatic => {
+                Some(joint.lower.abs().max(joint.upper.abs())).filter(|t| t.is_finite())?
+            }
+            _ => 0.0,
+        };
+        let offset = if j == first {
+            0.0
+        } else {
+            frame_reach[joint.parent_link] + joint.origin.translation.vector.norm()
+        };
+        frame_reach[joint.child_link] = offset + travel;
+        if let Some((centre, r)) = world.collision().bounding_sphere(joint.child_link) {
+            radius = radius.max(frame_reach[joint.child_link] + centre.coords.norm() + r);
         }
     }
     let joint = &joints[first];
