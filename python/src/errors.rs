@@ -5,43 +5,48 @@
 //! settings or query (`PlannerError`), accept that there is no plan (`NoPlanError`). A
 //! malformed argument of a Python call is a `ValueError`.
 
-use pyo3::create_exception;
-use pyo3::exceptions::{PyException, PyValueError};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use tetherplan::Error;
 
-create_exception!(
-    tetherplan,
-    TetherplanError,
-    PyException,
-    "Any error of tetherplan; the message is the library's."
-);
-create_exception!(
+pub use classes::{
+    CancelledError, Error as TetherplanError, NoPlanError, PlannerError, SceneError,
+};
+
+/// The exception classes, each declared with the name the package exports it by
+/// (`tetherplan.Error`, ...), so that pickle finds them again.
+mod classes {
+    use pyo3::create_exception;
+    use pyo3::exceptions::PyException;
+
+    create_exception!(
+        tetherplan,
+        Error,
+        PyException,
+        "Any error of tetherplan; the message is the library's."
+    );
+    create_exception!(
     tetherplan,
     SceneError,
-    TetherplanError,
+    Error,
     "A scene, robot, mesh or planner-configuration file (or a value in it) is invalid; the message names the file and the field."
 );
-create_exception!(
-    tetherplan,
-    PlannerError,
-    TetherplanError,
-    "An unknown planner or parameter, a malformed query, or an OMPL failure."
-);
-create_exception!(
-    tetherplan,
-    NoPlanError,
-    TetherplanError,
-    "Planning ran and found no plan; the message says which motion failed and why."
-);
-create_exception!(
-    tetherplan,
-    CancelledError,
-    TetherplanError,
-    "Planning was cancelled."
-);
+    create_exception!(
+        tetherplan,
+        PlannerError,
+        Error,
+        "An unknown planner or parameter, a malformed query, or an OMPL failure."
+    );
+    create_exception!(
+        tetherplan,
+        NoPlanError,
+        Error,
+        "Planning ran and found no plan; the message says which motion failed and why."
+    );
+    create_exception!(tetherplan, CancelledError, Error, "Planning was cancelled.");
+}
 
-/// Adds the exception classes to the module (`Error` is the base class's Python name).
+/// Adds the exception classes to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("Error", py.get_type::<TetherplanError>())?;

@@ -40,6 +40,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<builder::WorldBuilder>()?;
     m.add_class::<plan::Plan>()?;
     m.add_class::<plan::Segment>()?;
+    m.add_class::<plan::Failure>()?;
     m.add_function(wrap_pyfunction!(planners, m)?)?;
     m.add_function(wrap_pyfunction!(planner_parameters, m)?)?;
     m.add_function(wrap_pyfunction!(pose, m)?)?;

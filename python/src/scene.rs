@@ -115,9 +115,9 @@ fn robot_configuration(world: &World, value: &Bound<'_, PyAny>, what: &str) -> P
 /// The values of a 1-D array-like of numbers; `what` names the argument and `expected` says
 /// what it should be, in the error.
 fn vector(value: &Bound<'_, PyAny>, what: &str, expected: &str) -> PyResult<Vec<f64>> {
-    let array: PyArrayLike1<'_, f64, AllowTypeChange> = value.extract().map_err(|_| {
-        PyValueError::new_err(format!("{what}: expected {expected}"))
-    })?;
+    let array: PyArrayLike1<'_, f64, AllowTypeChange> = value
+        .extract()
+        .map_err(|_| PyValueError::new_err(format!("{what}: expected {expected}")))?;
     Ok(array.as_array().to_vec())
 }
 

@@ -17,6 +17,7 @@ with the library's messages.
 from ._native import (
     CancelledError,
     Error,
+    Failure,
     NoPlanError,
     Plan,
     PlannerError,
@@ -32,6 +33,7 @@ from ._native import (
 __all__ = [
     "CancelledError",
     "Error",
+    "Failure",
     "NoPlanError",
     "Plan",
     "PlannerError",
