@@ -9,21 +9,22 @@
 use crate::arrays::{pose_from_matrix, scene_pose};
 use crate::errors::to_py;
 use crate::scene::{constrained, Scene, SceneParts};
+use crate::sources::{builder_of, file_key, tool_start, Sources, Step};
 use numpy::{AllowTypeChange, PyArrayLike2};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use serde::de::DeserializeOwned;
 use serde_json::{json, Map, Value};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use tetherplan::math::Iso3;
 use tetherplan::regrasp::RegraspSettings;
+use tetherplan::robot::ShapeSource;
 use tetherplan::scene::{
-    build_task, BalancerConfig, GroupConfig, ObstacleConfig, Pose, ReferenceDirection, TaskConfig,
+    build_task, BalancerConfig, GroupConfig, ObstacleConfig, ReferenceDirection, TaskConfig,
     ToolConfig, ToolShape,
 };
 use tetherplan::task::PlanSettings;
-use tetherplan::world::WorldBuilder as CoreBuilder;
 use tetherplan::Error;
 
 /// Builds a scene from its parts; every method but `build` changes this builder and returns
@@ -48,9 +49,9 @@ use tetherplan::Error;
 /// missing part (no robot, no tool, ...) raises it from `build`.
 #[pyclass(module = "tetherplan")]
 pub struct WorldBuilder {
-    builder: CoreBuilder,
-    /// The tool's pose at the start, given with the tool: the task's start.
-    tool_start: Option<Pose>,
+    /// The calls so far, replayed on the core builder by `build` (and by a process that
+    /// unpickles the scene).
+    steps: Vec<Step>,
     /// Groups added so far, to name the next one in errors (`robot.groups[i]`).
     groups: usize,
     /// Obstacles added so far, to name the next one in errors (`environment[i]`).
@@ -157,11 +158,46 @@ fn shape_json(shape: &Bound<'_, PyAny>, field: &str) -> PyResult<Map<String, Val
     Ok(map)
 }
 
-impl WorldBuilder {
-    /// Applies `step` to the core builder.
-    fn with(&mut self, step: impl FnOnce(CoreBuilder) -> CoreBuilder) {
-        self.builder = step(std::mem::take(&mut self.builder));
+/// A mesh shape's file as an absolute path (the builder's mesh files are relative to the
+/// working directory when given, wherever the scene is rebuilt).
+fn absolute_mesh(shape: &mut ShapeSource) {
+    if let ShapeSource::Mesh { path, .. } = shape {
+        *path = file_key(path);
     }
+}
+
+/// The scene that `steps` and `task` build: the world of the core builder, the task (its arm
+/// the first group's), the scene file's default planner and regrasp settings. `rebuilt` is
+/// the folder the files were written to and the sources they came from, when the scene is
+/// rebuilt from a pickle; without it, the files the steps name are read.
+pub fn build_scene(
+    steps: &[Step],
+    mut task: TaskConfig,
+    rebuilt: Option<(&Path, &Sources)>,
+) -> tetherplan::Result<SceneParts> {
+    let world = builder_of(steps, rebuilt.map(|(root, _)| root)).build()?;
+    // The task's arm is the one single-arm plans use, and `Scene.plan(arm=...)` names it.
+    task.arm = world
+        .groups
+        .first()
+        .map(|g| g.name.clone())
+        .unwrap_or_default();
+    // `build` succeeded, so there is a tool, and its start.
+    let start = tool_start(steps).unwrap_or_default();
+    let settings = PlanSettings::default();
+    let task_built = build_task(&world, &task, &start, settings.planner.seed)?;
+    let sources = match rebuilt {
+        Some((_, sources)) => sources.clone(),
+        None => Sources::of_steps(steps, &task, &world)?,
+    };
+    Ok(SceneParts {
+        world,
+        task: task_built,
+        settings,
+        regrasp: RegraspSettings::default(),
+        origin: "built".into(),
+        sources,
+    })
 }
 
 #[pymethods]
@@ -170,8 +206,7 @@ impl WorldBuilder {
     #[new]
     fn new() -> Self {
         WorldBuilder {
-            builder: CoreBuilder::new(),
-            tool_start: None,
+            steps: Vec::new(),
             groups: 0,
             obstacles: 0,
         }
@@ -179,7 +214,7 @@ impl WorldBuilder {
 
     /// The robot from the URDF file at `path` (mesh file names relative to its folder).
     fn urdf_file(mut slf: PyRefMut<'_, Self>, path: PathBuf) -> PyRefMut<'_, Self> {
-        slf.with(|b| b.urdf_file(path));
+        slf.steps.push(Step::UrdfFile(file_key(&path)));
         slf
     }
 
@@ -191,8 +226,11 @@ impl WorldBuilder {
         text: &str,
         base_dir: Option<PathBuf>,
     ) -> PyRefMut<'py, Self> {
-        let base_dir = base_dir.unwrap_or_else(|| PathBuf::from("."));
-        slf.with(|b| b.urdf_str(text, base_dir));
+        let base_dir = file_key(&base_dir.unwrap_or_else(|| PathBuf::from(".")));
+        slf.steps.push(Step::UrdfText {
+            text: text.to_owned(),
+            base_dir,
+        });
         slf
     }
 
@@ -200,13 +238,13 @@ impl WorldBuilder {
     /// `disable_collisions`), besides adjacent links. Without an SRDF, the pairs that 10,000
     /// random configurations never bring into contact are found (and cached) at `build`.
     fn srdf_file(mut slf: PyRefMut<'_, Self>, path: PathBuf) -> PyRefMut<'_, Self> {
-        slf.with(|b| b.srdf_file(path));
+        slf.steps.push(Step::SrdfFile(file_key(&path)));
         slf
     }
 
     /// As `srdf_file`, from SRDF text.
     fn srdf<'py>(mut slf: PyRefMut<'py, Self>, text: &str) -> PyRefMut<'py, Self> {
-        slf.with(|b| b.srdf_str(text));
+        slf.steps.push(Step::SrdfText(text.to_owned()));
         slf
     }
 
@@ -240,7 +278,7 @@ impl WorldBuilder {
             group.max_acceleration_deg_s2 = limit;
         }
         slf.groups += 1;
-        slf.with(|b| b.group(group));
+        slf.steps.push(Step::Group(group));
         Ok(slf)
     }
 
@@ -263,7 +301,10 @@ impl WorldBuilder {
             .enumerate()
             .map(|(i, shape)| {
                 let field = format!("tool.shapes[{i}]");
-                from_json::<ToolShape>(&field, Value::Object(shape_json(shape, &field)?))
+                let mut shape: ToolShape =
+                    from_json(&field, Value::Object(shape_json(shape, &field)?))?;
+                absolute_mesh(&mut shape.shape);
+                Ok(shape)
             })
             .collect::<PyResult<Vec<_>>>()?;
         let start = scene_pose(&pose_arg(&start, "tool.start")?);
@@ -275,8 +316,7 @@ impl WorldBuilder {
             shapes,
             start,
         };
-        slf.tool_start = Some(start);
-        slf.with(|b| b.tool(tool));
+        slf.steps.push(Step::Tool(tool));
         Ok(slf)
     }
 
@@ -305,7 +345,7 @@ impl WorldBuilder {
         balancer.tension_n = tension_n.unwrap_or(balancer.tension_n);
         balancer.cable_radius = cable_radius.unwrap_or(balancer.cable_radius);
         balancer.grasp_clearance = grasp_clearance.unwrap_or(balancer.grasp_clearance);
-        slf.with(|b| b.balancer(balancer));
+        slf.steps.push(Step::Balancer(balancer));
         Ok(slf)
     }
 
@@ -324,16 +364,17 @@ impl WorldBuilder {
             )));
         }
         table.insert("name".into(), Value::String(name));
-        let obstacle: ObstacleConfig = from_json(&field, Value::Object(table))?;
+        let mut obstacle: ObstacleConfig = from_json(&field, Value::Object(table))?;
+        absolute_mesh(&mut obstacle.shape);
         slf.obstacles += 1;
-        slf.with(|b| b.obstacle(obstacle));
+        slf.steps.push(Step::Obstacle(obstacle));
         Ok(slf)
     }
 
     /// How much (m) the planner's checker grows the static scene and the cable (default
     /// 0.005; 0: the exact geometry the certifier checks).
     fn planning_margin(mut slf: PyRefMut<'_, Self>, margin: f64) -> PyRefMut<'_, Self> {
-        slf.with(|b| b.planning_margin(margin));
+        slf.steps.push(Step::PlanningMargin(margin));
         slf
     }
 
@@ -391,29 +432,10 @@ impl WorldBuilder {
         if let Some(distance) = approach_distance {
             task.approach_distance = distance;
         }
-        let tool_start = self.tool_start;
-        let builder = self.builder.clone();
-        let world = py.detach(move || builder.build()).map_err(to_py)?;
-        // The task's arm is the one single-arm plans use, and `Scene.plan(arm=...)` names it.
-        task.arm = world
-            .groups
-            .first()
-            .map(|g| g.name.clone())
-            .unwrap_or_default();
-        // `build` succeeded, so there is a tool, and its start.
-        let start = tool_start.unwrap_or_default();
-        let settings = PlanSettings::default();
-        let seed = settings.planner.seed;
-        let (world, task) = py
-            .detach(move || build_task(&world, &task, &start, seed).map(|task| (world, task)))
-            .map_err(to_py)?;
-        Ok(Scene::new(SceneParts {
-            world,
-            task,
-            settings,
-            regrasp: RegraspSettings::default(),
-            origin: "built".into(),
-        }))
+        let steps = self.steps.clone();
+        py.detach(move || build_scene(&steps, task, None))
+            .map(Scene::new)
+            .map_err(to_py)
     }
 
     fn __repr__(&self) -> String {
@@ -421,7 +443,7 @@ impl WorldBuilder {
             "<tetherplan.WorldBuilder: {} arms, {} obstacles, {}>",
             self.groups,
             self.obstacles,
-            if self.tool_start.is_some() {
+            if tool_start(&self.steps).is_some() {
                 "a tool"
             } else {
                 "no tool"

@@ -11,6 +11,7 @@ mod builder;
 mod errors;
 mod plan;
 mod scene;
+mod sources;
 
 use pyo3::prelude::*;
 

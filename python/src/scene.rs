@@ -1,13 +1,16 @@
 //! A scene (loaded from a file or made by the builder) and planning on it.
 
 use crate::arrays::{pose_from_matrix, pose_matrix};
+use crate::builder::build_scene;
 use crate::errors::{argument_error, to_py};
 use crate::plan::Plan;
+use crate::sources::{mirrored, Recipe, Sources};
 use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2};
 use pyo3::exceptions::{PyNotImplementedError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict};
-use std::path::PathBuf;
+use pyo3::types::{PyBool, PyBytes, PyDict, PyTuple};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use tetherplan::regrasp::{Planner, RegraspSettings};
 use tetherplan::scene::Scene as CoreScene;
@@ -26,6 +29,39 @@ pub struct SceneParts {
     pub regrasp: RegraspSettings,
     /// Where the scene came from, for `repr`: its file, or "built".
     pub origin: String,
+    /// What it was built from, for pickling.
+    pub sources: Sources,
+}
+
+/// The scene of the scene file at `path`. `rebuilt` is the original's name (for `repr`) and
+/// sources when the scene is rebuilt from a pickle; without it, the sources are read.
+fn load_parts(path: &Path, rebuilt: Option<(&str, &Sources)>) -> tetherplan::Result<SceneParts> {
+    let scene = CoreScene::load(path)?;
+    let regrasp = scene.regrasp_settings()?;
+    let (origin, sources) = match rebuilt {
+        Some((origin, sources)) => (origin.to_owned(), sources.clone()),
+        None => (
+            scene.config.file.display().to_string(),
+            Sources::of_file(&scene.config, &scene.world)?,
+        ),
+    };
+    Ok(SceneParts {
+        origin,
+        world: scene.world,
+        task: scene.task,
+        settings: scene.settings,
+        regrasp,
+        sources,
+    })
+}
+
+/// The scene that `sources` describe, rebuilt from their files' contents (written under a
+/// temporary folder); `origin` names it in `repr`.
+fn rebuild(sources: &Sources, origin: &str) -> tetherplan::Result<SceneParts> {
+    sources.rebuilt(|root| match &sources.recipe {
+        Recipe::File { scene } => load_parts(&mirrored(root, scene), Some((origin, sources))),
+        Recipe::Built { steps, task } => build_scene(steps, task.clone(), Some((root, sources))),
+    })
 }
 
 /// A scene: the robot, its arms, the tool, the balancer and its cable, the obstacles, the
@@ -147,15 +183,53 @@ impl Scene {
     /// naming the file and field when it is invalid.
     #[staticmethod]
     fn load(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
-        let scene = py.detach(move || CoreScene::load(&path)).map_err(to_py)?;
-        let regrasp = scene.regrasp_settings().map_err(to_py)?;
-        Ok(Scene::new(SceneParts {
-            origin: scene.config.file.display().to_string(),
-            world: scene.world,
-            task: scene.task,
-            settings: scene.settings,
-            regrasp,
-        }))
+        py.detach(move || load_parts(&path, None))
+            .map(Scene::new)
+            .map_err(to_py)
+    }
+
+    /// Pickles with what the scene was built from: its recipe (the scene file's path, or the
+    /// builder's parts) and the contents of every file it read (scene file, URDF, SRDF,
+    /// meshes), so that a process without those files rebuilds it (`Scene._rebuild`).
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let sources = &self.scene.sources;
+        let recipe = serde_json::to_string(&sources.recipe)
+            .map_err(|e| PyValueError::new_err(format!("scene: its recipe: {e}")))?;
+        let files = PyDict::new(py);
+        for (path, bytes) in &sources.files {
+            files.set_item(path.to_string_lossy(), PyBytes::new(py, bytes))?;
+        }
+        let rebuild = py.get_type::<Scene>().getattr("_rebuild")?;
+        let args = PyTuple::new(
+            py,
+            [
+                recipe.into_pyobject(py)?.into_any(),
+                files.into_any(),
+                self.scene.origin.clone().into_pyobject(py)?.into_any(),
+            ],
+        )?;
+        Ok((rebuild, args))
+    }
+
+    /// The scene of a pickle (`Scene.__reduce__`): `recipe` (JSON), `files` (the contents of
+    /// each file by its path where it was read) and `origin` (the original's name in `repr`).
+    /// Raises `SceneError` as loading or building the original would.
+    #[staticmethod]
+    fn _rebuild(
+        py: Python<'_>,
+        recipe: &str,
+        files: BTreeMap<PathBuf, Vec<u8>>,
+        origin: String,
+    ) -> PyResult<Self> {
+        let recipe: Recipe = serde_json::from_str(recipe)
+            .map_err(|e| PyValueError::new_err(format!("recipe: not a scene's recipe: {e}")))?;
+        let sources = Sources { recipe, files };
+        py.detach(move || rebuild(&sources, &origin))
+            .map(Scene::new)
+            .map_err(to_py)
     }
 
     /// The arms (planning group names).
