@@ -1,7 +1,7 @@
 //! A plan: ordered motion segments over the whole robot, with θ, torques and the
 //! independent checker's verdict on every segment.
 
-pub use crate::motion::certificate::{Certificate, CheckKind, Violation};
+pub use crate::motion::certificate::{Certificate, CheckKind, TrustedPair, Violation};
 pub use crate::motion::description::ToolState;
 
 use crate::motion::description::Motion;

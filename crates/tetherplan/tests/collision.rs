@@ -138,7 +138,7 @@ fn folding_arm_self_collision_respects_adjacency() {
     assert!(model.pairs_for(&link1_only).is_empty());
     assert_eq!(
         model.describe(&Contact::SelfCollision { a: 0, b: 2 }),
-        "base hits link2"
+        "base hits link2 (checked: not adjacent, not disabled by the SRDF or by sampling; base: box; link2: capsule)"
     );
 
     // Without the adjacency the overlapping neighbours are reported.
@@ -328,7 +328,7 @@ fn sampling_finds_never_and_always_pairs_and_keeps_sometimes_pairs() {
     for link in [1, 2, 4, 5] {
         assert_eq!(
             acm.reason(3, link),
-            Some(AllowReason::Never),
+            Some(AllowReason::Sampled),
             "post vs {link}"
         );
     }

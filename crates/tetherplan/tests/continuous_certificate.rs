@@ -32,6 +32,7 @@ fn turn_from_home(world: &World, start: Iso3) -> Segment {
             failure: None,
             max_theta_deg: 0.0,
             states_checked: 0,
+            trusted_pairs: Vec::new(),
         },
     }
 }

@@ -98,6 +98,7 @@ fn certify_with(setup: &Setup, arm_path: &[Vec<f64>], settings: &CertifySettings
             failure: None,
             max_theta_deg: 0.0,
             states_checked: 0,
+            trusted_pairs: Vec::new(),
         },
     };
     certify_motion(world, 0, &segment.motion(true), settings)

@@ -17,7 +17,6 @@ use nalgebra::{Translation3, UnitQuaternion};
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry3d_f64::query;
 use parry3d_f64::shape::{Capsule, Shape};
-use tetherplan::collision::AllowReason;
 use tetherplan::math::{Iso3, Point3};
 use tetherplan::plan::{Plan, SegmentKind, ToolState};
 use tetherplan::robot::JointKind;
@@ -244,13 +243,7 @@ impl StateCheck<'_> {
                 .is_some_and(|(group, _)| group.gripper_links.contains(&l))
         };
         match (x, y) {
-            (Body::Link(a), Body::Link(b)) => {
-                a != b
-                    && !matches!(
-                        self.world.acm().reason(a, b),
-                        Some(r) if r != AllowReason::Never
-                    )
-            }
+            (Body::Link(a), Body::Link(b)) => a != b && !self.world.acm().is_trusted(a, b),
             (Body::Tool, Body::Link(l)) | (Body::Link(l), Body::Tool) => !holder_gripper(l),
             (Body::Cable, Body::Link(_)) | (Body::Link(_), Body::Cable) => true,
             (Body::Link(_) | Body::Tool, Body::Obstacle(_))

@@ -3,6 +3,14 @@
 //! Built from the kinematic tree ([`Acm::adjacent`]), from an SRDF file's
 //! `<disable_collisions>` entries ([`Acm::from_srdf_file`]) and by sampling random
 //! configurations ([`Acm::sample_never_colliding`], in [`super::sampling`]).
+//!
+//! **One policy, as MoveIt has it.** Every pair the matrix allows for a reason of the robot's
+//! own set-up (the tree, or the SRDF for any reason: `Adjacent`, `Never`, `Default`,
+//! `Always`, `User`) is trusted ([`Acm::is_trusted`]): the planner's checker, the independent
+//! certifier and the soak's oracle all skip it. Pairs that tetherplan itself found by
+//! sampling, without an SRDF, are a reason of their own, [`AllowReason::Sampled`]: the
+//! planner skips them, the certifier and the oracle keep checking them (sampling can miss a
+//! rare contact).
 
 use crate::error::{Error, Result};
 use crate::robot::{JointKind, Robot};
@@ -15,8 +23,15 @@ pub enum AllowReason {
     /// The links are joined by a joint, by a chain of fixed joints, or through links without
     /// geometry (SRDF `Adjacent`).
     Adjacent,
-    /// The links were never in collision in any sampled configuration (SRDF `Never`).
+    /// The robot's SRDF says the links were never in collision in any sampled
+    /// configuration (SRDF `Never`, sampled by MoveIt's setup assistant on the real meshes).
     Never,
+    /// The robot's SRDF says the links are in contact at the default pose (SRDF `Default`).
+    Default,
+    /// tetherplan found the links never in collision in its own sampled configurations
+    /// (no SRDF given; spelled `Sampled` in its cache): skipped by the planner, checked by
+    /// the certifier and the oracle.
+    Sampled,
     /// The links were in collision in every sampled configuration (SRDF `Always`).
     Always,
     /// Allowed by the user (SRDF `User`, and any reason tetherplan does not know).
@@ -29,8 +44,26 @@ impl AllowReason {
         match self {
             AllowReason::Adjacent => "Adjacent",
             AllowReason::Never => "Never",
+            AllowReason::Default => "Default",
+            AllowReason::Sampled => "Sampled",
             AllowReason::Always => "Always",
             AllowReason::User => "User",
+        }
+    }
+
+    /// Whether the certifier and the oracle trust the pair without checking it: every
+    /// reason but [`AllowReason::Sampled`].
+    pub fn is_trusted(self) -> bool {
+        self != AllowReason::Sampled
+    }
+
+    /// The rule a pair allowed for this reason falls under, for messages: `adjacent links`,
+    /// `SRDF <reason>`, `sampled pairs` or `user`.
+    pub fn rule(self) -> String {
+        match self {
+            AllowReason::Adjacent => "adjacent links".to_string(),
+            AllowReason::Sampled => "sampled pairs".to_string(),
+            other => format!("SRDF {}", other.as_str()),
         }
     }
 
@@ -39,6 +72,8 @@ impl AllowReason {
         match reason {
             Some("Adjacent") => AllowReason::Adjacent,
             Some("Never") => AllowReason::Never,
+            Some("Default") => AllowReason::Default,
+            Some("Sampled") => AllowReason::Sampled,
             Some("Always") => AllowReason::Always,
             _ => AllowReason::User,
         }
@@ -157,6 +192,27 @@ impl Acm {
             self.entries[a * self.n + b]
         } else {
             None
+        }
+    }
+
+    /// Whether the pair `(a, b)` is allowed for a reason the certifier and the oracle trust
+    /// ([`AllowReason::is_trusted`]): they do not check it.
+    #[inline]
+    pub fn is_trusted(&self, a: usize, b: usize) -> bool {
+        self.reason(a, b).is_some_and(AllowReason::is_trusted)
+    }
+
+    /// The rule under which the pair `(a, b)` is or is not checked, for failure messages:
+    /// for a pair the matrix does not allow, "checked: not adjacent, not disabled by the
+    /// SRDF or by sampling"; for a sampled pair, that the certifier checks it; for any other,
+    /// the rule that disables it.
+    pub fn pair_rule(&self, a: usize, b: usize) -> String {
+        match self.reason(a, b) {
+            None => "checked: not adjacent, not disabled by the SRDF or by sampling".to_string(),
+            Some(AllowReason::Sampled) => {
+                "sampled pairs: skipped by the planner, checked by the certifier".to_string()
+            }
+            Some(reason) => format!("disabled: {}", reason.rule()),
         }
     }
 

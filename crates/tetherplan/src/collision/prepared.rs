@@ -28,15 +28,25 @@ pub enum Contact {
 }
 
 impl CollisionModel {
-    /// A readable account of `contact`, for example "left_forearm_link hits table".
+    /// A readable account of `contact`, for example "left_forearm_link hits table"; two
+    /// links that hit each other come with the rule that has the pair checked and what
+    /// geometry each link is tested as: "torso hits left_lower_shoulder (checked: not
+    /// adjacent, not disabled by the SRDF or by sampling; torso: 9 convex pieces of
+    /// torso.dae; left_lower_shoulder: cylinder)".
     ///
     /// # Panics
     /// If `contact` names a link or obstacle this model does not have.
     pub fn describe(&self, contact: &Contact) -> String {
         match *contact {
-            Contact::SelfCollision { a, b } => {
-                format!("{} hits {}", self.link_name(a), self.link_name(b))
-            }
+            Contact::SelfCollision { a, b } => format!(
+                "{} hits {} (checked: not adjacent, not disabled by the SRDF or by sampling; {}: {}; {}: {})",
+                self.link_name(a),
+                self.link_name(b),
+                self.link_name(a),
+                self.link_geometry(a),
+                self.link_name(b),
+                self.link_geometry(b)
+            ),
             Contact::Obstacle { link, obstacle } => {
                 format!(
                     "{} hits {}",

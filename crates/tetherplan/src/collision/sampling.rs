@@ -20,7 +20,7 @@ use std::fmt::Write as _;
 pub const DEFAULT_SAMPLES: usize = 10_000;
 
 impl Acm {
-    /// `base` plus the pairs that never (reason [`AllowReason::Never`]) or always
+    /// `base` plus the pairs that never (reason [`AllowReason::Sampled`]) or always
     /// ([`AllowReason::Always`]) collide over `samples` random configurations drawn uniformly
     /// within the joint limits (continuous joints over [−π, π]) from a generator seeded with
     /// `seed`: the same inputs give the same matrix.
@@ -70,7 +70,7 @@ impl Acm {
         }
         for (a, b, hit, free) in undecided {
             match (hit, free) {
-                (false, _) => acm.allow_because(a, b, AllowReason::Never),
+                (false, _) => acm.allow_because(a, b, AllowReason::Sampled),
                 (true, false) => acm.allow_because(a, b, AllowReason::Always),
                 (true, true) => {}
             }
@@ -131,7 +131,7 @@ fn sampling_ranges(robot: &Robot) -> Result<Vec<(f64, f64)>> {
 /// Stable hash of everything the sampled matrix depends on.
 fn cache_key(robot: &Robot, base: &Acm, samples: usize, seed: u64) -> u64 {
     // Writing to a String cannot fail; f64 `{:?}` is the shortest exact representation.
-    let mut s = String::from("tetherplan-acm-v2\n");
+    let mut s = String::from("tetherplan-acm-v3\n");
     let _ = writeln!(s, "robot {:?} samples {samples} seed {seed}", robot.name);
     describe_links(robot, &mut s);
     for joint in robot.joints() {

@@ -132,6 +132,8 @@ impl PairList {
 #[derive(Debug, Clone)]
 pub struct CollisionModel {
     link_names: Vec<String>,
+    /// Each link's [`crate::robot::Link::geometry_summary`], for failure messages.
+    link_geometry: Vec<String>,
     geometry: Vec<Option<LinkGeometry>>,
     self_pairs: Vec<(usize, usize)>,
     obstacles: Vec<ObstacleGeometry>,
@@ -201,6 +203,7 @@ impl CollisionModel {
         }
         Ok(CollisionModel {
             link_names: links.iter().map(|l| l.name.clone()).collect(),
+            link_geometry: links.iter().map(|l| l.geometry_summary()).collect(),
             geometry,
             self_pairs,
             obstacles: static_obstacles
@@ -221,6 +224,14 @@ impl CollisionModel {
     /// If `link` is not below [`CollisionModel::link_count`].
     pub fn link_name(&self, link: usize) -> &str {
         &self.link_names[link]
+    }
+
+    /// Link `link`'s collision geometry in a few words (hull, convex pieces, primitives).
+    ///
+    /// # Panics
+    /// If `link` is not below [`CollisionModel::link_count`].
+    pub fn link_geometry(&self, link: usize) -> &str {
+        &self.link_geometry[link]
     }
 
     /// Whether link `link` has collision geometry (links out of range have none).

@@ -45,4 +45,21 @@ pub struct Certificate {
     pub max_theta_deg: f64,
     /// Number of states re-checked.
     pub states_checked: usize,
+    /// The link pairs, with at least one link that moves in the segment, that the certifier
+    /// did not check because the robot's set-up disables them (its SRDF, for any reason but
+    /// adjacency), as the planner does: MoveIt's one collision policy. Empty when no SRDF
+    /// pair concerns the segment.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub trusted_pairs: Vec<TrustedPair>,
+}
+
+/// A link pair that the certifier trusted without checking it.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct TrustedPair {
+    /// First link's name.
+    pub link1: String,
+    /// Second link's name.
+    pub link2: String,
+    /// Why it is disabled, as the SRDF spells it (`Never`, `Default`, `Always`, `User`).
+    pub reason: String,
 }

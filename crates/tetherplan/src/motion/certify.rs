@@ -8,8 +8,11 @@
 //! spheres, no prepared pair lists), and θ is computed here as `atan2(|a×b|, a·b)` from the
 //! raw tether fields.
 //! Only the model data (shapes, tether parameters) is shared; of the allowed-collision
-//! matrix it trusts only the structural entries (adjacent links, pairs that always overlap,
-//! and pairs the user disabled), and checks the pairs that sampling found "never" colliding.
+//! matrix it trusts the robot's own set-up (adjacent links and every pair its SRDF disables,
+//! for any reason, as MoveIt does: [`crate::collision::Acm::is_trusted`]) and checks the
+//! pairs that tetherplan's sampling found never colliding
+//! ([`AllowReason::Sampled`]). Each certificate lists the pairs it trusted
+//! ([`Certificate::trusted_pairs`]).
 //!
 //! Between two consecutive checked states, every pair that could touch is proven apart with
 //! the bounds of [`super::sweep`]: if the pair's clearances at the two states sum to more than
@@ -22,7 +25,7 @@
 //! advancement): a pair proven apart by *d* stays proven while it travels less than *d*, so
 //! exact distances are computed only where the known bound and the bounding balls fall short.
 
-use super::certificate::{Certificate, CheckKind, Violation};
+use super::certificate::{Certificate, CheckKind, TrustedPair, Violation};
 use super::description::{Motion, ToolState};
 use super::sweep::{self, SweepBounds};
 use crate::collision::hull::{distance_from, exact_intersection, HullSupport};
@@ -108,6 +111,7 @@ pub fn refused(failure: Violation) -> Certificate {
         failure: Some(failure),
         max_theta_deg: 0.0,
         states_checked: 0,
+        trusted_pairs: Vec::new(),
     }
 }
 
@@ -133,7 +137,49 @@ pub fn certify_motion(
         }),
         max_theta_deg: tally.max_theta.to_degrees(),
         states_checked: tally.states,
+        trusted_pairs: trusted_pairs(world, motion.waypoints),
     }
+}
+
+/// The pairs the certifier trusts from the robot's set-up (any allowed reason but
+/// adjacency and tetherplan's own sampling) that have a link moving along `waypoints`.
+fn trusted_pairs(world: &World, waypoints: &[Vec<f64>]) -> Vec<TrustedPair> {
+    let robot = &world.robot;
+    let moved_joints: Vec<usize> = match waypoints.first() {
+        Some(first) => robot
+            .dof_joints()
+            .iter()
+            .enumerate()
+            .filter(|&(i, _)| {
+                waypoints
+                    .iter()
+                    .any(|q| q.get(i).zip(first.get(i)).is_some_and(|(a, b)| a != b))
+            })
+            .map(|(_, &j)| j)
+            .collect(),
+        None => Vec::new(),
+    };
+    let mut moving = vec![false; robot.links().len()];
+    for l in robot.links_moved_by(&moved_joints) {
+        moving[l] = true;
+    }
+    let links = robot.links();
+    world
+        .acm()
+        .allowed_pairs()
+        .filter(|&(a, b, reason)| {
+            reason.is_trusted()
+                && reason != AllowReason::Adjacent
+                && (moving[a] || moving[b])
+                && !links[a].collision.is_empty()
+                && !links[b].collision.is_empty()
+        })
+        .map(|(a, b, reason)| TrustedPair {
+            link1: links[a].name.clone(),
+            link2: links[b].name.clone(),
+            reason: reason.as_str().to_string(),
+        })
+        .collect()
 }
 
 fn max_abs_difference(a: &[f64], b: &[f64]) -> f64 {
@@ -630,6 +676,26 @@ impl<'a> DenseChecker<'a> {
         }
     }
 
+    /// "x hits y", and for two links the rule that has the pair checked and what geometry
+    /// each is tested as.
+    fn hit(&self, pair: &Pair) -> String {
+        let hit = format!("{} hits {}", self.name(pair.x), self.name(pair.y));
+        match (pair.x, pair.y) {
+            (Body::Link(a), Body::Link(b)) => {
+                let links = self.world.robot.links();
+                format!(
+                    "{hit} ({}; {}: {}; {}: {})",
+                    self.world.acm().pair_rule(a, b),
+                    links[a].name,
+                    links[a].geometry_summary(),
+                    links[b].name,
+                    links[b].geometry_summary()
+                )
+            }
+            _ => hit,
+        }
+    }
+
     /// The check that fails when `pair` touches.
     fn check_of(&self, pair: &Pair) -> CheckKind {
         match pair.x {
@@ -654,7 +720,7 @@ impl<'a> DenseChecker<'a> {
                 let what = match pair.x {
                     Body::Cable => format!("{} touches the cable", self.name(pair.y)),
                     Body::Tool => format!("tool hits {}", self.name(pair.y)),
-                    _ => format!("{} hits {}", self.name(pair.x), self.name(pair.y)),
+                    _ => self.hit(pair),
                 };
                 return Err((self.check_of(pair), what));
             }
@@ -781,12 +847,11 @@ fn pairs(world: &World, gripper_links: &[usize]) -> Vec<Pair> {
     let shaped: Vec<usize> = (0..links.len())
         .filter(|&l| !links[l].collision.is_empty())
         .collect();
-    let allowed_by_construction = |a: usize, b: usize| matches!(world.acm().reason(a, b), Some(reason) if reason != AllowReason::Never);
     let obstacles = 0..world.obstacles().len();
     let mut pairs = Vec::new();
     for (i, &a) in shaped.iter().enumerate() {
         for &b in &shaped[i + 1..] {
-            if !allowed_by_construction(a, b) {
+            if !world.acm().is_trusted(a, b) {
                 pairs.push(Pair {
                     x: Body::Link(a),
                     y: Body::Link(b),

@@ -213,6 +213,44 @@ pub struct Link {
     pub collision: Vec<LinkShape>,
 }
 
+impl Link {
+    /// The link's collision geometry in a few words, for failure messages: `no geometry`,
+    /// or each shape kind with its count, a mesh as `hull of FILE` or `N convex pieces of
+    /// FILE` (a concave mesh split by [`crate::collision::convex_pieces`]).
+    pub fn geometry_summary(&self) -> String {
+        if self.collision.is_empty() {
+            return "no geometry".to_string();
+        }
+        let mut parts: Vec<(String, usize)> = Vec::new();
+        for shape in &self.collision {
+            let what = match &shape.source {
+                ShapeSource::Mesh { path, .. } => format!(
+                    "mesh {}",
+                    path.file_name().map_or_else(
+                        || path.display().to_string(),
+                        |n| n.to_string_lossy().into_owned()
+                    )
+                ),
+                other => other.type_name().to_string(),
+            };
+            match parts.iter_mut().find(|(w, _)| *w == what) {
+                Some((_, n)) => *n += 1,
+                None => parts.push((what, 1)),
+            }
+        }
+        parts
+            .into_iter()
+            .map(|(what, n)| match what.strip_prefix("mesh ") {
+                Some(file) if n == 1 => format!("hull of {file}"),
+                Some(file) => format!("{n} convex pieces of {file}"),
+                None if n == 1 => what,
+                None => format!("{n}× {what}"),
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
 /// A robot: a tree of links connected by joints, rooted at one link placed at the world origin.
 #[derive(Debug, Clone)]
 pub struct Robot {
