@@ -10,7 +10,8 @@ use pyo3::prelude::*;
 use tetherplan::Error;
 
 pub use classes::{
-    CancelledError, Error as TetherplanError, NoPlanError, PlannerError, SceneError,
+    CancelledError, Error as TetherplanError, NoPlanError, PlanTimeoutError, PlannerError,
+    SceneError,
 };
 
 /// The exception classes, each declared with the name the package exports it by
@@ -43,7 +44,18 @@ mod classes {
         Error,
         "Planning ran and found no plan; the message says which motion failed and why."
     );
-    create_exception!(tetherplan, CancelledError, Error, "Planning was cancelled.");
+    create_exception!(
+        tetherplan,
+        CancelledError,
+        Error,
+        "Planning was cancelled through a `CancelToken`, or stopped at its time limit."
+    );
+    create_exception!(
+        tetherplan,
+        PlanTimeoutError,
+        CancelledError,
+        "Planning stopped at the whole call's time limit `timeout_s`."
+    );
 }
 
 /// Adds the exception classes to the module.
@@ -54,6 +66,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("PlannerError", py.get_type::<PlannerError>())?;
     m.add("NoPlanError", py.get_type::<NoPlanError>())?;
     m.add("CancelledError", py.get_type::<CancelledError>())?;
+    m.add("PlanTimeoutError", py.get_type::<PlanTimeoutError>())?;
     Ok(())
 }
 

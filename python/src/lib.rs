@@ -8,6 +8,7 @@
 
 mod arrays;
 mod builder;
+mod cancel;
 mod errors;
 mod plan;
 mod scene;
@@ -42,6 +43,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<plan::Plan>()?;
     m.add_class::<plan::Segment>()?;
     m.add_class::<plan::Failure>()?;
+    m.add_class::<cancel::CancelToken>()?;
     m.add_function(wrap_pyfunction!(planners, m)?)?;
     m.add_function(wrap_pyfunction!(planner_parameters, m)?)?;
     m.add_function(wrap_pyfunction!(pose, m)?)?;

@@ -2,6 +2,7 @@
 
 use crate::arrays::{pose_from_matrix, pose_matrix};
 use crate::builder::build_scene;
+use crate::cancel::{run_stoppable, CancelToken};
 use crate::errors::{argument_error, to_py};
 use crate::plan::Plan;
 use crate::sources::{mirrored, Recipe, Sources};
@@ -293,6 +294,11 @@ impl Scene {
     ///   placed, one arm after the other, gripper open; by default the arms stay where they
     ///   released the tool.
     /// - `goal`: the tool's goal pose (4×4) instead of the scene's.
+    /// - `cancel`: a `CancelToken`; cancelling it (from another thread) raises
+    ///   `CancelledError`.
+    /// - `timeout_s`: the whole call's time limit (s), over all its motions (each keeps
+    ///   `time_limit_s` too); past it, `PlanTimeoutError` (a `CancelledError`). Both stop
+    ///   the call at the planner's next state check or motion.
     ///
     /// The GIL is released while planning. Raises `NoPlanError` when there is no plan,
     /// `PlannerError` for an unknown planner or parameter, `ValueError` for malformed
@@ -300,7 +306,7 @@ impl Scene {
     /// limits: the message names the argument and the joint), `NotImplementedError` for a
     /// `start` other than home or an `end` together with `arm` (the single-arm planner plans
     /// from home only).
-    #[pyo3(signature = (*, arm=None, mode=None, planner=None, params=None, seed=None, time_limit_s=None, max_iterations=None, simplify=None, straight_first=None, start=None, end=None, goal=None))]
+    #[pyo3(signature = (*, arm=None, mode=None, planner=None, params=None, seed=None, time_limit_s=None, max_iterations=None, simplify=None, straight_first=None, start=None, end=None, goal=None, cancel=None, timeout_s=None))]
     #[allow(clippy::too_many_arguments)]
     fn plan(
         &self,
@@ -317,6 +323,8 @@ impl Scene {
         start: Option<Bound<'_, PyAny>>,
         end: Option<Bound<'_, PyAny>>,
         goal: Option<PyArrayLike2<'_, f64, AllowTypeChange>>,
+        cancel: Option<PyRef<'_, CancelToken>>,
+        timeout_s: Option<f64>,
     ) -> PyResult<Plan> {
         let scene = &self.scene;
         let world = &scene.world;
@@ -379,7 +387,7 @@ impl Scene {
                 "start, end: the single-arm planner (`arm=`) plans from home only, with no end configuration; plan without `arm` (the dual-arm planner) for another start or an end",
             ));
         }
-        let request = Request {
+        let mut request = Request {
             scene: Arc::clone(scene),
             task,
             settings,
@@ -387,9 +395,11 @@ impl Scene {
             start,
             end,
         };
-        py.detach(move || request.run())
-            .map(Plan::new)
-            .map_err(to_py)
+        run_stoppable(py, cancel.as_deref(), timeout_s, move |token| {
+            request.settings.planner.cancel = token;
+            request.run()
+        })
+        .map(Plan::new)
     }
 
     fn __repr__(&self) -> String {

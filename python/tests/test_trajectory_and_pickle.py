@@ -139,7 +139,8 @@ def test_an_uncertified_plan_says_where_and_which_check_failed(scene):
 
 @pytest.mark.parametrize(
     "cls",
-    [tetherplan.Error, tetherplan.SceneError, tetherplan.PlannerError, tetherplan.NoPlanError, tetherplan.CancelledError],
+    [tetherplan.Error, tetherplan.SceneError, tetherplan.PlannerError, tetherplan.NoPlanError,
+     tetherplan.CancelledError, tetherplan.PlanTimeoutError],
 )
 def test_every_exception_class_round_trips_through_pickle(cls):
     again = pickle.loads(pickle.dumps(cls("the message")))

@@ -16,11 +16,13 @@ with the library's messages.
 
 from ._native import (
     CancelledError,
+    CancelToken,
     Error,
     Failure,
     NoPlanError,
     Plan,
     PlannerError,
+    PlanTimeoutError,
     Scene,
     SceneError,
     Segment,
@@ -32,11 +34,13 @@ from ._native import (
 
 __all__ = [
     "CancelledError",
+    "CancelToken",
     "Error",
     "Failure",
     "NoPlanError",
     "Plan",
     "PlannerError",
+    "PlanTimeoutError",
     "Scene",
     "SceneError",
     "Segment",
