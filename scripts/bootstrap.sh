@@ -5,8 +5,9 @@
 # runs; valgrind, under which CI runs the OMPL bridge's tests; urdfdom's check_urdf
 # (liburdfdom-tools), which a test runs on every bundled URDF; python3 and its venv module
 # (python3-venv), in which scripts/test-python.sh builds and tests the Python bindings (PyO3
-# needs no Python headers for an extension module). Safe to run again: it
-# installs nothing that is already there.
+# needs no Python headers for an extension module); pip and unzip, with which
+# scripts/fetch-robots.sh fetches the public test robots (PyPI's example-robot-data), which it
+# runs last. Safe to run again: it installs and fetches nothing that is already there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -21,6 +22,8 @@ command -v valgrind >/dev/null 2>&1 || need+=(valgrind)
 command -v check_urdf >/dev/null 2>&1 || need+=(liburdfdom-tools)
 command -v python3 >/dev/null 2>&1 || need+=(python3)
 python3 -c 'import ensurepip' >/dev/null 2>&1 || need+=(python3-venv)
+command -v unzip >/dev/null 2>&1 || need+=(unzip)
+command -v pip >/dev/null 2>&1 || python3 -m pip --version >/dev/null 2>&1 || need+=(python3-pip)
 
 if [ "${#need[@]}" -gt 0 ]; then
   echo "bootstrap: installing ${need[*]}" >&2
@@ -37,3 +40,6 @@ if [ ! -f "$installed" ] || [ viewer/package-lock.json -nt "$installed" ]; then
   echo "bootstrap: npm ci in viewer/" >&2
   (cd viewer && npm ci --no-audit --no-fund >&2)
 fi
+
+# The public test robots (dual Panda, Baxter) and their scenes; cached, so again only once.
+bash scripts/fetch-robots.sh >&2

@@ -1,0 +1,150 @@
+//! The public test robots that `scripts/fetch-robots.sh` fetches and composes (the dual
+//! Panda and Baxter from PyPI's `example-robot-data`), and the scenes it writes for them.
+//!
+//! Without the fetched robots these tests skip with a note, unless
+//! `TETHERPLAN_REQUIRE_ROBOTS` is set (`.ci/run` sets it, and `scripts/bootstrap.sh` fetches
+//! them): then they fail.
+
+use std::path::{Path, PathBuf};
+use tetherplan::collision::{Acm, AllowReason};
+use tetherplan::robot::urdf::load_urdf;
+use tetherplan::robot::JointKind;
+
+fn repo() -> PathBuf {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).to_path_buf()
+}
+
+/// The fetched robots' folder (`assets/robots/fetched`), or `None` (the test skips) when
+/// they are missing and not required.
+fn fetched() -> Option<PathBuf> {
+    let dir = repo().join("assets/robots/fetched");
+    if dir.join("dual_panda/dual_panda.srdf").is_file() && dir.join("baxter/baxter.urdf").is_file()
+    {
+        return Some(dir);
+    }
+    assert!(
+        std::env::var_os("TETHERPLAN_REQUIRE_ROBOTS").is_none(),
+        "TETHERPLAN_REQUIRE_ROBOTS is set but the fetched robots are missing in {}: run \
+         scripts/fetch-robots.sh",
+        dir.display()
+    );
+    eprintln!(
+        "skipped: no fetched robots in {} (run scripts/fetch-robots.sh; set \
+         TETHERPLAN_REQUIRE_ROBOTS=1 to make this a failure)",
+        dir.display()
+    );
+    None
+}
+
+/// Each fetched scene's URDF and SRDF load: every SRDF pair names links of the robot, every
+/// group is a chain of 7 movable joints from its base link to its TCP, with a home value each.
+#[test]
+fn the_fetched_scenes_robots_and_srdfs_load() {
+    let Some(_) = fetched() else { return };
+    for name in ["dual_panda", "baxter", "baxter_handover"] {
+        let path = repo().join(format!("assets/scenes/{name}.toml"));
+        let config = tetherplan::scene::load_scene(&path).expect("the scene file reads");
+        let robot = load_urdf(&config.robot.urdf).expect("the URDF loads");
+        let srdf = config.robot.srdf.as_ref().expect("an SRDF");
+        let acm = Acm::from_srdf_file(&robot, srdf).expect("the SRDF's pairs name links");
+        assert!(acm.allowed_pairs().count() > 30, "{name}: few SRDF pairs");
+        assert_eq!(config.robot.groups.len(), 2, "{name}");
+        for group in &config.robot.groups {
+            let base = robot.link_index(&group.base_link).expect("base link");
+            let tip = robot.link_index(&group.tip_link).expect("tip link");
+            let movable = robot
+                .path_joints(base, tip)
+                .expect("a chain")
+                .into_iter()
+                .filter(|&j| robot.joints()[j].kind != JointKind::Fixed)
+                .count();
+            assert_eq!(movable, 7, "{name}: {}", group.name);
+            assert_eq!(group.home_deg.len(), 7, "{name}: {}", group.name);
+        }
+    }
+}
+
+/// The dual Panda's SRDF holds each arm's pairs of `panda.srdf`, prefixed, and disables no
+/// pair between the two hands (they meet at every handover); its sampled pairs between the
+/// arms are `Never` pairs.
+#[test]
+fn the_dual_panda_srdf_has_each_arms_pairs_and_checks_the_hands() {
+    let Some(dir) = fetched() else { return };
+    let robot = load_urdf(&dir.join("dual_panda/dual_panda.urdf")).expect("loads");
+    let acm = Acm::from_srdf_file(&robot, dir.join("dual_panda/dual_panda.srdf")).expect("loads");
+    let panda = Acm::from_srdf_file(
+        &load_urdf(&dir.join("example-robot-data/robots/panda_description/urdf/panda.urdf"))
+            .expect("panda loads"),
+        dir.join("example-robot-data/robots/panda_description/srdf/panda.srdf"),
+    )
+    .expect("panda.srdf loads");
+    let panda_robot =
+        load_urdf(&dir.join("example-robot-data/robots/panda_description/urdf/panda.urdf"))
+            .expect("panda loads");
+    let name = |i: usize| robot.links()[i].name.clone();
+    let index = |n: String| robot.link_index(&n).expect("prefixed link exists");
+    let mut per_arm = 0;
+    for (a, b, reason) in panda.allowed_pairs() {
+        for prefix in ["left_", "right_"] {
+            let (pa, pb) = (
+                index(format!("{prefix}{}", panda_robot.links()[a].name)),
+                index(format!("{prefix}{}", panda_robot.links()[b].name)),
+            );
+            assert_eq!(acm.reason(pa, pb), Some(reason));
+            per_arm += 1;
+        }
+    }
+    assert!(per_arm >= 60, "{per_arm} per-arm pairs");
+    let hand = |n: &str| {
+        ["hand", "finger", "link7", "link6"]
+            .iter()
+            .any(|h| n.contains(h))
+    };
+    for (a, b, reason) in acm.allowed_pairs() {
+        let (na, nb) = (name(a), name(b));
+        if na.starts_with("left_") && nb.starts_with("right_")
+            || na.starts_with("right_") && nb.starts_with("left_")
+        {
+            assert_eq!(reason, AllowReason::Never, "{na} {nb}");
+            assert!(!(hand(&na) && hand(&nb)), "{na} and {nb} are never checked");
+        }
+    }
+}
+
+/// The committed scenes are exactly what `scripts/compose_robots.py` writes.
+#[test]
+fn the_scenes_are_what_the_compose_script_writes() {
+    let Some(dir) = fetched() else { return };
+    let out = tempfile::tempdir().expect("temp dir");
+    let scenes = out.path().join("scenes");
+    std::fs::create_dir_all(&scenes).expect("mkdir");
+    let run = std::process::Command::new("python3")
+        .arg(repo().join("scripts/compose_robots.py"))
+        .arg(dir.join("example-robot-data"))
+        .arg(out.path())
+        .arg(&scenes)
+        .output()
+        .expect("python3 runs");
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    for name in ["dual_panda", "baxter", "baxter_handover"] {
+        let written =
+            std::fs::read_to_string(scenes.join(format!("{name}.toml"))).expect("written");
+        let committed = std::fs::read_to_string(repo().join(format!("assets/scenes/{name}.toml")))
+            .expect("committed");
+        assert_eq!(
+            written, committed,
+            "{name}.toml differs from the script's output"
+        );
+    }
+    let composed =
+        std::fs::read_to_string(out.path().join("dual_panda/dual_panda.urdf")).expect("composed");
+    let fetched = std::fs::read_to_string(dir.join("dual_panda/dual_panda.urdf")).expect("fetched");
+    assert_eq!(
+        composed, fetched,
+        "the fetched dual Panda is not the script's"
+    );
+}
