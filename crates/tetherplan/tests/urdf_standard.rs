@@ -8,11 +8,16 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// The URDF files under `dir`, recursively.
+/// The URDF files under `dir`, recursively; symbolic links are not followed (the fetched
+/// robots' `assets/robots/fetched` links to a cache outside the repository).
 fn urdfs(dir: &Path, out: &mut Vec<PathBuf>) {
     let entries = std::fs::read_dir(dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
     for entry in entries {
-        let path = entry.expect("a directory entry").path();
+        let entry = entry.expect("a directory entry");
+        let path = entry.path();
+        if entry.file_type().is_ok_and(|t| t.is_symlink()) {
+            continue;
+        }
         if path.is_dir() {
             urdfs(&path, out);
         } else if path.extension().is_some_and(|e| e == "urdf") {
