@@ -7,6 +7,7 @@ pub use builder::WorldBuilder;
 
 use crate::collision::{grown_shape, Acm, CollisionModel, Obstacle};
 use crate::error::{Error, Result};
+use crate::grasp::{Fingers, Gripper};
 use crate::math::Iso3;
 use crate::motion::timing::JointLimits;
 use crate::robot::ik::{self, Ik, IkKind};
@@ -41,6 +42,9 @@ pub struct Group {
     pub moving_links: Vec<usize>,
     /// Indices in [`Robot::joints`] of the joints to update, in order, when this arm moves.
     pub moving_joints: Vec<usize>,
+    /// The gripper's moving fingers (named in the scene or the SRDF, or found on the model);
+    /// `None` when its fingers are fixed to the hand.
+    pub fingers: Option<Fingers>,
 }
 
 impl Group {
@@ -89,7 +93,21 @@ impl Group {
             gripper_links,
             moving_links,
             moving_joints,
+            fingers: None,
         })
+    }
+
+    /// The arm's gripper: its links' shapes in the TCP frame, fingers open.
+    ///
+    /// # Errors
+    /// As [`Gripper::with_fingers`].
+    pub fn gripper(&self, robot: &Robot) -> Result<Gripper> {
+        Gripper::with_fingers(
+            robot,
+            self.chain.tip_link,
+            &self.gripper_links,
+            self.fingers.as_ref(),
+        )
     }
 }
 
@@ -208,8 +226,8 @@ impl World {
         self.groups.iter().find(|g| g.name == name)
     }
 
-    /// The full robot configuration with every arm at home and other joints at 0 (clamped
-    /// into their limits).
+    /// The full robot configuration with every arm at home, its fingers open, other joints
+    /// at 0 (clamped into their limits) and mimicking joints following their leaders.
     pub fn home_configuration(&self) -> Vec<f64> {
         let mut q: Vec<f64> = self
             .robot
@@ -222,7 +240,11 @@ impl World {
             .collect();
         for group in &self.groups {
             set_arm(&mut q, &group.chain, &group.home);
+            if let Some(f) = &group.fingers {
+                f.set(&mut q, &f.open);
+            }
         }
+        self.robot.apply_mimics(&mut q);
         q
     }
 
@@ -272,7 +294,8 @@ fn planning_collision(
 fn joint_limits(robot: &Robot, groups: &[Group]) -> Result<JointLimits> {
     let mut acceleration = vec![f64::INFINITY; robot.dof()];
     for group in groups {
-        for &i in &group.chain.dof_indices {
+        let fingers = group.fingers.iter().flat_map(|f| f.dof_indices.iter());
+        for &i in group.chain.dof_indices.iter().chain(fingers) {
             acceleration[i] = acceleration[i].min(group.max_acceleration);
         }
     }

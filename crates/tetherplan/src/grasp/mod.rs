@@ -12,9 +12,11 @@
 //! the result with the grasps written in the scene.
 
 mod antipodal;
+pub mod fingers;
 mod gripper;
 mod surface;
 
+pub use fingers::{FingerValues, Fingers};
 pub use gripper::Gripper;
 
 use crate::error::{Error, Result};
@@ -42,7 +44,10 @@ pub struct GraspSamplerSettings {
     /// Approach directions about the closing axis per contact pair, evenly spaced from a
     /// random phase (default 8).
     pub rolls: usize,
-    /// Largest finger opening (m; default 0.085, the 2F-85's stroke).
+    /// Largest finger opening (m) of a gripper whose fingers are fixed to the hand (default
+    /// 0.085, the 2F-85's stroke). A gripper with moving fingers gives its own opening
+    /// ([`Gripper::opening`], from its joint limits and finger geometry), which replaces it
+    /// and raises [`GraspSamplerSettings::min_width`] to the closed opening.
     pub stroke: f64,
     /// Margin (m) kept between the grasped width and the stroke (default 0.005).
     pub clearance: f64,
@@ -167,11 +172,21 @@ pub fn sample_grasps(
     let surface = Surface::new(tool_shapes)?;
     let reference = settings.reference.unwrap_or(surface.centre().coords);
     let cone = settings.friction_cone_deg.to_radians();
-    let limits = PairLimits {
-        min_width: settings.min_width,
-        max_width: settings.stroke - settings.clearance,
-        cos_cone: cone.cos(),
+    let limits = match gripper.opening {
+        Some((closed, open)) => PairLimits {
+            min_width: settings.min_width.max(closed),
+            max_width: open - settings.clearance,
+            cos_cone: cone.cos(),
+        },
+        None => PairLimits {
+            min_width: settings.min_width,
+            max_width: settings.stroke - settings.clearance,
+            cos_cone: cone.cos(),
+        },
     };
+    if limits.max_width <= limits.min_width {
+        return Ok(Vec::new());
+    }
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
     let mut candidates: Vec<(f64, Iso3)> = Vec::new();
     for _ in 0..settings.samples {
@@ -184,7 +199,8 @@ pub fn sample_grasps(
         };
         let score =
             pair.misalignment / cone + (pair.centre.coords - reference).norm() / surface.radius;
-        for pose in roll_frames(&pair, settings.rolls, phase) {
+        for frame in roll_frames(&pair, settings.rolls, phase) {
+            let pose = frame * gripper.tcp_in_grasp_frame;
             if !gripper.collides(&pose, tool_shapes)? {
                 candidates.push((score, pose));
             }

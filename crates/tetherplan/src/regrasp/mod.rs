@@ -163,7 +163,7 @@ impl<'w> NodeTests<'w> {
         let grippers = world
             .groups
             .iter()
-            .map(|g| Gripper::from_robot(&world.robot, g.chain.tip_link, &g.gripper_links))
+            .map(|g| g.gripper(&world.robot))
             .collect::<Result<Vec<Gripper>>>()?;
         Ok(NodeTests {
             world,

@@ -7,4 +7,4 @@ pub mod model;
 pub mod urdf;
 
 pub use chain::{Chain, ChainJoint};
-pub use model::{Joint, JointKind, Link, LinkShape, Robot, ShapeSource};
+pub use model::{Joint, JointKind, Link, LinkShape, Mimic, Robot, ShapeSource};

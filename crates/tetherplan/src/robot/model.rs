@@ -251,6 +251,18 @@ impl Link {
     }
 }
 
+/// A joint that follows another (URDF `<mimic joint multiplier offset>`): its position is
+/// `multiplier · q(leader) + offset`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mimic {
+    /// Index in [`Robot::joints`] of the joint it follows.
+    pub leader: usize,
+    /// Factor on the leader's position (URDF default 1).
+    pub multiplier: f64,
+    /// Added to it (URDF default 0).
+    pub offset: f64,
+}
+
 /// A robot: a tree of links connected by joints, rooted at one link placed at the world origin.
 #[derive(Debug, Clone)]
 pub struct Robot {
@@ -262,6 +274,8 @@ pub struct Robot {
     joints: Vec<Joint>,
     root: usize,
     dof_joints: Vec<usize>,
+    /// For each joint, the joint it mimics.
+    mimics: Vec<Option<Mimic>>,
 }
 
 impl Robot {
@@ -340,11 +354,72 @@ impl Robot {
         }
         Ok(Robot {
             name,
+            mimics: vec![None; sorted.len()],
             links,
             joints: sorted,
             root,
             dof_joints,
         })
+    }
+
+    /// Makes joint `follower` follow joint `leader` (names): its position becomes
+    /// `multiplier · q(leader) + offset` wherever [`Robot::apply_mimics`] is applied. Both must
+    /// be movable, distinct, and the leader must not itself follow a joint.
+    pub fn set_mimic(
+        &mut self,
+        follower: &str,
+        leader: &str,
+        multiplier: f64,
+        offset: f64,
+    ) -> Result<()> {
+        let fail = |m: String| Error::Robot(format!("joint `{follower}` mimics `{leader}`: {m}"));
+        let f = self
+            .joint_index(follower)
+            .ok_or_else(|| fail("no such joint".to_string()))?;
+        let l = self
+            .joint_index(leader)
+            .ok_or_else(|| fail(format!("no joint called `{leader}`")))?;
+        if f == l {
+            return Err(fail("a joint cannot mimic itself".to_string()));
+        }
+        if self.joints[f].dof_index.is_none() || self.joints[l].dof_index.is_none() {
+            return Err(fail("both joints must be movable".to_string()));
+        }
+        if !(multiplier.is_finite() && offset.is_finite()) {
+            return Err(fail(format!(
+                "multiplier {multiplier} and offset {offset} must be finite"
+            )));
+        }
+        if self.mimics[l].is_some() {
+            return Err(fail(format!("`{leader}` itself mimics another joint")));
+        }
+        self.mimics[f] = Some(Mimic {
+            leader: l,
+            multiplier,
+            offset,
+        });
+        Ok(())
+    }
+
+    /// The joint that joint `joint` (index in [`Robot::joints`]) mimics, if any.
+    pub fn mimic(&self, joint: usize) -> Option<&Mimic> {
+        self.mimics.get(joint).and_then(Option::as_ref)
+    }
+
+    /// Sets every mimicking joint of the full configuration `q` from its leader, clamped
+    /// into its own limits.
+    pub fn apply_mimics(&self, q: &mut [f64]) {
+        for (j, mimic) in self.mimics.iter().enumerate() {
+            let Some(m) = mimic else { continue };
+            let (Some(fi), Some(li)) = (self.joints[j].dof_index, self.joints[m.leader].dof_index)
+            else {
+                continue;
+            };
+            if let (Some(&lead), true) = (q.get(li), fi < q.len()) {
+                let joint = &self.joints[j];
+                q[fi] = (m.multiplier * lead + m.offset).clamp(joint.lower, joint.upper);
+            }
+        }
     }
 
     /// The same robot with each collision shape of the links in `links` replaced by

@@ -2,7 +2,7 @@
 //!
 //! What is read: links with their `<collision>` geometry (visuals and inertials are
 //! ignored), joints of type `revolute`, `continuous`, `prismatic` and `fixed` with their
-//! origin, axis and limits. `floating`, `planar` and `spherical` joints are refused.
+//! origin, axis, limits and `<mimic>` ([`Robot::set_mimic`]). `floating`, `planar` and `spherical` joints are refused.
 //!
 //! Conventions:
 //! - `<origin xyz rpy>` is `T(xyz) · Rz(yaw) · Ry(pitch) · Rx(roll)` (URDF's fixed-axis
@@ -84,7 +84,21 @@ fn parse(xml: &str, base_dir: &Path, file: &Path) -> Result<Robot> {
         }
         joints.push(joint(j, &index).map_err(|m| fail(format!("joint `{}`: {m}", j.name)))?);
     }
-    Robot::new(urdf.name.clone(), links, joints).map_err(|e| fail(e.to_string()))
+    let mut robot =
+        Robot::new(urdf.name.clone(), links, joints).map_err(|e| fail(e.to_string()))?;
+    for j in &urdf.joints {
+        if let Some(m) = &j.mimic {
+            robot
+                .set_mimic(
+                    &j.name,
+                    &m.joint,
+                    m.multiplier.unwrap_or(1.0),
+                    m.offset.unwrap_or(0.0),
+                )
+                .map_err(|e| fail(e.to_string()))?;
+        }
+    }
+    Ok(robot)
 }
 
 /// The transform of a URDF `<origin>`, or a message saying which value is not finite.

@@ -5,7 +5,7 @@ use super::schema::{SceneConfig, TaskConfig, TaskMode};
 use super::shape::Pose;
 use crate::error::{Error, Result};
 use crate::fields::invalid;
-use crate::grasp::{combine, sample_grasps, Grasp, GraspSamplerSettings, Gripper};
+use crate::grasp::{combine, sample_grasps, Grasp, GraspSamplerSettings};
 use crate::motion::certify::CertifySettings;
 use crate::motion::ompl::PlannerSettings;
 use crate::regrasp::handover::{HandoverSettings, Orientations};
@@ -170,7 +170,7 @@ fn sampled_grasps(world: &World, count: Option<usize>, seed: u64) -> Result<Vec<
     let Some(group) = world.groups.first().filter(|_| count != Some(0)) else {
         return Ok(Vec::new());
     };
-    let gripper = Gripper::from_robot(&world.robot, group.chain.tip_link, &group.gripper_links)?;
+    let gripper = group.gripper(&world.robot)?;
     let settings = GraspSamplerSettings {
         max_grasps: count.unwrap_or(usize::MAX),
         seed,

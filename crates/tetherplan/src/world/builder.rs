@@ -13,6 +13,7 @@ use super::{Group, Tool, World};
 use crate::collision::{Acm, Obstacle};
 use crate::error::Result;
 use crate::fields::{self, invalid};
+use crate::grasp::Fingers;
 use crate::math::Vec3;
 use crate::robot::urdf::{load_urdf, parse_urdf};
 use crate::robot::{LinkShape, Robot};
@@ -227,6 +228,7 @@ impl WorldBuilder {
                 .map_err(|e| invalid(&format!("robot.groups[{i}]"), e.to_string()))
             })
             .collect::<Result<Vec<_>>>()?;
+        let groups = with_fingers(&robot, groups)?;
         let obstacles = self
             .obstacles
             .iter()
@@ -278,6 +280,19 @@ impl WorldBuilder {
             self.planning_margin,
         )
     }
+}
+
+/// `groups` with their fingers found on the model ([`Fingers::detect`]).
+fn with_fingers(robot: &Robot, mut groups: Vec<Group>) -> Result<Vec<Group>> {
+    let arm_joints: Vec<usize> = groups
+        .iter()
+        .flat_map(|g| g.chain.robot_joints.iter().copied())
+        .collect();
+    for (i, group) in groups.iter_mut().enumerate() {
+        group.fingers = Fingers::detect(robot, group.chain.tip_link, &arm_joints)
+            .map_err(|e| invalid(&format!("robot.groups[{i}]"), e.to_string()))?;
+    }
+    Ok(groups)
 }
 
 /// Adjacent links, and the SRDF's pairs or (without one) the sampled never-colliding ones.
