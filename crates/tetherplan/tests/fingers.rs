@@ -4,7 +4,9 @@
 //! `example-robot-data` when fetched (`scripts/fetch-robots.sh`; with
 //! `TETHERPLAN_REQUIRE_ROBOTS` set, as `.ci/run` sets it, missing robots fail the test).
 
-use std::path::PathBuf;
+mod fetched_support;
+
+use fetched_support::fetched;
 use tetherplan::grasp::{sample_grasps, FingerValues, Fingers, GraspSamplerSettings};
 use tetherplan::robot::urdf::{load_urdf, parse_urdf};
 use tetherplan::robot::Robot;
@@ -179,34 +181,6 @@ fn a_world_opens_the_fingers_at_home_and_grasps_fit_the_opening() {
     }
 }
 
-/// The folder `scripts/fetch-robots.sh` unpacks `example-robot-data` into, if it holds
-/// `robot` (for example `panda_description`); `None` (the test skips) when it does not,
-/// and a panic when `TETHERPLAN_REQUIRE_ROBOTS` is set.
-fn fetched(robot: &str) -> Option<PathBuf> {
-    let cache = std::env::var_os("TETHERPLAN_ROBOTS")
-        .map(PathBuf::from)
-        .or_else(|| {
-            let base = std::env::var_os("XDG_CACHE_HOME")
-                .map(PathBuf::from)
-                .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))?;
-            Some(base.join("tetherplan/robots"))
-        })?;
-    let dir = cache.join("6.0.0/example-robot-data/robots").join(robot);
-    if dir.is_dir() {
-        return Some(dir);
-    }
-    assert!(
-        std::env::var_os("TETHERPLAN_REQUIRE_ROBOTS").is_none(),
-        "TETHERPLAN_REQUIRE_ROBOTS is set but {} is missing: run scripts/fetch-robots.sh",
-        dir.display()
-    );
-    eprintln!(
-        "{} missing: skipping (run scripts/fetch-robots.sh)",
-        dir.display()
-    );
-    None
-}
-
 /// Indices of the joints called `names`.
 fn joints(robot: &Robot, names: &[String]) -> Vec<usize> {
     names.iter().map(|n| joint(robot, n)).collect()
@@ -214,7 +188,7 @@ fn joints(robot: &Robot, names: &[String]) -> Vec<usize> {
 
 #[test]
 fn the_panda_hand_opens_80_mm_with_its_mimic_finger() {
-    let Some(dir) = fetched("panda_description") else {
+    let Some(dir) = fetched("example-robot-data/robots/panda_description") else {
         return;
     };
     let robot = load_urdf(&dir.join("urdf/panda.urdf")).unwrap();
@@ -249,7 +223,7 @@ fn the_panda_hand_opens_80_mm_with_its_mimic_finger() {
 
 #[test]
 fn baxter_s_electric_gripper_opens_from_its_limits_with_a_negative_mimic() {
-    let Some(dir) = fetched("baxter_description") else {
+    let Some(dir) = fetched("example-robot-data/robots/baxter_description") else {
         return;
     };
     let robot = load_urdf(&dir.join("urdf/baxter.urdf")).unwrap();

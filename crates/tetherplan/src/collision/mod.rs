@@ -10,6 +10,8 @@
 //!
 //! - A link's cylinder with a ball at each end (a capsule in standard URDF) is tested as
 //!   that capsule (`capsules`).
+//! - [`convex_pieces`]: concave meshes as the convex pieces of their VHACD decomposition,
+//!   cached on disk.
 //! - [`spheres`]: the conservative sphere model of each link (balls covering its shapes,
 //!   with inner balls inside them), which proves most pairs apart or touching before any
 //!   exact test; [`hull`]: a hill-climbing support map for convex hulls, for those tests.
@@ -25,6 +27,7 @@ mod fixed;
 mod geometry;
 pub mod hull;
 mod mask;
+mod pieces;
 mod prepared;
 mod sampling;
 mod sphere_cache;
@@ -33,6 +36,7 @@ mod world;
 
 pub use acm::{Acm, AllowReason};
 pub use mask::LinkMask;
+pub use pieces::{convex_pieces, mesh_pieces, CONVEX_ENOUGH};
 pub use prepared::{CheckScratch, Contact, PreparedCheck};
 pub use sampling::DEFAULT_SAMPLES;
 pub use world::{grown_shape, CollisionModel, MovingShape, Obstacle, PairList};

@@ -9,7 +9,7 @@
 use crate::error::{Error, Result};
 use crate::math::{Point3, Vec3};
 use parry3d_f64::shape::SharedShape;
-use std::collections::HashSet;
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 /// Loads the mesh file at `path`, scales it by `scale` (per axis, in the mesh frame) and
@@ -21,6 +21,36 @@ use std::path::{Path, PathBuf};
 /// STL/OBJ/COLLADA, a vertex or scale factor is not finite, a scale factor is zero, or the
 /// points do not span a volume (fewer than 4 non-coplanar points) so that no hull exists.
 pub fn load_convex_mesh(path: &Path, scale: [f64; 3]) -> Result<SharedShape> {
+    let (points, _) = load_mesh(path, scale)?;
+    convex_hull_of(path, points)
+}
+
+/// The convex hull of `points`, the distinct vertices of the mesh file at `path` (named in
+/// errors).
+///
+/// # Errors
+/// As [`load_convex_mesh`], for points that do not span a volume.
+pub fn convex_hull_of(path: &Path, points: Vec<Point3>) -> Result<SharedShape> {
+    let fail = |message: String| Error::Mesh {
+        path: path.to_path_buf(),
+        message,
+    };
+    if !spans_volume(&points) {
+        return Err(fail(format!(
+            "degenerate mesh: its {} distinct vertices do not span a volume (need 4 non-coplanar points)",
+            points.len()
+        )));
+    }
+    SharedShape::convex_hull(&extreme_points(points))
+        .ok_or_else(|| fail("convex hull computation failed".to_string()))
+}
+
+/// Loads the mesh file at `path` (all its meshes merged), scaled by `scale`: its distinct
+/// vertices and its triangles (indices into them).
+///
+/// # Errors
+/// [`Error::Mesh`] naming `path` as [`load_convex_mesh`] does (but a flat mesh is fine).
+pub fn load_mesh(path: &Path, scale: [f64; 3]) -> Result<(Vec<Point3>, Vec<[u32; 3]>)> {
     let fail = |message: String| Error::Mesh {
         path: path.to_path_buf(),
         message,
@@ -36,28 +66,35 @@ pub fn load_convex_mesh(path: &Path, scale: [f64; 3]) -> Result<SharedShape> {
         }
     })?;
     // Deduplicate on the exact f32 bits: STL repeats every vertex once per triangle.
-    let mut seen: HashSet<[u32; 3]> = HashSet::new();
+    let mut seen: HashMap<[u32; 3], u32> = HashMap::new();
     let mut points = Vec::new();
-    for vertex in scene.meshes.iter().flat_map(|m| m.vertices.iter()) {
-        if !vertex.iter().all(|c| c.is_finite()) {
-            return Err(fail(format!("vertex {vertex:?} is not finite")));
+    let mut triangles = Vec::new();
+    for mesh in &scene.meshes {
+        let mut index = Vec::with_capacity(mesh.vertices.len());
+        for vertex in &mesh.vertices {
+            if !vertex.iter().all(|c| c.is_finite()) {
+                return Err(fail(format!("vertex {vertex:?} is not finite")));
+            }
+            let i = *seen.entry(vertex.map(f32::to_bits)).or_insert_with(|| {
+                points.push(Point3::new(
+                    f64::from(vertex[0]) * scale[0],
+                    f64::from(vertex[1]) * scale[1],
+                    f64::from(vertex[2]) * scale[2],
+                ));
+                (points.len() - 1) as u32
+            });
+            index.push(i);
         }
-        if seen.insert(vertex.map(f32::to_bits)) {
-            points.push(Point3::new(
-                f64::from(vertex[0]) * scale[0],
-                f64::from(vertex[1]) * scale[1],
-                f64::from(vertex[2]) * scale[2],
-            ));
+        for face in &mesh.faces {
+            let corner = |k: usize| index.get(face[k] as usize).copied();
+            if let (Some(a), Some(b), Some(c)) = (corner(0), corner(1), corner(2)) {
+                if a != b && b != c && a != c {
+                    triangles.push([a, b, c]);
+                }
+            }
         }
     }
-    if !spans_volume(&points) {
-        return Err(fail(format!(
-            "degenerate mesh: its {} distinct vertices do not span a volume (need 4 non-coplanar points)",
-            points.len()
-        )));
-    }
-    SharedShape::convex_hull(&extreme_points(points))
-        .ok_or_else(|| fail("convex hull computation failed".to_string()))
+    Ok((points, triangles))
 }
 
 /// Above this many distinct vertices, the hull is built from [`extreme_points`] only.

@@ -441,6 +441,14 @@ impl Robot {
         Ok(robot)
     }
 
+    /// Replaces the collision shapes of link `link` (index in [`Robot::links`]; ignored when
+    /// out of range) by `shapes`, in the link frame.
+    pub fn set_link_shapes(&mut self, link: usize, shapes: Vec<LinkShape>) {
+        if let Some(l) = self.links.get_mut(link) {
+            l.collision = shapes;
+        }
+    }
+
     /// Links whose pose no joint with a degree of freedom changes (tables, stands, bases).
     pub fn static_links(&self) -> Vec<usize> {
         let moved = self.links_moved_by(&self.dof_joints);

@@ -10,7 +10,7 @@
 use std::path::{Path, PathBuf};
 
 use super::{Group, Tool, World};
-use crate::collision::{Acm, Obstacle};
+use crate::collision::{convex_pieces, Acm, Obstacle};
 use crate::error::Result;
 use crate::fields::{self, invalid};
 use crate::grasp::Fingers;
@@ -210,6 +210,7 @@ impl WorldBuilder {
             Source::File(path) => load_urdf(path)?,
             Source::Text { text, base_dir } => parse_urdf(text, base_dir)?,
         };
+        let robot = convex_pieces(&robot)?;
         let acm = collision_matrix(&robot, self.srdf.as_ref())?;
         let groups = self
             .groups
