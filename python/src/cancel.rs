@@ -142,11 +142,14 @@ impl Stop {
 
 /// Runs `call` without the GIL, given the cancel token made of `cancel` and `timeout_s` (to
 /// put in its planner settings). A call stopped by the time limit raises
-/// `PlanTimeoutError`; any other error as [`crate::errors::to_py`].
+/// `PlanTimeoutError`; with `argument`, a malformed query is a `ValueError` about that
+/// argument ([`crate::errors::argument_error`]); any other error as
+/// [`crate::errors::to_py`].
 pub fn run_stoppable<T: Send>(
     py: Python<'_>,
     cancel: Option<&CancelToken>,
     timeout_s: Option<f64>,
+    argument: Option<&str>,
     call: impl FnOnce(Option<CoreToken>) -> tetherplan::Result<T> + Send,
 ) -> PyResult<T> {
     let limit = timeout(timeout_s)?;
@@ -163,6 +166,9 @@ pub fn run_stoppable<T: Send>(
                 timeout_s.unwrap_or_default()
             )))
         }
-        (result, _) => result.map_err(crate::errors::to_py),
+        (result, _) => result.map_err(|e| match argument {
+            Some(what) => crate::errors::argument_error(e, what),
+            None => crate::errors::to_py(e),
+        }),
     }
 }

@@ -6,6 +6,7 @@
 //! it. Planning releases the GIL, so Python threads plan in parallel.
 #![warn(missing_docs)]
 
+mod arm;
 mod arrays;
 mod builder;
 mod cancel;

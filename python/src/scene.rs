@@ -1,5 +1,6 @@
 //! A scene (loaded from a file or made by the builder) and planning on it.
 
+use crate::arm::{ArmGoal, ArmRequest};
 use crate::arrays::{pose_from_matrix, pose_matrix};
 use crate::builder::build_scene;
 use crate::cancel::{run_stoppable, CancelToken};
@@ -15,6 +16,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use tetherplan::regrasp::{Planner, RegraspSettings};
 use tetherplan::scene::Scene as CoreScene;
+use tetherplan::task::arm::tcp_pose;
 use tetherplan::task::{single_arm, PlanSettings, Task};
 use tetherplan::world::{set_arm, World};
 
@@ -87,7 +89,7 @@ struct Request {
     scene: Arc<SceneParts>,
     task: Task,
     settings: PlanSettings,
-    /// Plan with `task.arm` alone, from home (no handover).
+    /// Plan with `task.arm` alone (no handover).
     single_arm: bool,
     /// The robot's full configuration at the start.
     start: Vec<f64>,
@@ -99,7 +101,13 @@ impl Request {
     fn run(self) -> tetherplan::Result<tetherplan::plan::Plan> {
         let world = &self.scene.world;
         if self.single_arm {
-            return single_arm::plan(world, &self.task, &self.settings);
+            return single_arm::plan_between(
+                world,
+                &self.task,
+                &self.settings,
+                &self.start,
+                self.end.as_deref(),
+            );
         }
         let planner = Planner::new(world, self.settings).with_regrasp(self.scene.regrasp.clone());
         match &self.end {
@@ -113,7 +121,11 @@ impl Request {
 /// value in `joint_names` order (a 1-D array-like), or a dict from arm names to that arm's
 /// values, every other joint at home. Checked: the length, each value finite and within its
 /// joint's limits.
-fn robot_configuration(world: &World, value: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<f64>> {
+pub fn robot_configuration(
+    world: &World,
+    value: &Bound<'_, PyAny>,
+    what: &str,
+) -> PyResult<Vec<f64>> {
     let q = if let Ok(arms) = value.cast::<PyDict>() {
         let mut q = world.home_configuration();
         for (name, values) in arms.iter() {
@@ -151,7 +163,7 @@ fn robot_configuration(world: &World, value: &Bound<'_, PyAny>, what: &str) -> P
 
 /// The values of a 1-D array-like of numbers; `what` names the argument and `expected` says
 /// what it should be, in the error.
-fn vector(value: &Bound<'_, PyAny>, what: &str, expected: &str) -> PyResult<Vec<f64>> {
+pub fn vector(value: &Bound<'_, PyAny>, what: &str, expected: &str) -> PyResult<Vec<f64>> {
     let array: PyArrayLike1<'_, f64, AllowTypeChange> = value
         .extract()
         .map_err(|_| PyValueError::new_err(format!("{what}: expected {expected}")))?;
@@ -176,6 +188,97 @@ fn param_value(value: &Bound<'_, PyAny>) -> PyResult<String> {
         return Ok(if flag.is_true() { "1" } else { "0" }.to_owned());
     }
     Ok(value.str()?.to_string())
+}
+
+/// The planner options of a call, each `None` for the scene's own.
+#[derive(Default)]
+pub struct PlannerOptions<'py> {
+    /// An OMPL planner name.
+    pub planner: Option<String>,
+    /// Its parameters.
+    pub params: Option<Bound<'py, PyDict>>,
+    /// The planner's seed.
+    pub seed: Option<u64>,
+    /// Each motion's time limit (s).
+    pub time_limit_s: Option<f64>,
+    /// Each motion's iteration limit (0: none).
+    pub max_iterations: Option<u32>,
+    /// Whether paths are simplified.
+    pub simplify: Option<bool>,
+    /// Whether the straight motion is tried first.
+    pub straight_first: Option<bool>,
+}
+
+impl<'py> PlannerOptions<'py> {
+    /// The options of the arm-level calls.
+    pub fn of(
+        planner: Option<String>,
+        params: Option<Bound<'py, PyDict>>,
+        seed: Option<u64>,
+        time_limit_s: Option<f64>,
+    ) -> Self {
+        PlannerOptions {
+            planner,
+            params,
+            seed,
+            time_limit_s,
+            ..Self::default()
+        }
+    }
+
+    /// `settings` with these options; `ValueError` for a time limit that is not positive.
+    /// A planner other than the settings' starts from its own default parameters.
+    pub fn applied_to(self, settings: &PlanSettings) -> PyResult<PlanSettings> {
+        let mut settings = settings.clone();
+        let p = &mut settings.planner;
+        if let Some(name) = self.planner {
+            if name != p.planner {
+                p.params.clear();
+            }
+            p.planner = name;
+        }
+        if let Some(params) = self.params {
+            p.params = params
+                .iter()
+                .map(|(k, v)| Ok((k.str()?.to_string(), param_value(&v)?)))
+                .collect::<PyResult<_>>()?;
+        }
+        if let Some(seed) = self.seed {
+            p.seed = seed;
+        }
+        if let Some(limit) = self.time_limit_s {
+            if !(limit.is_finite() && limit > 0.0) {
+                return Err(PyValueError::new_err(format!(
+                    "time_limit_s: {limit} is not a positive number of seconds"
+                )));
+            }
+            p.time_limit_s = limit;
+        }
+        if let Some(iterations) = self.max_iterations {
+            p.max_iterations = iterations;
+        }
+        if let Some(simplify) = self.simplify {
+            p.simplify = simplify;
+        }
+        if let Some(straight) = self.straight_first {
+            settings.straight_first = straight;
+        }
+        Ok(settings)
+    }
+}
+
+impl Scene {
+    /// The scene's parts.
+    pub fn parts(&self) -> &Arc<SceneParts> {
+        &self.scene
+    }
+
+    /// The full start configuration of an arm-level call, checked (`None`: home).
+    fn start_of(&self, start: Option<Bound<'_, PyAny>>) -> PyResult<Option<Vec<f64>>> {
+        start
+            .map(|start| robot_configuration(&self.scene.world, &start, "start"))
+            .transpose()
+    }
 }
 
 #[pymethods]
@@ -278,7 +381,7 @@ impl Scene {
     /// Plans the scene's task and returns the certified (or, unconstrained, possibly
     /// uncertified) plan. Every argument defaults to the scene's value.
     ///
-    /// - `arm`: plan with this arm alone (no handover, from home); by default the dual-arm
+    /// - `arm`: plan with this arm alone (no handover); by default the dual-arm
     ///   regrasp planner, which hands the tool over between the arms where it must.
     /// - `mode`: "constrained" (θ and the cable checked while planning) or "unconstrained".
     /// - `planner`: an OMPL planner name (see `planners()`); `params` its parameters as a
@@ -303,9 +406,7 @@ impl Scene {
     /// The GIL is released while planning. Raises `NoPlanError` when there is no plan,
     /// `PlannerError` for an unknown planner or parameter, `ValueError` for malformed
     /// arguments (a `start` or `end` of the wrong length, not finite or outside the joint
-    /// limits: the message names the argument and the joint), `NotImplementedError` for a
-    /// `start` other than home or an `end` together with `arm` (the single-arm planner plans
-    /// from home only).
+    /// limits: the message names the argument and the joint).
     #[pyo3(signature = (*, arm=None, mode=None, planner=None, params=None, seed=None, time_limit_s=None, max_iterations=None, simplify=None, straight_first=None, start=None, end=None, goal=None, cancel=None, timeout_s=None))]
     #[allow(clippy::too_many_arguments)]
     fn plan(
@@ -329,7 +430,6 @@ impl Scene {
         let scene = &self.scene;
         let world = &scene.world;
         let mut task = scene.task.clone();
-        let mut settings = scene.settings.clone();
         let single_arm = arm.is_some();
         if let Some(arm) = arm {
             world.arm(&arm).map_err(|e| argument_error(e, "arm"))?;
@@ -338,55 +438,26 @@ impl Scene {
         if let Some(mode) = mode {
             task.constrained = constrained(mode)?;
         }
-        let p = &mut settings.planner;
-        if let Some(name) = planner {
-            if name != p.planner {
-                p.params.clear();
-            }
-            p.planner = name;
+        let settings = PlannerOptions {
+            planner,
+            params,
+            seed,
+            time_limit_s,
+            max_iterations,
+            simplify,
+            straight_first,
         }
-        if let Some(params) = params {
-            p.params = params
-                .iter()
-                .map(|(k, v)| Ok((k.str()?.to_string(), param_value(&v)?)))
-                .collect::<PyResult<_>>()?;
-        }
-        if let Some(seed) = seed {
-            p.seed = seed;
-        }
-        if let Some(limit) = time_limit_s {
-            if !(limit.is_finite() && limit > 0.0) {
-                return Err(PyValueError::new_err(format!(
-                    "time_limit_s: {limit} is not a positive number of seconds"
-                )));
-            }
-            p.time_limit_s = limit;
-        }
-        if let Some(iterations) = max_iterations {
-            p.max_iterations = iterations;
-        }
-        if let Some(simplify) = simplify {
-            p.simplify = simplify;
-        }
-        if let Some(straight) = straight_first {
-            settings.straight_first = straight;
-        }
+        .applied_to(&scene.settings)?;
         if let Some(goal) = goal {
             task.goal = pose_from_matrix(goal, "goal")?;
         }
-        let home = world.home_configuration();
         let start = match start {
             Some(start) => robot_configuration(world, &start, "start")?,
-            None => home.clone(),
+            None => world.home_configuration(),
         };
         let end = end
             .map(|end| robot_configuration(world, &end, "end"))
             .transpose()?;
-        if single_arm && (start != home || end.is_some()) {
-            return Err(PyNotImplementedError::new_err(
-                "start, end: the single-arm planner (`arm=`) plans from home only, with no end configuration; plan without `arm` (the dual-arm planner) for another start or an end",
-            ));
-        }
         let mut request = Request {
             scene: Arc::clone(scene),
             task,
@@ -395,11 +466,187 @@ impl Scene {
             start,
             end,
         };
-        run_stoppable(py, cancel.as_deref(), timeout_s, move |token| {
+        run_stoppable(py, cancel.as_deref(), timeout_s, None, move |token| {
             request.settings.planner.cancel = token;
             request.run()
         })
         .map(Plan::new)
+    }
+
+    /// The indices in `joint_names` (and in every full configuration) of the joints of arm
+    /// `arm`, from its base to its tip. Raises `ValueError` for an unknown arm.
+    fn arm_joint_indices(&self, arm: &str) -> PyResult<Vec<usize>> {
+        let group = self
+            .scene
+            .world
+            .arm(arm)
+            .map_err(|e| argument_error(e, "arm"))?;
+        Ok(group.chain.dof_indices.clone())
+    }
+
+    /// The world pose (4×4) of arm `arm`'s TCP (its tip link, the grasp centre) at the arm's
+    /// joint values `q_arm` (rad, (arm joints,)), the rest of the robot at home. Raises
+    /// `ValueError` for an unknown arm or a `q_arm` of the wrong length or not finite.
+    fn fk<'py>(
+        &self,
+        py: Python<'py>,
+        arm: &str,
+        q_arm: Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let world = &self.scene.world;
+        let group = world.arm(arm).map_err(|e| argument_error(e, "arm"))?;
+        let q = vector(
+            &q_arm,
+            "q_arm",
+            "the arm's joint values, a 1-D array of numbers",
+        )?;
+        let pose = tcp_pose(world, group, &q).map_err(|e| argument_error(e, "q_arm"))?;
+        Ok(pose_matrix(py, &pose))
+    }
+
+    /// The IK solutions of arm `arm` at TCP pose `tcp_pose` (4×4, world) that are valid (the
+    /// planner's checker, the tool resting at `tool_start`, the rest of the robot at home),
+    /// each a (arm joints,) array (rad) within the joint limits, nearest to `reference` (the
+    /// arm's joint values, default its home) first; empty when there is none. Raises
+    /// `ValueError` for an unknown arm or a malformed argument.
+    #[pyo3(signature = (arm, tcp_pose, reference=None))]
+    fn ik<'py>(
+        &self,
+        py: Python<'py>,
+        arm: &str,
+        tcp_pose: PyArrayLike2<'py, f64, AllowTypeChange>,
+        reference: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<Vec<Bound<'py, PyArray1<f64>>>> {
+        let call = ArmRequest::new(
+            self,
+            arm,
+            None,
+            Some("resting"),
+            None,
+            PlannerOptions::default(),
+        )?;
+        let pose = pose_from_matrix(tcp_pose, "tcp_pose")?;
+        let reference = reference
+            .map(|r| {
+                vector(
+                    &r,
+                    "reference",
+                    "the arm's joint values, a 1-D array of numbers",
+                )
+            })
+            .transpose()?;
+        let solutions = py
+            .detach(move || call.ik(&pose, reference))
+            .map_err(|e| argument_error(e, "reference"))?;
+        Ok(solutions.into_iter().map(|q| q.into_pyarray(py)).collect())
+    }
+
+    /// Whether the full robot configuration `q` (rad, (joints,) in `joint_names` order, or a
+    /// dict from arm names to their values) is valid, as the planner's checker sees it, and
+    /// why not: `(True, None)` or `(False, reason)`. `tool` is `"resting"` (at `tool_start`,
+    /// its cable an obstacle) or a grasp name, the tool held by `holder` (an arm name) with
+    /// that grasp. `mode` as `plan`'s (default the scene's): unconstrained, the cable is not
+    /// an obstacle and θ is not checked. Raises `ValueError` for a malformed argument (a `q`
+    /// outside the joint limits among them).
+    #[pyo3(signature = (q, tool="resting", holder=None, *, mode=None))]
+    fn is_valid(
+        &self,
+        py: Python<'_>,
+        q: Bound<'_, PyAny>,
+        tool: Option<&str>,
+        holder: Option<&str>,
+        mode: Option<&str>,
+    ) -> PyResult<(bool, Option<String>)> {
+        let q = robot_configuration(&self.scene.world, &q, "q")?;
+        let holder = match (tool, holder) {
+            (Some("resting"), None) | (None, None) => None,
+            (Some("resting"), Some(_)) => {
+                return Err(PyValueError::new_err(
+                    "holder: a resting tool has no holder; give a grasp name as `tool`",
+                ))
+            }
+            (Some(_), None) => {
+                return Err(PyValueError::new_err(
+                    "holder: a grasped tool needs the arm that holds it",
+                ))
+            }
+            (_, Some(holder)) => Some(holder),
+        };
+        let arm = holder.unwrap_or_default();
+        let call = ArmRequest::new(self, arm, Some(q), tool, mode, PlannerOptions::default())?;
+        let why = py
+            .detach(move || call.invalidity())
+            .map_err(|e| argument_error(e, "q"))?;
+        Ok((why.is_none(), why))
+    }
+
+    /// Plans arm `arm` from `start` to its joint values `goal_q` (rad, (arm joints,)), the
+    /// other joints still: a certified plan of one segment (a transit, or a transfer when
+    /// the arm holds the tool), as mplib's `plan_qpos`.
+    ///
+    /// - `start`: the whole robot's configuration (rad; default `home`): (joints,) in
+    ///   `joint_names` order, or a dict from arm names to their values.
+    /// - `tool`: `"resting"` (at `tool_start`, its cable an obstacle while constrained), or a
+    ///   grasp name (`grasps`): the tool held by `arm` with that grasp.
+    /// - `mode`, `planner`, `params`, `seed`, `time_limit_s`, `cancel`, `timeout_s`: as
+    ///   `plan`'s.
+    ///
+    /// The GIL is released while planning. Raises `NoPlanError` when the start or the goal
+    /// is invalid (saying why) or no motion is found, `ValueError` for a malformed argument
+    /// (a `goal_q` of the wrong length or outside the joint limits among them).
+    #[pyo3(signature = (arm, goal_q, *, start=None, tool="resting", mode=None, planner=None, params=None, seed=None, time_limit_s=None, cancel=None, timeout_s=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn plan_qpos(
+        &self,
+        py: Python<'_>,
+        arm: &str,
+        goal_q: Bound<'_, PyAny>,
+        start: Option<Bound<'_, PyAny>>,
+        tool: Option<&str>,
+        mode: Option<&str>,
+        planner: Option<String>,
+        params: Option<Bound<'_, PyDict>>,
+        seed: Option<u64>,
+        time_limit_s: Option<f64>,
+        cancel: Option<PyRef<'_, CancelToken>>,
+        timeout_s: Option<f64>,
+    ) -> PyResult<Plan> {
+        let goal = vector(
+            &goal_q,
+            "goal_q",
+            "the arm's joint values, a 1-D array of numbers",
+        )?;
+        let start = self.start_of(start)?;
+        let options = PlannerOptions::of(planner, params, seed, time_limit_s);
+        let call = ArmRequest::new(self, arm, start, tool, mode, options)?;
+        call.run(py, cancel.as_deref(), timeout_s, ArmGoal::Joints(goal))
+    }
+
+    /// Plans arm `arm` from `start` to TCP pose `tcp_pose` (4×4, world): to whichever of the
+    /// arm's valid IK solutions there the planner reaches, as mplib's `plan_pose`. Arguments
+    /// as `plan_qpos`'s; raises `NoPlanError` also when no IK solution is valid there.
+    #[pyo3(signature = (arm, tcp_pose, *, start=None, tool="resting", mode=None, planner=None, params=None, seed=None, time_limit_s=None, cancel=None, timeout_s=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn plan_pose(
+        &self,
+        py: Python<'_>,
+        arm: &str,
+        tcp_pose: PyArrayLike2<'_, f64, AllowTypeChange>,
+        start: Option<Bound<'_, PyAny>>,
+        tool: Option<&str>,
+        mode: Option<&str>,
+        planner: Option<String>,
+        params: Option<Bound<'_, PyDict>>,
+        seed: Option<u64>,
+        time_limit_s: Option<f64>,
+        cancel: Option<PyRef<'_, CancelToken>>,
+        timeout_s: Option<f64>,
+    ) -> PyResult<Plan> {
+        let pose = pose_from_matrix(tcp_pose, "tcp_pose")?;
+        let start = self.start_of(start)?;
+        let options = PlannerOptions::of(planner, params, seed, time_limit_s);
+        let call = ArmRequest::new(self, arm, start, tool, mode, options)?;
+        call.run(py, cancel.as_deref(), timeout_s, ArmGoal::Pose(pose))
     }
 
     fn __repr__(&self) -> String {

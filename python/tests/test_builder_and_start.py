@@ -181,5 +181,6 @@ def test_a_bad_start_raises_naming_the_problem(loaded):
         loaded.plan(start={"left_arm": [0.0] * 5})
     with pytest.raises(ValueError, match=r"^end: the end configuration puts joint `left_shoulder_pan_joint` at 10"):
         loaded.plan(end=far)
-    with pytest.raises(NotImplementedError, match="the single-arm planner"):
-        loaded.plan(arm="left_arm", start=home + 0.01)
+    # The single-arm planner checks them the same way.
+    with pytest.raises(ValueError, match=r"^end: the end configuration puts joint `left_shoulder_pan_joint` at 10"):
+        loaded.plan(arm="left_arm", end=far)

@@ -1,10 +1,12 @@
 //! Tasks: what to do with the tool, and the planners that turn a task into a [`Plan`].
 //!
 //! [`single_arm`] plans home → transit → approach → grasp → transfer → release → retreat
-//! with one arm.
+//! with one arm; [`arm`] plans one free motion of one arm, to joint values or a TCP pose, and
+//! answers IK, FK and validity questions, as mplib's planner does.
 //!
 //! [`Plan`]: crate::plan::Plan
 
+pub mod arm;
 mod policy;
 mod profile;
 pub mod single_arm;

@@ -592,18 +592,84 @@ impl<'w> Stepper<'w> {
         arm_q: &[f64],
         what: &str,
     ) -> Result<()> {
-        let (_, carry, tool_state) = self.still_tool(tool)?;
-        let checker = self.checker(group, carry)?;
-        let motion = self.free_motion(group, vec![arm_q.to_vec()], checker, what);
+        self.move_to(group, tool, vec![arm_q.to_vec()], what)
+    }
+
+    /// A free motion of `group` to one of the arm configurations `goals` (the path ends
+    /// exactly on one; a segment named `what`): a transit, gripper open, while the tool rests
+    /// or another arm holds it; a transfer, gripper closed, when `tool` is held by `group`
+    /// itself (the tool has then been grasped: the cable's rule after the grasp applies).
+    pub fn move_to(
+        &mut self,
+        group: &'w Group,
+        tool: ToolAt,
+        goals: Vec<Vec<f64>>,
+        what: &str,
+    ) -> Result<()> {
+        let held_here = self.holds(group, tool)?;
+        if held_here {
+            self.grasped = true;
+        }
+        let (checker, tool_state) = self.motion_checker(group, tool)?;
+        let kind = if held_here {
+            SegmentKind::Transfer
+        } else {
+            SegmentKind::Transit
+        };
+        let motion = self.free_motion(group, goals, checker, what);
         let path = motion.plan()?;
         self.push(
             group,
             format!("{} {what}", group.name),
-            SegmentKind::Transit,
+            kind,
             tool_state,
-            false,
+            held_here,
             &densify(&path, self.settings.output_step),
         )?;
+        Ok(())
+    }
+
+    /// Whether `tool` is held by `group` itself.
+    fn holds(&self, group: &Group, tool: ToolAt) -> Result<bool> {
+        Ok(match tool {
+            ToolAt::HeldBy { group: holder, .. } => std::ptr::eq(self.group(holder)?, group),
+            ToolAt::Free(_) => false,
+        })
+    }
+
+    /// The checker of `group` moving with the tool at `tool` — resting, held by another arm,
+    /// or held by `group` itself — and the tool's state in the segment of that motion.
+    pub fn motion_checker(
+        &self,
+        group: &'w Group,
+        tool: ToolAt,
+    ) -> Result<(ArmChecker<'w>, ToolState)> {
+        let (carry, tool_state) = match tool {
+            ToolAt::HeldBy { grasp, .. } if self.holds(group, tool)? => (
+                Carry::Held(grasp),
+                ToolState::Held {
+                    arm: group.name.clone(),
+                    grasp,
+                },
+            ),
+            _ => {
+                let (_, carry, tool_state) = self.still_tool(tool)?;
+                (carry, tool_state)
+            }
+        };
+        Ok((self.checker(group, carry)?, tool_state))
+    }
+
+    /// Moves every arm of the world whose values in the full configuration `q` differ from
+    /// where it is, one after the other ([`Stepper::go_to`], segments named `what`), the tool
+    /// at `tool`.
+    pub fn go_to_configuration(&mut self, q: &[f64], tool: ToolAt, what: &str) -> Result<()> {
+        for group in &self.world.groups {
+            let target = arm_values(q, &group.chain);
+            if arm_values(&self.q, &group.chain) != target {
+                self.go_to(group, tool, &target, what)?;
+            }
+        }
         Ok(())
     }
 

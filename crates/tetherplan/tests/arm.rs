@@ -1,0 +1,160 @@
+//! The arm-level calls (`task::arm`) and the single-arm task from a start and to an end other
+//! than home, on the bundled paper scene.
+
+use std::path::Path;
+use tetherplan::plan::{SegmentKind, ToolState};
+use tetherplan::scene::Scene;
+use tetherplan::task::arm::{invalidity, tcp_pose, ArmCall};
+use tetherplan::task::single_arm;
+use tetherplan::task::steps::ToolAt;
+use tetherplan::world::{arm_values, set_arm};
+use tetherplan::Error;
+
+fn paper() -> Scene {
+    Scene::load(
+        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
+    )
+    .expect("paper scene")
+}
+
+/// The home configuration with the left arm turned by `offset_deg` at every joint.
+fn left_turned(scene: &Scene, offset_deg: [f64; 6]) -> Vec<f64> {
+    let group = scene.world.group("left_arm").expect("left arm");
+    let mut q = scene.world.home_configuration();
+    let arm: Vec<f64> = arm_values(&q, &group.chain)
+        .iter()
+        .zip(offset_deg)
+        .map(|(v, d)| v + d.to_radians())
+        .collect();
+    set_arm(&mut q, &group.chain, &arm);
+    q
+}
+
+#[test]
+fn plan_qpos_and_plan_pose_go_from_a_non_home_start_to_the_goal() {
+    let scene = paper();
+    let world = &scene.world;
+    let group = world.group("left_arm").expect("left arm");
+    let start = left_turned(&scene, [10.0, 5.0, -5.0, 5.0, 5.0, 5.0]);
+    let goal_q = arm_values(
+        &left_turned(&scene, [-20.0, 10.0, 10.0, -10.0, 10.0, 20.0]),
+        &group.chain,
+    );
+    let resting = ToolAt::Free(scene.task.start);
+    let call = ArmCall::new(world, &scene.settings, true, &start, resting).expect("call");
+    let plan = call.plan_qpos(group, &goal_q).expect("plans");
+    assert!(plan.certified, "{:?}", plan.failure);
+    assert_eq!(plan.segments.len(), 1);
+    let segment = &plan.segments[0];
+    assert_eq!(segment.kind, SegmentKind::Transit);
+    assert_eq!(segment.waypoints[0], start);
+    let end = segment.waypoints.last().expect("waypoints");
+    assert_eq!(arm_values(end, &group.chain), goal_q);
+
+    let target = tcp_pose(world, group, &goal_q).expect("fk");
+    let call = ArmCall::new(world, &scene.settings, true, &start, resting).expect("call");
+    let plan = call.plan_pose(group, &target).expect("plans");
+    assert!(plan.certified, "{:?}", plan.failure);
+    let end = plan.segments[0].waypoints.last().expect("waypoints");
+    let reached = tcp_pose(world, group, &arm_values(end, &group.chain)).expect("fk");
+    assert!((reached.to_homogeneous() - target.to_homogeneous()).norm() < 1e-9);
+}
+
+#[test]
+fn a_held_tool_moves_in_a_transfer_and_ik_solutions_are_valid() {
+    let scene = paper();
+    let world = &scene.world;
+    let index = world.arm_index("left_arm").expect("left arm");
+    let group = &world.groups[index];
+    let grasp = scene.task.grasp("front").expect("grasp").pose;
+    let held = ToolAt::HeldBy {
+        group: index,
+        grasp,
+    };
+    let start = left_turned(&scene, [10.0, 5.0, -5.0, 5.0, 5.0, 5.0]);
+    assert_eq!(
+        invalidity(world, &scene.settings, true, &start, held).expect("checks"),
+        None
+    );
+    let call = ArmCall::new(world, &scene.settings, true, &start, held).expect("call");
+    let reference = arm_values(&start, &group.chain);
+    let target = tcp_pose(world, group, &reference).expect("fk");
+    let solutions = call.ik(group, &target, &reference).expect("ik");
+    assert!(!solutions.is_empty());
+    let nearest: f64 = solutions[0]
+        .iter()
+        .zip(&reference)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(nearest < 1e-9, "the start's own values come first");
+    let goal_q = arm_values(
+        &left_turned(&scene, [-20.0, 10.0, 10.0, -10.0, 10.0, 20.0]),
+        &group.chain,
+    );
+    let plan = call.plan_qpos(group, &goal_q).expect("plans");
+    assert!(plan.certified, "{:?}", plan.failure);
+    let segment = &plan.segments[0];
+    assert_eq!(segment.kind, SegmentKind::Transfer);
+    assert!(segment.gripper_closed);
+    assert!(matches!(&segment.tool, ToolState::Held { arm, .. } if arm == "left_arm"));
+}
+
+#[test]
+fn bad_goals_and_starts_are_refused_with_their_reason() {
+    let scene = paper();
+    let world = &scene.world;
+    let group = world.group("left_arm").expect("left arm");
+    let resting = ToolAt::Free(scene.task.start);
+    let home = world.home_configuration();
+    let call = ArmCall::new(world, &scene.settings, true, &home, resting).expect("call");
+    match call.plan_qpos(group, &[0.0; 3]) {
+        Err(Error::Query(message)) => assert!(message.contains("3 values"), "{message}"),
+        other => panic!("expected a query error, got {other:?}"),
+    }
+    let mut short = home.clone();
+    short.pop();
+    assert!(matches!(
+        ArmCall::new(world, &scene.settings, true, &short, resting),
+        Err(Error::Query(_))
+    ));
+    // A goal that the checker refuses: the left arm's shoulder turned down into the torso
+    // or the table, found among a few deterministic offsets.
+    let invalid = (1..=12)
+        .map(|k| left_turned(&scene, [0.0, 15.0 * k as f64, 0.0, 0.0, 0.0, 0.0]))
+        .find_map(|q| {
+            invalidity(world, &scene.settings, true, &q, resting)
+                .ok()
+                .flatten()
+                .map(|why| (q, why))
+        });
+    let (q, why) = invalid.expect("some shoulder angle collides");
+    let call = ArmCall::new(world, &scene.settings, true, &home, resting).expect("call");
+    match call.plan_qpos(group, &arm_values(&q, &group.chain)) {
+        Err(Error::NoPlan(message)) => {
+            assert!(message.contains("the goal is invalid"), "{message}");
+            assert!(message.contains(&why), "{message} names {why}");
+        }
+        other => panic!("expected no plan, got {other:?}"),
+    }
+}
+
+#[test]
+fn the_single_arm_task_starts_and_ends_anywhere() {
+    let scene = paper();
+    let start = left_turned(&scene, [10.0, 5.0, -5.0, 5.0, 5.0, 5.0]);
+    let end = left_turned(&scene, [-20.0, 10.0, 10.0, -10.0, 10.0, 20.0]);
+    let plan = single_arm::plan_between(
+        &scene.world,
+        &scene.task,
+        &scene.settings,
+        &start,
+        Some(&end),
+    )
+    .expect("plans");
+    assert!(plan.certified, "{:?}", plan.failure);
+    assert_eq!(plan.segments[0].waypoints[0], start);
+    let last = plan.segments.last().expect("segments");
+    assert_eq!(last.waypoints.last(), Some(&end));
+    assert_eq!(last.kind, SegmentKind::Transit);
+    assert!(matches!(last.tool, ToolState::Resting { .. }));
+}
