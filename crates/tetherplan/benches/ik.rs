@@ -1,4 +1,6 @@
-//! IK benchmarks: all-branch closed-form UR3 IK and one numeric solve.
+//! IK benchmarks: all-branch closed-form UR3 IK and one numeric solve; numeric IK on the
+//! Panda (7-DOF) from `example-robot-data`, when `scripts/fetch-robots.sh` has fetched it:
+//! the branches of reachable poses from the home seed, as the planner asks for them.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Translation3, Unit};
@@ -7,7 +9,8 @@ use rand_chacha::ChaCha8Rng;
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::hint::black_box;
 use tetherplan::math::{Iso3, UnitQuat, Vec3};
-use tetherplan::robot::ik::{IkSolutions, NumericIk, NumericIkSettings, UrIk};
+use tetherplan::robot::ik::{self, IkKind, IkSolutions, NumericIk, NumericIkSettings, UrIk};
+use tetherplan::robot::urdf::load_urdf;
 use tetherplan::robot::{Chain, Joint, JointKind, Link, Robot};
 
 /// Tz(d) · Tx(a) · Rx(α).
@@ -94,5 +97,54 @@ fn bench_ik(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench_ik);
+/// The Panda's arm (`panda_link0` to `panda_hand`), if fetched.
+fn panda_chain() -> Option<Chain> {
+    let urdf = std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/robots/fetched/example-robot-data/robots/panda_description/urdf/panda.urdf"
+    ));
+    if !urdf.is_file() {
+        eprintln!(
+            "skipping the Panda benches: {} is missing (run scripts/fetch-robots.sh)",
+            urdf.display()
+        );
+        return None;
+    }
+    let robot = load_urdf(urdf).expect("panda.urdf loads");
+    Some(Chain::new(&robot, "arm", "panda_link0", "panda_hand").expect("the Panda's arm"))
+}
+
+fn bench_panda(c: &mut Criterion) {
+    let Some(chain) = panda_chain() else { return };
+    let ik = ik::for_chain(&chain, IkKind::Numeric).expect("numeric IK");
+    let home: Vec<f64> = [0.0, -45.0, 0.0, -135.0, 0.0, 90.0, 45.0]
+        .iter()
+        .map(|d: &f64| d.to_radians())
+        .collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let poses: Vec<Iso3> = (0..256)
+        .map(|_| {
+            let q: Vec<f64> = (0..7)
+                .map(|i| rng.random_range(chain.lower[i]..chain.upper[i]))
+                .collect();
+            chain.fk(&q)
+        })
+        .collect();
+    let mut i = 0;
+    c.bench_function("panda_numeric_ik_branches", |b| {
+        b.iter(|| {
+            i = (i + 1) % poses.len();
+            ik.solve_all(black_box(&poses[i]), &home).map(|s| s.len())
+        })
+    });
+    let mut i = 0;
+    c.bench_function("panda_numeric_ik_nearest", |b| {
+        b.iter(|| {
+            i = (i + 1) % poses.len();
+            ik.solve_nearest(black_box(&poses[i]), &home)
+        })
+    });
+}
+
+criterion_group!(benches, bench_ik, bench_panda);
 criterion_main!(benches);

@@ -1,30 +1,48 @@
 //! Concave meshes as convex pieces (VHACD), on Baxter's torso from `example-robot-data`:
-//! the pieces cover the mesh's surface and inside, a point free of the real mesh by more
-//! than the planner's margin is free of the pieces, and Baxter's world loads within its
-//! budget, first and cached, with its home free of collisions. Needs the fetched robots
+//! the pieces cover the mesh's surface and inside, a point or a configuration free of the
+//! real mesh by more than the planner's margin is free of the pieces (`tests/pieces_load.rs`
+//! times Baxter's load and checks its home). Needs the fetched robots
 //! (`scripts/fetch-robots.sh`); skips without them unless `TETHERPLAN_REQUIRE_ROBOTS` is set.
 
 mod fetched_support;
 
 use fetched_support::fetched;
-use parry3d_f64::query::PointQuery;
-use parry3d_f64::shape::{SharedShape, TriMesh, TriMeshFlags};
+use parry3d_f64::query::{self, PointQuery};
+use parry3d_f64::shape::{SharedShape, TriMesh};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use std::time::Instant;
-use tetherplan::collision::{mesh_pieces, LinkMask};
+use tetherplan::collision::{grown_shape, mesh_pieces};
 use tetherplan::math::{Iso3, Point3};
 use tetherplan::robot::mesh::{load_convex_mesh, load_mesh};
 use tetherplan::scene::Scene;
-use tetherplan::world::PLANNING_MARGIN;
+use tetherplan::world::{set_arm, PLANNING_MARGIN};
 
-/// How far (m) a point of the mesh may lie outside every piece: VHACD's exact hulls hold
-/// the mesh's triangles clipped to each part, so the surface is covered up to rounding; the
-/// inside up to the parts' voxels (64 along the longest side).
+/// How far (m) a point of the mesh may lie outside every piece: each piece is the hull of
+/// the solid mesh within its box, so the pieces cover the mesh exactly, up to rounding.
 const COVER_TOLERANCE: f64 = 1e-6;
 
 fn torso() -> Option<std::path::PathBuf> {
     fetched("example-robot-data/robots/baxter_description/meshes/torso/base_link_collision.DAE")
+}
+
+/// The bundled Baxter scene (`assets/scenes/baxter.toml`).
+fn baxter_scene() -> std::path::PathBuf {
+    std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/scenes")).join("baxter.toml")
+}
+
+/// Whether `p` is inside the solid bounded by `triangles` (generalized winding number ≥ ½:
+/// right where shells overlap, as they do in the torso mesh, unlike a pseudo-normal test).
+fn inside(points: &[Point3], triangles: &[[u32; 3]], p: &Point3) -> bool {
+    let total: f64 = triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|i| points[i as usize] - p);
+            let (la, lb, lc) = (a.norm(), b.norm(), c.norm());
+            let den = la * lb * lc + a.dot(&b) * lc + b.dot(&c) * la + c.dot(&a) * lb;
+            2.0 * a.dot(&b.cross(&c)).atan2(den)
+        })
+        .sum();
+    (total / (4.0 * std::f64::consts::PI)).abs() >= 0.5
 }
 
 /// Distance from `p` to the nearest piece (0 inside one).
@@ -42,8 +60,7 @@ fn the_torso_s_pieces_cover_it_and_stay_within_the_planning_margin() {
     let pieces = mesh_pieces(&path, [1.0; 3], &hull).unwrap();
     assert!(pieces.len() > 1, "the torso is concave: {} piece", pieces.len());
     let (points, triangles) = load_mesh(&path, [1.0; 3]).unwrap();
-    let mesh = TriMesh::with_flags(points.clone(), triangles.clone(), TriMeshFlags::ORIENTED)
-        .expect("the torso is a triangle mesh");
+    let mesh = TriMesh::new(points.clone(), triangles.clone()).expect("a triangle mesh");
     let mut rng = ChaCha8Rng::seed_from_u64(1);
 
     // Points on the surface.
@@ -64,74 +81,111 @@ fn the_torso_s_pieces_cover_it_and_stay_within_the_planning_margin() {
     let aabb = mesh.local_aabb();
     let grow = 2.0 * PLANNING_MARGIN;
     let (lo, hi) = (aabb.mins.coords.add_scalar(-grow), aabb.maxs.coords.add_scalar(grow));
-    let (mut inside, mut far, mut worst_inside) = (0, 0, 0.0f64);
+    let (mut inner, mut far, mut worst_inside) = (0, 0, 0.0f64);
     for _ in 0..6000 {
         let p = Point3::new(
             rng.random_range(lo.x..hi.x),
             rng.random_range(lo.y..hi.y),
             rng.random_range(lo.z..hi.z),
         );
-        let projection = mesh.project_local_point(&p, true);
-        if projection.is_inside {
-            inside += 1;
+        let to_mesh = mesh.distance_to_local_point(&p, false);
+        if inside(&points, &triangles, &p) {
+            inner += 1;
             worst_inside = worst_inside.max(to_pieces(&pieces, &p));
-        } else if (projection.point - p).norm() > PLANNING_MARGIN {
+        } else if to_mesh > PLANNING_MARGIN {
             far += 1;
-            let d = to_pieces(&pieces, &p);
             assert!(
-                d > 0.0,
-                "{p:?}: {} m from the real torso but inside a piece",
-                (projection.point - p).norm()
+                to_pieces(&pieces, &p) > 0.0,
+                "{p:?}: {to_mesh} m from the real torso but inside a piece"
             );
         }
     }
-    assert!(inside > 100 && far > 100, "{inside} inside, {far} far");
+    assert!(inner > 100 && far > 100, "{inner} inside, {far} far");
     assert!(worst_inside <= COVER_TOLERANCE, "inside point {worst_inside} m outside");
 }
 
+/// Configurations drawn within Baxter's joint limits: wherever a link the collision model
+/// checks against the torso is farther than the planner's margin from the real torso mesh
+/// (exact triangle distance), it is clear of the torso's pieces as the certifier tests them;
+/// farther than twice the margin, it is clear of the pieces grown by the margin, as the
+/// planner's checker tests them (a piece reaches at most one margin out of the mesh).
 #[test]
-fn baxter_loads_in_budget_first_and_cached_with_its_home_free() {
-    let Some(_) = torso() else { return };
-    let scene = std::path::Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../assets/scenes/baxter.toml"
-    ));
-    let scale: f64 = std::env::var("TETHERPLAN_TEST_TIME_SCALE")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(1.0);
-    // A cache folder of its own: the first load computes everything.
-    let cache = std::env::temp_dir().join(format!("tetherplan-pieces-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&cache);
-    // The only test of this file that reads the cache folder from the environment.
-    std::env::set_var("XDG_CACHE_HOME", &cache);
-    let start = Instant::now();
-    let first = Scene::load(scene).expect("Baxter loads");
-    let first_s = start.elapsed().as_secs_f64();
-    let start = Instant::now();
-    let cached = Scene::load(scene).expect("Baxter loads again");
-    let cached_s = start.elapsed().as_secs_f64();
-    let _ = std::fs::remove_dir_all(&cache);
-    eprintln!("Baxter load: first {first_s:.2} s, cached {cached_s:.3} s");
-    assert!(first_s <= 60.0 * scale, "first load {first_s:.1} s");
-    assert!(cached_s <= 1.0 * scale, "cached load {cached_s:.2} s");
-    for scene in [&first, &cached] {
-        let world = &scene.world;
-        let torso = world.robot.link_index("torso").unwrap();
-        let pieces = world.robot.links()[torso].collision.len();
-        assert!(pieces > 1, "torso in {pieces} piece");
-        let q = world.home_configuration();
+fn a_configuration_clear_of_the_real_torso_is_clear_of_its_pieces() {
+    let Some(path) = torso() else { return };
+    let scene = Scene::load(&baxter_scene()).expect("Baxter loads");
+    let world = &scene.world;
+    let robot = &world.robot;
+    let torso = robot.link_index("torso").expect("a torso");
+    let pieces = &robot.links()[torso].collision;
+    let origin = pieces[0].origin;
+    let grown: Vec<SharedShape> = pieces
+        .iter()
+        .map(|p| grown_shape(&p.shape, PLANNING_MARGIN).expect("a hull grows"))
+        .collect();
+    let (points, triangles) = load_mesh(&path, [1.0; 3]).unwrap();
+    let real = TriMesh::new(points.clone(), triangles.clone()).expect("a triangle mesh");
+    let others: Vec<usize> = world
+        .collision()
+        .self_pairs()
+        .iter()
+        .filter_map(|&(a, b)| match (a == torso, b == torso) {
+            (true, _) => Some(b),
+            (_, true) => Some(a),
+            _ => None,
+        })
+        .collect();
+    assert!(!others.is_empty(), "no link is checked against the torso");
+    let mut rng = ChaCha8Rng::seed_from_u64(2);
+    let home = world.home_configuration();
+    let (mut near, mut checked) = (0, 0);
+    for _ in 0..400 {
+        let mut q = home.clone();
+        for group in &world.groups {
+            let arm: Vec<f64> = (0..group.chain.dof())
+                .map(|i| rng.random_range(group.chain.lower[i]..group.chain.upper[i]))
+                .collect();
+            set_arm(&mut q, &group.chain, &arm);
+        }
         let poses = world.link_poses(&q);
-        let all = LinkMask::all(world.robot.links().len());
-        let hit = world.collision().self_collision(&poses, &all);
-        assert!(
-            hit.is_none(),
-            "home in collision: {:?}",
-            hit.map(|(a, b)| (world.robot.links()[a].name.clone(), world.robot.links()[b].name.clone()))
-        );
+        let at_torso = poses[torso] * origin;
+        for &l in &others {
+            for shape in &robot.links()[l].collision {
+                let at = poses[l] * shape.origin;
+                // Distance to the mesh's surface; the shape, which does not cross the
+                // surface, is clear of the solid when one of its points is outside. No point
+                // of the torso's solid lies more than 0.25 m from its surface.
+                let d = query::distance(&at_torso, &real, &at, &*shape.shape).unwrap();
+                let centre = shape.shape.compute_local_aabb().center();
+                let some_point = at_torso.inverse()
+                    * (at * shape.shape.project_local_point(&centre, true).point);
+                if d <= PLANNING_MARGIN
+                    || (d < 0.25 && inside(&points, &triangles, &some_point))
+                {
+                    continue;
+                }
+                checked += 1;
+                near += usize::from(d < 0.05);
+                let hits = |shapes: &[&SharedShape]| {
+                    shapes.iter().any(|p| {
+                        query::intersection_test(&at_torso, &***p, &at, &*shape.shape).unwrap()
+                    })
+                };
+                let exact: Vec<&SharedShape> = pieces.iter().map(|p| &p.shape).collect();
+                assert!(
+                    !hits(&exact),
+                    "`{}` {d:.4} m from the real torso touches its pieces",
+                    robot.links()[l].name
+                );
+                if d > 2.0 * PLANNING_MARGIN {
+                    assert!(
+                        !hits(&grown.iter().collect::<Vec<_>>()),
+                        "`{}` {d:.4} m from the real torso touches its grown pieces",
+                        robot.links()[l].name
+                    );
+                }
+            }
+        }
     }
-    assert_eq!(
-        first.world.collision().self_pairs(),
-        cached.world.collision().self_pairs()
-    );
+    eprintln!("{checked} link shapes clear of the real torso, {near} of them within 5 cm");
+    assert!(near >= 20, "only {near} shapes came within 5 cm of the torso");
 }

@@ -3,7 +3,7 @@
 use super::model::{JointKind, Robot};
 use crate::error::{Error, Result};
 use crate::math::{Iso3, UnitQuat, UnitVec3};
-use nalgebra::{Matrix6xX, Translation3};
+use nalgebra::{Matrix6xX, Translation3, Vector6};
 
 /// One movable joint of a [`Chain`].
 #[derive(Debug, Clone)]
@@ -150,29 +150,40 @@ impl Chain {
     /// Geometric Jacobian of the tip origin in the base frame: rows 0–2 linear velocity,
     /// rows 3–5 angular velocity, one column per joint.
     pub fn jacobian(&self, q: &[f64]) -> Matrix6xX<f64> {
-        let n = self.dof();
-        let mut frames = Vec::with_capacity(n);
+        let mut columns = Vec::with_capacity(self.dof());
+        self.jacobian_columns(q, &mut columns);
+        Matrix6xX::from_columns(&columns)
+    }
+
+    /// The columns of [`Chain::jacobian`] at `q`, written into `columns` (cleared first, so
+    /// that repeated calls reuse its storage), and the tip pose [`Chain::fk`] at `q`, both
+    /// from one pass along the chain.
+    pub fn jacobian_columns(&self, q: &[f64], columns: &mut Vec<Vector6<f64>>) -> Iso3 {
+        debug_assert_eq!(q.len(), self.dof());
+        columns.clear();
+        // A revolute joint's linear column is axis × (tip − origin): the pass stores
+        // origin × axis, and the tip's part is added once the tip is known.
         let mut t = Iso3::identity();
         for (joint, &qi) in self.joints.iter().zip(q) {
             let frame = t * joint.origin;
-            frames.push((
-                frame.translation.vector,
-                frame.rotation * joint.axis.into_inner(),
-                joint.prismatic,
-            ));
+            let axis = frame.rotation * joint.axis.into_inner();
+            columns.push(if joint.prismatic {
+                Vector6::new(axis.x, axis.y, axis.z, 0.0, 0.0, 0.0)
+            } else {
+                let m = frame.translation.vector.cross(&axis);
+                Vector6::new(m.x, m.y, m.z, axis.x, axis.y, axis.z)
+            });
             t *= Self::joint_motion(joint, qi);
         }
-        let tip = (t * self.tip_offset).translation.vector;
-        let mut jac = Matrix6xX::zeros(n);
-        for (c, (origin, axis, prismatic)) in frames.into_iter().enumerate() {
-            if prismatic {
-                jac.fixed_view_mut::<3, 1>(0, c).copy_from(&axis);
-            } else {
-                jac.fixed_view_mut::<3, 1>(0, c)
-                    .copy_from(&axis.cross(&(tip - origin)));
-                jac.fixed_view_mut::<3, 1>(3, c).copy_from(&axis);
+        let tip = t * self.tip_offset;
+        for (column, joint) in columns.iter_mut().zip(&self.joints) {
+            if !joint.prismatic {
+                let axis = column.fixed_rows::<3>(3).into_owned();
+                let moment = axis.cross(&tip.translation.vector);
+                let mut linear = column.fixed_rows_mut::<3>(0);
+                linear += moment;
             }
         }
-        jac
+        tip
     }
 }

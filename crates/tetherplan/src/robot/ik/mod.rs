@@ -4,7 +4,7 @@
 pub mod numeric;
 pub mod ur;
 
-pub use numeric::{NumericIk, NumericIkSettings};
+pub use numeric::{NumericIk, NumericIkSettings, DISTINCT_BRANCHES};
 pub use ur::{IkSolutions, UrIk, UrParams};
 
 use crate::error::{Error, Result};
@@ -28,7 +28,7 @@ pub enum IkKind {
 pub enum Ik {
     /// Closed form, all branches.
     Ur(UrIk),
-    /// Numeric, one solution per call.
+    /// Numeric: several branches per call ([`NumericIk::solve_branches`]).
     Numeric(NumericIk),
 }
 
@@ -47,8 +47,9 @@ impl Ik {
     /// is `target`, sorted by Euclidean distance to `reference`.
     ///
     /// [`Ik::Ur`] returns every analytic branch (at most 8), each wrapped by multiples of 2π
-    /// closest to `reference`; [`Ik::Numeric`] returns at most one solution, iterated from
-    /// `reference` as the seed. Empty when the pose is unreachable (or, numerically, not
+    /// closest to `reference`; [`Ik::Numeric`] the distinct branches of
+    /// [`NumericIk::solve_branches`], iterated from `reference` as the seed and along the
+    /// self-motion of a redundant chain. Empty when the pose is unreachable (or, numerically, not
     /// found). Fails with [`Error::Ik`] when `reference` does not have one value per joint.
     pub fn solve_all(&self, target: &Iso3, reference: &[f64]) -> Result<Vec<Vec<f64>>> {
         let mut out: Vec<Vec<f64>> = match self {
@@ -64,7 +65,7 @@ impl Ik {
                 if reference.len() != ik.chain().dof() {
                     return Err(self.length_error(reference));
                 }
-                ik.solve(target, reference).into_iter().collect()
+                ik.solve_branches(target, reference)
             }
         };
         let dist = |q: &[f64]| {
@@ -77,9 +78,19 @@ impl Ik {
         Ok(out)
     }
 
-    /// The solution of [`Ik::solve_all`] closest to `reference`, if any.
+    /// The solution of [`Ik::solve_all`] closest to `reference`, if any; numerically, the
+    /// first solution [`NumericIk::solve`] finds (iterated from `reference` first), without
+    /// the search for other branches.
     pub fn solve_nearest(&self, target: &Iso3, reference: &[f64]) -> Result<Option<Vec<f64>>> {
-        Ok(self.solve_all(target, reference)?.into_iter().next())
+        match self {
+            Ik::Numeric(ik) => {
+                if reference.len() != ik.chain().dof() {
+                    return Err(self.length_error(reference));
+                }
+                Ok(ik.solve(target, reference))
+            }
+            Ik::Ur(_) => Ok(self.solve_all(target, reference)?.into_iter().next()),
+        }
     }
 
     /// Number of joints of the chain.
