@@ -396,9 +396,9 @@ impl WorldBuilder {
         let world = py.detach(move || builder.build()).map_err(to_py)?;
         // The task's arm is the one single-arm plans use, and `Scene.plan(arm=...)` names it.
         task.arm = world
-            .groups
+            .groups()
             .first()
-            .map(|g| g.name.clone())
+            .map(|g| g.name().to_string())
             .unwrap_or_default();
         // `build` succeeded, so there is a tool, and its start.
         let start = tool_start.unwrap_or_default();

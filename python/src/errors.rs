@@ -70,7 +70,7 @@ pub fn to_py(err: Error) -> PyErr {
         | Error::Query(_)
         | Error::Ompl(_)
         | Error::CheckerPanic(_) => PlannerError::new_err(message),
-        Error::NoPlan(_) => NoPlanError::new_err(message),
+        Error::NoPlan { .. } => NoPlanError::new_err(message),
         Error::Cancelled => CancelledError::new_err(message),
         _ => TetherplanError::new_err(message),
     }
@@ -81,7 +81,9 @@ pub fn to_py(err: Error) -> PyErr {
 /// (as `"start: the start configuration puts joint …"`); any other error as [`to_py`].
 pub fn argument_error(err: Error, what: &str) -> PyErr {
     match err {
-        Error::Query(message) => PyValueError::new_err(format!("{what}: {message}")),
+        Error::Invalid { message, .. } | Error::Query(message) => {
+            PyValueError::new_err(format!("{what}: {message}"))
+        }
         other => to_py(other),
     }
 }

@@ -47,7 +47,7 @@ impl Plan {
     /// True only when the independent checker certified every segment.
     #[getter]
     fn certified(&self) -> bool {
-        self.plan.certified
+        self.plan.certified()
     }
 
     /// Whether the tether constraints (θ, the cable as an obstacle) applied while planning.
@@ -76,7 +76,7 @@ impl Plan {
     /// The first failed check of the whole plan, in words; None when certified.
     #[getter]
     fn failure(&self) -> Option<String> {
-        self.plan.failure.as_ref().map(describe)
+        self.plan.failure().map(describe)
     }
 
     /// Wall-clock planning time (s), certification included.
@@ -118,7 +118,7 @@ impl Plan {
             "<tetherplan.Plan: {} segments, {:.2} s of motion, certified={}>",
             self.plan.segments.len(),
             self.plan.duration(),
-            if self.plan.certified { "True" } else { "False" }
+            if self.plan.certified() { "True" } else { "False" }
         )
     }
 }

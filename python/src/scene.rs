@@ -89,14 +89,14 @@ fn robot_configuration(world: &World, value: &Bound<'_, PyAny>, what: &str) -> P
                 &format!("{what}['{name}']"),
                 "the arm's joint values, a 1-D array of numbers",
             )?;
-            let dof = group.chain.dof();
+            let dof = group.chain().dof();
             if values.len() != dof {
                 return Err(PyValueError::new_err(format!(
                     "{what}['{name}']: {} values, the arm has {dof} joints",
                     values.len()
                 )));
             }
-            set_arm(&mut q, &group.chain, &values);
+            set_arm(&mut q, group.chain(), &values);
         }
         q
     } else {
@@ -197,7 +197,7 @@ impl Scene {
     /// The cable's bending threshold θ (degrees).
     #[getter]
     fn threshold_deg(&self) -> f64 {
-        self.scene.world.tether.threshold.to_degrees()
+        self.scene.world.tether().threshold.to_degrees()
     }
 
     /// Plans the scene's task and returns the certified (or, unconstrained, possibly

@@ -71,11 +71,11 @@ fn bench_motion(
 fn bench_plan(c: &mut Criterion) {
     let scene = support::paper_scene();
     let (world, task) = (&scene.world, &scene.task);
-    let group = world.group(&task.arm).expect("the task arm is a group");
+    let group = world.arm(&task.arm).expect("the task arm is a group");
     let motions = support::paper_motions(&scene);
     let (grasp, transit_motion, transfer_motion) =
         (&motions.grasp, &motions.transit, &motions.transfer);
-    let (lower, upper) = (&group.chain.lower[..], &group.chain.upper[..]);
+    let (lower, upper) = (&group.chain().lower()[..], &group.chain().upper()[..]);
     let transit = MotionQuery {
         lower,
         upper,
@@ -145,11 +145,11 @@ fn bench_plan(c: &mut Criterion) {
     let dir = tempfile::tempdir().expect("a temporary folder");
     if let Some(mesh) = support::mesh_ur3_scene(dir.path()) {
         let checker = support::mesh_ur3_checker(&mesh);
-        let group = mesh.world.group("arm").expect("the arm group");
+        let group = mesh.world.arm("arm").expect("the arm group");
         let goals = vec![support::MESH_Q1.to_vec()];
         let query = MotionQuery {
-            lower: &group.chain.lower,
-            upper: &group.chain.upper,
+            lower: group.chain().lower(),
+            upper: group.chain().upper(),
             start: &support::MESH_Q0,
             goals: &goals,
         };

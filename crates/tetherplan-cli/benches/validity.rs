@@ -52,10 +52,10 @@ fn bench_checker(c: &mut Criterion, name: &str, checker: &ArmChecker, states: &[
 fn bench_validity(c: &mut Criterion) {
     let scene = support::paper_scene();
     let (world, task) = (&scene.world, &scene.task);
-    let group = world.group(&task.arm).expect("the task arm is a group");
+    let group = world.arm(&task.arm).expect("the task arm is a group");
     let motions = support::paper_motions(&scene);
     let (grasp, transit, transfer) = (&motions.grasp, &motions.transit, &motions.transfer);
-    let (lower, upper) = (&group.chain.lower, &group.chain.upper);
+    let (lower, upper) = (group.chain().lower(), group.chain().upper());
     let mixed: Vec<Vec<f64>> = random_states(lower, upper, 3).take(256).collect();
     for (label, checker) in [
         ("transit", &transit.checker),
@@ -77,9 +77,9 @@ fn bench_validity(c: &mut Criterion) {
         return;
     };
     let checker = support::mesh_ur3_checker(&mesh);
-    let group = mesh.world.group("arm").expect("the arm group");
+    let group = mesh.world.arm("arm").expect("the arm group");
     // The same joint ranges as the bundled arm's, so that the states are alike.
-    let (lower, upper) = (&group.chain.lower, &group.chain.upper);
+    let (lower, upper) = (group.chain().lower(), group.chain().upper());
     let mixed: Vec<Vec<f64>> = random_states(lower, upper, 3).take(256).collect();
     let valid = valid_states(&checker, lower, upper);
     println!(

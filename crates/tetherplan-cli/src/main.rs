@@ -265,7 +265,7 @@ fn telling_cell_pair(cells: &[experiment::Cell]) -> Option<(&Plan, &Plan)> {
                 && u.goal_pitch_deg == c.goal_pitch_deg
         });
         let (Some(constrained), Some(unconstrained)) = (
-            c.plan.as_ref().filter(|p| p.certified),
+            c.plan.as_ref().filter(|p| p.certified()),
             twin.and_then(|u| u.plan.as_ref()),
         ) else {
             continue;
@@ -390,7 +390,7 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
                 println!("viewer written to {}", html.display());
             }
             if let Some(dir) = plot_dir {
-                let threshold = scene.world.tether.threshold.to_degrees();
+                let threshold = scene.world.tether().threshold.to_degrees();
                 plot_both(&dir, "theta", |path| {
                     plots::theta_plot(&plan, threshold, path)
                 })?;
@@ -400,7 +400,7 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
                     match plan_task(&task) {
                         Ok(baseline) => {
                             let arms: Vec<&str> =
-                                scene.world.groups.iter().map(|g| g.name.as_str()).collect();
+                                scene.world.groups().iter().map(|g| g.name()).collect();
                             plot_both(&dir, "torques", |path| {
                                 plots::torque_plot(&plan, &baseline, &arms, path)
                             })?;
@@ -410,7 +410,7 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
                 }
                 println!("plots written to {}", dir.display());
             }
-            Ok(if plan.certified {
+            Ok(if plan.certified() {
                 ExitCode::SUCCESS
             } else {
                 ExitCode::from(1)
@@ -453,9 +453,9 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
             };
             let arms: Vec<&str> = first_scene
                 .world
-                .groups
+                .groups()
                 .iter()
-                .map(|g| g.name.as_str())
+                .map(|g| g.name())
                 .collect();
             print!("{}", table::render_runs(&cells, &arms));
             if cells.iter().any(|c| c.costs == CostModel::Wan) {
@@ -491,7 +491,7 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
                 }
                 match telling_cell_pair(&cells) {
                     Some((constrained, unconstrained)) => {
-                        let threshold = first_scene.world.tether.threshold.to_degrees();
+                        let threshold = first_scene.world.tether().threshold.to_degrees();
                         plot_both(&dir, "theta", |path| {
                             plots::theta_comparison_plot(
                                 constrained,

@@ -25,7 +25,7 @@ fn cells_are_labelled_by_the_independent_checker() {
     let upright = experiment::run_cell(&setup, &settings, true, 0.0, 10.0).expect("runs");
     assert_eq!(upright.label, Label::Success, "{:?}", upright.reason);
     let plan = upright.plan.as_ref().expect("a plan");
-    assert!(plan.certified);
+    assert!(plan.certified());
     assert!(upright.peak_torque.iter().any(|&t| t > 0.0));
     assert_eq!(upright.handovers, experiment::handovers(plan));
     // The scene's four grasps alone cannot take the tool lying on its side (roll 90°): no

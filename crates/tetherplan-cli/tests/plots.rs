@@ -41,16 +41,11 @@ fn plans() -> &'static (Plan, Plan) {
 }
 
 fn threshold_deg() -> f64 {
-    scene().world.tether.threshold.to_degrees()
+    scene().world.tether().threshold.to_degrees()
 }
 
 fn arms() -> Vec<&'static str> {
-    scene()
-        .world
-        .groups
-        .iter()
-        .map(|g| g.name.as_str())
-        .collect()
+    scene().world.groups().iter().map(|g| g.name()).collect()
 }
 
 /// Decodes a PNG file and checks it is an RGB image of real content (not a blank canvas).

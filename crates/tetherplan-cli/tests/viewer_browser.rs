@@ -136,10 +136,15 @@ fn page_data_follows_the_plan() {
 fn frames_name_the_link_that_touches_the_cable() {
     // The balancer moved into the torso: the cable runs through it in every frame.
     let mut world = scene().world.clone();
-    let torso = world.robot.link_index("torso").unwrap();
-    world.tether.anchor = world.link_poses(&world.home_configuration())[torso]
-        .translation
-        .vector;
+    let torso = world.robot().link_index("torso").unwrap();
+    world = world
+        .clone()
+        .with_anchor(
+            world.link_poses(&world.home_configuration())[torso]
+                .translation
+                .vector,
+        )
+        .expect("a valid anchor");
     let html = render_plan_page(&world, paper_plan(), &PageOptions::new("x")).unwrap();
     let frames = &page_data(&html)["frames"];
     assert_eq!(frames["contact_names"], json!(["torso"]));

@@ -67,7 +67,7 @@ pub fn make_validity(
         check_theta: motion.check_theta,
     };
     let checker = OwnedChecker::try_new(Arc::clone(&scene.scene), |scene| {
-        ArmChecker::new(&scene.world, &scene.world.groups[group], &robot_q, spec)
+        ArmChecker::new(&scene.world, &scene.world.groups()[group], &robot_q, spec)
     })?;
     Ok(Box::new(ArmValidity {
         checker,
@@ -80,12 +80,12 @@ pub fn make_validity(
 
 impl ArmValidity {
     fn group(&self) -> &Group {
-        &self.checker.borrow_owner().world.groups[self.group]
+        &self.checker.borrow_owner().world.groups()[self.group]
     }
 
     /// The arm's number of joints: the dimension of the state space.
     pub fn dof(&self) -> usize {
-        self.group().chain.dof()
+        self.group().chain().dof()
     }
 
     /// Whether the arm configuration `arm_q` is valid: within the joint limits, and
@@ -93,14 +93,15 @@ impl ArmValidity {
     /// the state invalid (invalid is always safe for a planner).
     pub fn is_valid(&self, arm_q: &[f64]) -> bool {
         catch_unwind(AssertUnwindSafe(|| {
-            self.group().chain.within_limits(arm_q) && self.checker.borrow_dependent().check(arm_q)
+            self.group().chain().within_limits(arm_q)
+                && self.checker.borrow_dependent().check(arm_q)
         }))
         .unwrap_or(false)
     }
 
     /// Why `arm_q` is invalid, in words; empty when it is valid.
     pub fn explain(&self, arm_q: &[f64]) -> String {
-        let chain = &self.group().chain;
+        let chain = self.group().chain();
         if arm_q.len() == chain.dof() && !chain.within_limits(arm_q) {
             return "outside the joint limits".to_owned();
         }
@@ -115,7 +116,7 @@ impl ArmValidity {
     /// between two states, at the scene's certifier step.
     pub fn certify(&self, path: &[f64]) -> Result<Verdict> {
         let group = self.group();
-        let dof = group.chain.dof();
+        let dof = group.chain().dof();
         if path.is_empty() || path.len() % dof != 0 {
             return Err(Error::Query(format!(
                 "path: {} values is not a whole number of {dof}-joint states",
@@ -126,7 +127,7 @@ impl ArmValidity {
             .chunks(dof)
             .map(|arm_q| {
                 let mut q = self.robot_q.clone();
-                set_arm(&mut q, &group.chain, arm_q);
+                set_arm(&mut q, group.chain(), arm_q);
                 q
             })
             .collect();

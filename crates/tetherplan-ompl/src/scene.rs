@@ -105,29 +105,29 @@ impl SceneHandle {
 
     /// The cable's bending threshold θ (degrees).
     pub fn threshold_deg(&self) -> f64 {
-        self.scene.world.tether.threshold.to_degrees()
+        self.scene.world.tether().threshold.to_degrees()
     }
 
     /// The arm's number of joints.
     pub fn arm_dof(&self, arm: &str) -> Result<usize> {
-        Ok(self.group(arm)?.chain.dof())
+        Ok(self.group(arm)?.chain().dof())
     }
 
     /// The arm's lower joint limits (rad).
     pub fn arm_lower(&self, arm: &str) -> Result<Vec<f64>> {
-        Ok(self.group(arm)?.chain.lower.clone())
+        Ok(self.group(arm)?.chain().lower().to_vec())
     }
 
     /// The arm's upper joint limits (rad).
     pub fn arm_upper(&self, arm: &str) -> Result<Vec<f64>> {
-        Ok(self.group(arm)?.chain.upper.clone())
+        Ok(self.group(arm)?.chain().upper().to_vec())
     }
 
     /// The arm's joint values within the full configuration `robot_q`.
     pub fn arm_values(&self, arm: &str, robot_q: &[f64]) -> Result<Vec<f64>> {
         let group = self.group(arm)?;
         let robot_q = self.robot_configuration(robot_q)?;
-        Ok(tetherplan::world::arm_values(robot_q, &group.chain))
+        Ok(tetherplan::world::arm_values(robot_q, group.chain()))
     }
 
     /// Every IK branch (within the joint limits) that puts the arm's TCP at `tcp` (world),
@@ -139,7 +139,7 @@ impl SceneHandle {
         let world = &self.scene.world;
         let base = world.arm_base_pose(group, robot_q);
         let target = base.inverse() * iso(tcp)?;
-        let reference = tetherplan::world::arm_values(robot_q, &group.chain);
-        Ok(group.ik.solve_all(&target, &reference)?.concat())
+        let reference = tetherplan::world::arm_values(robot_q, group.chain());
+        Ok(group.ik().solve_all(&target, &reference)?.concat())
     }
 }

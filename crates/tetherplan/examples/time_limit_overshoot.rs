@@ -44,7 +44,7 @@ fn main() -> tetherplan::Result<()> {
         for _ in 0..RUNS {
             let t0 = Instant::now();
             match plan(&query, &slow_wall, &settings) {
-                Err(tetherplan::Error::NoPlan(_)) => {}
+                Err(tetherplan::Error::NoPlan { .. }) => {}
                 other => println!("{planner}: unexpected outcome {other:?}"),
             }
             overshoot_ms.push((t0.elapsed().as_secs_f64() - LIMIT_S) * 1e3);

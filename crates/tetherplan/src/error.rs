@@ -102,7 +102,7 @@ pub enum Error {
         /// The parameters the planner has.
         valid: Vec<String>,
     },
-    /// A motion query is malformed (dimension mismatch, empty goal, bad bounds, ...).
+    /// An OMPL motion query is malformed (dimension mismatch, empty goal, bad bounds, ...).
     #[error("motion query: {0}")]
     Query(String),
     /// OMPL threw a C++ exception.
@@ -118,9 +118,120 @@ pub enum Error {
     /// Planning was stopped through its [`CancelToken`](crate::motion::CancelToken).
     #[error("planning was cancelled")]
     Cancelled,
-    /// Planning ran but found no motion; `what` says which motion and why.
-    #[error("no plan: {0}")]
-    NoPlan(String),
+    /// Planning ran but found no plan: `cause` says which kind of failure, `why` which motion
+    /// and why in words.
+    #[error("no plan: {why}")]
+    NoPlan {
+        /// The kind of failure.
+        cause: NoPlanCause,
+        /// Which motion or check failed, and why.
+        why: String,
+    },
+}
+
+/// Why a task has no plan: the kind of failure, for programs that act on it (the words are in
+/// [`Error::NoPlan`]'s `why`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[non_exhaustive]
+pub enum NoPlanCause {
+    /// The task has no grasps to try.
+    NoGrasps,
+    /// θ at the goal pose is above the threshold (constrained): no grasp can help.
+    ThetaAtGoal,
+    /// No arm has a valid IK branch with a straight approach at the start for any grasp.
+    NoIkAtStart,
+    /// No arm can hold the tool at the goal with a valid IK branch and a straight retreat.
+    NoIkAtGoal,
+    /// An arm's state before a motion is already invalid (in collision, or θ past the
+    /// threshold), so no motion can start from it.
+    InvalidStart,
+    /// A joint wall (a turn that no state can pass) separates the start from every goal
+    /// branch of a motion.
+    JointWall,
+    /// The sampling planner found no exact solution for a motion within its budget.
+    MotionNotFound,
+    /// The independent certifier refused a planned motion.
+    Refused,
+    /// The regrasp graph has no route left from the start to the goal.
+    NoRoute,
+    /// Motion planning failed as many times as the regrasp planner allows.
+    MotionBudget,
+}
+
+impl NoPlanCause {
+    /// Every cause, in the order reports list them.
+    pub const ALL: [NoPlanCause; 10] = [
+        NoPlanCause::NoGrasps,
+        NoPlanCause::ThetaAtGoal,
+        NoPlanCause::NoIkAtStart,
+        NoPlanCause::NoIkAtGoal,
+        NoPlanCause::InvalidStart,
+        NoPlanCause::JointWall,
+        NoPlanCause::MotionNotFound,
+        NoPlanCause::Refused,
+        NoPlanCause::NoRoute,
+        NoPlanCause::MotionBudget,
+    ];
+
+    /// The cause in words, for reports.
+    pub fn describe(self) -> &'static str {
+        match self {
+            NoPlanCause::NoGrasps => "no grasps",
+            NoPlanCause::ThetaAtGoal => "θ at the goal",
+            NoPlanCause::NoIkAtStart => "no IK at the start",
+            NoPlanCause::NoIkAtGoal => "no IK at the goal",
+            NoPlanCause::InvalidStart => "invalid start state",
+            NoPlanCause::JointWall => "joint wall",
+            NoPlanCause::MotionNotFound => "no motion found",
+            NoPlanCause::Refused => "refused by the certifier",
+            NoPlanCause::NoRoute => "no route",
+            NoPlanCause::MotionBudget => "motion budget spent",
+        }
+    }
+
+    /// The cause's name in snake case, as the plan JSON and the Python bindings spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            NoPlanCause::NoGrasps => "no_grasps",
+            NoPlanCause::ThetaAtGoal => "theta_at_goal",
+            NoPlanCause::NoIkAtStart => "no_ik_at_start",
+            NoPlanCause::NoIkAtGoal => "no_ik_at_goal",
+            NoPlanCause::InvalidStart => "invalid_start",
+            NoPlanCause::JointWall => "joint_wall",
+            NoPlanCause::MotionNotFound => "motion_not_found",
+            NoPlanCause::Refused => "refused",
+            NoPlanCause::NoRoute => "no_route",
+            NoPlanCause::MotionBudget => "motion_budget",
+        }
+    }
+}
+
+/// A task without a plan: the cause, and why in words.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct NoPlan {
+    /// The kind of failure.
+    pub cause: NoPlanCause,
+    /// Which motion or check failed, and why.
+    pub why: String,
+}
+
+impl NoPlan {
+    /// The failure `cause`, with `why` in words.
+    pub fn new(cause: NoPlanCause, why: impl Into<String>) -> Self {
+        NoPlan {
+            cause,
+            why: why.into(),
+        }
+    }
+}
+
+impl From<NoPlan> for Error {
+    fn from(no: NoPlan) -> Self {
+        Error::NoPlan {
+            cause: no.cause,
+            why: no.why,
+        }
+    }
 }
 
 impl Error {
@@ -143,6 +254,19 @@ impl Error {
         match self {
             Error::Invalid { field, message } => Error::scene(file, field, message),
             other => other,
+        }
+    }
+
+    /// Shorthand for an [`Error::NoPlan`].
+    pub fn no_plan(cause: NoPlanCause, why: impl Into<String>) -> Self {
+        NoPlan::new(cause, why).into()
+    }
+
+    /// Shorthand for an [`Error::Invalid`] of `field`.
+    pub fn invalid(field: impl Into<String>, message: impl Into<String>) -> Self {
+        Error::Invalid {
+            field: field.into(),
+            message: message.into(),
         }
     }
 

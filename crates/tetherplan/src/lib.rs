@@ -82,8 +82,8 @@
 #![warn(missing_docs)]
 
 pub mod collision;
+pub mod config;
 pub mod error;
-mod fields;
 pub mod grasp;
 pub mod markup;
 pub mod math;

@@ -62,8 +62,9 @@ pub struct Segment {
     pub certificate: Certificate,
 }
 
-/// A whole plan.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+/// A whole plan. Its verdict, [`Plan::certified`] and [`Plan::failure`], is derived from the
+/// segments' certificates; the plan JSON writes both beside the segments for its readers.
+#[derive(Debug, Clone, Deserialize)]
 pub struct Plan {
     /// Names of the robot's movable joints, the order of every waypoint.
     pub joint_names: Vec<String>,
@@ -71,10 +72,6 @@ pub struct Plan {
     pub constrained: bool,
     /// The segments, in execution order.
     pub segments: Vec<Segment>,
-    /// `true` only when every segment is certified.
-    pub certified: bool,
-    /// The first failed check of the whole plan, when not certified.
-    pub failure: Option<Violation>,
     /// Wall-clock planning time (s), certification included.
     pub planning_time_s: f64,
     /// What failed before this plan was found (a grasp that did not work, a motion whose
@@ -94,7 +91,46 @@ impl Segment {
     }
 }
 
+/// The plan as its JSON file holds it: the plan's fields and its derived verdict.
+#[derive(Serialize)]
+struct PlanJson<'a> {
+    joint_names: &'a [String],
+    constrained: bool,
+    segments: &'a [Segment],
+    certified: bool,
+    failure: Option<&'a Violation>,
+    planning_time_s: f64,
+    repairs: &'a [String],
+}
+
+impl Serialize for Plan {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        PlanJson {
+            joint_names: &self.joint_names,
+            constrained: self.constrained,
+            segments: &self.segments,
+            certified: self.certified(),
+            failure: self.failure(),
+            planning_time_s: self.planning_time_s,
+            repairs: &self.repairs,
+        }
+        .serialize(serializer)
+    }
+}
+
 impl Plan {
+    /// `true` only when the plan has segments and every one is certified.
+    pub fn certified(&self) -> bool {
+        !self.segments.is_empty() && self.segments.iter().all(|s| s.certificate.certified)
+    }
+
+    /// The first failed check of the whole plan, when not certified.
+    pub fn failure(&self) -> Option<&Violation> {
+        self.segments
+            .iter()
+            .find_map(|s| s.certificate.failure.as_ref())
+    }
+
     /// The segments as motions to certify, in order, each grasped from the first transfer on.
     pub fn motions(&self) -> Vec<Motion<'_>> {
         (0..self.segments.len())

@@ -38,11 +38,11 @@ impl Trajectory {
     /// [`MAX_SAMPLES`] samples; [`Error::Plan`] for a plan without velocities.
     pub fn of(plan: &Plan, period_s: f64) -> Result<Self> {
         let field = "trajectory.period_s";
-        crate::fields::positive(field, period_s)?;
+        crate::config::fields::positive(field, period_s)?;
         let duration = plan.duration();
         let count = (duration / period_s).ceil();
         if count.is_nan() || count >= MAX_SAMPLES as f64 {
-            return Err(crate::fields::invalid(
+            return Err(crate::config::fields::invalid(
                 field,
                 format!("{period_s} s gives more than {MAX_SAMPLES} samples over {duration} s"),
             ));

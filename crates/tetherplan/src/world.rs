@@ -2,14 +2,16 @@
 //! matrix and collision model, the static obstacles, the tool and the balancer's cable.
 
 pub mod builder;
+mod lookup;
 
 pub use builder::WorldBuilder;
 
 use crate::collision::{grown_shape, Acm, CollisionModel, Obstacle};
+use crate::config::{fields, ObstacleConfig};
 use crate::error::{Error, Result};
-use crate::math::Iso3;
-use crate::motion::timing::JointLimits;
+use crate::math::{Iso3, Vec3};
 use crate::robot::ik::{self, Ik, IkKind};
+use crate::robot::JointLimits;
 use crate::robot::{Chain, LinkShape, Robot};
 use crate::tether::{Tether, ToolMass};
 
@@ -25,22 +27,65 @@ pub const PLANNING_MARGIN: f64 = 0.005;
 #[derive(Debug, Clone)]
 pub struct Group {
     /// Group name, for example `left_arm`.
-    pub name: String,
+    name: String,
     /// The chain from the arm's base link to its grasp centre (TCP) link.
-    pub chain: Chain,
+    chain: Chain,
     /// Inverse kinematics of `chain`.
-    pub ik: Ik,
+    ik: Ik,
     /// Home configuration (rad), one value per chain joint.
-    pub home: Vec<f64>,
+    home: Vec<f64>,
     /// Acceleration limit (rad/s² or m/s²) of each of the chain's joints.
-    pub max_acceleration: f64,
+    max_acceleration: f64,
     /// Links carried by the arm's last joint (wrist, flange, gripper, fingers, TCP): the ones
     /// that may touch the tool while this arm holds it.
-    pub gripper_links: Vec<usize>,
+    gripper_links: Vec<usize>,
     /// Links that move when this arm moves.
-    pub moving_links: Vec<usize>,
+    moving_links: Vec<usize>,
     /// Indices in [`Robot::joints`] of the joints to update, in order, when this arm moves.
-    pub moving_joints: Vec<usize>,
+    moving_joints: Vec<usize>,
+}
+
+impl Group {
+    /// Group name, for example `left_arm`.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The chain from the arm's base link to its grasp centre (TCP) link.
+    pub fn chain(&self) -> &Chain {
+        &self.chain
+    }
+
+    /// Inverse kinematics of `chain`.
+    pub fn ik(&self) -> &Ik {
+        &self.ik
+    }
+
+    /// Home configuration (rad), one value per chain joint.
+    pub fn home(&self) -> &[f64] {
+        &self.home
+    }
+
+    /// Acceleration limit (rad/s² or m/s²) of each of the chain's joints.
+    pub fn max_acceleration(&self) -> f64 {
+        self.max_acceleration
+    }
+
+    /// Links carried by the arm's last joint (wrist, flange, gripper, fingers, TCP): the ones
+    /// that may touch the tool while this arm holds it.
+    pub fn gripper_links(&self) -> &[usize] {
+        &self.gripper_links
+    }
+
+    /// Links that move when this arm moves.
+    pub fn moving_links(&self) -> &[usize] {
+        &self.moving_links
+    }
+
+    /// Indices in [`Robot::joints`] of the joints to update, in order, when this arm moves.
+    pub fn moving_joints(&self) -> &[usize] {
+        &self.moving_joints
+    }
 }
 
 impl Group {
@@ -71,11 +116,11 @@ impl Group {
         let ik = ik::for_chain(&chain, ik_kind)
             .map_err(|e| Error::Ik(format!("group `{name}`: {e}")))?;
         let last_joint = *chain
-            .robot_joints
+            .robot_joints()
             .last()
             .ok_or_else(|| Error::Robot(format!("group `{name}` has no joints")))?;
         let gripper_links = robot.links_moved_by(&[last_joint]);
-        let moving_joints = robot.descendant_joints(&chain.robot_joints);
+        let moving_joints = robot.descendant_joints(chain.robot_joints());
         let moving_links = moving_joints
             .iter()
             .map(|&j| robot.joints()[j].child_link)
@@ -108,11 +153,11 @@ pub struct Tool {
 #[derive(Debug, Clone)]
 pub struct World {
     /// The robot.
-    pub robot: Robot,
+    robot: Robot,
     /// Pose of the robot's root link in the world.
-    pub root_pose: Iso3,
+    root_pose: Iso3,
     /// The arms.
-    pub groups: Vec<Group>,
+    groups: Vec<Group>,
     /// Link pairs never checked against each other.
     acm: Acm,
     /// Static obstacles besides the robot's own links, exact (as the certifier sees them).
@@ -125,9 +170,36 @@ pub struct World {
     /// Velocity and acceleration limits of the movable joints.
     joint_limits: JointLimits,
     /// The tool.
-    pub tool: Tool,
+    tool: Tool,
     /// The balancer and its cable.
-    pub tether: Tether,
+    tether: Tether,
+}
+
+impl World {
+    /// The robot.
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    /// Pose of the robot's root link in the world.
+    pub fn root_pose(&self) -> Iso3 {
+        self.root_pose
+    }
+
+    /// The arms.
+    pub fn groups(&self) -> &[Group] {
+        &self.groups
+    }
+
+    /// The tool.
+    pub fn tool(&self) -> &Tool {
+        &self.tool
+    }
+
+    /// The balancer and its cable.
+    pub fn tether(&self) -> &Tether {
+        &self.tether
+    }
 }
 
 impl World {
@@ -171,6 +243,53 @@ impl World {
         Ok(self)
     }
 
+    /// The same world with the balancer's cable leaving it at `anchor` (world frame, m).
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] (field `balancer.anchor`) for a coordinate that is not finite or is
+    /// farther from the origin than any real set-up.
+    pub fn with_anchor(mut self, anchor: Vec3) -> Result<Self> {
+        fields::position("balancer.anchor", anchor.as_slice())?;
+        self.tether.anchor = anchor;
+        Ok(self)
+    }
+
+    /// The same world with the cable free to touch the gripper within `clearance` (m) of the
+    /// tool's connection point.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] (field `balancer.grasp_clearance`) for a negative or non-finite
+    /// value.
+    pub fn with_grasp_clearance(mut self, clearance: f64) -> Result<Self> {
+        fields::non_negative("balancer.grasp_clearance", clearance)?;
+        self.tether.grasp_clearance = clearance;
+        Ok(self)
+    }
+
+    /// The same world with one more static obstacle; the planner's collision model is
+    /// rebuilt with it.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] (field `environment`) for a duplicate name or an unusable shape.
+    pub fn with_obstacle(mut self, obstacle: ObstacleConfig) -> Result<Self> {
+        fields::shape("environment", &obstacle.shape, &obstacle.pose)?;
+        if self.obstacles.iter().any(|o| o.name == obstacle.name) {
+            return Err(fields::invalid(
+                "environment",
+                format!("duplicate name `{}`", obstacle.name),
+            ));
+        }
+        self.obstacles
+            .push(builder::obstacle(&obstacle, "environment")?);
+        self.collision = planning_collision(
+            &self.robot,
+            &self.acm,
+            &self.obstacles,
+            self.planning_margin,
+        )?;
+        Ok(self)
+    }
+
     /// Link pairs never checked against each other.
     pub fn acm(&self) -> &Acm {
         &self.acm
@@ -203,11 +322,6 @@ impl World {
         self.tether.cable_radius + self.planning_margin
     }
 
-    /// The group called `name`.
-    pub fn group(&self, name: &str) -> Option<&Group> {
-        self.groups.iter().find(|g| g.name == name)
-    }
-
     /// The full robot configuration with every arm at home and other joints at 0 (clamped
     /// into their limits).
     pub fn home_configuration(&self) -> Vec<f64> {
@@ -235,7 +349,7 @@ impl World {
 
     /// Pose in the world of `group`'s chain base at full configuration `q`.
     pub fn arm_base_pose(&self, group: &Group, q: &[f64]) -> Iso3 {
-        self.link_poses(q)[group.chain.base_link]
+        self.link_poses(q)[group.chain.base_link()]
     }
 }
 
@@ -253,11 +367,8 @@ fn planning_collision(
         .collect::<Result<Vec<_>>>()?;
     let planning_robot =
         robot.with_link_shapes_replaced(&robot.static_links(), |link, shape| {
-            let grown = grown_shape(&shape.shape, margin).map_err(|kind| {
-                Error::Robot(format!(
-                    "link `{}`: cannot grow a {kind} shape by a planning margin",
-                    link.name
-                ))
+            let grown = grown_shape(&shape.shape, margin).map_err(|e| {
+                Error::Robot(format!("link `{}`: {e} (the planning margin)", link.name))
             })?;
             Ok(LinkShape {
                 shape: grown,
@@ -272,7 +383,7 @@ fn planning_collision(
 fn joint_limits(robot: &Robot, groups: &[Group]) -> Result<JointLimits> {
     let mut acceleration = vec![f64::INFINITY; robot.dof()];
     for group in groups {
-        for &i in &group.chain.dof_indices {
+        for &i in group.chain.dof_indices() {
             acceleration[i] = acceleration[i].min(group.max_acceleration);
         }
     }
@@ -286,12 +397,12 @@ fn joint_limits(robot: &Robot, groups: &[Group]) -> Result<JointLimits> {
 
 /// The arm's joint values within a full configuration.
 pub fn arm_values(q: &[f64], chain: &Chain) -> Vec<f64> {
-    chain.dof_indices.iter().map(|&i| q[i]).collect()
+    chain.dof_indices().iter().map(|&i| q[i]).collect()
 }
 
 /// Writes the arm's joint values into a full configuration.
 pub fn set_arm(q: &mut [f64], chain: &Chain, arm: &[f64]) {
-    for (&i, &v) in chain.dof_indices.iter().zip(arm) {
+    for (&i, &v) in chain.dof_indices().iter().zip(arm) {
         q[i] = v;
     }
 }

@@ -2,11 +2,10 @@
 //! seeded RRTConnect motions (each query's samplers and simplifier are seeded from the
 //! query, see the `ompl` module documentation) and for a whole dual-arm task.
 
-use std::path::Path;
+mod support;
 
 use tetherplan::motion::ompl::{plan, MotionQuery, PlannerSettings};
 use tetherplan::regrasp::{self, RegraspSettings};
-use tetherplan::scene::Scene;
 
 const LOWER: [f64; 2] = [0.0, 0.0];
 const UPPER: [f64; 2] = [1.0, 1.0];
@@ -83,10 +82,7 @@ fn concurrent_motion_plans_equal_serial_ones() {
 
 #[test]
 fn concurrent_task_plans_equal_the_serial_one() {
-    let mut scene = Scene::load(
-        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
-    )
-    .expect("paper scene");
+    let mut scene = support::paper();
     // The scene's iteration limit stays the deterministic give-up; the time limit is made
     // generous so that two threads on a loaded machine do not hit it.
     scene.settings.planner.time_limit_s = 30.0;
@@ -98,7 +94,7 @@ fn concurrent_task_plans_equal_the_serial_one() {
             &RegraspSettings::default(),
         )
         .expect("the paper task plans");
-        assert!(plan.certified, "{:?}", plan.failure);
+        assert!(plan.certified(), "{:?}", plan.failure());
         let waypoints: Vec<Vec<Vec<f64>>> =
             plan.segments.iter().map(|s| s.waypoints.clone()).collect();
         (waypoints, plan.repairs)

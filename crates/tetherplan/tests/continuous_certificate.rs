@@ -1,21 +1,22 @@
 //! The certifier proves a motion safe between the states it checks: with states far apart,
 //! an obstacle that only the motion between them meets still fails the certificate.
 
-use std::path::Path;
+mod support;
+
 use tetherplan::math::Iso3;
 use tetherplan::motion::certify::{certify_motion, CertifySettings};
 use tetherplan::plan::{Certificate, CheckKind, Segment, SegmentKind, ToolState};
-use tetherplan::scene::{ObstacleConfig, Pose, Scene, Shape};
+use tetherplan::scene::{ObstacleConfig, Pose, Shape};
 use tetherplan::world::{set_arm, World, WorldBuilder};
 
 /// The left arm turning its first joint by 40° from home, the tool resting at the start.
 fn turn_from_home(world: &World, start: Iso3) -> Segment {
-    let group = world.group("left_arm").expect("left arm");
+    let group = world.arm("left_arm").expect("left arm");
     let from = world.home_configuration();
-    let mut arm = group.home.clone();
+    let mut arm = group.home().to_vec();
     arm[0] += 40f64.to_radians();
     let mut to = from.clone();
-    set_arm(&mut to, &group.chain, &arm);
+    set_arm(&mut to, group.chain(), &arm);
     Segment {
         name: "turn".into(),
         kind: SegmentKind::Transit,
@@ -45,10 +46,7 @@ fn one_step() -> CertifySettings {
 
 #[test]
 fn an_obstacle_met_only_between_two_checked_states_fails_the_certificate() {
-    let scene = Scene::load(
-        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
-    )
-    .expect("paper scene");
+    let scene = support::paper();
     let world = &scene.world;
     let segment = turn_from_home(world, scene.task.start);
     let clear = certify_motion(world, 0, &segment.motion(false), &one_step());
@@ -58,14 +56,14 @@ fn an_obstacle_met_only_between_two_checked_states_fails_the_certificate() {
 
     // A 1 cm ball where the middle of the gripper's base passes halfway: clear of both ends
     // (it moves about 20 cm between them), in the way in the middle.
-    let group = world.group("left_arm").expect("left arm");
+    let group = world.arm("left_arm").expect("left arm");
     let base_link = world
-        .robot
+        .robot()
         .link_index("left_gripper_base")
         .expect("the paper robot's left gripper base");
-    assert!(group.moving_links.contains(&base_link));
+    assert!(group.moving_links().contains(&base_link));
     let centre_at = |q: &[f64]| {
-        let shape = &world.robot.links()[base_link].collision[0];
+        let shape = &world.robot().links()[base_link].collision[0];
         let local = shape.shape.compute_local_bounding_sphere().center;
         world.link_poses(q)[base_link] * shape.origin * local
     };

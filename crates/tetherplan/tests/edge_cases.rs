@@ -1,6 +1,8 @@
 //! Edge cases of the bundled scene (assets/scenes/paper.toml), each changed in one place:
 //! every one gives a certified plan or an error that says what is wrong, in bounded time.
 
+mod support;
+
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -11,9 +13,7 @@ use tetherplan::scene::{parse_scene, Scene};
 use tetherplan::Error;
 
 fn asset(rel: &str) -> PathBuf {
-    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
-        .join("assets")
-        .join(rel)
+    support::repo_root().join("assets").join(rel)
 }
 
 /// paper.toml with each `(from, to)` replaced once (each `from` must occur), built as if
@@ -50,10 +50,10 @@ fn bounded<T>(what: &str, limit_s: f64, f: impl FnOnce() -> T) -> T {
 
 fn expect_no_plan(result: tetherplan::Result<Plan>, needle: &str) {
     match result {
-        Err(Error::NoPlan(why)) => assert!(why.contains(needle), "`{needle}` not in: {why}"),
+        Err(Error::NoPlan { why, .. }) => assert!(why.contains(needle), "`{needle}` not in: {why}"),
         other => panic!(
             "expected NoPlan naming `{needle}`, got {:?}",
-            other.map(|p| p.certified)
+            other.map(|p| p.certified())
         ),
     }
 }
@@ -119,7 +119,7 @@ fn a_million_triangle_obstacle_loads_and_the_task_plans() {
     .expect("the scene loads");
     assert!(scene.world.obstacles().iter().any(|o| o.name == "ball"));
     let plan = bounded("planning", 120.0, || plan_both_arms(&scene)).expect("plans");
-    assert!(plan.certified, "{:?}", plan.failure);
+    assert!(plan.certified(), "{:?}", plan.failure());
 }
 
 /// The anchor exactly at the tool's connection point at the start, (0.38, 0, 1.32) +
@@ -237,5 +237,5 @@ fn thousands_of_grasps_plan_in_bounded_time() {
         scene.task.grasps.len()
     );
     let plan = bounded("planning", 120.0, || plan_both_arms(&scene)).expect("plans");
-    assert!(plan.certified, "{:?}", plan.failure);
+    assert!(plan.certified(), "{:?}", plan.failure());
 }

@@ -1,16 +1,19 @@
 //! Antipodal grasp sampling on primitive and mesh tools with the bundled gripper.
 
+mod support;
+
 use parry3d_f64::query::{intersection_test, Ray};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
+use tetherplan::config::Shape;
 use tetherplan::grasp::Grasp;
 use tetherplan::grasp::{combine, sample_grasps, GraspSamplerSettings, Gripper, SceneGrasps};
 use tetherplan::math::{iso_xyz_rpy, Iso3, Point3, Vec3};
 use tetherplan::robot::urdf::load_urdf;
-use tetherplan::robot::{LinkShape, Robot, ShapeSource};
+use tetherplan::robot::{LinkShape, Robot};
 use tetherplan::Error;
 
 fn assets() -> PathBuf {
-    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets")
+    support::repo_root().join("assets")
 }
 
 fn robot() -> Robot {
@@ -26,7 +29,7 @@ fn gripper(robot: &Robot, side: &str) -> Gripper {
     Gripper::from_robot(robot, index("tcp"), &links).unwrap()
 }
 
-fn shape(source: ShapeSource, frame: Iso3) -> LinkShape {
+fn shape(source: Shape, frame: Iso3) -> LinkShape {
     LinkShape::from_source(source, frame).unwrap()
 }
 
@@ -34,14 +37,14 @@ fn shape(source: ShapeSource, frame: Iso3) -> LinkShape {
 fn screwdriver() -> Vec<LinkShape> {
     vec![
         shape(
-            ShapeSource::Cylinder {
+            Shape::Cylinder {
                 radius: 0.016,
                 length: 0.15,
             },
             Iso3::identity(),
         ),
         shape(
-            ShapeSource::Cylinder {
+            Shape::Cylinder {
                 radius: 0.004,
                 length: 0.10,
             },
@@ -86,7 +89,7 @@ fn gripper_geometry_comes_from_the_urdf() {
         .iter()
         .filter(|s| {
             s.source
-                == ShapeSource::Box {
+                == Shape::Box {
                     size: [0.02, 0.02, 0.045],
                 }
         })
@@ -211,7 +214,7 @@ fn box_wider_than_the_stroke_is_grasped_across_its_narrow_side_only() {
     let robot = robot();
     let gripper = gripper(&robot, "left");
     let tool = vec![shape(
-        ShapeSource::Box {
+        Shape::Box {
             size: [0.12, 0.03, 0.06],
         },
         Iso3::identity(),
@@ -233,17 +236,11 @@ fn box_wider_than_the_stroke_is_grasped_across_its_narrow_side_only() {
 fn sphere_larger_than_the_stroke_has_no_grasp() {
     let robot = robot();
     let gripper = gripper(&robot, "left");
-    let tool = vec![shape(
-        ShapeSource::Sphere { radius: 0.05 },
-        Iso3::identity(),
-    )];
+    let tool = vec![shape(Shape::Sphere { radius: 0.05 }, Iso3::identity())];
     let grasps = sample_grasps(&tool, &gripper, &GraspSamplerSettings::default()).unwrap();
     assert!(grasps.is_empty());
     // A smaller ball fits.
-    let small = vec![shape(
-        ShapeSource::Sphere { radius: 0.03 },
-        Iso3::identity(),
-    )];
+    let small = vec![shape(Shape::Sphere { radius: 0.03 }, Iso3::identity())];
     assert!(
         !sample_grasps(&small, &gripper, &GraspSamplerSettings::default())
             .unwrap()
@@ -257,7 +254,7 @@ fn mesh_tool_is_grasped_across_its_sides() {
     let gripper = gripper(&robot, "left");
     // The 0.1 m test cube scaled into a 0.04 × 0.04 × 0.15 bar, placed off the origin.
     let tool = vec![shape(
-        ShapeSource::Mesh {
+        Shape::Mesh {
             path: assets().join("robots/meshes/test_cube.stl"),
             scale: [0.4, 0.4, 1.5],
         },

@@ -164,9 +164,9 @@ fn seven_dof() -> Chain {
 
 fn random_q(chain: &Chain, rng: &mut ChaCha8Rng) -> Vec<f64> {
     chain
-        .lower
+        .lower()
         .iter()
-        .zip(&chain.upper)
+        .zip(chain.upper())
         .map(|(&lo, &hi)| rng.random_range(lo..=hi))
         .collect()
 }

@@ -187,7 +187,7 @@ fn every_planner_in_the_table_solves_an_easy_problem() {
             Ok(path) => {
                 assert_valid_path(&path, &start, &goals, &free);
             }
-            Err(Error::NoPlan(why)) if time_scale() > 1.0 => {
+            Err(Error::NoPlan { why, .. }) if time_scale() > 1.0 => {
                 eprintln!("{name} found no plan under the time scale: {why}")
             }
             Err(err) => failures.push(format!("{name}: {err}")),
@@ -448,7 +448,7 @@ fn unreachable_goal_is_no_plan() {
         ..PlannerSettings::default()
     };
     match plan(&query(&start, &goals), &wall, &settings) {
-        Err(Error::NoPlan(message)) => assert!(message.contains("after"), "{message}"),
+        Err(Error::NoPlan { why: message, .. }) => assert!(message.contains("after"), "{message}"),
         other => panic!("expected NoPlan, got {other:?}"),
     }
 }
@@ -535,7 +535,7 @@ fn invalid_start_is_no_plan_naming_the_start() {
         &PLANNING_WALL,
         &PlannerSettings::default(),
     ) {
-        Err(Error::NoPlan(message)) => {
+        Err(Error::NoPlan { why: message, .. }) => {
             assert!(message.to_lowercase().contains("start"), "{message}")
         }
         other => panic!("expected NoPlan, got {other:?}"),
@@ -603,7 +603,7 @@ fn an_iteration_limit_ends_the_search_whatever_the_time() {
     };
     let started = std::time::Instant::now();
     let first = plan(&query, &walled_in, &settings);
-    assert!(matches!(first, Err(Error::NoPlan(_))), "{first:?}");
+    assert!(matches!(first, Err(Error::NoPlan { .. })), "{first:?}");
     assert!(
         started.elapsed().as_secs_f64() < 10.0,
         "took {:?}",

@@ -5,6 +5,8 @@
 //! refuse every one of them, for the contact that was found; replaying the soak's seeds
 //! instead would only show that today's planner no longer plans those paths.
 
+mod support;
+
 use serde::Deserialize;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -104,11 +106,14 @@ fn load(name: &str) -> PastViolation {
 /// Checks that the fixture fits that world: the same joints, and a resting tool where the
 /// task put it.
 fn world_of(past: &PastViolation) -> World {
-    let root = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
+    let root = support::repo_root();
     let scene = Scene::load(&root.join(&past.scene)).expect("the bundled scene");
     let mut world = scene.world.clone();
     let [x, y, z] = past.task.anchor;
-    world.tether.anchor = Vec3::new(x, y, z);
+    world = world
+        .clone()
+        .with_anchor(Vec3::new(x, y, z))
+        .expect("a valid anchor");
     assert_eq!(
         world.joint_names(),
         past.segment.joint_names,
@@ -116,7 +121,7 @@ fn world_of(past: &PastViolation) -> World {
         past.found_at
     );
     assert!(
-        world.group(&past.segment.arm).is_some(),
+        world.arm(&past.segment.arm).is_ok(),
         "{}: no arm {}",
         past.found_at,
         past.segment.arm
@@ -130,11 +135,7 @@ fn world_of(past: &PastViolation) -> World {
             past.found_at
         ),
         ToolState::Held { arm, .. } => {
-            assert!(
-                world.group(arm).is_some(),
-                "{}: no arm {arm}",
-                past.found_at
-            );
+            assert!(world.arm(arm).is_ok(), "{}: no arm {arm}", past.found_at);
             assert!(past.segment.tool_was_grasped, "{}", past.found_at);
         }
     }

@@ -3,20 +3,16 @@
 //! verdict on random states of either arm, with the other arm at random configurations, at
 //! the planning margin and without it, and on states next to a contact found by bisection.
 
+mod support;
+
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use std::path::Path;
 use tetherplan::collision::{LinkMask, PreparedCheck};
 use tetherplan::math::Iso3;
-use tetherplan::scene::Scene;
 use tetherplan::world::{set_arm, Group, World};
 
 fn paper_world() -> World {
-    Scene::load(
-        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
-    )
-    .expect("the bundled scene loads")
-    .world
+    support::paper().world
 }
 
 fn random_q(rng: &mut ChaCha8Rng, lower: &[f64], upper: &[f64]) -> Vec<f64> {
@@ -30,7 +26,7 @@ fn random_q(rng: &mut ChaCha8Rng, lower: &[f64], upper: &[f64]) -> Vec<f64> {
 /// The poses of every link with `group` at `arm_q` and the other joints at `base`.
 fn poses_at(world: &World, group: &Group, base: &[f64], arm_q: &[f64]) -> Vec<Iso3> {
     let mut q = base.to_vec();
-    set_arm(&mut q, &group.chain, arm_q);
+    set_arm(&mut q, group.chain(), arm_q);
     world.link_poses(&q)
 }
 
@@ -55,16 +51,16 @@ fn verdicts(
 /// of (free, colliding, boundary pairs) states checked.
 fn compare(world: &World, seed: u64, bases: usize, states: usize) -> (usize, usize, usize) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let dof = world.robot.dof();
+    let dof = world.robot().dof();
     let (mut free, mut colliding, mut boundaries) = (0, 0, 0);
-    for group in &world.groups {
-        let moving = LinkMask::from_links(world.robot.links().len(), &group.moving_links);
+    for group in world.groups() {
+        let moving = LinkMask::from_links(world.robot().links().len(), group.moving_links());
         let reference = world.collision().prepare(&moving);
         for _ in 0..bases {
             let mut base = vec![0.0; dof];
-            for other in &world.groups {
-                let q = random_q(&mut rng, &other.chain.lower, &other.chain.upper);
-                set_arm(&mut base, &other.chain, &q);
+            for other in world.groups() {
+                let q = random_q(&mut rng, other.chain().lower(), other.chain().upper());
+                set_arm(&mut base, other.chain(), &q);
             }
             let fixed = world
                 .collision()
@@ -74,12 +70,12 @@ fn compare(world: &World, seed: u64, bases: usize, states: usize) -> (usize, usi
                 reference.self_pairs().collect::<Vec<_>>()
             );
             let checks = (&reference, &fixed);
-            let (lower, upper) = (&group.chain.lower, &group.chain.upper);
+            let (lower, upper) = (group.chain().lower(), group.chain().upper());
             let mut last: Option<(Vec<f64>, bool)> = None;
             for _ in 0..states {
                 let q = random_q(&mut rng, lower, upper);
                 let (want, got) = verdicts(world, group, &base, &q, checks);
-                assert_eq!(got, want, "group {} at {q:?}, base {base:?}", group.name);
+                assert_eq!(got, want, "group {} at {q:?}, base {base:?}", group.name());
                 if want {
                     colliding += 1;
                 } else {
@@ -94,7 +90,7 @@ fn compare(world: &World, seed: u64, bases: usize, states: usize) -> (usize, usi
                             let mid: Vec<f64> =
                                 a.iter().zip(&b).map(|(x, y)| 0.5 * (x + y)).collect();
                             let (want_mid, got_mid) = verdicts(world, group, &base, &mid, checks);
-                            assert_eq!(got_mid, want_mid, "group {} at {mid:?}", group.name);
+                            assert_eq!(got_mid, want_mid, "group {} at {mid:?}", group.name());
                             if want_mid == prev_hit {
                                 a = mid;
                             } else {

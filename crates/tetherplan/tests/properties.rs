@@ -2,11 +2,13 @@
 //! bending angle θ, the independent certifier against the planner's checker, and the scene
 //! validator against mutated scene files.
 
+mod support;
+
 use nalgebra::Vector6;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 use std::f64::consts::{PI, TAU};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::LazyLock;
 use tetherplan::math::{Iso3, UnitQuat, Vec3};
 use tetherplan::motion::certify::{certify_motion, certify_sequence, CertifySettings};
@@ -21,9 +23,7 @@ use tetherplan::world::World;
 use tetherplan::Error;
 
 fn asset(path: &str) -> PathBuf {
-    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
-        .join("assets")
-        .join(path)
+    support::repo_root().join("assets").join(path)
 }
 
 // ---------------------------------------------------------------------------------------
@@ -207,7 +207,7 @@ proptest! {
 static PAPER_PLAN: LazyLock<(Scene, Plan)> = LazyLock::new(|| {
     let scene = Scene::load(&asset("scenes/paper.toml")).expect("paper scene");
     let plan = single_arm::plan(&scene.world, &scene.task, &scene.settings).expect("plans");
-    assert!(plan.certified, "{:?}", plan.failure);
+    assert!(plan.certified(), "{:?}", plan.failure());
     (scene, plan)
 });
 
@@ -222,7 +222,7 @@ fn first_transfer(plan: &Plan) -> usize {
 /// The planner's checker of segment `index` of the (constrained) plan.
 fn planner_checker<'w>(world: &'w World, plan: &Plan, index: usize) -> ArmChecker<'w> {
     let segment = &plan.segments[index];
-    let group = world.group(&segment.arm).expect("group");
+    let group = world.arm(&segment.arm).expect("group");
     let carry = match &segment.tool {
         ToolState::Resting { pose } => Carry::Resting(*pose),
         ToolState::Held { grasp, .. } => Carry::Held(*grasp),
@@ -295,9 +295,9 @@ fn certifier_fails_every_waypoint_the_planners_checker_rejects() {
         .collect();
     // The unperturbed plan passes both.
     for (i, segment) in plan.segments.iter().enumerate() {
-        let group = scene.world.group(&segment.arm).expect("group");
+        let group = scene.world.arm(&segment.arm).expect("group");
         for q in &segment.waypoints {
-            let arm_q: Vec<f64> = group.chain.dof_indices.iter().map(|&j| q[j]).collect();
+            let arm_q: Vec<f64> = group.chain().dof_indices().iter().map(|&j| q[j]).collect();
             assert!(
                 checkers[i].check(&arm_q),
                 "segment {i}: {:?}",
@@ -318,16 +318,16 @@ fn certifier_fails_every_waypoint_the_planners_checker_rejects() {
         .run(&perturbation, |(i, k, direction, magnitude)| {
             let mut segment = plan.segments[i].clone();
             let k = k.index(segment.waypoints.len());
-            let group = scene.world.group(&segment.arm).expect("group");
+            let group = scene.world.arm(&segment.arm).expect("group");
             let delta = Vector6::from(direction);
             prop_assume!(delta.norm() > 1e-3);
             let delta = delta.normalize() * magnitude;
-            for (d, &j) in delta.iter().zip(&group.chain.dof_indices) {
+            for (d, &j) in delta.iter().zip(group.chain().dof_indices()) {
                 segment.waypoints[k][j] += d;
             }
             let arm_q: Vec<f64> = group
-                .chain
-                .dof_indices
+                .chain()
+                .dof_indices()
                 .iter()
                 .map(|&j| segment.waypoints[k][j])
                 .collect();

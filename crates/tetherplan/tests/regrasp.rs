@@ -1,18 +1,14 @@
 //! The dual-arm regrasp planner on the bundled scene.
 
-use std::path::Path;
+mod support;
+
+use support::paper;
+
 use tetherplan::math::{iso_xyz_rpy, Vec3};
 use tetherplan::plan::{CheckKind, Plan, ToolState};
 use tetherplan::regrasp::{self, RegraspSettings};
 use tetherplan::scene::Scene;
 use tetherplan::Error;
-
-fn paper() -> Scene {
-    Scene::load(
-        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
-    )
-    .expect("paper scene")
-}
 
 /// The tool hangs on the left, where only the left arm reaches with the scene's four
 /// grasps; the goal is on the right, where only the right arm reaches with them.
@@ -21,7 +17,11 @@ fn across() -> Scene {
     // The scene's own grasps come first; the sampled ones would let one arm do it all.
     scene.task.grasps.truncate(scene.config.task.grasps.len());
     scene.task.start = iso_xyz_rpy([0.36, 0.22, 1.32], [0.0; 3]);
-    scene.world.tether.anchor = Vec3::new(0.36, 0.22, 1.85);
+    scene.world = scene
+        .world
+        .clone()
+        .with_anchor(Vec3::new(0.36, 0.22, 1.85))
+        .expect("a valid anchor");
     scene.task.goal = iso_xyz_rpy([0.40, -0.30, 1.30], [0.0; 3]);
     // The iteration limit, never the clock, ends a motion that fails, however loaded the
     // machine: the same seed gives the same plan.
@@ -61,7 +61,7 @@ fn holders(plan: &Plan) -> Vec<String> {
 fn a_task_one_arm_can_do_needs_no_handover() {
     let scene = paper();
     let plan = plan_both_arms(&scene).expect("plans");
-    assert!(plan.certified, "{:?}", plan.failure);
+    assert!(plan.certified(), "{:?}", plan.failure());
     assert_eq!(holders(&plan).len(), 1);
     // The same seed gives the same plan.
     let again = plan_both_arms(&scene).expect("plans");
@@ -81,7 +81,7 @@ fn a_goal_out_of_the_picking_arms_reach_is_handed_over_once() {
         );
     }
     let plan = plan_both_arms(&scene).expect("plans");
-    assert!(plan.certified, "{:?}", plan.failure);
+    assert!(plan.certified(), "{:?}", plan.failure());
     assert_eq!(holders(&plan), ["left_arm", "right_arm"]);
     // The plan ends with the tool at the goal, left there by the right arm.
     let last = plan.segments.last().expect("segments");
@@ -127,7 +127,7 @@ fn every_failed_motion_is_repaired_or_reported() {
     // no longer tried (their goals lie past the elbow's fold), and whatever else failed on
     // the way is listed in the plan by edge.
     let plan = plan_both_arms(&across()).expect("plans");
-    assert!(plan.certified, "{:?}", plan.failure);
+    assert!(plan.certified(), "{:?}", plan.failure());
     for repair in &plan.repairs {
         assert!(
             [" by ", "handover at "]
@@ -145,14 +145,14 @@ fn a_task_plans_from_any_start_configuration_and_returns_to_an_end() {
     let planner = regrasp::Planner::new(&scene.world, scene.settings.clone());
     let mut start = scene.world.home_configuration();
     // Both arms turned away from home at the shoulder pan.
-    for group in &scene.world.groups {
-        start[group.chain.dof_indices[0]] += 10f64.to_radians();
+    for group in scene.world.groups() {
+        start[group.chain().dof_indices()[0]] += 10f64.to_radians();
     }
     let home = scene.world.home_configuration();
     let plan = planner
         .plan_returning(&scene.task, &start, &home)
         .expect("plans");
-    assert!(plan.certified, "{:?}", plan.failure);
+    assert!(plan.certified(), "{:?}", plan.failure());
     let first = &plan.segments[0].waypoints[0];
     assert!(first.iter().zip(&start).all(|(a, b)| (a - b).abs() < 1e-12));
     let last = plan
@@ -187,22 +187,21 @@ fn a_task_plans_from_any_start_configuration_and_returns_to_an_end() {
 fn a_goal_that_bends_the_cable_is_no_plan_constrained_and_a_bend_unconstrained() {
     // The tool lies tilted 110° at the goal: θ = 110° there, whatever the route. Sampled
     // grasps give the arms a way to hold it that way.
-    let path =
-        Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml");
+    let path = support::paper_path();
     let mut config = tetherplan::scene::load_scene(&path).expect("paper scene");
     config.task.sampled_grasps = Some(16);
     let mut scene = Scene::from_config(config).expect("builds");
     let t = scene.task.goal.translation.vector;
     scene.task.goal = iso_xyz_rpy([t.x, t.y, t.z], [110f64.to_radians(), 0.0, 0.0]);
     match plan_both_arms(&scene) {
-        Err(Error::NoPlan(why)) => assert!(why.contains("θ at the goal"), "{why}"),
+        Err(Error::NoPlan { why, .. }) => assert!(why.contains("θ at the goal"), "{why}"),
         other => panic!("expected no plan, got {other:?}"),
     }
     scene.task.constrained = false;
     let plan = plan_both_arms(&scene).expect("plans");
-    assert!(!plan.certified);
+    assert!(!plan.certified());
     // The first failure may be the cable touched on the way; the bend is there either way.
-    assert!(plan.failure.is_some());
+    assert!(plan.failure().is_some());
     let peak = plan
         .segments
         .iter()
@@ -215,9 +214,13 @@ fn a_goal_that_bends_the_cable_is_no_plan_constrained_and_a_bend_unconstrained()
 fn no_node_at_the_start_is_reported() {
     let mut scene = paper();
     scene.task.start = iso_xyz_rpy([1.2, 0.0, 1.3], [0.0; 3]);
-    scene.world.tether.anchor = Vec3::new(1.2, 0.0, 1.85);
+    scene.world = scene
+        .world
+        .clone()
+        .with_anchor(Vec3::new(1.2, 0.0, 1.85))
+        .expect("a valid anchor");
     match plan_both_arms(&scene) {
-        Err(Error::NoPlan(why)) => assert!(why.contains("at the start"), "{why}"),
+        Err(Error::NoPlan { why, .. }) => assert!(why.contains("at the start"), "{why}"),
         other => panic!("expected no plan, got {other:?}"),
     }
 }
@@ -226,13 +229,17 @@ fn no_node_at_the_start_is_reported() {
 fn a_cable_across_the_direct_route_is_hit_unconstrained_and_avoided_constrained() {
     // The cable leaves the tool sideways, towards the left arm, across its way to the tool.
     let mut scene = paper();
-    scene.world.tether.anchor = Vec3::new(0.30, 0.45, 1.42);
+    scene.world = scene
+        .world
+        .clone()
+        .with_anchor(Vec3::new(0.30, 0.45, 1.42))
+        .expect("a valid anchor");
     scene.task.constrained = false;
     let baseline = plan_both_arms(&scene).expect("plans");
-    assert!(!baseline.certified);
-    let failure = baseline.failure.expect("a failure");
+    assert!(!baseline.certified());
+    let failure = baseline.failure().expect("a failure");
     assert_eq!(failure.check, CheckKind::CableBeforeGrasp, "{failure:?}");
     scene.task.constrained = true;
     let detour = plan_both_arms(&scene).expect("plans");
-    assert!(detour.certified, "{:?}", detour.failure);
+    assert!(detour.certified(), "{:?}", detour.failure());
 }

@@ -1,15 +1,18 @@
 //! The bundled dual-arm UR3, URDF loading and its error paths, mesh loading.
 
+mod support;
+
 use nalgebra::{Matrix4, Rotation3, Translation3};
 use parry3d_f64::query::intersection_test;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, PI};
 use std::path::{Path, PathBuf};
+use tetherplan::config::Shape;
 use tetherplan::math::{iso_xyz_rpy, Iso3, UnitQuat, Vec3};
 use tetherplan::robot::mesh::{load_convex_mesh, resolve_mesh_path};
 use tetherplan::robot::urdf::{load_urdf, parse_urdf};
-use tetherplan::robot::{Chain, JointKind, Robot, ShapeSource};
+use tetherplan::robot::{Chain, JointKind, Robot};
 use tetherplan::Error;
 
 const D: [f64; 6] = [0.1519, 0.0, 0.0, 0.11235, 0.08535, 0.0819];
@@ -33,7 +36,7 @@ const RIGHT_HOME: [f64; 6] = [
 ];
 
 fn assets() -> PathBuf {
-    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/robots")
+    support::repo_root().join("assets/robots")
 }
 
 fn ur3_dual() -> Robot {
@@ -130,16 +133,16 @@ fn bundled_robot_structure() {
         assert_eq!(arm.joint_names(), expected);
         for i in 0..6 {
             assert!(
-                (arm.lower[i] - limits[i].0).abs() < 1e-15,
+                (arm.lower()[i] - limits[i].0).abs() < 1e-15,
                 "{side} joint {i} lower"
             );
             assert!(
-                (arm.upper[i] - limits[i].1).abs() < 1e-15,
+                (arm.upper()[i] - limits[i].1).abs() < 1e-15,
                 "{side} joint {i} upper"
             );
             let vel = if i < 3 { pi } else { 2.0 * pi };
-            assert!((arm.max_velocity[i] - vel).abs() < 1e-15);
-            assert_eq!(arm.max_effort[i], effort[i]);
+            assert!((arm.max_velocity()[i] - vel).abs() < 1e-15);
+            assert_eq!(arm.max_effort()[i], effort[i]);
         }
         for link in [
             "base_link",
@@ -226,13 +229,13 @@ fn gripper_and_tcp_frames() {
     let robot = ur3_dual();
     for side in ["left", "right"] {
         let flange_to_tcp =
-            chain(&robot, &format!("{side}_base_link"), &format!("{side}_tcp")).tip_offset;
+            chain(&robot, &format!("{side}_base_link"), &format!("{side}_tcp")).tip_offset();
         let flange_to_flange = chain(
             &robot,
             &format!("{side}_base_link"),
             &format!("{side}_flange"),
         )
-        .tip_offset;
+        .tip_offset();
         let offset = flange_to_flange.inverse() * flange_to_tcp;
         let expected = Iso3::from_parts(Translation3::new(0.0, 0.0, 0.0484 + 0.15), rz(FRAC_PI_2));
         assert!(max_abs_diff(&offset.to_homogeneous(), &expected.to_homogeneous()) < 1e-12);
@@ -561,7 +564,7 @@ fn primitive_shapes_in_link_frame() {
     assert!(close(extents[3], [0.25, 0.25, 0.25]));
     assert_eq!(
         shapes[0].source,
-        ShapeSource::Cylinder {
+        Shape::Cylinder {
             radius: 0.1,
             length: 0.4
         }
@@ -718,7 +721,7 @@ fn ros_like_package_layout_loads() {
     let shapes = &robot.links()[0].collision;
     assert_eq!(shapes.len(), 2);
     match &shapes[0].source {
-        ShapeSource::Mesh { path, scale } => {
+        Shape::Mesh { path, scale } => {
             assert_eq!(path, &pkg.join("meshes/cube.stl"));
             assert_eq!(scale, &[1.0, 2.0, 3.0]);
         }

@@ -1,6 +1,8 @@
 //! Scene TOML: parsing, defaults, path resolution and every kind of error.
 
-use std::path::{Path, PathBuf};
+mod support;
+
+use std::path::PathBuf;
 
 use tetherplan::regrasp::graph::{CostModel, Costs};
 use tetherplan::scene::{
@@ -478,8 +480,7 @@ fn the_regrasp_cost_model_is_read_from_the_scene() {
 
 #[test]
 fn the_scenes_cost_model_reaches_the_regrasp_settings() {
-    let path =
-        Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml");
+    let path = support::paper_path();
     let mut config = load_scene(&path).expect("paper.toml loads");
     config.regrasp.costs = CostModel::Wan;
     let seed = config.planner.seed;
@@ -713,8 +714,7 @@ fn planner_params_must_be_scalars() {
 /// The bundled scene of the paper. It needs the bundled robot `assets/robots/ur3_dual.urdf`.
 #[test]
 fn paper_scene_parses() {
-    let path =
-        Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml");
+    let path = support::paper_path();
     let scene = load_scene(&path).expect("paper.toml loads");
     assert_eq!(scene.robot.groups.len(), 2);
     assert!(scene.robot.urdf.ends_with("robots/ur3_dual.urdf"));

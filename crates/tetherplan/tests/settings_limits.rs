@@ -1,19 +1,14 @@
 //! The library refuses steps, limits and values no real set-up has, with a typed error naming
 //! the field, instead of hanging or running out of memory.
 
-use std::path::{Path, PathBuf};
+mod support;
+
+use support::{paper, paper_path};
+
 use tetherplan::regrasp::{self, RegraspSettings};
-use tetherplan::scene::{parse_scene, Scene};
+use tetherplan::scene::parse_scene;
 use tetherplan::task::single_arm;
 use tetherplan::Error;
-
-fn paper_path() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/paper.toml")
-}
-
-fn paper() -> Scene {
-    Scene::load(&paper_path()).expect("paper scene")
-}
 
 fn expect_invalid(result: tetherplan::Result<tetherplan::plan::Plan>, expected: &str) {
     match result {
@@ -24,7 +19,7 @@ fn expect_invalid(result: tetherplan::Result<tetherplan::plan::Plan>, expected: 
                 "{message}"
             );
         }
-        other => panic!("{expected}: {:?}", other.map(|p| p.certified)),
+        other => panic!("{expected}: {:?}", other.map(|p| p.certified())),
     }
 }
 

@@ -1,19 +1,14 @@
 //! The single-arm task on the bundled paper scene: plans, their certificates, reproducibility
 //! and failure reports.
 
-use std::path::Path;
+mod support;
+
+use support::paper;
+
 use tetherplan::math::iso_xyz_rpy;
 use tetherplan::plan::{SegmentKind, ToolState};
-use tetherplan::scene::Scene;
 use tetherplan::task::single_arm;
 use tetherplan::Error;
-
-fn paper() -> Scene {
-    Scene::load(
-        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
-    )
-    .expect("paper scene")
-}
 
 #[test]
 fn either_arm_plans_a_certified_pick_and_place() {
@@ -21,7 +16,7 @@ fn either_arm_plans_a_certified_pick_and_place() {
         let mut scene = paper();
         scene.task.arm = arm.to_string();
         let plan = single_arm::plan(&scene.world, &scene.task, &scene.settings).expect("plans");
-        assert!(plan.certified, "{arm}: {:?}", plan.failure);
+        assert!(plan.certified(), "{arm}: {:?}", plan.failure());
         let kinds: Vec<SegmentKind> = plan.segments.iter().map(|s| s.kind).collect();
         assert_eq!(
             kinds,
@@ -32,7 +27,7 @@ fn either_arm_plans_a_certified_pick_and_place() {
                 SegmentKind::Retreat
             ]
         );
-        let group = scene.world.group(arm).expect("group");
+        let group = scene.world.arm(arm).expect("group");
         for segment in &plan.segments {
             assert!(segment.certificate.certified);
             assert_eq!(segment.arm, arm);
@@ -40,8 +35,8 @@ fn either_arm_plans_a_certified_pick_and_place() {
             assert_eq!(segment.times.len(), segment.waypoints.len());
             assert!(segment.times.windows(2).all(|t| t[1] >= t[0]));
             // Only the planning arm moves.
-            let other: Vec<usize> = (0..scene.world.robot.dof())
-                .filter(|i| !group.chain.dof_indices.contains(i))
+            let other: Vec<usize> = (0..scene.world.robot().dof())
+                .filter(|i| !group.chain().dof_indices().contains(i))
                 .collect();
             let home = scene.world.home_configuration();
             assert!(segment
@@ -57,7 +52,7 @@ fn either_arm_plans_a_certified_pick_and_place() {
         let poses = scene
             .world
             .link_poses(transfer.waypoints.last().expect("waypoints"));
-        let tool = poses[group.chain.tip_link] * grasp.inverse();
+        let tool = poses[group.chain().tip_link()] * grasp.inverse();
         assert!((tool.translation.vector - scene.task.goal.translation.vector).norm() < 1e-6);
         assert!(tool.rotation.angle_to(&scene.task.goal.rotation) < 1e-6);
         // Segments join up, and the cable pulls on the joints only while the tool is held.
@@ -95,7 +90,7 @@ fn a_goal_that_bends_the_cable_is_refused_with_the_reason() {
     let t = scene.task.goal.translation.vector;
     scene.task.goal = iso_xyz_rpy([t.x, t.y, t.z], [100f64.to_radians(), 0.0, 0.0]);
     match single_arm::plan(&scene.world, &scene.task, &scene.settings) {
-        Err(Error::NoPlan(why)) => assert!(why.contains("θ at the goal"), "{why}"),
+        Err(Error::NoPlan { why, .. }) => assert!(why.contains("θ at the goal"), "{why}"),
         other => panic!("expected no plan, got {other:?}"),
     }
 }
@@ -105,7 +100,7 @@ fn an_unreachable_goal_names_the_missing_ik() {
     let mut scene = paper();
     scene.task.goal = iso_xyz_rpy([1.5, 0.0, 1.3], [0.0, 0.0, 0.0]);
     match single_arm::plan(&scene.world, &scene.task, &scene.settings) {
-        Err(Error::NoPlan(why)) => {
+        Err(Error::NoPlan { why, .. }) => {
             assert!(
                 why.contains("grasp `from_left`: left_arm can carry the tool on from none of its grasp branches: no IK for left_arm holding `from_left` at the target pose"),
                 "{why}"

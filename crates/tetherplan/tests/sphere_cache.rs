@@ -3,7 +3,8 @@
 //!
 //! Alone in its test binary: it points `XDG_CACHE_HOME` at a folder of its own.
 
-use std::path::Path;
+mod support;
+
 use tetherplan::collision::spheres::CoverBall;
 use tetherplan::collision::{Acm, CollisionModel};
 use tetherplan::robot::urdf::load_urdf;
@@ -24,9 +25,7 @@ fn a_cached_model_is_the_computed_one_and_a_damaged_entry_is_rewritten() {
     let cache = tempfile::tempdir().expect("tempdir");
     // The only test of this binary: no other thread reads the environment.
     std::env::set_var("XDG_CACHE_HOME", cache.path());
-    let robot =
-        load_urdf(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/robots/ur3_dual.urdf"))
-            .expect("bundled robot");
+    let robot = load_urdf(&support::bundled_urdf()).expect("bundled robot");
     let acm = Acm::adjacent(&robot);
     let computed = balls(&CollisionModel::new(&robot, &acm, Vec::new()).expect("model"));
     let entries = || -> Vec<std::path::PathBuf> {

@@ -6,6 +6,8 @@
 //! With `TETHERPLAN_ROBOTS` set to the folder `scripts/fetch-robots.sh` fills, the same
 //! checks run on the real UR3 and Panda of `example-robot-data`.
 
+mod support;
+
 use parry3d_f64::query;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -18,8 +20,7 @@ use tetherplan::robot::urdf::{load_urdf, parse_urdf};
 use tetherplan::robot::Robot;
 
 fn bundled() -> Robot {
-    load_urdf(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/robots/ur3_dual.urdf"))
-        .expect("bundled robot")
+    load_urdf(&support::bundled_urdf()).expect("bundled robot")
 }
 
 /// An ASCII STL of the convex hull-like tube: `sides`-gon rings along z from 0 to

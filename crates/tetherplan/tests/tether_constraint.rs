@@ -5,8 +5,9 @@
 //! axis, θ = 90°, inside the 95° threshold), so reaching it directly rolls the tool through
 //! upside down. Goal `B` reaches the same tool pose by turning the wrist 90° the other way.
 
+mod support;
+
 use std::f64::consts::{FRAC_PI_2, PI};
-use std::path::Path;
 use tetherplan::motion::certify::{certify_motion, CertifySettings};
 use tetherplan::motion::checker::{ArmChecker, CableRule, Carry, MotionSpec};
 use tetherplan::motion::ompl::{self, MotionQuery};
@@ -26,10 +27,7 @@ struct Setup {
 }
 
 fn setup() -> Setup {
-    let scene = Scene::load(
-        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
-    )
-    .expect("paper scene");
+    let scene = support::paper();
     let plan =
         single_arm::plan(&scene.world, &scene.task, &scene.settings).expect("the paper task plans");
     let transfer = plan
@@ -41,9 +39,9 @@ fn setup() -> Setup {
         panic!("the transfer holds the tool")
     };
     let grasp_q = transfer.waypoints[0].clone();
-    let group = scene.world.group("left_arm").expect("left arm");
-    let arm = arm_values(&grasp_q, &group.chain);
-    let (long, short) = if arm[5] - 1.5 * PI >= group.chain.lower[5] {
+    let group = scene.world.arm("left_arm").expect("left arm");
+    let arm = arm_values(&grasp_q, group.chain());
+    let (long, short) = if arm[5] - 1.5 * PI >= group.chain().lower()[5] {
         (-1.5 * PI, FRAC_PI_2)
     } else {
         (1.5 * PI, -FRAC_PI_2)
@@ -69,12 +67,12 @@ fn certify(setup: &Setup, arm_path: &[Vec<f64>]) -> Certificate {
 /// [`certify`] with the certifier's `settings`.
 fn certify_with(setup: &Setup, arm_path: &[Vec<f64>], settings: &CertifySettings) -> Certificate {
     let world = &setup.scene.world;
-    let group = world.group("left_arm").expect("left arm");
+    let group = world.arm("left_arm").expect("left arm");
     let waypoints: Vec<Vec<f64>> = arm_path
         .iter()
         .map(|a| {
             let mut q = setup.grasp_q.clone();
-            set_arm(&mut q, &group.chain, a);
+            set_arm(&mut q, group.chain(), a);
             q
         })
         .collect();
@@ -109,7 +107,7 @@ fn transfer(
     goals: &[Vec<f64>],
 ) -> tetherplan::Result<Vec<Vec<f64>>> {
     let world = &setup.scene.world;
-    let group = world.group("left_arm").expect("left arm");
+    let group = world.arm("left_arm").expect("left arm");
     let spec = MotionSpec {
         carry: Carry::Held(setup.grasp),
         cable: if constrained {
@@ -120,7 +118,7 @@ fn transfer(
         check_theta: constrained,
     };
     let checker = ArmChecker::new(world, group, &setup.grasp_q, spec).expect("checker");
-    let start = arm_values(&setup.grasp_q, &group.chain);
+    let start = arm_values(&setup.grasp_q, group.chain());
     for goal in goals {
         assert!(
             checker.check(goal),
@@ -131,8 +129,8 @@ fn transfer(
     let mut settings = setup.scene.settings.planner.clone();
     settings.time_limit_s = 2.0;
     let query = MotionQuery {
-        lower: &group.chain.lower,
-        upper: &group.chain.upper,
+        lower: group.chain().lower(),
+        upper: group.chain().upper(),
         start: &start,
         goals,
     };
@@ -159,7 +157,7 @@ fn constrained_transfer_never_bends_the_cable() {
             let certificate = certify(&setup, &path);
             assert!(certificate.certified, "{:?}", certificate.failure);
         }
-        Err(Error::NoPlan(_)) => {}
+        Err(Error::NoPlan { .. }) => {}
         Err(other) => panic!("unexpected error {other}"),
     }
     // Offered both ways to the same tool pose, it takes the one that keeps θ in bounds.
@@ -179,9 +177,14 @@ fn constrained_transfer_never_bends_the_cable() {
 #[test]
 fn theta_is_bounded_between_the_checked_states() {
     let mut setup = setup();
-    setup.scene.world.tether.grasp_clearance = 0.3;
-    let group = setup.scene.world.group("left_arm").expect("left arm");
-    let grasp_arm = arm_values(&setup.grasp_q, &group.chain);
+    setup.scene.world = setup
+        .scene
+        .world
+        .clone()
+        .with_grasp_clearance(0.3)
+        .expect("a valid clearance");
+    let group = setup.scene.world.arm("left_arm").expect("left arm");
+    let grasp_arm = arm_values(&setup.grasp_q, group.chain());
     let one_step = CertifySettings {
         max_joint_step: 300f64.to_radians(),
     };

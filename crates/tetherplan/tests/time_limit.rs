@@ -3,16 +3,16 @@
 //! The overruns allowed are multiplied by `TETHERPLAN_TEST_TIME_SCALE` (default 1), which
 //! `scripts/memcheck.sh` sets for its runs under valgrind.
 
+mod support;
+
 mod time_scale;
 
-use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 use tetherplan::motion::ompl::{plan, MotionQuery, PlannerSettings, StateValidity};
 use tetherplan::motion::CancelToken;
 use tetherplan::regrasp::{self, RegraspSettings};
-use tetherplan::scene::Scene;
 use tetherplan::Error;
 use time_scale::time_scale;
 
@@ -105,7 +105,7 @@ fn a_hopeless_search_stops_at_the_limit_with_a_slow_checker() {
             let (result, elapsed) = timed(&checker, &settings(planner, limit, first));
             let what = format!("{planner} (stop at first: {first}), {delay_ms} ms per check");
             assert!(
-                matches!(result, Err(Error::NoPlan(_))),
+                matches!(result, Err(Error::NoPlan { .. })),
                 "{what}: {result:?}"
             );
             assert!(
@@ -149,7 +149,7 @@ fn solving_and_simplifying_share_the_limit() {
                     }
                 }
             }
-            Err(Error::NoPlan(_)) => {}
+            Err(Error::NoPlan { .. }) => {}
             Err(other) => panic!("{planner}: {other}"),
         }
     }
@@ -206,10 +206,7 @@ fn an_already_cancelled_token_plans_nothing() {
 /// A whole task stops with `Cancelled` (not "no plan") when its planner's token is cancelled.
 #[test]
 fn a_cancelled_task_says_it_was_cancelled() {
-    let mut scene = Scene::load(
-        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
-    )
-    .expect("paper scene");
+    let mut scene = support::paper();
     let token = CancelToken::new();
     token.cancel();
     scene.settings.planner.cancel = Some(token);

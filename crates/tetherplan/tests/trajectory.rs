@@ -1,6 +1,8 @@
 //! Executable trajectories: the timed plan respects the joints' velocity and acceleration
 //! limits when sampled, stays on the certified path, and exports as JSON and CSV.
 
+mod support;
+
 use std::path::Path;
 use tetherplan::motion::certify::certify_sequence;
 use tetherplan::plan::Plan;
@@ -12,9 +14,7 @@ use tetherplan::Error;
 
 /// The paper scene and its task's plan.
 fn paper_plan() -> (Scene, Plan) {
-    let scene =
-        Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/paper.toml"))
-            .expect("paper scene");
+    let scene = support::paper();
     let plan = regrasp::plan(
         &scene.world,
         &scene.task,
@@ -28,7 +28,7 @@ fn paper_plan() -> (Scene, Plan) {
 #[test]
 fn the_sampled_trajectory_keeps_the_velocity_and_acceleration_limits_and_stays_certified() {
     let (scene, plan) = paper_plan();
-    assert!(plan.certified, "{:?}", plan.failure);
+    assert!(plan.certified(), "{:?}", plan.failure());
     let limits = scene.world.joint_limits();
     let period = 1e-3;
     let trajectory = Trajectory::of(&plan, period).expect("a trajectory");

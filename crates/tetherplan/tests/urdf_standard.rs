@@ -5,6 +5,8 @@
 //! `TETHERPLAN_REQUIRE_URDFDOM` is not set; `.ci/run` sets it, and `scripts/bootstrap.sh`
 //! installs liburdfdom-tools.
 
+mod support;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -23,7 +25,7 @@ fn urdfs(dir: &Path, out: &mut Vec<PathBuf>) {
 
 #[test]
 fn every_bundled_urdf_passes_urdfdoms_check_urdf() {
-    let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets");
+    let assets = support::repo_root().join("assets");
     let mut files = Vec::new();
     urdfs(&assets, &mut files);
     assert!(!files.is_empty(), "no URDF under {}", assets.display());

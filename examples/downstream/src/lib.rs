@@ -106,7 +106,7 @@ mod tests {
         let world = world(urdf).expect("the world builds");
         assert_eq!(world.obstacles().len(), 1);
         let plan = plan(&world).expect("the task plans");
-        assert!(plan.certified, "{:?}", plan.failure);
+        assert!(plan.certified(), "{:?}", plan.failure());
         assert!(!plan.segments.is_empty());
         let trajectory = Trajectory::of(&plan, 0.01).expect("a timed trajectory");
         assert!(trajectory.samples.len() > 10);

@@ -28,7 +28,7 @@ fn run() -> tetherplan::Result<bool> {
     std::fs::write(out, Trajectory::of(&plan, 0.01)?.to_csv())
         .map_err(|e| tetherplan::Error::io(out, e))?;
     println!("trajectory written to {}", out.display());
-    Ok(plan.certified)
+    Ok(plan.certified())
 }
 
 fn main() -> ExitCode {

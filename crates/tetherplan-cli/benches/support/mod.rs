@@ -127,7 +127,7 @@ max_joint_step_deg = 0.5
 /// obstacle (as the paper's transit checker), both far away.
 pub fn mesh_ur3_checker(scene: &Scene) -> ArmChecker<'_> {
     let world = &scene.world;
-    let group = world.group("arm").expect("the arm group");
+    let group = world.arm("arm").expect("the arm group");
     let tool_pose: Iso3 = scene.task.start;
     ArmChecker::new(
         world,
@@ -145,11 +145,11 @@ pub fn mesh_ur3_checker(scene: &Scene) -> ArmChecker<'_> {
 /// The scene's planner settings, checking motions no coarser than the certifier's joint step
 /// (as the task's free motions do).
 pub fn mesh_ur3_planner(scene: &Scene) -> PlannerSettings {
-    let group = scene.world.group("arm").expect("the arm group");
+    let group = scene.world.arm("arm").expect("the arm group");
     planner_settings(
         &scene.settings.planner,
-        &group.chain.lower,
-        &group.chain.upper,
+        group.chain().lower(),
+        group.chain().upper(),
         scene.settings.certify.max_joint_step,
     )
 }

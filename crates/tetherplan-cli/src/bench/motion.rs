@@ -36,7 +36,7 @@ pub fn benchmark_motions(
     for task in tasks {
         let motions = match task_motions(world, &task.task, settings) {
             Ok(motions) => motions,
-            Err(Error::NoPlan(why)) => {
+            Err(Error::NoPlan { why, .. }) => {
                 logs.push((task.name.clone(), MotionLogs::Skipped(why)));
                 continue;
             }
@@ -66,10 +66,10 @@ fn benchmark_motion(
     time_limit_s: f64,
     log: &Path,
 ) -> Result<()> {
-    let chain = &motion.group.chain;
+    let chain = motion.group.chain();
     let query = MotionQuery {
-        lower: &chain.lower,
-        upper: &chain.upper,
+        lower: chain.lower(),
+        upper: chain.upper(),
         start: &motion.start,
         goals: &motion.goals,
     };

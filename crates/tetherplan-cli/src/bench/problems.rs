@@ -2,7 +2,7 @@
 //! motion planning problems inside them.
 
 use crate::experiment::{cell_task, GOAL_PITCHES_DEG, START_ROLLS_DEG};
-use tetherplan::error::{Error, Result};
+use tetherplan::error::{Error, NoPlanCause, Result};
 use tetherplan::motion::free::FreeMotion;
 use tetherplan::scene::Scene;
 use tetherplan::task::steps::{Stepper, ThenCarry, ToolAt};
@@ -98,9 +98,7 @@ pub fn task_motions<'w>(
     task: &Task,
     settings: &'w PlanSettings,
 ) -> Result<TaskMotions<'w>> {
-    let group = world
-        .group(&task.arm)
-        .ok_or_else(|| Error::Query(format!("the task arm `{}` is no group", task.arm)))?;
+    let group = world.arm(&task.arm)?;
     let mut why = Vec::new();
     for grasp in &task.grasps {
         let mut stepper = Stepper::new(world, settings, task.constrained, task.approach_distance);
@@ -128,11 +126,14 @@ pub fn task_motions<'w>(
             Err(e) => why.push(format!("`{}`: {e}", grasp.name)),
         }
     }
-    Err(Error::NoPlan(format!(
-        "no grasp gives {} a transit and a transfer: {}",
-        task.arm,
-        why.join("; ")
-    )))
+    Err(Error::no_plan(
+        NoPlanCause::MotionNotFound,
+        format!(
+            "no grasp gives {} a transit and a transfer: {}",
+            task.arm,
+            why.join("; ")
+        ),
+    ))
 }
 
 /// The paper scene's motions (its own task), as the benches use them.

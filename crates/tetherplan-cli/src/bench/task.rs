@@ -106,7 +106,7 @@ pub fn run_tasks(
     {
         bar.set_style(style.progress_chars("=> "));
     }
-    let threshold_deg = world.tether.threshold.to_degrees();
+    let threshold_deg = world.tether().threshold.to_degrees();
     let results = jobs
         .par_iter()
         .map(|&(config, task, run)| {
@@ -120,8 +120,8 @@ pub fn run_tasks(
             let planning_time_s = started.elapsed().as_secs_f64();
             let label = Label::of(&result);
             let plan = match result {
-                Ok(plan) => Some(plan).filter(|p| p.certified),
-                Err(Error::NoPlan(_)) => None,
+                Ok(plan) => Some(plan).filter(|p| p.certified()),
+                Err(Error::NoPlan { .. }) => None,
                 Err(other) => return Err(other),
             };
             bar.inc(1);
@@ -138,9 +138,9 @@ pub fn run_tasks(
                 theta_margin_deg: plan.as_ref().map(|p| threshold_deg - p.max_theta_deg()),
                 peak_torque_nm: plan.as_ref().map(|p| {
                     world
-                        .groups
+                        .groups()
                         .iter()
-                        .map(|g| peak_torque(p, &g.name))
+                        .map(|g| peak_torque(p, g.name()))
                         .fold(0.0, f64::max)
                 }),
             })

@@ -63,7 +63,7 @@ impl Label {
     pub fn of(result: &Result<Plan>) -> Label {
         match result {
             Err(_) => Label::NoPlan,
-            Ok(plan) => match plan.failure.as_ref().map(|f| f.check) {
+            Ok(plan) => match plan.failure().map(|f| f.check) {
                 None => Label::Success,
                 Some(CheckKind::Theta) => Label::Bend,
                 Some(CheckKind::CableBeforeGrasp) => Label::CableCollision,
@@ -159,15 +159,15 @@ pub fn run_cell(
     let label = Label::of(&result);
     let (reason, plan) = match result {
         Ok(plan) => (
-            plan.failure
+            plan.failure()
                 .as_ref()
                 .map(|f| format!("{:?}: {}", f.check, f.detail)),
             Some(plan),
         ),
-        Err(Error::NoPlan(why)) => (Some(why), None),
+        Err(Error::NoPlan { why, .. }) => (Some(why), None),
         Err(other) => return Err(other),
     };
-    let groups: Vec<&str> = scene.world.groups.iter().map(|g| g.name.as_str()).collect();
+    let groups: Vec<&str> = scene.world.groups().iter().map(|g| g.name()).collect();
     Ok(Cell {
         layout: setup.layout.to_string(),
         costs: setup.costs,

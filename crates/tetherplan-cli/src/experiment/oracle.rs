@@ -77,9 +77,9 @@ pub fn recheck(world: &World, plan: &Plan, settings: &OracleSettings) -> Option<
         }
         previous_end = segment.waypoints.last();
         let holder = match &segment.tool {
-            ToolState::Held { arm, grasp } => match world.group(arm) {
-                Some(group) => Some((group, grasp.inverse())),
-                None => return Some(fault(0.0, format!("unknown arm `{arm}`"))),
+            ToolState::Held { arm, grasp } => match world.arm(arm) {
+                Ok(group) => Some((group, grasp.inverse())),
+                Err(_) => return Some(fault(0.0, format!("unknown arm `{arm}`"))),
             },
             ToolState::Resting { .. } => None,
         };
@@ -143,7 +143,7 @@ impl StateCheck<'_> {
     /// What is wrong at full configuration `q`, if anything.
     fn fault(&self, q: &[f64]) -> Option<String> {
         let world = self.world;
-        let robot = &world.robot;
+        let robot = world.robot();
         for &j in robot.dof_joints() {
             let joint = &robot.joints()[j];
             let v = joint.dof_index.map_or(0.0, |i| q[i]);
@@ -156,10 +156,10 @@ impl StateCheck<'_> {
         }
         let poses = own_forward_kinematics(world, q);
         let tool_pose = match self.holder {
-            Some((group, tool_in_tcp)) => poses[group.chain.tip_link] * tool_in_tcp,
+            Some((group, tool_in_tcp)) => poses[group.chain().tip_link()] * tool_in_tcp,
             None => self.resting,
         };
-        let tether = &world.tether;
+        let tether = world.tether();
         if self.holder.is_some() {
             let b = tool_pose.rotation * tether.connection_point;
             let connection = tool_pose * Point3::from(tether.connection_point);
@@ -184,7 +184,7 @@ impl StateCheck<'_> {
                 placed.push(place(Body::Link(l), &*s.shape, poses[l] * s.origin));
             }
         }
-        for s in &world.tool.shapes {
+        for s in &world.tool().shapes {
             placed.push(place(Body::Tool, &*s.shape, tool_pose * s.origin));
         }
         for (o, obstacle) in world.obstacles().iter().enumerate() {
@@ -222,7 +222,7 @@ impl StateCheck<'_> {
 
     /// The part of the cable that must stay clear, as a capsule in the world.
     fn cable(&self, tool_pose: &Iso3) -> Option<Capsule> {
-        let tether = &self.world.tether;
+        let tether = self.world.tether();
         let anchor = Point3::from(tether.anchor);
         let connection = tool_pose * Point3::from(tether.connection_point);
         let end = if self.grasped {
@@ -241,7 +241,7 @@ impl StateCheck<'_> {
     fn must_keep_apart(&self, x: Body, y: Body) -> bool {
         let holder_gripper = |l: usize| {
             self.holder
-                .is_some_and(|(group, _)| group.gripper_links.contains(&l))
+                .is_some_and(|(group, _)| group.gripper_links().contains(&l))
         };
         match (x, y) {
             (Body::Link(a), Body::Link(b)) => {
@@ -261,7 +261,7 @@ impl StateCheck<'_> {
 
     fn name(&self, body: Body) -> String {
         match body {
-            Body::Link(l) => self.world.robot.links()[l].name.clone(),
+            Body::Link(l) => self.world.robot().links()[l].name.clone(),
             Body::Tool => "the tool".into(),
             Body::Cable => "the cable".into(),
             Body::Obstacle(o) => self.world.obstacles()[o].name.clone(),
@@ -281,10 +281,10 @@ fn place(body: Body, shape: &dyn Shape, pose: Iso3) -> Placed<'_> {
 /// Every link's world pose at `q`, computed here joint by joint from the model's joint
 /// origins and axes (not through the robot model's own forward kinematics).
 fn own_forward_kinematics(world: &World, q: &[f64]) -> Vec<Iso3> {
-    let robot = &world.robot;
+    let robot = world.robot();
     let links = robot.links();
     let mut poses: Vec<Option<Iso3>> = vec![None; links.len()];
-    poses[robot.root_link()] = Some(world.root_pose);
+    poses[robot.root_link()] = Some(world.root_pose());
     // Joints in any order: sweep until every reachable link is placed.
     let mut placed_any = true;
     while placed_any {
@@ -314,6 +314,6 @@ fn own_forward_kinematics(world: &World, q: &[f64]) -> Vec<Iso3> {
     }
     poses
         .into_iter()
-        .map(|p| p.unwrap_or(world.root_pose))
+        .map(|p| p.unwrap_or(world.root_pose()))
         .collect()
 }

@@ -48,7 +48,7 @@ fn arms_at(scene: &Scene, roll: f64, pitch: f64, place: Place) -> Result<Vec<Str
     let arms = arms_with_a_node(&scene.world, &task, &scene.settings, &settings, place)?;
     let arms = arms
         .into_iter()
-        .map(|arm| scene.world.groups[arm].name.clone())
+        .map(|arm| scene.world.groups()[arm].name().to_string())
         .collect();
     Ok(arms)
 }

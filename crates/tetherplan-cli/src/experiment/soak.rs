@@ -119,7 +119,6 @@ pub fn soak(scene: &Scene, tasks: usize, seed: u64) -> Result<SoakCounts> {
 /// One random task: how it ended, and its planning time (s).
 fn soak_task(scene: &Scene, seed: u64) -> Result<(Outcome, f64)> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut world = scene.world.clone();
     let mut task = scene.task.clone();
     let mut settings = scene.settings.clone();
     task.constrained = true;
@@ -129,7 +128,11 @@ fn soak_task(scene: &Scene, seed: u64) -> Result<(Outcome, f64)> {
             rng.random_range(-0.05..0.05),
             rng.random_range(-0.03..0.03),
         );
-    world.tether.anchor = Vec3::new(hang.x, hang.y, scene.world.tether.anchor.z);
+    let world = scene.world.clone().with_anchor(Vec3::new(
+        hang.x,
+        hang.y,
+        scene.world.tether().anchor.z,
+    ))?;
     task.start = iso_xyz_rpy(
         [hang.x, hang.y, hang.z],
         [rng.random_range(0.0..90f64).to_radians(), 0.0, 0.0],
@@ -174,7 +177,7 @@ fn violation(
             .map_or("?", |s| s.name.as_str())
             .to_string()
     };
-    if let Some(f) = &plan.failure {
+    if let Some(f) = plan.failure() {
         return Some(format!(
             "its certificate: {:?} in segment {} ({}) at waypoint {:.2}: {}",
             f.check,

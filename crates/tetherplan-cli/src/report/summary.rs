@@ -42,7 +42,7 @@ pub fn plan_summary(plan: &Plan) -> String {
             theta
         );
     }
-    match &plan.failure {
+    match plan.failure() {
         None => {
             let _ = writeln!(
                 out,

@@ -7,9 +7,8 @@
 //! on bitwise the same world values); the world boxes only add conservative rejections
 //! before them.
 
-use super::geometry::{
-    segments_distance_squared, sphere_near_box, spheres_overlap, LinkGeometry, PlacedShape,
-};
+use super::distance::segments_distance_squared;
+use super::geometry::{sphere_near_box, spheres_overlap, LinkGeometry, PlacedShape};
 use super::spheres::Verdict;
 use crate::math::{Iso3, Point3, Vec3};
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};

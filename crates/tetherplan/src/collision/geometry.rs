@@ -7,14 +7,14 @@
 //! sphere, then (unless the shape is a capsule: exact segment distance) by the capsule's box
 //! in the shape's frame against the shape's box, before parry.
 
+use super::distance::{segment_distance_squared, segments_distance_squared};
 use super::hull::{exact_intersection, HullSupport};
+use super::shape::Obstacle;
 use super::spheres::{cover, CoverBall, Primitive, SphereSet, Verdict};
-use super::world::Obstacle;
 use crate::math::{Iso3, Point3, Vec3};
 use parry3d_f64::bounding_volume::{Aabb, BoundingSphere, BoundingVolume};
 use parry3d_f64::query;
-use parry3d_f64::query::details::closest_points_segment_segment_with_locations_nD;
-use parry3d_f64::shape::{Capsule, Segment, Shape, SharedShape};
+use parry3d_f64::shape::{Capsule, Shape, SharedShape};
 use std::sync::Arc;
 
 /// The axis segment and radius of a capsule, in the frame it is placed in.
@@ -437,28 +437,6 @@ fn capsule_near_box(a: &Point3, b: &Point3, radius: f64, box_pose: &Iso3, aabb: 
     (0..3).all(|i| {
         pa[i].min(pb[i]) - radius <= aabb.maxs[i] && pa[i].max(pb[i]) + radius >= aabb.mins[i]
     })
-}
-
-/// Squared distance from `p` to the segment `[a, b]`.
-#[inline]
-pub(super) fn segment_distance_squared(p: &Point3, a: &Point3, b: &Point3) -> f64 {
-    let ab = b - a;
-    let len2 = ab.norm_squared();
-    let t = if len2 > 0.0 {
-        ((p - a).dot(&ab) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (p - (a + ab * t)).norm_squared()
-}
-
-/// Squared distance between the segments `[a0, a1]` and `[b0, b1]`.
-#[inline]
-pub(super) fn segments_distance_squared(a0: &Point3, a1: &Point3, b0: &Point3, b1: &Point3) -> f64 {
-    let (la, lb) = closest_points_segment_segment_with_locations_nD((a0, a1), (b0, b1));
-    let pa = Segment::new(*a0, *a1).point_at(&la);
-    let pb = Segment::new(*b0, *b1).point_at(&lb);
-    (pa - pb).norm_squared()
 }
 
 /// parry's exact intersection test; shape pairs parry cannot test count as colliding, to stay

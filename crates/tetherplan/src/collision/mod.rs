@@ -14,25 +14,34 @@
 //!   with inner balls inside them), which proves most pairs apart or touching before any
 //!   exact test; [`hull`]: a hill-climbing support map for convex hulls, for those tests.
 //!
+//! The files form layers, each importing only from those before it (the crate's layer test
+//! holds this order): plain shapes and distances (`hull`, `fit`, `distance`, `mask`,
+//! `shape`); the sphere covers and the allowed-collision matrix (`spheres`, `capsules`,
+//! `disk_cache`, `sphere_cache`, `acm`); the model that assembles them and its checks
+//! (`geometry`, `fixed`, `model`, `prepared`, `sampling`).
+//!
 //! No padding is applied here: inflate shapes before building the model if a margin is
 //! wanted.
 
 mod acm;
 mod capsules;
 mod disk_cache;
+mod distance;
 mod fit;
 mod fixed;
 mod geometry;
 pub mod hull;
 mod mask;
+mod model;
 mod prepared;
 mod sampling;
+mod shape;
 mod sphere_cache;
 pub mod spheres;
-mod world;
 
 pub use acm::{Acm, AllowReason};
 pub use mask::LinkMask;
+pub use model::{CollisionModel, MovingShape, PairList};
 pub use prepared::{CheckScratch, Contact, PreparedCheck};
 pub use sampling::DEFAULT_SAMPLES;
-pub use world::{grown_shape, CollisionModel, MovingShape, Obstacle, PairList};
+pub use shape::{grown_shape, Obstacle, UngrowableShape};

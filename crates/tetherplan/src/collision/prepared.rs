@@ -4,7 +4,7 @@
 use super::fixed::{sphere_touches_box, FixedLink};
 use super::geometry::{spheres_overlap, LinkGeometry, ObstacleGeometry};
 use super::mask::LinkMask;
-use super::world::{CollisionModel, PairList};
+use super::model::{CollisionModel, PairList};
 use crate::math::{Iso3, Point3, Vec3};
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 
@@ -28,6 +28,30 @@ pub enum Contact {
 }
 
 impl CollisionModel {
+    /// The prebuilt check of one motion of `moving`: its self-collision pairs
+    /// ([`CollisionModel::pairs_for`]) and its moving links with geometry against every
+    /// obstacle. Build it once per motion and call [`PreparedCheck::check`] per state.
+    pub fn prepare(&self, moving: &LinkMask) -> PreparedCheck {
+        self.prepare_fixed(moving, None)
+    }
+
+    /// [`CollisionModel::prepare`] for a motion in which the links outside `moving` stay at
+    /// `poses` (world pose of every robot link): those links are placed in the world once,
+    /// and [`PreparedCheck::check`] then reads only the moving links' poses. Same verdicts.
+    ///
+    /// # Panics
+    /// If `poses` does not hold a pose for every robot link.
+    pub fn prepare_at(&self, moving: &LinkMask, poses: &[Iso3]) -> PreparedCheck {
+        self.prepare_fixed(moving, Some(poses))
+    }
+
+    /// The check of `moving`, with the other links fixed at `poses` if given.
+    fn prepare_fixed(&self, moving: &LinkMask, poses: Option<&[Iso3]>) -> PreparedCheck {
+        let env_links: Vec<usize> = moving.iter().filter(|&l| self.has_geometry(l)).collect();
+        let fixed = poses.map(|poses| (moving, poses));
+        PreparedCheck::new(self, &self.pairs_for(moving), &env_links, fixed)
+    }
+
     /// A readable account of `contact`, for example "left_forearm_link hits table".
     ///
     /// # Panics

@@ -8,7 +8,7 @@
 
 use super::acm::{Acm, AllowReason};
 use super::disk_cache::{cache_dir, describe_links, fnv1a, write_atomically};
-use super::world::CollisionModel;
+use super::model::CollisionModel;
 use crate::error::{Error, Result};
 use crate::math::Iso3;
 use crate::robot::{JointKind, Robot};

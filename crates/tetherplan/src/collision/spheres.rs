@@ -266,7 +266,7 @@ impl Primitive {
                 (e.norm() - border).max(0.0)
             }
             Primitive::Capsule { a, b, radius } => {
-                (super::geometry::segment_distance_squared(p, &a, &b).sqrt() - radius).max(0.0)
+                (super::distance::segment_distance_squared(p, &a, &b).sqrt() - radius).max(0.0)
             }
             Primitive::Cylinder(half_height, radius, border) => {
                 let radial = (p.x * p.x + p.z * p.z).sqrt();

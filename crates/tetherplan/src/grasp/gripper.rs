@@ -65,17 +65,20 @@ impl Gripper {
     ///
     /// # Errors
     ///
-    /// [`Error::Query`] when parry cannot test a pair of shapes.
+    /// [`Error::Invalid`] when parry cannot test a pair of shapes.
     pub fn collides(&self, tcp_in_tool: &Iso3, tool_shapes: &[LinkShape]) -> Result<bool> {
         for g in &self.shapes {
             let g_pose = tcp_in_tool * g.origin;
             for t in tool_shapes {
                 let hit = query::intersection_test(&g_pose, &*g.shape, &t.origin, &*t.shape)
                     .map_err(|_| {
-                        Error::Query(format!(
-                            "grasp: cannot test gripper shape {:?} against tool shape {:?}",
-                            g.source, t.source
-                        ))
+                        Error::invalid(
+                            "tool.shapes",
+                            format!(
+                                "grasp: cannot test gripper shape {:?} against tool shape {:?}",
+                                g.source, t.source
+                            ),
+                        )
                     })?;
                 if hit {
                     return Ok(true);

@@ -17,6 +17,7 @@ mod surface;
 
 pub use gripper::Gripper;
 
+pub use crate::config::SceneGrasps;
 use crate::error::{Error, Result};
 use crate::math::{Iso3, Vec3};
 use crate::robot::LinkShape;
@@ -93,12 +94,13 @@ impl Default for GraspSamplerSettings {
 }
 
 impl GraspSamplerSettings {
-    /// Checks that every value is usable; [`Error::Query`] names the first that is not.
+    /// Checks that every value is usable; [`Error::Invalid`] names the first that is not.
     pub fn validate(&self) -> Result<()> {
         let bad = |field: &str, why: &str| {
-            Err(Error::Query(format!(
-                "grasp sampler settings: `{field}` {why}"
-            )))
+            Err(Error::invalid(
+                format!("grasp sampler settings `{field}`"),
+                why,
+            ))
         };
         let counts = [
             ("samples", self.samples),
@@ -156,7 +158,7 @@ impl GraspSamplerSettings {
 ///
 /// # Errors
 ///
-/// [`Error::Query`] for a tool without shapes, unusable settings, or shapes parry cannot
+/// [`Error::Invalid`] for a tool without shapes, unusable settings, or shapes parry cannot
 /// test against each other.
 pub fn sample_grasps(
     tool_shapes: &[LinkShape],
@@ -245,16 +247,6 @@ fn spread(grasps: Vec<Iso3>, radius: f64) -> Vec<Iso3> {
         ordered.push(next);
     }
     ordered
-}
-
-/// How the grasps written in the scene combine with sampled ones.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum SceneGrasps {
-    /// The scene's grasps first, then the sampled ones.
-    Add,
-    /// Only the scene's grasps (sampled ones are used only when the scene has none).
-    Replace,
 }
 
 /// The candidate grasps, tried in order: the scene's `scene` grasps and `sampled` ones,

@@ -24,18 +24,22 @@ pub(crate) struct Surface<'a> {
 }
 
 impl<'a> Surface<'a> {
-    /// Fails with [`Error::Query`] when there are no shapes.
+    /// Fails with [`Error::Invalid`] when there are no shapes.
     pub fn new(shapes: &'a [LinkShape]) -> Result<Self> {
         let mut boxes = shapes.iter().map(|s| s.shape.compute_aabb(&s.origin));
         let first = boxes.next().ok_or_else(|| {
-            Error::Query("grasp sampling: the tool has no collision shapes".to_string())
+            Error::invalid(
+                "tool.shapes",
+                "grasp sampling: the tool has no collision shapes".to_string(),
+            )
         })?;
         let aabb = boxes.fold(first, |a, b| a.merged(&b));
         let radius = aabb.half_extents().norm();
         if !(radius.is_finite() && radius > 0.0) {
-            return Err(Error::Query(format!(
-                "grasp sampling: the tool's bounding box {aabb:?} is degenerate"
-            )));
+            return Err(Error::invalid(
+                "tool.shapes",
+                format!("grasp sampling: the tool's bounding box {aabb:?} is degenerate"),
+            ));
         }
         Ok(Surface {
             shapes,

@@ -235,7 +235,7 @@ impl Hulls {
     fn new(world: &World) -> Self {
         Hulls {
             links: world
-                .robot
+                .robot()
                 .links()
                 .iter()
                 .map(|l| {
@@ -246,7 +246,7 @@ impl Hulls {
                 })
                 .collect(),
             tool: world
-                .tool
+                .tool()
                 .shapes
                 .iter()
                 .map(|s| HullSupport::of(&*s.shape))
@@ -390,14 +390,14 @@ struct DenseChecker<'a> {
 impl<'a> DenseChecker<'a> {
     fn new(world: &'a World, hulls: &'a Hulls, tool: &ToolState, tool_was_grasped: bool) -> Self {
         let (holder, resting, unknown_arm, gripper_links) = match tool {
-            ToolState::Held { arm, grasp } => match world.group(arm) {
-                Some(group) => (
-                    Some((group.chain.tip_link, grasp.inverse())),
+            ToolState::Held { arm, grasp } => match world.arm(arm) {
+                Ok(group) => (
+                    Some((group.chain().tip_link(), grasp.inverse())),
                     Iso3::identity(),
                     None,
-                    group.gripper_links.as_slice(),
+                    group.gripper_links(),
                 ),
-                None => (None, Iso3::identity(), Some(arm.clone()), &[][..]),
+                Err(_) => (None, Iso3::identity(), Some(arm.clone()), &[][..]),
             },
             ToolState::Resting { pose } => (None, *pose, None, &[][..]),
         };
@@ -410,9 +410,9 @@ impl<'a> DenseChecker<'a> {
             holder,
             resting,
             unknown_arm,
-            bounds: SweepBounds::new(&world.robot),
-            tool_reach: sweep::reach(&tool_in_holder, &world.tool.shapes),
-            connection_reach: (tool_in_holder * Point3::from(world.tether.connection_point))
+            bounds: SweepBounds::new(world.robot()),
+            tool_reach: sweep::reach(&tool_in_holder, &world.tool().shapes),
+            connection_reach: (tool_in_holder * Point3::from(world.tether().connection_point))
                 .coords
                 .norm(),
             obstacles: world
@@ -431,7 +431,7 @@ impl<'a> DenseChecker<'a> {
                 })
                 .collect(),
             pairs,
-            poses: vec![Iso3::identity(); world.robot.links().len()],
+            poses: vec![Iso3::identity(); world.robot().links().len()],
         }
     }
 
@@ -526,7 +526,7 @@ impl<'a> DenseChecker<'a> {
     /// limits or an undefined cable direction.
     fn place(&mut self, q: Vec<f64>, at: f64) -> Result<Placed<'a>, (CheckKind, String)> {
         let world = self.world;
-        let robot = &world.robot;
+        let robot = world.robot();
         if q.len() != robot.dof() || q.iter().any(|v| !v.is_finite()) {
             return Err((
                 CheckKind::JointLimits,
@@ -549,7 +549,7 @@ impl<'a> DenseChecker<'a> {
                 ));
             }
         }
-        robot.link_poses(&q, &world.root_pose, &mut self.poses);
+        robot.link_poses(&q, &world.root_pose(), &mut self.poses);
         let links = robot
             .links()
             .iter()
@@ -565,13 +565,13 @@ impl<'a> DenseChecker<'a> {
             .collect();
         let tool_pose = self.tool_pose();
         let tool = world
-            .tool
+            .tool()
             .shapes
             .iter()
             .zip(&self.hulls.tool)
             .map(|(s, hull)| Placement::of(&*s.shape, hull, tool_pose * s.origin))
             .collect();
-        let tether = &world.tether;
+        let tether = world.tether();
         let connection = tool_pose * Point3::from(tether.connection_point);
         let anchor = Point3::from(tether.anchor);
         let along = anchor - connection;
@@ -623,7 +623,7 @@ impl<'a> DenseChecker<'a> {
 
     fn name(&self, body: Body) -> &str {
         match body {
-            Body::Link(l) => &self.world.robot.links()[l].name,
+            Body::Link(l) => &self.world.robot().links()[l].name,
             Body::Tool => "the tool",
             Body::Obstacle(o) => &self.world.obstacles()[o].name,
             Body::Cable => "the cable",
@@ -659,7 +659,7 @@ impl<'a> DenseChecker<'a> {
                 return Err((self.check_of(pair), what));
             }
         }
-        let threshold = self.world.tether.threshold;
+        let threshold = self.world.tether().threshold;
         if state.theta > threshold {
             return Err((
                 CheckKind::Theta,
@@ -677,7 +677,7 @@ impl<'a> DenseChecker<'a> {
     /// cable's end may come or go within the step (it passes the grasp clearance).
     fn travel(&self, a: &Placed<'a>, b: &Placed<'a>) -> Result<Travel, Unproven> {
         let dq: Vec<f64> = b.q.iter().zip(&a.q).map(|(y, x)| y - x).collect();
-        let links = (0..self.world.robot.links().len())
+        let links = (0..self.world.robot().links().len())
             .map(|l| self.bounds.link_path(l, &dq))
             .collect();
         let (tool, connection, turn) = match self.holder {
@@ -693,7 +693,7 @@ impl<'a> DenseChecker<'a> {
         let shortest = (a.cable_length + b.cable_length - connection) / 2.0;
         let longest = (a.cable_length + b.cable_length + connection) / 2.0;
         let clearance = if self.tool_was_grasped {
-            self.world.tether.grasp_clearance
+            self.world.tether().grasp_clearance
         } else {
             0.0
         };
@@ -709,7 +709,7 @@ impl<'a> DenseChecker<'a> {
         };
         // With the cable as reference, its direction turns by at most the connection point's
         // path over the cable's length.
-        let reference_turn = match self.world.tether.reference {
+        let reference_turn = match self.world.tether().reference {
             ReferenceDirection::WorldZ => 0.0,
             ReferenceDirection::Cable if shortest > 0.0 => connection / shortest,
             ReferenceDirection::Cable => f64::INFINITY,
@@ -730,7 +730,7 @@ impl<'a> DenseChecker<'a> {
             Err(unproven) => return Some(unproven),
         };
         if self.holder.is_some() {
-            let threshold = self.world.tether.threshold;
+            let threshold = self.world.tether().threshold;
             if (a.theta + b.theta + travel.theta) / 2.0 > threshold {
                 return Some(Unproven {
                     check: CheckKind::Theta,
@@ -777,7 +777,7 @@ impl<'a> DenseChecker<'a> {
 /// against each obstacle, the tool against every link but the holding gripper's
 /// (`gripper_links`) and against the obstacles, then the cable against every link.
 fn pairs(world: &World, gripper_links: &[usize]) -> Vec<Pair> {
-    let links = world.robot.links();
+    let links = world.robot().links();
     let shaped: Vec<usize> = (0..links.len())
         .filter(|&l| !links[l].collision.is_empty())
         .collect();
@@ -913,8 +913,8 @@ fn touch(x: &[Placement], y: &[Placement], axes: &[Cell<Vec3>]) -> bool {
 /// Number of shapes of `body` ([`DenseChecker::body`]; the cable is one capsule).
 fn shape_count(world: &World, body: Body) -> usize {
     match body {
-        Body::Link(l) => world.robot.links()[l].collision.len(),
-        Body::Tool => world.tool.shapes.len(),
+        Body::Link(l) => world.robot().links()[l].collision.len(),
+        Body::Tool => world.tool().shapes.len(),
         Body::Obstacle(_) | Body::Cable => 1,
     }
 }

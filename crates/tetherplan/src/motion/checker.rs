@@ -115,33 +115,36 @@ impl<'w> ArmChecker<'w> {
         full_q: &[f64],
         spec: MotionSpec,
     ) -> Result<Self> {
-        if full_q.len() != world.robot.dof() {
-            return Err(Error::Query(format!(
-                "configuration has {} values, the robot has {} joints",
-                full_q.len(),
-                world.robot.dof()
-            )));
+        if full_q.len() != world.robot().dof() {
+            return Err(Error::invalid(
+                "configuration",
+                format!(
+                    "configuration has {} values, the robot has {} joints",
+                    full_q.len(),
+                    world.robot().dof()
+                ),
+            ));
         }
-        let links = world.robot.links().len();
-        let moving = LinkMask::from_links(links, &group.moving_links);
+        let links = world.robot().links().len();
+        let moving = LinkMask::from_links(links, group.moving_links());
         let base_poses = world.link_poses(full_q);
         let robot_check = world.collision().prepare_at(&moving, &base_poses);
         let with_geometry = |l: &usize| world.collision().has_geometry(*l);
         let mut tool_links: Vec<usize> = match spec.carry {
             Carry::Resting(_) | Carry::HeldByOther { .. } => group
-                .moving_links
+                .moving_links()
                 .iter()
                 .copied()
                 .filter(with_geometry)
                 .collect(),
             Carry::Held(_) => (0..links)
-                .filter(|l| with_geometry(l) && !group.gripper_links.contains(l))
+                .filter(|l| with_geometry(l) && !group.gripper_links().contains(l))
                 .collect(),
         };
         let mut cable_links: Vec<usize> = match (spec.cable, spec.carry) {
             (CableRule::Ignore, _) => Vec::new(),
             (_, Carry::Resting(_) | Carry::HeldByOther { .. }) => group
-                .moving_links
+                .moving_links()
                 .iter()
                 .copied()
                 .filter(with_geometry)
@@ -149,7 +152,7 @@ impl<'w> ArmChecker<'w> {
             (_, Carry::Held(_)) => (0..links).filter(with_geometry).collect(),
         };
         let shapes: Vec<(Iso3, SharedShape)> = world
-            .tool
+            .tool()
             .shapes
             .iter()
             .map(|s| (s.origin, s.shape.clone()))
@@ -200,13 +203,14 @@ impl<'w> ArmChecker<'w> {
     fn static_contacts(&self, moving: &LinkMask) -> Option<String> {
         let tool_pose = self.spec.carry.still_pose()?;
         let world = self.world;
-        let still: Vec<usize> = (0..world.robot.links().len())
+        let still: Vec<usize> = (0..world.robot().links().len())
             .filter(|&l| !moving.contains(l) && world.collision().has_geometry(l))
             .collect();
         let holder_gripper: &[usize] = match self.spec.carry {
-            Carry::HeldByOther { holder, .. } => {
-                world.groups.get(holder).map_or(&[], |g| &g.gripper_links)
-            }
+            Carry::HeldByOther { holder, .. } => world
+                .groups()
+                .get(holder)
+                .map_or(&[], |g| g.gripper_links()),
             _ => &[],
         };
         let touchable: Vec<usize> = still
@@ -222,7 +226,7 @@ impl<'w> ArmChecker<'w> {
         ) {
             return Some(format!(
                 "the resting tool hits {}",
-                world.robot.links()[l].name
+                world.robot().links()[l].name
             ));
         }
         if self.spec.cable != CableRule::Ignore {
@@ -234,7 +238,10 @@ impl<'w> ArmChecker<'w> {
                     b,
                     world.planning_cable_radius(),
                 ) {
-                    return Some(format!("{} touches the cable", world.robot.links()[l].name));
+                    return Some(format!(
+                        "{} touches the cable",
+                        world.robot().links()[l].name
+                    ));
                 }
             }
         }
@@ -252,15 +259,17 @@ impl<'w> ArmChecker<'w> {
 
     /// Why `arm_q` is invalid, in words (`None` when it is valid): for failure reports.
     pub fn explain(&self, arm_q: &[f64]) -> Option<String> {
-        let names = |l: usize| self.world.robot.links()[l].name.as_str();
+        let names = |l: usize| self.world.robot().links()[l].name.as_str();
         Some(match self.rejection(arm_q)? {
             Rejection::Static => self.static_contact.clone().unwrap_or_default(),
             Rejection::Dimension => format!(
                 "{} values for {} joints",
                 arm_q.len(),
-                self.group.chain.dof()
+                self.group.chain().dof()
             ),
-            Rejection::Theta => format!("θ above {:.1}°", self.world.tether.threshold.to_degrees()),
+            Rejection::Theta => {
+                format!("θ above {:.1}°", self.world.tether().threshold.to_degrees())
+            }
             Rejection::Robot(contact) => self.world.collision().describe(&contact),
             Rejection::Tool(l) => format!("the tool hits {}", names(l)),
             Rejection::ToolObstacle(name) => format!("the tool hits {name}"),
@@ -272,7 +281,7 @@ impl<'w> ArmChecker<'w> {
         if self.static_contact.is_some() {
             return Some(Rejection::Static);
         }
-        if arm_q.len() != self.group.chain.dof() {
+        if arm_q.len() != self.group.chain().dof() {
             return Some(Rejection::Dimension);
         }
         SCRATCH.with(|cell| {
@@ -283,10 +292,10 @@ impl<'w> ArmChecker<'w> {
                 scratch.poses.clone_from(&self.base_poses);
                 scratch.owner = self.id;
             }
-            set_arm(&mut scratch.q, &self.group.chain, arm_q);
-            self.world.robot.update_link_poses(
+            set_arm(&mut scratch.q, self.group.chain(), arm_q);
+            self.world.robot().update_link_poses(
                 &scratch.q,
-                &self.group.moving_joints,
+                self.group.moving_joints(),
                 &mut scratch.poses,
             );
             self.state_rejection(&scratch.poses, &mut scratch.collision)
@@ -297,10 +306,10 @@ impl<'w> ArmChecker<'w> {
         let world = self.world;
         let held = matches!(self.spec.carry, Carry::Held(_));
         let tool_pose = match self.spec.carry {
-            Carry::Held(_) => poses[self.group.chain.tip_link] * self.tool_in_tcp,
+            Carry::Held(_) => poses[self.group.chain().tip_link()] * self.tool_in_tcp,
             Carry::Resting(pose) | Carry::HeldByOther { pose, .. } => pose,
         };
-        if self.spec.check_theta && held && !world.tether.within_threshold(&tool_pose) {
+        if self.spec.check_theta && held && !world.tether().within_threshold(&tool_pose) {
             return Some(Rejection::Theta);
         }
         if let Some(contact) = self.robot_check.check(poses, scratch) {
@@ -340,8 +349,8 @@ impl<'w> ArmChecker<'w> {
 fn cable_segment(world: &World, rule: CableRule, tool_pose: &Iso3) -> Option<(Point3, Point3)> {
     match rule {
         CableRule::Ignore => None,
-        CableRule::Whole => Some(world.tether.cable_segment(tool_pose)),
-        CableRule::AfterGrasp => world.tether.cable_segment_after_grasp(tool_pose),
+        CableRule::Whole => Some(world.tether().cable_segment(tool_pose)),
+        CableRule::AfterGrasp => world.tether().cable_segment_after_grasp(tool_pose),
     }
 }
 
@@ -351,13 +360,13 @@ fn cable_segment(world: &World, rule: CableRule, tool_pose: &Iso3) -> Option<(Po
 /// joint offsets and prismatic travels from there to a link, plus the link's bounding
 /// sphere. `None` when a prismatic joint's travel is infinite.
 fn reach_ball(world: &World, group: &Group, base_poses: &[Iso3]) -> Option<(Point3, f64)> {
-    let joints = world.robot.joints();
-    let first = *group.chain.robot_joints.first()?;
+    let joints = world.robot().joints();
+    let first = *group.chain().robot_joints().first()?;
     // How far each moving link's frame origin can be from the first joint's origin; the
     // moving joints come parents first.
-    let mut frame_reach = vec![0.0; world.robot.links().len()];
+    let mut frame_reach = vec![0.0; world.robot().links().len()];
     let mut radius: f64 = 0.0;
-    for &j in &group.moving_joints {
+    for &j in group.moving_joints() {
         let joint = &joints[j];
         let travel = match joint.kind {
             JointKind::Prismatic => {
@@ -415,20 +424,20 @@ mod tests {
         let home = world.home_configuration();
         let base = world.link_poses(&home);
         let mut rng = ChaCha8Rng::seed_from_u64(5);
-        for group in &world.groups {
+        for group in world.groups() {
             let (centre, reach) = reach_ball(world, group, &base).expect("revolute arms");
             let mut farthest: f64 = 0.0;
             for _ in 0..2000 {
                 let mut q = home.clone();
-                let arm: Vec<f64> = (0..group.chain.dof())
-                    .map(|k| rng.random_range(group.chain.lower[k]..=group.chain.upper[k]))
+                let arm: Vec<f64> = (0..group.chain().dof())
+                    .map(|k| rng.random_range(group.chain().lower()[k]..=group.chain().upper()[k]))
                     .collect();
-                set_arm(&mut q, &group.chain, &arm);
+                set_arm(&mut q, group.chain(), &arm);
                 let poses = world.link_poses(&q);
-                for &l in &group.moving_links {
+                for &l in group.moving_links() {
                     if let Some((c, r)) = world.collision().bounding_sphere(l) {
                         let d = (poses[l] * c - centre).norm() + r;
-                        assert!(d <= reach, "{}: {d} > {reach}", group.name);
+                        assert!(d <= reach, "{}: {d} > {reach}", group.name());
                         farthest = farthest.max(d);
                     }
                 }
@@ -437,7 +446,7 @@ mod tests {
             assert!(
                 farthest > 0.8 * reach,
                 "{}: {farthest} of {reach}",
-                group.name
+                group.name()
             );
         }
     }

@@ -35,10 +35,10 @@ impl FreeMotion<'_> {
     /// # Errors
     /// Settings that OMPL would refuse are refused either way ([`ompl::check`]).
     pub fn plan(&self) -> Result<Vec<Vec<f64>>> {
-        let chain = &self.group.chain;
+        let chain = self.group.chain();
         let query = MotionQuery {
-            lower: &chain.lower,
-            upper: &chain.upper,
+            lower: chain.lower(),
+            upper: chain.upper(),
             start: &self.start,
             goals: &self.goals,
         };
@@ -47,7 +47,7 @@ impl FreeMotion<'_> {
             return Ok(direct);
         }
         let mut path = ompl::plan(&query, &self.checker, &self.planner).map_err(|e| match e {
-            Error::NoPlan(why) => Error::NoPlan(format!("{}: {why}", self.what)),
+            Error::NoPlan { cause, why } => Error::no_plan(cause, format!("{}: {why}", self.what)),
             other => other,
         })?;
         let end = self.goals[closest(&self.goals, path.last())].clone();

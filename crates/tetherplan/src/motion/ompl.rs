@@ -73,7 +73,7 @@ use std::sync::{Mutex, Once};
 use std::time::{Duration, Instant};
 
 pub use super::cancel::CancelToken;
-use crate::{Error, Result};
+use crate::error::{Error, NoPlanCause, Result};
 
 mod benchmark;
 pub use benchmark::{benchmark, BenchmarkPlanner, BenchmarkSettings};
@@ -339,10 +339,13 @@ pub fn plan(
         ));
     }
     if !outcome.solved {
-        return Err(Error::NoPlan(format!(
-            "{} found no exact solution ({}) after {:.3} s",
-            settings.planner, outcome.status, outcome.elapsed_s
-        )));
+        return Err(Error::no_plan(
+            NoPlanCause::MotionNotFound,
+            format!(
+                "{} found no exact solution ({}) after {:.3} s",
+                settings.planner, outcome.status, outcome.elapsed_s
+            ),
+        ));
     }
     Ok(outcome
         .states

@@ -141,7 +141,7 @@ mod tests {
         let ball = |at: f64| LinkShape {
             origin: Iso3::translation(at, 0.0, 0.0),
             shape: SharedShape::ball(0.1),
-            source: crate::robot::ShapeSource::Sphere { radius: 0.1 },
+            source: crate::config::Shape::Sphere { radius: 0.1 },
         };
         let link = |name: &str, collision| Link {
             name: name.into(),

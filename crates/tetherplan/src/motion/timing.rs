@@ -11,7 +11,7 @@
 //! inserted as waypoints on the straight stretch (they do not change the path), so that the
 //! acceleration is constant between any two waypoints and [`sample`] is exact.
 
-use crate::error::{Error, Result};
+use crate::robot::JointLimits;
 
 /// Two stretch directions closer than this (difference of unit vectors) are the same
 /// direction: the path does not turn there.
@@ -29,54 +29,6 @@ pub struct TimedPath {
     pub velocities: Vec<Vec<f64>>,
     /// Index in [`TimedPath::waypoints`] of each waypoint of the path that was timed.
     pub original: Vec<usize>,
-}
-
-/// Joint velocity and acceleration limits, one per joint, each positive (infinity: no limit).
-#[derive(Debug, Clone, PartialEq)]
-pub struct JointLimits {
-    velocity: Vec<f64>,
-    acceleration: Vec<f64>,
-}
-
-impl JointLimits {
-    /// The limits `velocity` (rad/s or m/s) and `acceleration` (rad/s² or m/s²) of each joint.
-    ///
-    /// # Errors
-    /// [`Error::Query`] when the lists differ in length or a limit is not positive.
-    pub fn new(velocity: Vec<f64>, acceleration: Vec<f64>) -> Result<Self> {
-        if velocity.len() != acceleration.len() {
-            return Err(Error::Query(format!(
-                "{} velocity and {} acceleration limits",
-                velocity.len(),
-                acceleration.len()
-            )));
-        }
-        for (kind, values) in [("velocity", &velocity), ("acceleration", &acceleration)] {
-            if let Some((i, v)) = values
-                .iter()
-                .enumerate()
-                .find(|(_, v)| v.is_nan() || **v <= 0.0)
-            {
-                return Err(Error::Query(format!(
-                    "the {kind} limit of joint {i} is {v}: it must be positive"
-                )));
-            }
-        }
-        Ok(JointLimits {
-            velocity,
-            acceleration,
-        })
-    }
-
-    /// The speed limit of each joint.
-    pub fn velocity(&self) -> &[f64] {
-        &self.velocity
-    }
-
-    /// The acceleration limit of each joint.
-    pub fn acceleration(&self) -> &[f64] {
-        &self.acceleration
-    }
 }
 
 /// Times `path` from rest at `t0` to rest, following it exactly under `limits` (one per
@@ -178,7 +130,7 @@ fn time_stretch(stretch: &[Vec<f64>], limits: &JointLimits, out: &mut TimedPath)
             .map(|(di, l)| l / di.abs())
             .fold(f64::INFINITY, f64::min)
     };
-    let (v_max, a_max) = (bound(&limits.velocity), bound(&limits.acceleration));
+    let (v_max, a_max) = (bound(limits.velocity()), bound(limits.acceleration()));
     let t0 = *out.times.last().unwrap_or(&0.0);
     if !(v_max.is_finite() && a_max.is_finite()) {
         // Nothing moves (or no joint is limited): the stretch takes no time.
@@ -378,11 +330,5 @@ mod tests {
         let corner = timed.original[1];
         assert!(timed.velocities[corner].iter().all(|v| v.abs() < 1e-12));
         assert!((timed.position_of(1.5) - (corner as f64 + 1.0)).abs() < 1e-9);
-    }
-
-    #[test]
-    fn non_positive_limits_are_refused() {
-        assert!(JointLimits::new(vec![0.0], vec![1.0]).is_err());
-        assert!(JointLimits::new(vec![1.0], vec![f64::NAN]).is_err());
     }
 }

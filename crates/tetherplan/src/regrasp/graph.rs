@@ -3,6 +3,7 @@
 //! another pose with the same grasp, hand it over between the arms at one pose, and place it
 //! at the goal. [`Graph::shortest_path`] searches it without the edges already known to fail.
 
+pub use crate::config::CostModel;
 use crate::math::Iso3;
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap, HashSet};
@@ -144,36 +145,7 @@ fn splitmix64(x: u64) -> u64 {
     z ^ (z >> 31)
 }
 
-/// The named edge-cost models (the scene's `[regrasp] costs`, `tetherplan paper --costs`).
-#[derive(
-    Debug, Clone, Copy, Default, PartialEq, Eq, Hash, serde::Deserialize, serde::Serialize,
-)]
-#[serde(rename_all = "snake_case")]
-pub enum CostModel {
-    /// tetherplan's costs ([`Costs::default`]): handovers cost two transfers, and a
-    /// transfer costs more the more the tool turns.
-    #[default]
-    Tetherplan,
-    /// Wan et al.'s ([`Costs::wan`]): every edge 1, ties shuffled by the seed.
-    Wan,
-}
-
 impl CostModel {
-    /// The model's name, as in scene files and on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            CostModel::Tetherplan => "tetherplan",
-            CostModel::Wan => "wan",
-        }
-    }
-
-    /// The model called `name` (`tetherplan` or `wan`).
-    pub fn from_name(name: &str) -> Option<Self> {
-        [CostModel::Tetherplan, CostModel::Wan]
-            .into_iter()
-            .find(|m| m.name() == name)
-    }
-
     /// The model's costs; `seed` shuffles the ties of [`CostModel::Wan`].
     pub fn costs(self, seed: u64) -> Costs {
         match self {

@@ -77,7 +77,7 @@ impl HandoverSettings {
     /// Every candidate pose in `world`, positions outer, orientations inner.
     ///
     /// # Errors
-    /// [`Error::Query`] when the default positions are asked of a world without two arms.
+    /// [`Error::Invalid`] when the default positions are asked of a world without two arms.
     pub fn poses(&self, world: &World) -> Result<Vec<Iso3>> {
         let positions = match &self.positions {
             Some(list) => list.clone(),
@@ -131,20 +131,21 @@ pub const GRID_SPACING: f64 = 0.08;
 /// joint limits), the best reached first, at most 9.
 ///
 /// # Errors
-/// [`Error::Query`] for a world with fewer than two arms.
+/// [`Error::Invalid`] for a world with fewer than two arms.
 pub fn default_positions(world: &World) -> Result<Vec<[f64; 3]>> {
-    let [a, b] = match world.groups.as_slice() {
+    let [a, b] = match world.groups() {
         [a, b, ..] => [a, b],
         _ => {
-            return Err(Error::Query(
-                "handover positions: the world needs two arms".into(),
+            return Err(Error::invalid(
+                "robot.groups",
+                "handover positions: the world needs two arms",
             ))
         }
     };
     let home = world.home_configuration();
     let poses = world.link_poses(&home);
-    let base = |g: &crate::world::Group| poses[g.chain.base_link].translation.vector;
-    let tcp = |g: &crate::world::Group| poses[g.chain.tip_link].translation.vector;
+    let base = |g: &crate::world::Group| poses[g.chain().base_link()].translation.vector;
+    let tcp = |g: &crate::world::Group| poses[g.chain().tip_link()].translation.vector;
     let middle = (base(a) + base(b)) / 2.0;
     let across = (base(b) - base(a)).normalize();
     let tcps = (tcp(a) + tcp(b)) / 2.0;
@@ -157,14 +158,14 @@ pub fn default_positions(world: &World) -> Result<Vec<[f64; 3]>> {
     let centre = Vec3::new(middle.x, middle.y, tcps.z) + forward * (tcps - middle).dot(&forward);
     let directions = icosphere_vertices();
     let reached = |g: &crate::world::Group, p: &Vec3| -> Result<usize> {
-        let base_pose = poses[g.chain.base_link];
+        let base_pose = poses[g.chain().base_link()];
         let mut count = 0;
         for z in &directions {
             let rotation = UnitQuat::rotation_between(&Vec3::z(), z).unwrap_or_else(|| {
                 UnitQuat::from_axis_angle(&Vec3::x_axis(), std::f64::consts::PI)
             });
             let target = base_pose.inverse() * Iso3::from_parts(Translation3::from(*p), rotation);
-            if !g.ik.solve_all(&target, &g.home)?.is_empty() {
+            if !g.ik().solve_all(&target, g.home())?.is_empty() {
                 count += 1;
             }
         }

@@ -16,6 +16,7 @@ pub mod graph;
 pub mod handover;
 
 use crate::error::{Error, Result};
+pub use crate::error::{NoPlan, NoPlanCause};
 use crate::grasp::{Grasp, Gripper};
 use crate::math::Iso3;
 use crate::motion::checker::ArmChecker;
@@ -136,7 +137,7 @@ impl<'w> NodeTests<'w> {
         let handovers: Vec<Iso3> = candidates
             .iter()
             .copied()
-            .filter(|p| !task.constrained || world.tether.within_threshold(p))
+            .filter(|p| !task.constrained || world.tether().within_threshold(p))
             .collect();
         let pruned_by_theta = candidates.len() - handovers.len();
         let candidate_handovers = candidates.len();
@@ -150,7 +151,7 @@ impl<'w> NodeTests<'w> {
             )
         };
         let arms = world
-            .groups
+            .groups()
             .iter()
             .map(|group| ArmTests {
                 group,
@@ -161,9 +162,9 @@ impl<'w> NodeTests<'w> {
             })
             .collect();
         let grippers = world
-            .groups
+            .groups()
             .iter()
-            .map(|g| Gripper::from_robot(&world.robot, g.chain.tip_link, &g.gripper_links))
+            .map(|g| Gripper::from_robot(world.robot(), g.chain().tip_link(), g.gripper_links()))
             .collect::<Result<Vec<Gripper>>>()?;
         Ok(NodeTests {
             world,
@@ -207,14 +208,14 @@ impl<'w> NodeTests<'w> {
     fn arm(&self, node: &Node) -> Result<&ArmTests<'w>> {
         self.arms
             .get(node.arm)
-            .ok_or_else(|| Error::Query(format!("no arm with index {}", node.arm)))
+            .ok_or_else(|| Error::invalid("arm", format!("no arm with index {}", node.arm)))
     }
 
     fn grasp(&self, node: &Node) -> Result<&'w Grasp> {
         self.task
             .grasps
             .get(node.grasp)
-            .ok_or_else(|| Error::Query(format!("no grasp with index {}", node.grasp)))
+            .ok_or_else(|| Error::invalid("grasp", format!("no grasp with index {}", node.grasp)))
     }
 
     /// `cache[node]`, computed by `test` the first time.
@@ -391,7 +392,7 @@ impl<'w> NodeTests<'w> {
             return false;
         }
         let task = self.task;
-        let tether = &self.world.tether;
+        let tether = self.world.tether();
         let pose = self.pose(giver.place);
         let clear_of_cable = |node: &Node| {
             let tcp = pose * task.grasps[node.grasp].pose;
@@ -420,8 +421,8 @@ impl<'w> NodeTests<'w> {
             let target = self.world.arm_base_pose(group, q).inverse()
                 * (self.pose(node.place) * self.grasp(node)?.pose);
             Ok(!group
-                .ik
-                .solve_all(&target, &crate::world::arm_values(q, &group.chain))?
+                .ik()
+                .solve_all(&target, &crate::world::arm_values(q, group.chain()))?
                 .is_empty())
         })
     }
@@ -483,10 +484,13 @@ pub fn arms_with_a_node(
     let tests = NodeTests::new(world, task, settings, regrasp, &world.home_configuration())?;
     if let Place::Handover(k) = place {
         if k >= tests.handovers.len() {
-            return Err(Error::Query(format!(
-                "handover pose {k} does not exist: the task has {} after θ pruning",
-                tests.handovers.len()
-            )));
+            return Err(Error::invalid(
+                "handover",
+                format!(
+                    "handover pose {k} does not exist: the task has {} after θ pruning",
+                    tests.handovers.len()
+                ),
+            ));
         }
     }
     let mut arms = Vec::new();
@@ -499,59 +503,6 @@ pub fn arms_with_a_node(
         }
     }
     Ok(arms)
-}
-
-/// Why the regrasp planner found no plan.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum NoPlanCause {
-    /// No arm has a valid IK branch with a straight approach at the start for any grasp (or
-    /// the task has no grasps).
-    NoIkAtStart,
-    /// No arm can hold the tool at the goal with a valid IK branch and a straight retreat.
-    NoIkAtGoal,
-    /// θ at the goal pose is above the threshold (constrained): no grasp can help.
-    ThetaAtGoal,
-    /// The graph has no route left from the start to the goal.
-    NoRoute,
-    /// Motion planning failed [`RegraspSettings::max_motion_failures`] times.
-    MotionBudget,
-}
-
-impl NoPlanCause {
-    /// Every cause, in the order reports list them.
-    pub const ALL: [NoPlanCause; 5] = [
-        NoPlanCause::NoIkAtStart,
-        NoPlanCause::NoIkAtGoal,
-        NoPlanCause::ThetaAtGoal,
-        NoPlanCause::NoRoute,
-        NoPlanCause::MotionBudget,
-    ];
-
-    /// The cause in words, for reports.
-    pub fn describe(self) -> &'static str {
-        match self {
-            NoPlanCause::NoIkAtStart => "no IK at the start",
-            NoPlanCause::NoIkAtGoal => "no IK at the goal",
-            NoPlanCause::ThetaAtGoal => "θ at the goal",
-            NoPlanCause::NoRoute => "no route",
-            NoPlanCause::MotionBudget => "motion budget spent",
-        }
-    }
-}
-
-/// A task without a plan: the cause, and why in words.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct NoPlan {
-    /// The cause.
-    pub cause: NoPlanCause,
-    /// The reason in words (as [`Error::NoPlan`] carries it).
-    pub why: String,
-}
-
-impl NoPlan {
-    fn new(cause: NoPlanCause, why: String) -> Self {
-        NoPlan { cause, why }
-    }
 }
 
 /// Plans `task` with both arms and handovers where needed.
@@ -569,7 +520,7 @@ pub fn plan(
     settings: &PlanSettings,
     regrasp: &RegraspSettings,
 ) -> Result<Plan> {
-    plan_or_cause(world, task, settings, regrasp)?.map_err(|no| Error::NoPlan(no.why))
+    plan_or_cause(world, task, settings, regrasp)?.map_err(Error::from)
 }
 
 /// The regrasp planner of one world: plans tasks from wherever the robot is, and can bring
@@ -611,11 +562,10 @@ impl<'w> Planner<'w> {
     /// as [`World::home_configuration`] orders them).
     ///
     /// # Errors
-    /// [`Error::Query`] when `start` has the wrong length, a value outside its joint's limits
+    /// [`Error::Invalid`] when `start` has the wrong length, a value outside its joint's limits
     /// or not finite; [`Error::NoPlan`] as [`plan`].
     pub fn plan(&self, task: &Task, start: &[f64]) -> Result<Plan> {
-        self.plan_or_cause(task, start, None)?
-            .map_err(|no| Error::NoPlan(no.why))
+        self.plan_or_cause(task, start, None)?.map_err(Error::from)
     }
 
     /// [`Planner::plan`], then every arm moves (gripper open, the tool left at the goal) to
@@ -625,7 +575,7 @@ impl<'w> Planner<'w> {
     /// As [`Planner::plan`], for `end` as for `start`.
     pub fn plan_returning(&self, task: &Task, start: &[f64], end: &[f64]) -> Result<Plan> {
         self.plan_or_cause(task, start, Some(end))?
-            .map_err(|no| Error::NoPlan(no.why))
+            .map_err(Error::from)
     }
 
     /// [`Planner::plan`] or [`Planner::plan_returning`], with "no plan" answered as
@@ -675,14 +625,7 @@ fn search_and_follow(
     let started = Instant::now();
     match task.check(world, settings) {
         Ok(()) => {}
-        Err(Error::NoPlan(why)) => {
-            let cause = if task.grasps.is_empty() {
-                NoPlanCause::NoIkAtStart
-            } else {
-                NoPlanCause::ThetaAtGoal
-            };
-            return Ok(Err(NoPlan::new(cause, why)));
-        }
+        Err(Error::NoPlan { cause, why }) => return Ok(Err(NoPlan { cause, why })),
         Err(other) => return Err(other),
     }
     if !grasps_left_out(task, regrasp).is_empty() {
@@ -793,7 +736,7 @@ fn search_and_follow(
                     ..stepper.finish(started)
                 }))
             }
-            Err((edge, Error::NoPlan(why))) => {
+            Err((edge, Error::NoPlan { why, .. })) => {
                 let failure = format!("{}: {why}", describe(world, task, &edge));
                 tracing::debug!(after_s = started.elapsed().as_secs_f64(), "{failure}");
                 failures.push(failure);
@@ -913,7 +856,7 @@ fn follow_edge<'w>(
     edge: &Edge,
     next: Option<&Edge>,
 ) -> std::result::Result<(), Box<(Edge, Error)>> {
-    let group = |n: &Node| &world.groups[n.arm];
+    let group = |n: &Node| &world.groups()[n.arm];
     let grasp = |n: &Node| -> &Grasp { &task.grasps[n.grasp] };
     let fail = |e: Error| Box::new((*edge, e));
     let next_pose = match next {
@@ -978,9 +921,9 @@ fn return_to<'w>(
     let (Some(end), Some(last)) = (end, route.last()) else {
         return Ok(());
     };
-    for group in &world.groups {
-        let target = crate::world::arm_values(end, &group.chain);
-        if crate::world::arm_values(stepper.configuration(), &group.chain) != target {
+    for group in world.groups() {
+        let target = crate::world::arm_values(end, group.chain());
+        if crate::world::arm_values(stepper.configuration(), group.chain()) != target {
             stepper
                 .go_to(group, ToolAt::Free(task.goal), &target, "return to the end")
                 .map_err(|e| Box::new((*last, e)))?;
@@ -999,7 +942,8 @@ fn describe(world: &World, task: &Task, edge: &Edge) -> String {
     let hold = |n: &Node| {
         format!(
             "{} with `{}`",
-            world.groups[n.arm].name, task.grasps[n.grasp].name
+            world.groups()[n.arm].name(),
+            task.grasps[n.grasp].name
         )
     };
     match edge {

@@ -23,27 +23,84 @@ pub struct ChainJoint {
 #[derive(Debug, Clone)]
 pub struct Chain {
     /// Group name (for example `left_arm`).
-    pub name: String,
+    name: String,
     /// Index of the base link in the robot.
-    pub base_link: usize,
+    base_link: usize,
     /// Index of the tip link in the robot.
-    pub tip_link: usize,
+    tip_link: usize,
     /// Movable joints from base to tip.
-    pub joints: Vec<ChainJoint>,
+    joints: Vec<ChainJoint>,
     /// Fixed transform from the last movable joint's moved frame to the tip link frame.
-    pub tip_offset: Iso3,
+    tip_offset: Iso3,
     /// For each chain joint, its index in the robot's full configuration vector.
-    pub dof_indices: Vec<usize>,
+    dof_indices: Vec<usize>,
     /// For each chain joint, its index in [`Robot::joints`].
-    pub robot_joints: Vec<usize>,
+    robot_joints: Vec<usize>,
     /// Lower joint limits.
-    pub lower: Vec<f64>,
+    lower: Vec<f64>,
     /// Upper joint limits.
-    pub upper: Vec<f64>,
+    upper: Vec<f64>,
     /// Joint velocity limits.
-    pub max_velocity: Vec<f64>,
+    max_velocity: Vec<f64>,
     /// Joint effort limits.
-    pub max_effort: Vec<f64>,
+    max_effort: Vec<f64>,
+}
+
+impl Chain {
+    /// Group name (for example `left_arm`).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Index of the base link in the robot.
+    pub fn base_link(&self) -> usize {
+        self.base_link
+    }
+
+    /// Index of the tip link in the robot.
+    pub fn tip_link(&self) -> usize {
+        self.tip_link
+    }
+
+    /// Movable joints from base to tip.
+    pub fn joints(&self) -> &[ChainJoint] {
+        &self.joints
+    }
+
+    /// Fixed transform from the last movable joint's moved frame to the tip link frame.
+    pub fn tip_offset(&self) -> Iso3 {
+        self.tip_offset
+    }
+
+    /// For each chain joint, its index in the robot's full configuration vector.
+    pub fn dof_indices(&self) -> &[usize] {
+        &self.dof_indices
+    }
+
+    /// For each chain joint, its index in [`Robot::joints`].
+    pub fn robot_joints(&self) -> &[usize] {
+        &self.robot_joints
+    }
+
+    /// Lower joint limits.
+    pub fn lower(&self) -> &[f64] {
+        &self.lower
+    }
+
+    /// Upper joint limits.
+    pub fn upper(&self) -> &[f64] {
+        &self.upper
+    }
+
+    /// Joint velocity limits.
+    pub fn max_velocity(&self) -> &[f64] {
+        &self.max_velocity
+    }
+
+    /// Joint effort limits.
+    pub fn max_effort(&self) -> &[f64] {
+        &self.max_effort
+    }
 }
 
 impl Chain {

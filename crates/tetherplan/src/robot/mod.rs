@@ -2,9 +2,11 @@
 
 pub mod chain;
 pub mod ik;
+pub mod limits;
 pub mod mesh;
 pub mod model;
 pub mod urdf;
 
 pub use chain::{Chain, ChainJoint};
-pub use model::{Joint, JointKind, Link, LinkShape, Robot, ShapeSource};
+pub use limits::JointLimits;
+pub use model::{Joint, JointKind, Link, LinkShape, Robot};

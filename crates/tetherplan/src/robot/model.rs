@@ -1,9 +1,9 @@
 //! The robot as a kinematic tree: links, joints, and forward kinematics of every link.
 
+use crate::config::Shape;
 use crate::error::{Error, Result};
 use crate::math::{Iso3, UnitQuat, UnitVec3, Vec3};
 use parry3d_f64::shape::SharedShape;
-use std::path::PathBuf;
 
 /// How a joint moves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -62,45 +62,6 @@ impl Joint {
     }
 }
 
-/// Where a collision shape came from: kept so that viewers can draw the same geometry.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-#[serde(tag = "type", rename_all = "snake_case")]
-pub enum ShapeSource {
-    /// A box with the given full side lengths.
-    Box {
-        /// Side lengths x, y, z (m).
-        size: [f64; 3],
-    },
-    /// A cylinder along its local z axis.
-    Cylinder {
-        /// Radius (m).
-        radius: f64,
-        /// Length (m).
-        length: f64,
-    },
-    /// A sphere.
-    Sphere {
-        /// Radius (m).
-        radius: f64,
-    },
-    /// A capsule along its local z axis.
-    Capsule {
-        /// Radius (m).
-        radius: f64,
-        /// Length of the segment between the two hemisphere centres (m).
-        length: f64,
-    },
-    /// A mesh file, used as its convex hull.
-    Mesh {
-        /// The mesh file (in files: key `file`; resolved against the file's folder when
-        /// loaded).
-        #[serde(rename = "file")]
-        path: PathBuf,
-        /// Scale applied to the mesh.
-        scale: [f64; 3],
-    },
-}
-
 /// One collision shape of a link, placed in the link frame.
 #[derive(Clone)]
 pub struct LinkShape {
@@ -109,20 +70,7 @@ pub struct LinkShape {
     /// The parry shape.
     pub shape: SharedShape,
     /// What the shape was built from.
-    pub source: ShapeSource,
-}
-
-impl ShapeSource {
-    /// The shape's `type` in files (`box`, `cylinder`, `sphere`, `capsule`, `mesh`).
-    pub fn type_name(&self) -> &'static str {
-        match self {
-            ShapeSource::Box { .. } => "box",
-            ShapeSource::Cylinder { .. } => "cylinder",
-            ShapeSource::Sphere { .. } => "sphere",
-            ShapeSource::Capsule { .. } => "capsule",
-            ShapeSource::Mesh { .. } => "mesh",
-        }
-    }
+    pub source: Shape,
 }
 
 impl LinkShape {
@@ -132,7 +80,7 @@ impl LinkShape {
     ///
     /// Fails with [`Error::Mesh`] for an unusable mesh and [`Error::Robot`] for a dimension
     /// that is not finite and positive (the caller adds where the shape came from).
-    pub fn from_source(source: ShapeSource, frame: Iso3) -> Result<Self> {
+    pub fn from_source(source: Shape, frame: Iso3) -> Result<Self> {
         let positive =
             |dims: &[(&str, f64)]| match dims.iter().find(|(_, v)| !(v.is_finite() && *v > 0.0)) {
                 Some((field, v)) => Err(Error::Robot(format!(
@@ -141,7 +89,7 @@ impl LinkShape {
                 None => Ok(()),
             };
         let (origin, shape) = match &source {
-            ShapeSource::Box { size } => {
+            Shape::Box { size } => {
                 positive(&[
                     ("box size x", size[0]),
                     ("box size y", size[1]),
@@ -152,24 +100,22 @@ impl LinkShape {
                     SharedShape::cuboid(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0),
                 )
             }
-            &ShapeSource::Cylinder { radius, length } => {
+            &Shape::Cylinder { radius, length } => {
                 positive(&[("cylinder radius", radius), ("cylinder length", length)])?;
                 (
                     frame * cylinder_turn(),
                     SharedShape::cylinder(length / 2.0, radius),
                 )
             }
-            &ShapeSource::Sphere { radius } => {
+            &Shape::Sphere { radius } => {
                 positive(&[("sphere radius", radius)])?;
                 (frame, SharedShape::ball(radius))
             }
-            &ShapeSource::Capsule { radius, length } => {
+            &Shape::Capsule { radius, length } => {
                 positive(&[("capsule radius", radius), ("capsule length", length)])?;
                 (frame, SharedShape::capsule_z(length / 2.0, radius))
             }
-            ShapeSource::Mesh { path, scale } => {
-                (frame, super::mesh::load_convex_mesh(path, *scale)?)
-            }
+            Shape::Mesh { path, scale } => (frame, super::mesh::load_convex_mesh(path, *scale)?),
         };
         Ok(LinkShape {
             origin,
@@ -182,7 +128,7 @@ impl LinkShape {
     /// inverse of the turn [`LinkShape::from_source`] applies.
     pub fn source_frame(&self) -> Iso3 {
         match self.source {
-            ShapeSource::Cylinder { .. } => self.origin * cylinder_turn().inverse(),
+            Shape::Cylinder { .. } => self.origin * cylinder_turn().inverse(),
             _ => self.origin,
         }
     }

@@ -16,10 +16,11 @@
 //!   z; meshes the convex hull of the file ([`super::mesh`]).
 //! - **Cylinders**: URDF cylinders lie along their local z axis, parry's along local y, so
 //!   a cylinder's [`LinkShape::origin`] is the URDF origin times `Rx(π/2)`. The URDF frame
-//!   (in which [`ShapeSource::Cylinder`] is along z) is [`LinkShape::source_frame`].
+//!   (in which [`Shape::Cylinder`] is along z) is [`LinkShape::source_frame`].
 
 use super::mesh::resolve_mesh_path;
-use super::model::{Joint, JointKind, Link, LinkShape, Robot, ShapeSource};
+use super::model::{Joint, JointKind, Link, LinkShape, Robot};
+use crate::config::Shape;
 use crate::error::{Error, Result};
 use crate::math::{iso_xyz_rpy, Iso3, UnitVec3, Vec3};
 use std::collections::HashMap;
@@ -175,11 +176,11 @@ fn shape(
 ) -> Result<LinkShape> {
     use urdf_rs::Geometry as G;
     let source = match geometry {
-        G::Box { size } => ShapeSource::Box { size: size.0 },
-        &G::Cylinder { radius, length } => ShapeSource::Cylinder { radius, length },
-        &G::Sphere { radius } => ShapeSource::Sphere { radius },
-        &G::Capsule { radius, length } => ShapeSource::Capsule { radius, length },
-        G::Mesh { filename, scale } => ShapeSource::Mesh {
+        G::Box { size } => Shape::Box { size: size.0 },
+        &G::Cylinder { radius, length } => Shape::Cylinder { radius, length },
+        &G::Sphere { radius } => Shape::Sphere { radius },
+        &G::Capsule { radius, length } => Shape::Capsule { radius, length },
+        G::Mesh { filename, scale } => Shape::Mesh {
             path: resolve_mesh_path(filename, base_dir).map_err(|e| in_context(e, what, file))?,
             scale: scale.as_ref().map_or([1.0; 3], |s| s.0),
         },

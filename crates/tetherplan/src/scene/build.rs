@@ -1,10 +1,9 @@
 //! From a validated [`SceneConfig`] to the runtime [`Scene`]: the [`World`], the [`Task`]
 //! and the [`PlanSettings`].
 
-use super::schema::{SceneConfig, TaskConfig, TaskMode};
-use super::shape::Pose;
+use crate::config::fields::invalid;
+use crate::config::{Pose, SceneConfig, TaskConfig, TaskMode};
 use crate::error::{Error, Result};
-use crate::fields::invalid;
 use crate::grasp::{combine, sample_grasps, Grasp, GraspSamplerSettings, Gripper};
 use crate::motion::certify::CertifySettings;
 use crate::motion::ompl::PlannerSettings;
@@ -30,7 +29,7 @@ pub struct Scene {
 impl Scene {
     /// Reads, validates and builds the scene file at `path`.
     pub fn load(path: &Path) -> Result<Self> {
-        Self::from_config(super::load_scene(path)?)
+        Self::from_config(crate::config::load_scene(path)?)
     }
 
     /// Builds the robot, world ([`WorldBuilder::from_config`]) and task that `config`
@@ -167,15 +166,19 @@ pub fn build_task(
 /// Antipodal grasps on the world's tool for the first arm's gripper (the arms carry the
 /// same gripper model), sampled with `seed`: at most `count`, every one found when `None`.
 fn sampled_grasps(world: &World, count: Option<usize>, seed: u64) -> Result<Vec<Grasp>> {
-    let Some(group) = world.groups.first().filter(|_| count != Some(0)) else {
+    let Some(group) = world.groups().first().filter(|_| count != Some(0)) else {
         return Ok(Vec::new());
     };
-    let gripper = Gripper::from_robot(&world.robot, group.chain.tip_link, &group.gripper_links)?;
+    let gripper = Gripper::from_robot(
+        world.robot(),
+        group.chain().tip_link(),
+        group.gripper_links(),
+    )?;
     let settings = GraspSamplerSettings {
         max_grasps: count.unwrap_or(usize::MAX),
         seed,
-        reference: Some(world.tool.mass.center_of_mass),
+        reference: Some(world.tool().mass.center_of_mass),
         ..GraspSamplerSettings::default()
     };
-    sample_grasps(&world.tool.shapes, &gripper, &settings)
+    sample_grasps(&world.tool().shapes, &gripper, &settings)
 }

@@ -11,16 +11,15 @@ pub mod single_arm;
 pub mod steps;
 pub mod turns;
 
-use crate::error::{Error, Result};
-use crate::fields;
+use crate::config::fields;
+use crate::error::{Error, NoPlanCause, Result};
 use crate::grasp::Grasp;
 use std::f64::consts::PI;
 
 /// Smallest joint step (rad) of the output paths and of the certifier's re-check.
 pub const MIN_JOINT_STEP: f64 = 1e-4;
 
-/// Longest straight approach and retreat (m).
-pub const MAX_APPROACH_DISTANCE_M: f64 = 1.0;
+pub use crate::config::MAX_APPROACH_DISTANCE_M;
 use crate::math::Iso3;
 use crate::motion::certify::CertifySettings;
 use crate::motion::ompl::PlannerSettings;
@@ -75,13 +74,16 @@ impl Task {
     /// grasps, or (constrained) θ above the threshold at the goal.
     pub fn check_goal(&self, world: &World) -> Result<()> {
         if self.grasps.is_empty() {
-            return Err(Error::NoPlan("the task has no grasps".into()));
+            return Err(Error::no_plan(
+                NoPlanCause::NoGrasps,
+                "the task has no grasps",
+            ));
         }
-        if self.constrained && !world.tether.within_threshold(&self.goal) {
-            return Err(Error::NoPlan(format!(
+        if self.constrained && !world.tether().within_threshold(&self.goal) {
+            return Err(Error::no_plan(NoPlanCause::ThetaAtGoal, format!(
                 "θ at the goal pose is {:.1}°, above the {:.1}° threshold: no grasp can place the tool there",
-                world.tether.theta(&self.goal).to_degrees(),
-                world.tether.threshold.to_degrees()
+                world.tether().theta(&self.goal).to_degrees(),
+                world.tether().threshold.to_degrees()
             )));
         }
         Ok(())
@@ -154,5 +156,28 @@ impl Default for PlanSettings {
             output_step: 2f64.to_radians(),
             straight_first: true,
         }
+    }
+}
+
+impl Task {
+    /// The candidate grasps' names, in the order the planner tries them.
+    pub fn grasp_names(&self) -> Vec<String> {
+        self.grasps.iter().map(|g| g.name.clone()).collect()
+    }
+
+    /// The grasp `name`.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] naming the grasp and listing the task's grasps.
+    pub fn grasp(&self, name: &str) -> Result<&Grasp> {
+        self.grasps.iter().find(|g| g.name == name).ok_or_else(|| {
+            Error::invalid(
+                "grasp",
+                format!(
+                    "no grasp `{name}` in the task; its grasps: {}",
+                    self.grasp_names().join(", ")
+                ),
+            )
+        })
     }
 }

@@ -1,7 +1,7 @@
 //! The task planner's certification policy: every step is certified by the independent
 //! checker as it is planned, and which refusals end the step.
 
-use crate::error::{Error, Result};
+use crate::error::{Error, NoPlanCause, Result};
 use crate::motion::certify::{certify_motion, discontinuity, refused, CertifySettings};
 use crate::motion::description::Motion;
 use crate::plan::{Certificate, CheckKind};
@@ -26,10 +26,13 @@ pub(super) fn certify_step(
             CheckKind::Theta | CheckKind::CableBeforeGrasp | CheckKind::CableAfterGrasp
         );
         if constrained || !tether_only {
-            return Err(Error::NoPlan(format!(
-                "the certifier refused the {name} ({:?} at waypoint {:.2}: {})",
-                failure.check, failure.waypoint, failure.detail
-            )));
+            return Err(Error::no_plan(
+                NoPlanCause::Refused,
+                format!(
+                    "the certifier refused the {name} ({:?} at waypoint {:.2}: {})",
+                    failure.check, failure.waypoint, failure.detail
+                ),
+            ));
         }
     }
     Ok(certificate)

@@ -17,30 +17,30 @@ pub(super) fn profiles(
     for q in waypoints {
         match tool {
             ToolState::Resting { pose } => {
-                theta.push(world.tether.theta(pose).to_degrees());
+                theta.push(world.tether().theta(pose).to_degrees());
                 torques.push(Vec::new());
             }
             ToolState::Held { arm, grasp } => {
-                let Some(group) = world.group(arm) else {
+                let Ok(group) = world.arm(arm) else {
                     theta.push(f64::NAN);
                     torques.push(Vec::new());
                     continue;
                 };
                 let poses = world.link_poses(q);
-                let tcp = poses[group.chain.tip_link];
+                let tcp = poses[group.chain().tip_link()];
                 let tool_pose = tcp * grasp.inverse();
-                theta.push(world.tether.theta(&tool_pose).to_degrees());
-                let wrench = world.tether.gripper_wrench(
-                    &world.tool.mass,
+                theta.push(world.tether().theta(&tool_pose).to_degrees());
+                let wrench = world.tether().gripper_wrench(
+                    &world.tool().mass,
                     &tool_pose,
                     &tcp.translation.vector,
                 );
-                let to_base = poses[group.chain.base_link].rotation.inverse();
+                let to_base = poses[group.chain().base_link()].rotation.inverse();
                 let in_base = Wrench {
                     force: to_base * wrench.force,
                     moment: to_base * wrench.moment,
                 };
-                let jacobian = group.chain.jacobian(&arm_values(q, &group.chain));
+                let jacobian = group.chain().jacobian(&arm_values(q, group.chain()));
                 torques.push(joint_torques(&jacobian, &in_base).iter().copied().collect());
             }
         }

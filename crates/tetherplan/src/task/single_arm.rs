@@ -8,7 +8,7 @@
 
 use super::steps::{Stepper, ThenCarry, ToolAt};
 use super::{PlanSettings, Task};
-use crate::error::{Error, Result};
+use crate::error::{Error, NoPlanCause, Result};
 use crate::plan::Plan;
 use crate::world::World;
 use std::time::Instant;
@@ -20,14 +20,10 @@ use std::time::Instant;
 /// why no grasp can work (θ above the threshold at the goal in constrained mode).
 pub fn plan(world: &World, task: &Task, settings: &PlanSettings) -> Result<Plan> {
     let started = Instant::now();
-    let group = world.group(&task.arm).ok_or_else(|| {
-        Error::Query(format!(
-            "task arm `{}` is not a group of the robot",
-            task.arm
-        ))
-    })?;
+    let group = world.arm(&task.arm)?;
     task.check(world, settings)?;
     let mut reasons = Vec::new();
+    let mut causes = Vec::new();
     for grasp in &task.grasps {
         let mut stepper = Stepper::new(world, settings, task.constrained, task.approach_distance);
         let to_goal = ThenCarry {
@@ -45,9 +41,21 @@ pub fn plan(world: &World, task: &Task, settings: &PlanSettings) -> Result<Plan>
                     ..stepper.finish(started)
                 })
             }
-            Err(Error::NoPlan(reason)) => reasons.push(format!("grasp `{}`: {reason}", grasp.name)),
+            Err(Error::NoPlan { cause, why }) => {
+                causes.push(cause);
+                reasons.push(format!("grasp `{}`: {why}", grasp.name));
+            }
             Err(other) => return Err(other),
         }
     }
-    Err(Error::NoPlan(reasons.join("; ")))
+    Err(Error::no_plan(
+        most_common(&causes).unwrap_or(NoPlanCause::NoGrasps),
+        reasons.join("; "),
+    ))
+}
+
+/// The cause that most grasps failed with (the first of them on a tie).
+fn most_common(causes: &[NoPlanCause]) -> Option<NoPlanCause> {
+    let count = |c: &NoPlanCause| causes.iter().filter(|d| *d == c).count();
+    causes.iter().copied().rev().max_by_key(|c| count(c))
 }

@@ -11,7 +11,7 @@
 use super::policy::{certify_step, joined};
 use super::profile::profiles;
 use super::{turns, PlanSettings};
-use crate::error::{Error, Result};
+use crate::error::{Error, NoPlanCause, Result};
 use crate::grasp::Grasp;
 use crate::math::{Iso3, Vec3};
 use crate::motion::checker::{ArmChecker, CableRule, Carry, MotionSpec};
@@ -160,14 +160,19 @@ impl<'w> Stepper<'w> {
             check_theta: false,
         };
         let collisions = ArmChecker::new(self.world, group, &self.q, spec)?;
-        let start = arm_values(&self.q, &group.chain);
-        let walls = turns::Walls::new(&collisions, &start, &group.chain.lower, &group.chain.upper);
+        let start = arm_values(&self.q, group.chain());
+        let walls = turns::Walls::new(
+            &collisions,
+            &start,
+            group.chain().lower(),
+            group.chain().upper(),
+        );
         let count = paths.len();
         let reached = turns::into_reach(&walls, paths);
         if reached.is_empty() {
-            return Err(Error::NoPlan(format!(
+            return Err(Error::no_plan(NoPlanCause::JointWall, format!(
                 "{} {what}: a joint wall (a turn no state can pass) separates all {count} goal branches from the start",
-                group.name
+                group.name()
             )));
         }
         Ok(reached)
@@ -175,9 +180,9 @@ impl<'w> Stepper<'w> {
 
     fn group(&self, index: usize) -> Result<&'w Group> {
         self.world
-            .groups
+            .groups()
             .get(index)
-            .ok_or_else(|| Error::Query(format!("no arm with index {index}")))
+            .ok_or_else(|| Error::invalid("arm", format!("no arm with index {index}")))
     }
 
     /// The tool's world pose and the checker's view of it, for an arm that does not hold it.
@@ -186,7 +191,8 @@ impl<'w> Stepper<'w> {
             ToolAt::Free(pose) => (pose, Carry::Resting(pose), ToolState::Resting { pose }),
             ToolAt::HeldBy { group, grasp } => {
                 let holder = self.group(group)?;
-                let pose = self.world.link_poses(&self.q)[holder.chain.tip_link] * grasp.inverse();
+                let pose =
+                    self.world.link_poses(&self.q)[holder.chain().tip_link()] * grasp.inverse();
                 (
                     pose,
                     Carry::HeldByOther {
@@ -194,7 +200,7 @@ impl<'w> Stepper<'w> {
                         holder: group,
                     },
                     ToolState::Held {
-                        arm: holder.name.clone(),
+                        arm: holder.name().to_string(),
                         grasp,
                     },
                 )
@@ -222,7 +228,7 @@ impl<'w> Stepper<'w> {
             q,
             &Vec3::new(0.0, 0.0, along),
             self.settings.linear_step,
-            |pose, reference| group.ik.solve_nearest(pose, reference).ok().flatten(),
+            |pose, reference| group.ik().solve_nearest(pose, reference).ok().flatten(),
         )
         .ok_or_else(|| "the IK branch breaks along the straight line".to_string())?;
         let dense = densify(&path, self.settings.certify.max_joint_step);
@@ -241,18 +247,18 @@ impl<'w> Stepper<'w> {
     ) -> FreeMotion<'w> {
         FreeMotion {
             group,
-            start: arm_values(&self.q, &group.chain),
+            start: arm_values(&self.q, group.chain()),
             goals,
             checker,
             planner: planner_settings(
                 &self.settings.planner,
-                &group.chain.lower,
-                &group.chain.upper,
+                group.chain().lower(),
+                group.chain().upper(),
                 self.settings.certify.max_joint_step,
             ),
             joint_step: self.settings.certify.max_joint_step,
             straight_first: self.settings.straight_first,
-            what: format!("{} {what}", group.name),
+            what: format!("{} {what}", group.name()),
         }
     }
 
@@ -270,37 +276,42 @@ impl<'w> Stepper<'w> {
         let (pose, carry, _) = self.still_tool(tool)?;
         let checker = self.checker(group, carry)?;
         if let Some(contact) = checker.static_contact() {
-            return Err(Error::NoPlan(format!(
-                "before {} moves, {contact}",
-                group.name
-            )));
+            return Err(Error::no_plan(
+                NoPlanCause::InvalidStart,
+                format!("before {} moves, {contact}", group.name()),
+            ));
         }
-        if let Some(why) = checker.explain(&arm_values(&self.q, &group.chain)) {
-            return Err(Error::NoPlan(format!(
-                "{} cannot start its reach: {why}",
-                group.name
-            )));
+        if let Some(why) = checker.explain(&arm_values(&self.q, group.chain())) {
+            return Err(Error::no_plan(
+                NoPlanCause::InvalidStart,
+                format!("{} cannot start its reach: {why}", group.name()),
+            ));
         }
         let approaches = self.approaches(group, &pose, grasp, &checker, Branches::All)?;
         let mut approaches =
             self.within_reach(group, carry, approaches, "transit to the pre-grasp")?;
         if let Some(then) = then {
             let mut kept = Vec::new();
-            let mut why = String::new();
+            let mut first_failure = None;
             for path in approaches {
                 let Some(holding) = path.last() else { continue };
                 match self.carry_from(group, grasp, holding, then) {
                     Ok(()) => kept.push(path),
-                    Err(Error::NoPlan(reason)) if why.is_empty() => why = reason,
-                    Err(Error::NoPlan(_)) => {}
+                    Err(Error::NoPlan { cause, why }) => {
+                        first_failure.get_or_insert((cause, why));
+                    }
                     Err(other) => return Err(other),
                 }
             }
             if kept.is_empty() {
-                return Err(Error::NoPlan(format!(
-                    "{} can carry the tool on from none of its grasp branches: {why}",
-                    group.name
-                )));
+                let (cause, why) = first_failure.unwrap_or((NoPlanCause::JointWall, String::new()));
+                return Err(Error::no_plan(
+                    cause,
+                    format!(
+                        "{} can carry the tool on from none of its grasp branches: {why}",
+                        group.name()
+                    ),
+                ));
             }
             approaches = kept;
         }
@@ -326,13 +337,17 @@ impl<'w> Stepper<'w> {
         let pregrasp =
             self.in_arm_base(group, &(pose * grasp.pose)) * Translation3::new(0.0, 0.0, -d);
         let branches = group
-            .ik
-            .solve_all(&pregrasp, &arm_values(&self.q, &group.chain))?;
+            .ik()
+            .solve_all(&pregrasp, &arm_values(&self.q, group.chain()))?;
         if branches.is_empty() {
-            return Err(Error::NoPlan(format!(
-                "no IK for {} at the pre-grasp of `{}`",
-                group.name, grasp.name
-            )));
+            return Err(Error::no_plan(
+                NoPlanCause::NoIkAtStart,
+                format!(
+                    "no IK for {} at the pre-grasp of `{}`",
+                    group.name(),
+                    grasp.name
+                ),
+            ));
         }
         usable(
             branches
@@ -341,10 +356,13 @@ impl<'w> Stepper<'w> {
             wanted,
         )
         .map_err(|why| {
-            Error::NoPlan(format!(
-                "no pre-grasp IK branch of {} has a valid straight approach ({why})",
-                group.name
-            ))
+            Error::no_plan(
+                NoPlanCause::NoIkAtStart,
+                format!(
+                    "no pre-grasp IK branch of {} has a valid straight approach ({why})",
+                    group.name()
+                ),
+            )
         })
     }
 
@@ -361,9 +379,9 @@ impl<'w> Stepper<'w> {
         then: ThenCarry,
     ) -> Result<()> {
         let mut q = self.q.clone();
-        set_arm(&mut q, &group.chain, holding);
+        set_arm(&mut q, group.chain(), holding);
         if let Some(home_first) = then.home_first {
-            set_arm(&mut q, &home_first.chain, &home_first.home);
+            set_arm(&mut q, home_first.chain(), home_first.home());
         }
         let held = Stepper {
             world: self.world,
@@ -394,7 +412,7 @@ impl<'w> Stepper<'w> {
         let approach = approaches[closest(&motion.goals, transit.last())].clone();
         self.push(
             group,
-            format!("{} transit to the pre-grasp", group.name),
+            format!("{} transit to the pre-grasp", group.name()),
             SegmentKind::Transit,
             tool_state.clone(),
             false,
@@ -402,7 +420,7 @@ impl<'w> Stepper<'w> {
         )?;
         self.push(
             group,
-            format!("{} approach and grasp", group.name),
+            format!("{} approach and grasp", group.name()),
             SegmentKind::Approach,
             tool_state,
             false,
@@ -446,13 +464,17 @@ impl<'w> Stepper<'w> {
     ) -> Result<Vec<Vec<Vec<f64>>>> {
         let target = self.in_arm_base(group, &(to * grasp.pose));
         let branches = group
-            .ik
-            .solve_all(&target, &arm_values(&self.q, &group.chain))?;
+            .ik()
+            .solve_all(&target, &arm_values(&self.q, group.chain()))?;
         if branches.is_empty() {
-            return Err(Error::NoPlan(format!(
-                "no IK for {} holding `{}` at the target pose",
-                group.name, grasp.name
-            )));
+            return Err(Error::no_plan(
+                NoPlanCause::NoIkAtGoal,
+                format!(
+                    "no IK for {} holding `{}` at the target pose",
+                    group.name(),
+                    grasp.name
+                ),
+            ));
         }
         usable(
             branches.iter().map(|q| match (hold.explain(q), leave) {
@@ -465,10 +487,13 @@ impl<'w> Stepper<'w> {
             wanted,
         )
         .map_err(|why| {
-            Error::NoPlan(format!(
-                "no IK branch of {} is usable at the target ({why})",
-                group.name
-            ))
+            Error::no_plan(
+                NoPlanCause::NoIkAtGoal,
+                format!(
+                    "no IK branch of {} is usable at the target ({why})",
+                    group.name()
+                ),
+            )
         })
     }
 
@@ -499,11 +524,11 @@ impl<'w> Stepper<'w> {
         then_release: bool,
     ) -> Result<(FreeMotion<'w>, Vec<Vec<Vec<f64>>>)> {
         let checker = self.checker(group, Carry::Held(grasp.pose))?;
-        if let Some(why) = checker.explain(&arm_values(&self.q, &group.chain)) {
-            return Err(Error::NoPlan(format!(
-                "{} cannot start its transfer: {why}",
-                group.name
-            )));
+        if let Some(why) = checker.explain(&arm_values(&self.q, group.chain())) {
+            return Err(Error::no_plan(
+                NoPlanCause::InvalidStart,
+                format!("{} cannot start its transfer: {why}", group.name()),
+            ));
         }
         let retreats = self.target_branches(group, grasp, to, then_release)?;
         let retreats = self.within_reach(group, Carry::Held(grasp.pose), retreats, "transfer")?;
@@ -526,12 +551,12 @@ impl<'w> Stepper<'w> {
         let (motion, retreats) = self.carry_motion(group, grasp, to, then_release)?;
         let transfer = motion.plan()?;
         let held = ToolState::Held {
-            arm: group.name.clone(),
+            arm: group.name().to_string(),
             grasp: grasp.pose,
         };
         self.push(
             group,
-            format!("{} transfer", group.name),
+            format!("{} transfer", group.name()),
             SegmentKind::Transfer,
             held,
             true,
@@ -541,7 +566,7 @@ impl<'w> Stepper<'w> {
             let retreat = retreats[closest(&motion.goals, transfer.last())].clone();
             self.push(
                 group,
-                format!("{} release and retreat", group.name),
+                format!("{} release and retreat", group.name()),
                 SegmentKind::Retreat,
                 ToolState::Resting { pose: *to },
                 false,
@@ -556,20 +581,23 @@ impl<'w> Stepper<'w> {
     pub fn release(&mut self, group: &'w Group, tool: ToolAt) -> Result<()> {
         let (_, carry, tool_state) = self.still_tool(tool)?;
         let checker = self.checker(group, carry)?;
-        let q = arm_values(&self.q, &group.chain);
-        let tcp = self.world.link_poses(&self.q)[group.chain.tip_link];
+        let q = arm_values(&self.q, group.chain());
+        let tcp = self.world.link_poses(&self.q)[group.chain().tip_link()];
         let from = self.in_arm_base(group, &tcp);
         let retreat = self
             .straight(group, &from, &q, -self.approach_distance, &checker)
             .map_err(|why| {
-                Error::NoPlan(format!(
-                    "{} cannot retreat after releasing the tool: {why}",
-                    group.name
-                ))
+                Error::no_plan(
+                    NoPlanCause::NoIkAtGoal,
+                    format!(
+                        "{} cannot retreat after releasing the tool: {why}",
+                        group.name()
+                    ),
+                )
             })?;
         self.push(
             group,
-            format!("{} release and retreat", group.name),
+            format!("{} release and retreat", group.name()),
             SegmentKind::Retreat,
             tool_state,
             false,
@@ -580,7 +608,7 @@ impl<'w> Stepper<'w> {
 
     /// Transit of `group`, gripper open, back to its home configuration.
     pub fn go_home(&mut self, group: &'w Group, tool: ToolAt) -> Result<()> {
-        self.go_to(group, tool, &group.home, "return home")
+        self.go_to(group, tool, group.home(), "return home")
     }
 
     /// Transit of `group`, gripper open, to arm configuration `arm_q` (a segment named
@@ -598,7 +626,7 @@ impl<'w> Stepper<'w> {
         let path = motion.plan()?;
         self.push(
             group,
-            format!("{} {what}", group.name),
+            format!("{} {what}", group.name()),
             SegmentKind::Transit,
             tool_state,
             false,
@@ -622,7 +650,7 @@ impl<'w> Stepper<'w> {
             .iter()
             .map(|arm_q| {
                 let mut q = self.q.clone();
-                set_arm(&mut q, &group.chain, arm_q);
+                set_arm(&mut q, group.chain(), arm_q);
                 q
             })
             .collect();
@@ -647,7 +675,7 @@ impl<'w> Stepper<'w> {
         self.drafts.push(Draft {
             name,
             kind,
-            arm: group.name.clone(),
+            arm: group.name().to_string(),
             tool,
             gripper_closed,
             waypoints,
@@ -697,17 +725,14 @@ impl<'w> Stepper<'w> {
                 }
             })
             .collect();
-        let failure = segments.iter().find_map(|s| s.certificate.failure.clone());
         Plan {
             joint_names: world
-                .robot
+                .robot()
                 .dof_joints()
                 .iter()
-                .map(|&j| world.robot.joints()[j].name.clone())
+                .map(|&j| world.robot().joints()[j].name.clone())
                 .collect(),
             constrained: self.constrained,
-            certified: failure.is_none() && !segments.is_empty(),
-            failure,
             segments,
             planning_time_s: started.elapsed().as_secs_f64(),
             repairs: Vec::new(),

@@ -6,23 +6,12 @@
 //! `a` is the reference direction: world z (the paper's choice, the balancer being straight
 //! above the tool) or the real cable direction from the connection point to the anchor.
 
+pub use crate::config::ReferenceDirection;
 use crate::math::{Iso3, Point3, Vec3};
 use nalgebra::{DVector, Matrix6xX, Vector6};
-use serde::{Deserialize, Serialize};
 
 /// Standard gravity (m/s²).
 pub const GRAVITY: f64 = 9.80665;
-
-/// Which direction the cable is measured against.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum ReferenceDirection {
-    /// The world z axis, as in the paper (the balancer is straight above the tool).
-    #[default]
-    WorldZ,
-    /// The real cable direction, from the tool's connection point to the balancer's anchor.
-    Cable,
-}
 
 /// The balancer, its cable and the bending limit.
 #[derive(Debug, Clone, PartialEq)]

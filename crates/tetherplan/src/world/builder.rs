@@ -11,26 +11,19 @@ use std::path::{Path, PathBuf};
 
 use super::{Group, Tool, World};
 use crate::collision::{Acm, Obstacle};
+use crate::config::fields::{self, invalid};
+use crate::config::{
+    check_parts, BalancerConfig, GroupConfig, ObstacleConfig, SceneConfig, ToolConfig,
+};
 use crate::error::Result;
-use crate::fields::{self, invalid};
 use crate::math::Vec3;
 use crate::robot::urdf::{load_urdf, parse_urdf};
 use crate::robot::{LinkShape, Robot};
-use crate::scene::{BalancerConfig, GroupConfig, ObstacleConfig, SceneConfig, ToolConfig};
 use crate::tether::{Tether, ToolMass};
 
 /// Configurations sampled to find link pairs that never collide, when no SRDF is given
 /// (MoveIt's setup assistant uses 10,000 too).
 pub const ACM_SAMPLES: usize = 10_000;
-
-/// Largest tool mass (kg): spring balancers carry up to a few hundred kilograms.
-pub const MAX_TOOL_MASS_KG: f64 = 1000.0;
-/// Largest cable tension (N).
-pub const MAX_TENSION_N: f64 = 10_000.0;
-/// Largest cable radius (m).
-pub const MAX_CABLE_RADIUS_M: f64 = 0.1;
-/// Largest joint acceleration limit (°/s²).
-pub const MAX_ACCELERATION_DEG_S2: f64 = 100_000.0;
 
 /// Where the robot model comes from.
 #[derive(Debug, Clone)]
@@ -105,7 +98,7 @@ impl WorldBuilder {
     }
 
     /// The builder of the world a scene file describes (its paths already resolved, as
-    /// [`crate::scene::load_scene`] returns it).
+    /// [`crate::config::load_scene`] returns it).
     pub fn from_config(config: &SceneConfig) -> Self {
         let mut builder = WorldBuilder::new().urdf_file(&config.robot.urdf);
         if let Some(srdf) = &config.robot.srdf {
@@ -231,15 +224,7 @@ impl WorldBuilder {
             .obstacles
             .iter()
             .enumerate()
-            .map(|(i, o)| {
-                let placed = LinkShape::from_source(o.shape.clone(), o.pose.to_iso())
-                    .map_err(|e| invalid(&format!("environment[{i}]"), e.to_string()))?;
-                Ok(Obstacle {
-                    name: o.name.clone(),
-                    pose: placed.origin,
-                    shape: placed.shape,
-                })
-            })
+            .map(|(i, o)| obstacle(o, &format!("environment[{i}]")))
             .collect::<Result<Vec<_>>>()?;
         let shapes = tool
             .shapes
@@ -280,6 +265,17 @@ impl WorldBuilder {
     }
 }
 
+/// The obstacle `config` describes; `field` names it in errors.
+pub(super) fn obstacle(config: &ObstacleConfig, field: &str) -> Result<Obstacle> {
+    let placed = LinkShape::from_source(config.shape.clone(), config.pose.to_iso())
+        .map_err(|e| invalid(field, e.to_string()))?;
+    Ok(Obstacle {
+        name: config.name.clone(),
+        pose: placed.origin,
+        shape: placed.shape,
+    })
+}
+
 /// Adjacent links, and the SRDF's pairs or (without one) the sampled never-colliding ones.
 fn collision_matrix(robot: &Robot, srdf: Option<&Source>) -> Result<Acm> {
     let mut acm = Acm::adjacent(robot);
@@ -289,81 +285,6 @@ fn collision_matrix(robot: &Robot, srdf: Option<&Source>) -> Result<Acm> {
         None => acm = Acm::sampled_cached(robot, acm, ACM_SAMPLES, 0)?,
     }
     Ok(acm)
-}
-
-/// Checks the values of the world's parts, as the scene file's loader does; the first
-/// problem found is the error.
-pub(crate) fn check_parts(
-    groups: &[GroupConfig],
-    tool: &ToolConfig,
-    balancer: &BalancerConfig,
-    obstacles: &[ObstacleConfig],
-) -> Result<()> {
-    fields::non_empty_list("robot.groups", groups.len())?;
-    fields::unique_names("robot.groups", groups.iter().map(|g| g.name.as_str()))?;
-    for (i, g) in groups.iter().enumerate() {
-        let f = format!("robot.groups[{i}]");
-        fields::non_empty_str(&format!("{f}.base_link"), &g.base_link)?;
-        fields::non_empty_str(&format!("{f}.tip_link"), &g.tip_link)?;
-        fields::non_empty_list(&format!("{f}.home_deg"), g.home_deg.len())?;
-        fields::finite_all(&format!("{f}.home_deg"), &g.home_deg)?;
-        fields::positive(
-            &format!("{f}.max_acceleration_deg_s2"),
-            g.max_acceleration_deg_s2,
-        )?;
-        fields::within(
-            &format!("{f}.max_acceleration_deg_s2"),
-            g.max_acceleration_deg_s2,
-            0.0,
-            MAX_ACCELERATION_DEG_S2,
-            "°/s²",
-        )?;
-    }
-
-    fields::non_empty_str("tool.name", &tool.name)?;
-    fields::positive("tool.mass_kg", tool.mass_kg)?;
-    fields::within("tool.mass_kg", tool.mass_kg, 0.0, MAX_TOOL_MASS_KG, "kg")?;
-    fields::position("tool.center_of_mass", &tool.center_of_mass)?;
-    fields::position("tool.connection_point", &tool.connection_point)?;
-    fields::non_empty_list("tool.shapes", tool.shapes.len())?;
-    for (i, s) in tool.shapes.iter().enumerate() {
-        fields::shape(&format!("tool.shapes[{i}]"), &s.shape, &s.pose)?;
-    }
-    fields::pose("tool.start", &tool.start)?;
-
-    let b = balancer;
-    fields::position("balancer.anchor", &b.anchor)?;
-    fields::finite("balancer.threshold_deg", b.threshold_deg)?;
-    if !(b.threshold_deg > 0.0 && b.threshold_deg <= 180.0) {
-        return Err(invalid(
-            "balancer.threshold_deg",
-            format!("{} is outside (0, 180]", b.threshold_deg),
-        ));
-    }
-    fields::positive("balancer.tension_n", b.tension_n)?;
-    fields::within("balancer.tension_n", b.tension_n, 0.0, MAX_TENSION_N, "N")?;
-    fields::positive("balancer.cable_radius", b.cable_radius)?;
-    fields::within(
-        "balancer.cable_radius",
-        b.cable_radius,
-        0.0,
-        MAX_CABLE_RADIUS_M,
-        "m",
-    )?;
-    fields::non_negative("balancer.grasp_clearance", b.grasp_clearance)?;
-    fields::within(
-        "balancer.grasp_clearance",
-        b.grasp_clearance,
-        0.0,
-        fields::MAX_LENGTH_M,
-        "m",
-    )?;
-
-    fields::unique_names("environment", obstacles.iter().map(|o| o.name.as_str()))?;
-    for (i, o) in obstacles.iter().enumerate() {
-        fields::shape(&format!("environment[{i}]"), &o.shape, &o.pose)?;
-    }
-    Ok(())
 }
 
 /// The cable must hang: the anchor strictly above the tool's connection point at the start.

@@ -2,8 +2,9 @@
 
 use nalgebra::{Translation3, Vector3};
 use parry3d_f64::shape::SharedShape;
+use tetherplan::config::Shape;
 use tetherplan::math::{iso_xyz_rpy, Iso3, UnitVec3};
-use tetherplan::robot::{Joint, JointKind, Link, LinkShape, Robot, ShapeSource};
+use tetherplan::robot::{Joint, JointKind, Link, LinkShape, Robot};
 
 /// A link with the given shapes.
 pub fn link(name: &str, collision: Vec<LinkShape>) -> Link {
@@ -19,7 +20,7 @@ pub fn cuboid(xyz: [f64; 3], size: [f64; 3]) -> LinkShape {
     LinkShape {
         origin: Iso3::translation(xyz[0], xyz[1], xyz[2]),
         shape: SharedShape::cuboid(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0),
-        source: ShapeSource::Box { size },
+        source: Shape::Box { size },
     }
 }
 
@@ -33,7 +34,7 @@ pub fn capsule_x(x0: f64, x1: f64, radius: f64) -> LinkShape {
             [0.0, std::f64::consts::FRAC_PI_2, 0.0],
         ),
         shape: SharedShape::capsule_z(length / 2.0, radius),
-        source: ShapeSource::Capsule { radius, length },
+        source: Shape::Capsule { radius, length },
     }
 }
 
@@ -42,7 +43,7 @@ pub fn ball(xyz: [f64; 3], radius: f64) -> LinkShape {
     LinkShape {
         origin: Iso3::translation(xyz[0], xyz[1], xyz[2]),
         shape: SharedShape::ball(radius),
-        source: ShapeSource::Sphere { radius },
+        source: Shape::Sphere { radius },
     }
 }
 

@@ -62,11 +62,7 @@ pub(super) fn check_fits(world: &World, plan: &Plan) -> Result<()> {
             return Err(fail("times are not finite and non-decreasing".into()));
         }
         let arms = [Some(s.arm.as_str()), held_by(s)];
-        if let Some(arm) = arms
-            .into_iter()
-            .flatten()
-            .find(|a| world.group(a).is_none())
-        {
+        if let Some(arm) = arms.into_iter().flatten().find(|a| world.arm(a).is_err()) {
             return Err(fail(format!("unknown arm `{arm}`")));
         }
     }
@@ -122,8 +118,8 @@ fn places(plan: &Plan) -> Vec<Place> {
 /// Samples `plan` (checked with [`check_fits`]); `moving` are the robot links whose poses
 /// are recorded, the tool's pose comes after theirs.
 pub(super) fn sample(world: &World, plan: &Plan, moving: &[usize]) -> Result<Frames> {
-    let tether = &world.tether;
-    let all_links: Vec<usize> = (0..world.robot.links().len()).collect();
+    let tether = world.tether();
+    let all_links: Vec<usize> = (0..world.robot().links().len()).collect();
     let first_grasp = plan
         .segments
         .iter()
@@ -156,9 +152,9 @@ pub(super) fn sample(world: &World, plan: &Plan, moving: &[usize]) -> Result<Fra
             ToolState::Resting { pose } => *pose,
             ToolState::Held { arm, grasp } => {
                 let group = world
-                    .group(arm)
-                    .ok_or_else(|| Error::Plan(format!("unknown arm `{arm}`")))?;
-                poses[group.chain.tip_link] * grasp.inverse()
+                    .arm(arm)
+                    .map_err(|_| Error::Plan(format!("unknown arm `{arm}`")))?;
+                poses[group.chain().tip_link()] * grasp.inverse()
             }
         };
         for &l in moving {
@@ -182,7 +178,7 @@ pub(super) fn sample(world: &World, plan: &Plan, moving: &[usize]) -> Result<Fra
         frames.contact.push(match touching {
             None => -1,
             Some(l) => {
-                let name = &world.robot.links()[l].name;
+                let name = &world.robot().links()[l].name;
                 let index = match frames.contact_names.iter().position(|n| n == name) {
                     Some(i) => i,
                     None => {

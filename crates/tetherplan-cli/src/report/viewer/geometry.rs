@@ -62,7 +62,7 @@ pub(super) struct Body {
 /// The bodies of `world` with the robot at configuration `q`, and the robot links that
 /// move (in the order of their `moving` index; the tool comes after them).
 pub(super) fn bodies(world: &World, q: &[f64]) -> Result<(Vec<Body>, Vec<usize>)> {
-    let robot = &world.robot;
+    let robot = world.robot();
     let poses = world.link_poses(q);
     let moved = robot.links_moved_by(robot.dof_joints());
     let mut moving = Vec::new();
@@ -88,11 +88,16 @@ pub(super) fn bodies(world: &World, q: &[f64]) -> Result<(Vec<Body>, Vec<usize>)
         });
     }
     let mut shapes = Vec::new();
-    for shape in &world.tool.shapes {
-        push_shape(&*shape.shape, &shape.origin, &world.tool.name, &mut shapes)?;
+    for shape in &world.tool().shapes {
+        push_shape(
+            &*shape.shape,
+            &shape.origin,
+            &world.tool().name,
+            &mut shapes,
+        )?;
     }
     bodies.push(Body {
-        name: world.tool.name.clone(),
+        name: world.tool().name.clone(),
         role: Role::Tool,
         moving: Some(moving.len()),
         pose: None,

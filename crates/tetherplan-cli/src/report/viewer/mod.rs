@@ -92,14 +92,14 @@ fn page_data(world: &World, plan: &Plan, title: &str, back_link: Option<&str>) -
             v.check, v.segment, v.waypoint, v.detail
         )
     };
-    let anchor = world.tether.anchor;
+    let anchor = world.tether().anchor;
     let data = PageData {
         title,
         constrained: plan.constrained,
-        certified: plan.certified,
-        failure: plan.failure.as_ref().map(describe),
-        threshold_deg: world.tether.threshold.to_degrees(),
-        cable_radius: world.tether.cable_radius,
+        certified: plan.certified(),
+        failure: plan.failure().map(describe),
+        threshold_deg: world.tether().threshold.to_degrees(),
+        cable_radius: world.tether().cable_radius,
         anchor: [anchor.x, anchor.y, anchor.z],
         bodies,
         segments: plan

@@ -7,19 +7,10 @@ pub mod ur;
 pub use numeric::{NumericIk, NumericIkSettings};
 pub use ur::{IkSolutions, UrIk, UrParams};
 
+pub use crate::config::IkKind;
 use crate::error::{Error, Result};
 use crate::math::Iso3;
 use crate::robot::chain::Chain;
-
-/// Which IK solver a chain uses (scene TOML: `"ur"` or `"numeric"`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum IkKind {
-    /// Closed form for UR-type 6R arms ([`UrIk`]).
-    Ur,
-    /// Damped least squares for any chain ([`NumericIk`]).
-    Numeric,
-}
 
 /// An IK solver for one chain.
 // One solver per arm: the closed form's inline tables are not worth a box.

@@ -126,7 +126,7 @@ impl NumericIk {
         for _ in 0..self.settings.restarts {
             let start = (0..self.chain.dof())
                 .map(|i| {
-                    let (lo, hi) = (self.chain.lower[i], self.chain.upper[i]);
+                    let (lo, hi) = (self.chain.lower()[i], self.chain.upper()[i]);
                     let v = lo + rng.random::<f64>() * (hi - lo);
                     if v.is_finite() {
                         v
@@ -145,7 +145,7 @@ impl NumericIk {
     /// Value `v` of joint `i` clamped into its limits (non-finite values become 0 first).
     fn clamp(&self, i: usize, v: f64) -> f64 {
         let v = if v.is_finite() { v } else { 0.0 };
-        v.clamp(self.chain.lower[i], self.chain.upper[i])
+        v.clamp(self.chain.lower()[i], self.chain.upper()[i])
     }
 
     fn converged(&self, (dp, dr): &(Vec3, Vec3)) -> bool {

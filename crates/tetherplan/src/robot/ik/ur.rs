@@ -276,7 +276,7 @@ impl Line {
 fn ik_err(chain: &Chain, msg: String) -> Error {
     Error::Ik(format!(
         "chain `{}` is not a UR-type arm: {msg}",
-        chain.name
+        chain.name()
     ))
 }
 
@@ -291,23 +291,24 @@ fn sign_of(x: f64) -> f64 {
 /// Checks that `chain` has one ordered, non-NaN pair of limits per joint.
 pub(crate) fn check_limits(chain: &Chain) -> Result<()> {
     let n = chain.dof();
-    if chain.lower.len() != n || chain.upper.len() != n {
+    if chain.lower().len() != n || chain.upper().len() != n {
         return Err(Error::Ik(format!(
             "chain `{}` has {n} joints but {} lower and {} upper limits",
-            chain.name,
-            chain.lower.len(),
-            chain.upper.len()
+            chain.name(),
+            chain.lower().len(),
+            chain.upper().len()
         )));
     }
     for (j, (lo, hi)) in chain
-        .joints
+        .joints()
         .iter()
-        .zip(chain.lower.iter().zip(&chain.upper))
+        .zip(chain.lower().iter().zip(chain.upper()))
     {
         if lo.is_nan() || hi.is_nan() || lo > hi {
             return Err(Error::Ik(format!(
                 "chain `{}`: joint `{}` has invalid limits [{lo}, {hi}]",
-                chain.name, j.name
+                chain.name(),
+                j.name
             )));
         }
     }
@@ -402,7 +403,7 @@ impl UrIk {
             ));
         }
         check_limits(chain)?;
-        if let Some(j) = chain.joints.iter().find(|j| j.prismatic) {
+        if let Some(j) = chain.joints().iter().find(|j| j.prismatic) {
             return Err(ik_err(chain, format!("joint `{}` is prismatic", j.name)));
         }
         let mut lines = [Line {
@@ -410,7 +411,7 @@ impl UrIk {
             u: Vec3::z(),
         }; 6];
         let mut t = Iso3::identity();
-        for (line, joint) in lines.iter_mut().zip(&chain.joints) {
+        for (line, joint) in lines.iter_mut().zip(chain.joints()) {
             t *= joint.origin;
             *line = Line {
                 p: t.translation.vector,
@@ -500,7 +501,7 @@ impl UrIk {
         ik.params.tip = tip.to_iso();
         ik.tip_inv = tip.inverse();
         ik.tip_point = tip.p;
-        for (i, (lo, hi)) in chain.lower.iter().zip(&chain.upper).enumerate() {
+        for (i, (lo, hi)) in chain.lower().iter().zip(chain.upper()).enumerate() {
             ik.lower[i] = *lo;
             ik.upper[i] = *hi;
         }
@@ -524,7 +525,7 @@ impl UrIk {
             if dp > VERIFY_TOL || dr > VERIFY_TOL {
                 return Err(Error::Ik(format!(
                     "chain `{}`: derived UR model differs from the chain's FK at q = {q:?} by {dp:e} m, {dr:e} rad",
-                    chain.name
+                    chain.name()
                 )));
             }
         }

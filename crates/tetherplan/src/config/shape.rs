@@ -36,8 +36,58 @@ impl Pose {
     }
 }
 
-/// A collision primitive or mesh, in its own frame: the robot model's own shape type.
-pub use crate::robot::ShapeSource as Shape;
+/// A collision primitive or mesh, in its own frame, as written in a URDF or a scene file;
+/// the robot model keeps it beside each built shape so that viewers draw the same geometry.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum Shape {
+    /// A box with the given full side lengths.
+    Box {
+        /// Side lengths x, y, z (m).
+        size: [f64; 3],
+    },
+    /// A cylinder along its local z axis.
+    Cylinder {
+        /// Radius (m).
+        radius: f64,
+        /// Length (m).
+        length: f64,
+    },
+    /// A sphere.
+    Sphere {
+        /// Radius (m).
+        radius: f64,
+    },
+    /// A capsule along its local z axis.
+    Capsule {
+        /// Radius (m).
+        radius: f64,
+        /// Length of the segment between the two hemisphere centres (m).
+        length: f64,
+    },
+    /// A mesh file, used as its convex hull.
+    Mesh {
+        /// The mesh file (in files: key `file`; resolved against the file's folder when
+        /// loaded).
+        #[serde(rename = "file")]
+        path: PathBuf,
+        /// Scale applied to the mesh.
+        scale: [f64; 3],
+    },
+}
+
+impl Shape {
+    /// The shape's `type` in files (`box`, `cylinder`, `sphere`, `capsule`, `mesh`).
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            Shape::Box { .. } => "box",
+            Shape::Cylinder { .. } => "cylinder",
+            Shape::Sphere { .. } => "sphere",
+            Shape::Capsule { .. } => "capsule",
+            Shape::Mesh { .. } => "mesh",
+        }
+    }
+}
 
 fn unit_scale() -> [f64; 3] {
     [1.0; 3]

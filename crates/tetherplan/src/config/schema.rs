@@ -10,9 +10,6 @@ use std::path::PathBuf;
 use serde::{Deserialize, Deserializer, Serialize};
 
 use super::shape::{ObstacleConfig, Pose, ToolShape};
-use crate::regrasp::graph::CostModel;
-pub use crate::robot::ik::IkKind;
-pub use crate::tether::ReferenceDirection;
 
 /// A whole scene: robot, tool, balancer, obstacles, task and planner settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -231,11 +228,11 @@ pub struct TaskConfig {
     /// How the scene's grasps combine with the sampled ones: `add` (scene first) or
     /// `replace` (only the scene's, when it has any) (default: `add`).
     #[serde(default = "default_scene_grasps")]
-    pub scene_grasps: crate::grasp::SceneGrasps,
+    pub scene_grasps: SceneGrasps,
 }
 
-fn default_scene_grasps() -> crate::grasp::SceneGrasps {
-    crate::grasp::SceneGrasps::Add
+fn default_scene_grasps() -> SceneGrasps {
+    SceneGrasps::Add
 }
 
 fn default_approach_distance() -> f64 {
@@ -380,4 +377,66 @@ pub fn deserialize_params<'de, D: Deserializer<'de>>(
 ) -> Result<BTreeMap<String, String>, D::Error> {
     let raw = BTreeMap::<String, ParamValue>::deserialize(deserializer)?;
     Ok(raw.into_iter().map(|(k, v)| (k, v.0)).collect())
+}
+
+/// The named edge-cost models (the scene's `[regrasp] costs`, `tetherplan paper --costs`).
+#[derive(
+    Debug, Clone, Copy, Default, PartialEq, Eq, Hash, serde::Deserialize, serde::Serialize,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum CostModel {
+    /// tetherplan's costs (`Costs::default`): handovers cost two transfers, and a
+    /// transfer costs more the more the tool turns.
+    #[default]
+    Tetherplan,
+    /// Wan et al.'s (`Costs::wan`): every edge 1, ties shuffled by the seed.
+    Wan,
+}
+
+impl CostModel {
+    /// The model's name, as in scene files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            CostModel::Tetherplan => "tetherplan",
+            CostModel::Wan => "wan",
+        }
+    }
+
+    /// The model called `name` (`tetherplan` or `wan`).
+    pub fn from_name(name: &str) -> Option<Self> {
+        [CostModel::Tetherplan, CostModel::Wan]
+            .into_iter()
+            .find(|m| m.name() == name)
+    }
+}
+
+/// Which IK solver a chain uses (scene TOML: `"ur"` or `"numeric"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum IkKind {
+    /// Closed form for UR-type 6R arms (`robot::ik::UrIk`).
+    Ur,
+    /// Damped least squares for any chain (`robot::ik::NumericIk`).
+    Numeric,
+}
+
+/// Which direction the cable is measured against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ReferenceDirection {
+    /// The world z axis, as in the paper (the balancer is straight above the tool).
+    #[default]
+    WorldZ,
+    /// The real cable direction, from the tool's connection point to the balancer's anchor.
+    Cable,
+}
+
+/// How the grasps written in the scene combine with sampled ones.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SceneGrasps {
+    /// The scene's grasps first, then the sampled ones.
+    Add,
+    /// Only the scene's grasps (sampled ones are used only when the scene has none).
+    Replace,
 }

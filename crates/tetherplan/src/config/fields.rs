@@ -3,8 +3,8 @@
 
 use std::collections::HashSet;
 
+use super::{Pose, Shape};
 use crate::error::{Error, Result};
-use crate::scene::{Pose, Shape};
 
 /// An [`Error::Invalid`] for `field`.
 pub(crate) fn invalid(field: &str, message: impl Into<String>) -> Error {
