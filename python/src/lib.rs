@@ -8,9 +8,11 @@
 
 mod arrays;
 mod builder;
+mod cancel;
 mod errors;
 mod plan;
 mod scene;
+mod sources;
 
 use pyo3::prelude::*;
 
@@ -40,6 +42,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<builder::WorldBuilder>()?;
     m.add_class::<plan::Plan>()?;
     m.add_class::<plan::Segment>()?;
+    m.add_class::<plan::Failure>()?;
+    m.add_class::<cancel::CancelToken>()?;
     m.add_function(wrap_pyfunction!(planners, m)?)?;
     m.add_function(wrap_pyfunction!(planner_parameters, m)?)?;
     m.add_function(wrap_pyfunction!(pose, m)?)?;

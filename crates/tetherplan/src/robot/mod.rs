@@ -9,4 +9,4 @@ pub mod urdf;
 
 pub use chain::{Chain, ChainJoint};
 pub use limits::JointLimits;
-pub use model::{Joint, JointKind, Link, LinkShape, Robot};
+pub use model::{Joint, JointKind, Link, LinkShape, Mimic, Robot};
