@@ -5,6 +5,26 @@
 //! ([`motion::ompl`]), plan each arm motion. Every returned plan carries the verdict of an
 //! independent certifier ([`motion::certify`]).
 //!
+//! # Layers
+//!
+//! The modules form layers, each importing only from those below it (`tests/layers.rs`
+//! holds this order, `collision/` file by file):
+//!
+//! | layer | modules | what |
+//! |---|---|---|
+//! | 0 | [`math`], [`markup`], [`error`] | no project imports |
+//! | 1 | [`config`] | the plain serde data of scene files and their field checks |
+//! | 2 | [`robot`] | URDF model, FK, Jacobian, IK, joint limits |
+//! | 3 | [`collision`] | shapes and distances, sphere covers and the ACM, the collision model |
+//! | 4 | [`tether`] | cable, θ, torque |
+//! | 5 | [`grasp`] | grippers, grasp sampling |
+//! | 6 | [`world`] | the world, built from config through a validating builder |
+//! | 7 | [`motion`] | state checker, OMPL bridge, certifier, timing |
+//! | 8 | [`plan`], [`trajectory`] | the public result |
+//! | 9 | [`task`] | the single-arm steps |
+//! | 10 | [`regrasp`] | the dual-arm graph and search |
+//! | 11 | [`scene`] | loading files, assembling worlds and tasks |
+//!
 //! # Using it
 //!
 //! A [`world::World`] is built once, by [`world::WorldBuilder`] (or from a scene file by

@@ -409,7 +409,8 @@ impl StateValidity for ArmChecker<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::Scene;
+    use crate::config::load_scene;
+    use crate::world::WorldBuilder;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
     use std::path::Path;
@@ -419,8 +420,10 @@ mod tests {
     #[test]
     fn the_reach_ball_holds_every_moving_link() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/paper.toml");
-        let scene = Scene::load(&path).expect("the paper scene loads");
-        let world = &scene.world;
+        let config = load_scene(&path).expect("the paper scene parses");
+        let world = &WorldBuilder::from_config(&config)
+            .build()
+            .expect("the paper world builds");
         let home = world.home_configuration();
         let base = world.link_poses(&home);
         let mut rng = ChaCha8Rng::seed_from_u64(5);

@@ -1,0 +1,462 @@
+//! The node and edge tests of a task's regrasp graph, each run at most once, when the
+//! search first asks for it.
+
+use super::graph::{self, Costs, Edge, Node, Place};
+use super::handover::HandoverSettings;
+use super::RegraspSettings;
+use crate::error::{Error, NoPlan, NoPlanCause, Result};
+use crate::grasp::{Grasp, Gripper};
+use crate::math::Iso3;
+use crate::motion::checker::ArmChecker;
+use crate::plan::Plan;
+use crate::task::steps::{Branches, Stepper, ThenCarry, ToolAt};
+use crate::task::{PlanSettings, Task};
+use crate::world::{Group, World};
+use std::cell::{OnceCell, RefCell};
+use std::collections::{HashMap, HashSet};
+use std::time::Instant;
+
+pub(super) fn place_pose(task: &Task, handovers: &[Iso3], place: Place) -> Iso3 {
+    match place {
+        Place::Start => task.start,
+        Place::Goal => task.goal,
+        Place::Handover(k) => handovers[k],
+    }
+}
+
+/// The node and handover tests of the regrasp graph of one task, each run at most once, when
+/// first asked: with the other arm at home, a node is valid when its arm can reach the grasp
+/// with a valid straight approach (start), hold the tool there validly (handover), or hold it
+/// and retreat straight (goal); a handover needs the receiver to reach its grasp there with a
+/// straight approach, the two grippers clear of each other and of the cable, and the giver
+/// able to let go there; a transfer to the goal needs a goal branch that no joint wall
+/// separates from where the arm holds the tool.
+pub(super) struct NodeTests<'w> {
+    world: &'w World,
+    task: &'w Task,
+    handovers: Vec<Iso3>,
+    pruned_by_theta: usize,
+    /// How many candidate handover poses there were before θ pruning.
+    candidate_handovers: usize,
+    /// [`RegraspSettings::max_grasps`].
+    max_grasps: usize,
+    /// Every arm at home, before the grasp (for picking).
+    before: Stepper<'w>,
+    /// Every arm at home, after the grasp (for the other places).
+    after: Stepper<'w>,
+    arms: Vec<ArmTests<'w>>,
+    grippers: Vec<Gripper>,
+    valid: RefCell<HashMap<Node, bool>>,
+    receiver: RefCell<HashMap<Node, bool>>,
+    reaches: RefCell<HashMap<Node, bool>>,
+    lets_go: RefCell<HashMap<Node, bool>>,
+    reaches_goal: RefCell<HashMap<Node, bool>>,
+    /// Whether two grippers (arm and grasp each) can hold the tool together, decided once in
+    /// the tool frame and reused at every pose.
+    shareable: RefCell<HashMap<[(usize, usize); 2], bool>>,
+}
+
+/// The checkers of one arm's node tests, each built when first needed.
+pub(super) struct ArmTests<'w> {
+    group: &'w Group,
+    at_start: OnceCell<ArmChecker<'w>>,
+    at_goal: OnceCell<ArmChecker<'w>>,
+    at_handover: Vec<OnceCell<ArmChecker<'w>>>,
+    hold: Vec<OnceCell<ArmChecker<'w>>>,
+}
+
+/// The checker in `cell`, built by `build` the first time.
+pub(super) fn built<'c, 'w>(
+    cell: &'c OnceCell<ArmChecker<'w>>,
+    build: impl FnOnce() -> Result<ArmChecker<'w>>,
+) -> Result<&'c ArmChecker<'w>> {
+    match cell.get() {
+        Some(checker) => Ok(checker),
+        None => {
+            let checker = build()?;
+            Ok(cell.get_or_init(|| checker))
+        }
+    }
+}
+
+impl<'w> NodeTests<'w> {
+    /// The tests of `task`'s graph, with the arms that do not move where `rest` has them.
+    pub(super) fn new(
+        world: &'w World,
+        task: &'w Task,
+        settings_plan: &'w PlanSettings,
+        settings: &RegraspSettings,
+        rest: &[f64],
+    ) -> Result<Self> {
+        let candidates = settings.handover.poses(world)?;
+        let handovers: Vec<Iso3> = candidates
+            .iter()
+            .copied()
+            .filter(|p| !task.constrained || world.tether().within_threshold(p))
+            .collect();
+        let pruned_by_theta = candidates.len() - handovers.len();
+        let candidate_handovers = candidates.len();
+        let stepper = || {
+            Stepper::starting_at(
+                world,
+                settings_plan,
+                task.constrained,
+                task.approach_distance,
+                rest.to_vec(),
+            )
+        };
+        let arms = world
+            .groups()
+            .iter()
+            .map(|group| ArmTests {
+                group,
+                at_start: OnceCell::new(),
+                at_goal: OnceCell::new(),
+                at_handover: handovers.iter().map(|_| OnceCell::new()).collect(),
+                hold: task.grasps.iter().map(|_| OnceCell::new()).collect(),
+            })
+            .collect();
+        let grippers = world
+            .groups()
+            .iter()
+            .map(|g| g.gripper(world.robot()))
+            .collect::<Result<Vec<Gripper>>>()?;
+        Ok(NodeTests {
+            world,
+            task,
+            handovers,
+            pruned_by_theta,
+            candidate_handovers,
+            max_grasps: settings.max_grasps,
+            before: stepper(),
+            after: stepper().after_grasp(),
+            arms,
+            grippers,
+            valid: RefCell::new(HashMap::new()),
+            receiver: RefCell::new(HashMap::new()),
+            reaches: RefCell::new(HashMap::new()),
+            lets_go: RefCell::new(HashMap::new()),
+            reaches_goal: RefCell::new(HashMap::new()),
+            shareable: RefCell::new(HashMap::new()),
+        })
+    }
+
+    /// Every candidate node (arm, grasp, place), sorted.
+    pub(super) fn candidates(&self) -> Vec<Node> {
+        let places: Vec<Place> = std::iter::once(Place::Start)
+            .chain((0..self.handovers.len()).map(Place::Handover))
+            .chain(std::iter::once(Place::Goal))
+            .collect();
+        let mut nodes = Vec::new();
+        for arm in 0..self.arms.len() {
+            for grasp in 0..self.task.grasps.len().min(self.max_grasps) {
+                nodes.extend(places.iter().map(|&place| Node { arm, grasp, place }));
+            }
+        }
+        nodes
+    }
+
+    pub(super) fn pose(&self, place: Place) -> Iso3 {
+        place_pose(self.task, &self.handovers, place)
+    }
+
+    pub(super) fn arm(&self, node: &Node) -> Result<&ArmTests<'w>> {
+        self.arms
+            .get(node.arm)
+            .ok_or_else(|| Error::invalid("arm", format!("no arm with index {}", node.arm)))
+    }
+
+    pub(super) fn grasp(&self, node: &Node) -> Result<&'w Grasp> {
+        self.task
+            .grasps
+            .get(node.grasp)
+            .ok_or_else(|| Error::invalid("grasp", format!("no grasp with index {}", node.grasp)))
+    }
+
+    /// `cache[node]`, computed by `test` the first time.
+    pub(super) fn cached(
+        cache: &RefCell<HashMap<Node, bool>>,
+        node: &Node,
+        test: impl FnOnce() -> Result<bool>,
+    ) -> Result<bool> {
+        if let Some(&known) = cache.borrow().get(node) {
+            return Ok(known);
+        }
+        let verdict = test()?;
+        cache.borrow_mut().insert(*node, verdict);
+        Ok(verdict)
+    }
+
+    /// Whether `node` is a node of the graph.
+    pub(super) fn valid(&self, node: &Node) -> Result<bool> {
+        Self::cached(&self.valid, node, || {
+            let arm = self.arm(node)?;
+            let (group, grasp) = (arm.group, self.grasp(node)?);
+            let hold = || {
+                built(&arm.hold[node.grasp], || {
+                    self.after.holding_checker(group, grasp)
+                })
+            };
+            Ok(match node.place {
+                Place::Start => {
+                    let start = &self.task.start;
+                    let at_start =
+                        built(&arm.at_start, || self.before.resting_checker(group, start))?;
+                    at_start.static_contact().is_none()
+                        && self
+                            .before
+                            .approaches(group, start, grasp, at_start, Branches::First)
+                            .is_ok()
+                }
+                Place::Goal => {
+                    let goal = &self.task.goal;
+                    let at_goal = built(&arm.at_goal, || self.after.resting_checker(group, goal))?;
+                    self.after
+                        .target_branches_with(
+                            group,
+                            grasp,
+                            goal,
+                            hold()?,
+                            Some(at_goal),
+                            Branches::First,
+                        )
+                        .is_ok()
+                }
+                Place::Handover(k) => self
+                    .after
+                    .target_branches_with(
+                        group,
+                        grasp,
+                        &self.handovers[k],
+                        hold()?,
+                        None,
+                        Branches::First,
+                    )
+                    .is_ok(),
+            })
+        })
+    }
+
+    /// Whether the arm of the valid handover node `node` can reach its grasp there with a
+    /// straight approach (and so receive the tool).
+    pub(super) fn receiver(&self, node: &Node) -> Result<bool> {
+        let Place::Handover(k) = node.place else {
+            return Ok(false);
+        };
+        Self::cached(&self.receiver, node, || {
+            let arm = self.arm(node)?;
+            let (group, pose) = (arm.group, &self.handovers[k]);
+            let at_handover = built(&arm.at_handover[k], || {
+                self.after.resting_checker(group, pose)
+            })?;
+            Ok(self
+                .after
+                .approaches(group, pose, self.grasp(node)?, at_handover, Branches::First)
+                .is_ok())
+        })
+    }
+
+    /// Whether the arm of the valid handover node `giver` can open its gripper there and
+    /// retreat straight, the tool left in place (tested with the receiver where
+    /// [`NodeTests::receiver`] tests it, at rest): a handover from a giver that cannot let go
+    /// would fail after the receiver's whole transit.
+    pub(super) fn lets_go(&self, giver: &Node) -> Result<bool> {
+        let Place::Handover(k) = giver.place else {
+            return Ok(false);
+        };
+        Self::cached(&self.lets_go, giver, || {
+            let arm = self.arm(giver)?;
+            let (group, grasp, pose) = (arm.group, self.grasp(giver)?, &self.handovers[k]);
+            let hold = built(&arm.hold[giver.grasp], || {
+                self.after.holding_checker(group, grasp)
+            })?;
+            let at_handover = built(&arm.at_handover[k], || {
+                self.after.resting_checker(group, pose)
+            })?;
+            Ok(self
+                .after
+                .target_branches_with(group, grasp, pose, hold, Some(at_handover), Branches::First)
+                .is_ok())
+        })
+    }
+
+    /// Whether the arm of the valid node `from` (at the start or at a handover pose), once
+    /// it holds the tool there, has a goal branch that no joint wall separates from it
+    /// ([`crate::task::turns`]): from at least one of the configurations its straight
+    /// approach to the grasp ends in, the transfer to the goal has a goal to plan to. Such a
+    /// transfer would otherwise fail only after the motions before it were planned.
+    pub(super) fn reaches_goal(&self, from: &Node) -> Result<bool> {
+        Self::cached(&self.reaches_goal, from, || {
+            let arm = self.arm(from)?;
+            let (group, grasp) = (arm.group, self.grasp(from)?);
+            let approaches = match from.place {
+                Place::Start => {
+                    let start = &self.task.start;
+                    let at_start =
+                        built(&arm.at_start, || self.before.resting_checker(group, start))?;
+                    self.before
+                        .approaches(group, start, grasp, at_start, Branches::All)
+                }
+                Place::Handover(k) => {
+                    let pose = &self.handovers[k];
+                    let at_handover = built(&arm.at_handover[k], || {
+                        self.after.resting_checker(group, pose)
+                    })?;
+                    self.after
+                        .approaches(group, pose, grasp, at_handover, Branches::All)
+                }
+                Place::Goal => return Ok(true),
+            };
+            let Ok(approaches) = approaches else {
+                return Ok(false);
+            };
+            let to_goal = ThenCarry {
+                to: &self.task.goal,
+                then_release: true,
+                home_first: None,
+            };
+            Ok(approaches
+                .iter()
+                .filter_map(|path| path.last())
+                .any(|holding| {
+                    self.after
+                        .carry_from(group, grasp, holding, to_goal)
+                        .is_ok()
+                }))
+        })
+    }
+
+    /// Whether the grippers of `giver` and `receiver` keep clear of each other, both
+    /// holding the tool: decided in the tool frame, once per pair of (arm, grasp).
+    pub(super) fn shareable(&self, giver: &Node, receiver: &Node) -> bool {
+        let key = [(giver.arm, giver.grasp), (receiver.arm, receiver.grasp)];
+        if let Some(&known) = self.shareable.borrow().get(&key) {
+            return known;
+        }
+        let grasps = &self.task.grasps;
+        let (a, b) = (&self.grippers[giver.arm], &self.grippers[receiver.arm]);
+        let clear = !a.touches(&grasps[giver.grasp].pose, b, &grasps[receiver.grasp].pose);
+        self.shareable.borrow_mut().insert(key, clear);
+        clear
+    }
+
+    /// Whether the grippers of `giver` and `receiver` (nodes at one place) keep clear of
+    /// each other ([`NodeTests::shareable`]) and, constrained, of the cable.
+    pub(super) fn grippers_clear(&self, giver: &Node, receiver: &Node) -> bool {
+        if !self.shareable(giver, receiver) {
+            return false;
+        }
+        let task = self.task;
+        let tether = self.world.tether();
+        let pose = self.pose(giver.place);
+        let clear_of_cable = |node: &Node| {
+            let tcp = pose * task.grasps[node.grasp].pose;
+            !task.constrained
+                || tether
+                    .cable_segment_after_grasp(&pose)
+                    .is_none_or(|(a, b)| {
+                        !self.grippers[node.arm].touches_capsule(
+                            &tcp,
+                            a,
+                            b,
+                            self.world.planning_cable_radius(),
+                        )
+                    })
+        };
+        clear_of_cable(giver) && clear_of_cable(receiver)
+    }
+
+    /// Whether the arm of handover node `node` has an IK solution (within its joint limits)
+    /// for its grasp there: a necessary condition of [`NodeTests::valid`], a thousand times
+    /// cheaper.
+    pub(super) fn reaches(&self, node: &Node) -> Result<bool> {
+        Self::cached(&self.reaches, node, || {
+            let group = self.arm(node)?.group;
+            let q = self.after.configuration();
+            let target = self.world.arm_base_pose(group, q).inverse()
+                * (self.pose(node.place) * self.grasp(node)?.pose);
+            Ok(!group
+                .ik()
+                .solve_all(&target, &crate::world::arm_values(q, group.chain()))?
+                .is_empty())
+        })
+    }
+
+    /// Whether `edge`, from a node reached by the search (or the virtual start), is an edge
+    /// of the graph. A handover node's own test waits until the search leaves it (its only
+    /// edge in is the transfer from the start, which checks only that its arm reaches it by
+    /// IK): most handover nodes are reached but never left, when no receiver can take the
+    /// tool there, and their test is the costly part of the search.
+    pub(super) fn exists(&self, edge: &Edge) -> Result<bool> {
+        let handover = |n: &Node| matches!(n.place, Place::Handover(_));
+        Ok(match edge {
+            Edge::Transfer(_, n) if handover(n) => self.reaches(n)?,
+            Edge::Transfer(from, n) if handover(from) => {
+                self.valid(from)? && self.valid(n)? && self.reaches_goal(from)?
+            }
+            Edge::Transfer(from, n) => self.valid(n)? && self.reaches_goal(from)?,
+            Edge::Pick(n) => self.valid(n)?,
+            Edge::Handover(giver, receiver) => {
+                // The receiver carries the tool on to the goal with the grasp it takes.
+                let at_goal = Node {
+                    place: Place::Goal,
+                    ..*receiver
+                };
+                self.shareable(giver, receiver)
+                    && self.valid(&at_goal)?
+                    && self.valid(giver)?
+                    && self.valid(receiver)?
+                    && self.grippers_clear(giver, receiver)
+                    && self.receiver(receiver)?
+                    && self.lets_go(giver)?
+            }
+            Edge::Place(_) => true,
+        })
+    }
+
+    /// How many of the nodes tested so far are valid handover nodes.
+    pub(super) fn handover_nodes_found(&self) -> usize {
+        self.valid
+            .borrow()
+            .iter()
+            .filter(|(n, &valid)| valid && matches!(n.place, Place::Handover(_)))
+            .count()
+    }
+}
+
+/// The arms (indices in the world's groups) with a valid node at `place` of `task`'s regrasp
+/// graph (its first [`RegraspSettings::max_grasps`] grasps, the handover poses of
+/// `regrasp`), every arm at home: at the start, the arms that can pick the tool (a grasp
+/// reached by a valid straight approach); at the goal, the arms that can place it (a grasp
+/// that holds it there validly and retreats straight). No motion is planned.
+pub fn arms_with_a_node(
+    world: &World,
+    task: &Task,
+    settings: &PlanSettings,
+    regrasp: &RegraspSettings,
+    place: Place,
+) -> Result<Vec<usize>> {
+    let tests = NodeTests::new(world, task, settings, regrasp, &world.home_configuration())?;
+    if let Place::Handover(k) = place {
+        if k >= tests.handovers.len() {
+            return Err(Error::invalid(
+                "handover",
+                format!(
+                    "handover pose {k} does not exist: the task has {} after θ pruning",
+                    tests.handovers.len()
+                ),
+            ));
+        }
+    }
+    let mut arms = Vec::new();
+    for arm in 0..tests.arms.len() {
+        for grasp in 0..task.grasps.len().min(regrasp.max_grasps) {
+            if tests.valid(&Node { arm, grasp, place })? {
+                arms.push(arm);
+                break;
+            }
+        }
+    }
+    Ok(arms)
+}
+
