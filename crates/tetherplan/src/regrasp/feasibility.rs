@@ -1,20 +1,17 @@
 //! The node and edge tests of a task's regrasp graph, each run at most once, when the
 //! search first asks for it.
 
-use super::graph::{self, Costs, Edge, Node, Place};
-use super::handover::HandoverSettings;
+use super::graph::{Edge, Node, Place};
 use super::RegraspSettings;
-use crate::error::{Error, NoPlan, NoPlanCause, Result};
+use crate::error::{Error, Result};
 use crate::grasp::{Grasp, Gripper};
 use crate::math::Iso3;
 use crate::motion::checker::ArmChecker;
-use crate::plan::Plan;
-use crate::task::steps::{Branches, Stepper, ThenCarry, ToolAt};
+use crate::task::steps::{Branches, Stepper, ThenCarry};
 use crate::task::{PlanSettings, Task};
 use crate::world::{Group, World};
 use std::cell::{OnceCell, RefCell};
-use std::collections::{HashMap, HashSet};
-use std::time::Instant;
+use std::collections::HashMap;
 
 pub(super) fn place_pose(task: &Task, handovers: &[Iso3], place: Place) -> Iso3 {
     match place {
@@ -34,10 +31,11 @@ pub(super) fn place_pose(task: &Task, handovers: &[Iso3], place: Place) -> Iso3 
 pub(super) struct NodeTests<'w> {
     world: &'w World,
     task: &'w Task,
-    handovers: Vec<Iso3>,
-    pruned_by_theta: usize,
+    pub(super) handovers: Vec<Iso3>,
+    /// How many candidate handover poses θ pruning removed.
+    pub(super) pruned_by_theta: usize,
     /// How many candidate handover poses there were before θ pruning.
-    candidate_handovers: usize,
+    pub(super) candidate_handovers: usize,
     /// [`RegraspSettings::max_grasps`].
     max_grasps: usize,
     /// Every arm at home, before the grasp (for picking).
@@ -46,8 +44,8 @@ pub(super) struct NodeTests<'w> {
     after: Stepper<'w>,
     arms: Vec<ArmTests<'w>>,
     grippers: Vec<Gripper>,
-    valid: RefCell<HashMap<Node, bool>>,
-    receiver: RefCell<HashMap<Node, bool>>,
+    pub(super) valid: RefCell<HashMap<Node, bool>>,
+    pub(super) receiver: RefCell<HashMap<Node, bool>>,
     reaches: RefCell<HashMap<Node, bool>>,
     lets_go: RefCell<HashMap<Node, bool>>,
     reaches_goal: RefCell<HashMap<Node, bool>>,
@@ -459,4 +457,3 @@ pub fn arms_with_a_node(
     }
     Ok(arms)
 }
-

@@ -23,18 +23,11 @@ use search::search_and_follow;
 
 use crate::error::{Error, Result};
 pub use crate::error::{NoPlan, NoPlanCause};
-use crate::grasp::{Grasp, Gripper};
-use crate::math::Iso3;
-use crate::motion::checker::ArmChecker;
 use crate::plan::Plan;
-use crate::task::steps::{Branches, Stepper, ThenCarry, ToolAt};
 use crate::task::{PlanSettings, Task};
-use crate::world::{Group, World};
-use graph::{Costs, Edge, Node, Place};
+use crate::world::World;
+use graph::Costs;
 use handover::HandoverSettings;
-use std::cell::{OnceCell, RefCell};
-use std::collections::{HashMap, HashSet};
-use std::time::Instant;
 
 /// Settings of the regrasp planner.
 #[derive(Debug, Clone, PartialEq)]

@@ -1,20 +1,15 @@
 //! Following a route: each edge's motions planned in turn, the motions of a prefix shared
 //! with an earlier route reused.
 
-use super::graph::{self, Costs, Edge, Node, Place};
-use super::handover::HandoverSettings;
-use super::RegraspSettings;
-use crate::error::{Error, NoPlan, NoPlanCause, Result};
-use crate::grasp::{Grasp, Gripper};
+use super::feasibility::place_pose;
+use super::graph::{Edge, Node, Place};
+use crate::error::Error;
+use crate::grasp::Grasp;
 use crate::math::Iso3;
-use crate::motion::checker::ArmChecker;
-use crate::plan::Plan;
-use crate::task::steps::{Branches, Stepper, ThenCarry, ToolAt};
-use crate::task::{PlanSettings, Task};
+use crate::task::steps::{Stepper, ThenCarry, ToolAt};
+use crate::task::Task;
 use crate::world::{Group, World};
-use std::cell::{OnceCell, RefCell};
-use std::collections::{HashMap, HashSet};
-use std::time::Instant;
+use std::collections::HashMap;
 
 /// The motions planned so far for a task's routes, by route prefix: a route found after a
 /// repair resumes after the longest prefix it shares with the routes tried before it.
@@ -156,4 +151,3 @@ pub(super) fn return_to<'w>(
     }
     Ok(())
 }
-

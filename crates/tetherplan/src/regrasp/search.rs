@@ -1,22 +1,17 @@
 //! The search: a cheapest route through the lazily tested graph, its motions followed one by
 //! one, a failed motion's edge removed and the search run again.
 
-use super::graph::{self, Costs, Edge, Node, Place};
-use super::handover::HandoverSettings;
+use super::feasibility::NodeTests;
+use super::graph::{self, Edge, Node, Place};
+use super::route::{return_to, PlannedPrefixes};
 use super::RegraspSettings;
 use crate::error::{Error, NoPlan, NoPlanCause, Result};
-use crate::grasp::{Grasp, Gripper};
-use crate::math::Iso3;
-use crate::motion::checker::ArmChecker;
 use crate::plan::Plan;
-use crate::task::steps::{Branches, Stepper, ThenCarry, ToolAt};
+use crate::task::steps::Stepper;
 use crate::task::{PlanSettings, Task};
-use crate::world::{Group, World};
-use std::cell::{OnceCell, RefCell};
+use crate::world::World;
 use std::collections::{HashMap, HashSet};
 use std::time::Instant;
-use super::feasibility::NodeTests;
-use super::route::{follow_edge, return_to, PlannedPrefixes};
 
 /// Searches the graph and plans the route's motions from full configuration `start`,
 /// repairing failed motions; at the end, with `end`, every arm moves to its values there.
@@ -228,4 +223,3 @@ pub(super) fn describe(world: &World, task: &Task, edge: &Edge) -> String {
         Edge::Place(n) => format!("place by {}", hold(n)),
     }
 }
-
