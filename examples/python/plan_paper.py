@@ -38,9 +38,9 @@ def main() -> int:
         torque = np.abs(segment.torques).max() if segment.torques.size else 0.0
         print(
             f"  {i}  {segment.name:40} {q.shape[0]:>9} {duration:>7.2f} {segment.theta_deg.max():>8.1f}"
-            f" {torque:>13.3f}  {'yes' if segment.certified else 'no: ' + segment.failure}"
+            f" {torque:>13.3f}  {'yes' if segment.certified else f'no: {segment.failure}'}"
         )
-    print(f"certified: {'yes' if plan.certified else 'no: ' + plan.failure} (max θ {plan.max_theta_deg:.1f}°"
+    print(f"certified: {'yes' if plan.certified else f'no: {plan.failure}'} (max θ {plan.max_theta_deg:.1f}°"
           f" of {scene.threshold_deg:.0f}°)")
     if args.out:
         args.out.write_text(plan.to_json())

@@ -89,7 +89,7 @@ fn json_value(value: &Bound<'_, PyAny>, field: &str) -> PyResult<Value> {
             .ok_or_else(|| invalid(field, "must be finite"));
     }
     if let Ok(text) = value.cast::<PyString>() {
-        return Ok(Value::String(text.to_str()?.to_owned()));
+        return Ok(Value::String(text.to_cow()?.into_owned()));
     }
     if let Ok(dict) = value.cast::<PyDict>() {
         let mut map = Map::new();

@@ -8,7 +8,7 @@ use crate::errors::{argument_error, to_py};
 use crate::plan::Plan;
 use crate::sources::{mirrored, Recipe, Sources};
 use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2};
-use pyo3::exceptions::{PyNotImplementedError, PyValueError};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyDict, PyTuple};
 use std::collections::BTreeMap;
