@@ -118,7 +118,7 @@ impl Plan {
     /// True only when the independent checker certified every segment.
     #[getter]
     fn certified(&self) -> bool {
-        self.plan.certified
+        self.plan.certified()
     }
 
     /// Whether the tether constraints (θ, the cable as an obstacle) applied while planning.
@@ -148,7 +148,7 @@ impl Plan {
     /// detail); None when certified.
     #[getter]
     fn failure(&self) -> Option<Failure> {
-        self.plan.failure.as_ref().map(Failure::of)
+        self.plan.failure().map(Failure::of)
     }
 
     /// Wall-clock planning time (s), certification included.
@@ -303,7 +303,11 @@ impl Plan {
             "<tetherplan.Plan: {} segments, {:.2} s of motion, certified={}>",
             self.plan.segments.len(),
             self.plan.duration(),
-            if self.plan.certified { "True" } else { "False" }
+            if self.plan.certified() {
+                "True"
+            } else {
+                "False"
+            }
         )
     }
 }

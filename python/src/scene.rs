@@ -8,7 +8,7 @@ use crate::errors::{argument_error, to_py};
 use crate::plan::Plan;
 use crate::sources::{mirrored, Recipe, Sources};
 use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2};
-use pyo3::exceptions::{PyNotImplementedError, PyValueError};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyDict, PyTuple};
 use std::collections::BTreeMap;
@@ -138,14 +138,14 @@ pub fn robot_configuration(
                 &format!("{what}['{name}']"),
                 "the arm's joint values, a 1-D array of numbers",
             )?;
-            let dof = group.chain.dof();
+            let dof = group.chain().dof();
             if values.len() != dof {
                 return Err(PyValueError::new_err(format!(
                     "{what}['{name}']: {} values, the arm has {dof} joints",
                     values.len()
                 )));
             }
-            set_arm(&mut q, &group.chain, &values);
+            set_arm(&mut q, group.chain(), &values);
         }
         q
     } else {
@@ -375,7 +375,7 @@ impl Scene {
     /// The cable's bending threshold θ (degrees).
     #[getter]
     fn threshold_deg(&self) -> f64 {
-        self.scene.world.tether.threshold.to_degrees()
+        self.scene.world.tether().threshold.to_degrees()
     }
 
     /// Plans the scene's task and returns the certified (or, unconstrained, possibly

@@ -9,7 +9,7 @@
 
 use super::steps::{Stepper, ThenCarry, ToolAt};
 use super::{PlanSettings, Task};
-use crate::error::{Error, Result};
+use crate::error::{Error, NoPlanCause, Result};
 use crate::plan::Plan;
 use crate::world::World;
 use std::time::Instant;
@@ -29,7 +29,7 @@ pub fn plan(world: &World, task: &Task, settings: &PlanSettings) -> Result<Plan>
 /// its values in that full configuration, one after the other, the tool left at the goal.
 ///
 /// # Errors
-/// [`Error::Query`] for an unknown arm or a `start` or `end` that is not a configuration
+/// [`Error::Invalid`] for an unknown arm or a `start` or `end` that is not a configuration
 /// within the joint limits; [`Error::NoPlan`] as [`plan`], a failed move to `end` charged to
 /// its grasp.
 pub fn plan_between(
@@ -44,14 +44,10 @@ pub fn plan_between(
     if let Some(end) = end {
         world.check_configuration(end, "end")?;
     }
-    let group = world.group(&task.arm).ok_or_else(|| {
-        Error::Query(format!(
-            "task arm `{}` is not a group of the robot",
-            task.arm
-        ))
-    })?;
+    let group = world.arm(&task.arm)?;
     task.check(world, settings)?;
     let mut reasons = Vec::new();
+    let mut causes = Vec::new();
     for grasp in &task.grasps {
         let mut stepper = Stepper::starting_at(
             world,
@@ -81,9 +77,21 @@ pub fn plan_between(
                     ..stepper.finish(started)
                 })
             }
-            Err(Error::NoPlan(reason)) => reasons.push(format!("grasp `{}`: {reason}", grasp.name)),
+            Err(Error::NoPlan { cause, why }) => {
+                causes.push(cause);
+                reasons.push(format!("grasp `{}`: {why}", grasp.name));
+            }
             Err(other) => return Err(other),
         }
     }
-    Err(Error::NoPlan(reasons.join("; ")))
+    Err(Error::no_plan(
+        most_common(&causes).unwrap_or(NoPlanCause::NoGrasps),
+        reasons.join("; "),
+    ))
+}
+
+/// The cause that most grasps failed with (the first of them on a tie).
+fn most_common(causes: &[NoPlanCause]) -> Option<NoPlanCause> {
+    let count = |c: &NoPlanCause| causes.iter().filter(|d| *d == c).count();
+    causes.iter().copied().rev().max_by_key(|c| count(c))
 }

@@ -236,7 +236,7 @@ impl NumericIk {
     /// (the sum of its link lengths from the first joint's origin); always for a chain with
     /// a prismatic joint.
     fn within_reach(&self, target: &Iso3) -> bool {
-        let joints = &self.chain.joints;
+        let joints = self.chain.joints();
         if joints.iter().any(|j| j.prismatic) {
             return true;
         }
@@ -245,7 +245,7 @@ impl NumericIk {
             .skip(1)
             .map(|j| j.origin.translation.vector.norm())
             .sum::<f64>()
-            + self.chain.tip_offset.translation.vector.norm();
+            + self.chain.tip_offset().translation.vector.norm();
         let first = joints[0].origin.translation.vector;
         (target.translation.vector - first).norm() <= reach + self.settings.tolerance_position
     }
@@ -254,7 +254,7 @@ impl NumericIk {
     fn random_start(&self, rng: &mut ChaCha8Rng) -> Vec<f64> {
         (0..self.chain.dof())
             .map(|i| {
-                let (lo, hi) = (self.chain.lower[i], self.chain.upper[i]);
+                let (lo, hi) = (self.chain.lower()[i], self.chain.upper()[i]);
                 let v = lo + rng.random::<f64>() * (hi - lo);
                 if v.is_finite() {
                     v
@@ -268,7 +268,7 @@ impl NumericIk {
     /// Value `v` of joint `i` clamped into its limits (non-finite values become 0 first).
     fn clamp(&self, i: usize, v: f64) -> f64 {
         let v = if v.is_finite() { v } else { 0.0 };
-        v.clamp(self.chain.lower[i], self.chain.upper[i])
+        v.clamp(self.chain.lower()[i], self.chain.upper()[i])
     }
 
     fn converged(&self, (dp, dr): &(Vec3, Vec3)) -> bool {
