@@ -125,7 +125,7 @@ fn bench_panda(c: &mut Criterion) {
     let poses: Vec<Iso3> = (0..256)
         .map(|_| {
             let q: Vec<f64> = (0..7)
-                .map(|i| rng.random_range(chain.lower[i]..chain.upper[i]))
+                .map(|i| rng.random_range(chain.lower()[i]..chain.upper()[i]))
                 .collect();
             chain.fk(&q)
         })

@@ -4,9 +4,9 @@
 //! `example-robot-data` when fetched (`scripts/fetch-robots.sh`; with
 //! `TETHERPLAN_REQUIRE_ROBOTS` set, as `.ci/run` sets it, missing robots fail the test).
 
-mod fetched_support;
+mod support;
 
-use fetched_support::fetched;
+use support::fetched;
 use tetherplan::grasp::{sample_grasps, FingerValues, Fingers, GraspSamplerSettings};
 use tetherplan::robot::urdf::{load_urdf, parse_urdf};
 use tetherplan::robot::Robot;

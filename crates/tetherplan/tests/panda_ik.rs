@@ -3,12 +3,11 @@
 //! self-motion is sampled), and a pose out of reach fails fast. Skips without the fetched
 //! robots unless `TETHERPLAN_REQUIRE_ROBOTS` is set.
 
-mod fetched_support;
+mod support;
 
-use fetched_support::fetched;
+use support::{bundled_scene, fetched, time_scale};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use std::path::Path;
 use std::time::Instant;
 use tetherplan::math::Iso3;
 use tetherplan::robot::ik::DISTINCT_BRANCHES;
@@ -17,37 +16,28 @@ use tetherplan::task::arm::{invalidity, tcp_pose, ArmCall};
 use tetherplan::task::steps::ToolAt;
 use tetherplan::world::{arm_values, set_arm};
 
+/// The dual Panda scene (`assets/scenes/dual_panda.toml`), if the robots are fetched.
 fn dual_panda() -> Option<Scene> {
     fetched("dual_panda/dual_panda.urdf")?;
-    let path = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/scenes"))
-        .join("dual_panda.toml");
-    Some(Scene::load(&path).expect("the dual Panda scene loads"))
-}
-
-/// Multiplier of the timing bounds (`TETHERPLAN_TEST_TIME_SCALE`, for slow machines).
-fn time_scale() -> f64 {
-    std::env::var("TETHERPLAN_TEST_TIME_SCALE")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(1.0)
+    Some(bundled_scene("dual_panda.toml"))
 }
 
 #[test]
 fn a_reachable_panda_pose_gets_at_least_four_distinct_valid_branches_on_average() {
     let Some(scene) = dual_panda() else { return };
     let world = &scene.world;
-    let group = world.group("left_arm").expect("left arm");
+    let group = world.arm("left_arm").expect("left arm");
     let home = world.home_configuration();
     let resting = ToolAt::Free(scene.task.start);
     let call = ArmCall::new(world, &scene.settings, false, &home, resting).expect("call");
-    let reference = arm_values(&home, &group.chain);
-    let chain = &group.chain;
+    let reference = arm_values(&home, group.chain());
+    let chain = group.chain();
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     let (mut poses, mut branches, mut least) = (0usize, 0usize, usize::MAX);
     while poses < 60 {
         // A reachable pose: the TCP at a valid configuration drawn within the limits.
         let arm: Vec<f64> = (0..chain.dof())
-            .map(|i| rng.random_range(chain.lower[i]..chain.upper[i]))
+            .map(|i| rng.random_range(chain.lower()[i]..chain.upper()[i]))
             .collect();
         let mut q = home.clone();
         set_arm(&mut q, chain, &arm);
@@ -82,8 +72,8 @@ fn a_reachable_panda_pose_gets_at_least_four_distinct_valid_branches_on_average(
 #[test]
 fn a_pose_out_of_reach_fails_fast() {
     let Some(scene) = dual_panda() else { return };
-    let group = scene.world.group("left_arm").expect("left arm");
-    let home = arm_values(&scene.world.home_configuration(), &group.chain);
+    let group = scene.world.arm("left_arm").expect("left arm");
+    let home = arm_values(&scene.world.home_configuration(), group.chain());
     let reach_of_links = |d: f64| Iso3::translation(d, 0.0, 0.5);
     let scale = time_scale();
     // 3 m away: beyond the sum of the link lengths; 1.2 m: within it, but beyond the
@@ -93,7 +83,7 @@ fn a_pose_out_of_reach_fails_fast() {
         let start = Instant::now();
         for _ in 0..calls {
             let solutions = group
-                .ik
+                .ik()
                 .solve_all(&reach_of_links(distance), &home)
                 .expect("ik");
             assert!(solutions.is_empty(), "{distance} m is out of reach");

@@ -5,9 +5,9 @@
 //! (`XDG_CACHE_HOME`) at a fresh directory. Needs the fetched robots; skips without them
 //! unless `TETHERPLAN_REQUIRE_ROBOTS` is set.
 
-mod fetched_support;
+mod support;
 
-use fetched_support::fetched;
+use support::{fetched, repo_root, time_scale};
 use std::time::Instant;
 use tetherplan::collision::LinkMask;
 use tetherplan::scene::Scene;
@@ -17,13 +17,9 @@ fn baxter_loads_in_budget_first_and_cached_with_its_home_free() {
     let Some(_) = fetched("baxter/baxter.urdf") else {
         return;
     };
-    let scene = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/scenes"))
-        .join("baxter.toml");
+    let scene = repo_root().join("assets/scenes/baxter.toml");
     let scene = scene.as_path();
-    let scale: f64 = std::env::var("TETHERPLAN_TEST_TIME_SCALE")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(1.0);
+    let scale = time_scale();
     // A cache folder of its own: the first load computes everything.
     let cache = std::env::temp_dir().join(format!("tetherplan-pieces-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&cache);
@@ -40,17 +36,17 @@ fn baxter_loads_in_budget_first_and_cached_with_its_home_free() {
     assert!(cached_s <= 1.0 * scale, "cached load {cached_s:.2} s");
     for scene in [&first, &cached] {
         let world = &scene.world;
-        let torso = world.robot.link_index("torso").unwrap();
-        let pieces = world.robot.links()[torso].collision.len();
+        let torso = world.robot().link_index("torso").unwrap();
+        let pieces = world.robot().links()[torso].collision.len();
         assert!(pieces > 1, "torso in {pieces} piece");
         let q = world.home_configuration();
         let poses = world.link_poses(&q);
-        let all = LinkMask::all(world.robot.links().len());
+        let all = LinkMask::all(world.robot().links().len());
         let hit = world.collision().self_collision(&poses, &all);
         assert!(
             hit.is_none(),
             "home in collision: {:?}",
-            hit.map(|(a, b)| (world.robot.links()[a].name.clone(), world.robot.links()[b].name.clone()))
+            hit.map(|(a, b)| (world.robot().links()[a].name.clone(), world.robot().links()[b].name.clone()))
         );
     }
     assert_eq!(

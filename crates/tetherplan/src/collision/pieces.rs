@@ -13,12 +13,12 @@
 //! inside the mesh (winding number ≥ ½). That hull holds every vertex of the polyhedron
 //! `solid ∩ C`, so the pieces cover the solid mesh exactly: its surface and its inside. A
 //! box is split while its piece reaches out of the mesh by more than [`OVERSHOOT`] (measured
-//! on a grid of points on each of the piece's faces), at the plane that leaves the least piece
-//! volume among six (along each axis, halfway and through the point that reaches farthest
-//! out), down to [`MAX_DEPTH`] splits.
-//! parry's VHACD was measured on Baxter's torso first: at 64 to 192 voxels and concavities
-//! 0.01 to 0.0001 its pieces reached 1.1 to 3 cm out of the mesh, more than the planner's
-//! margin.
+//! on a grid of points on each of the piece's faces), at the plane that leaves the least
+//! piece volume among six (along each axis, halfway and through the point that reaches farthest
+//! out), down to [`MAX_DEPTH`] splits. The grid is coarse and the depth bounded, so a piece
+//! may reach out farther than [`OVERSHOOT`] between the measured points: `tests/pieces.rs`
+//! measures how far on Baxter's torso. parry's VHACD approximates a mesh by voxels: its
+//! pieces need not cover the mesh.
 //!
 //! The pieces of a mesh are cached as `pieces-KEY.txt` in the cache folder (see
 //! [`super::Acm::sampled_cached`]), KEY a hash of the mesh file's bytes, its scale and the
@@ -32,7 +32,8 @@ use super::disk_cache::{cache_dir, fnv1a, write_atomically};
 use crate::error::{Error, Result};
 use crate::math::Point3;
 use crate::robot::mesh::load_mesh;
-use crate::robot::{LinkShape, Robot, ShapeSource};
+use crate::config::Shape;
+use crate::robot::{LinkShape, Robot};
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry3d_f64::query::PointQuery;
 use parry3d_f64::shape::{SharedShape, TriMesh, TypedShape};
@@ -55,7 +56,7 @@ pub const MAX_DEPTH: usize = 12;
 const FACE_GRID: usize = 4;
 
 /// Bump when the decomposition changes, so that older entries are not read.
-const FORMAT: &str = "tetherplan-pieces-v3";
+const FORMAT: &str = "tetherplan-pieces-v5";
 
 /// The same robot with every concave collision mesh replaced by its convex pieces (each a
 /// [`LinkShape`] with the mesh's origin and source); see the [module documentation](self).
@@ -68,7 +69,7 @@ pub fn convex_pieces(robot: &Robot) -> Result<Robot> {
             robot.links()[l]
                 .collision
                 .iter()
-                .any(|s| matches!(s.source, ShapeSource::Mesh { .. }))
+                .any(|s| matches!(s.source, Shape::Mesh { .. }))
         })
         .collect();
     if links.is_empty() {
@@ -79,7 +80,7 @@ pub fn convex_pieces(robot: &Robot) -> Result<Robot> {
         let mut shapes = Vec::new();
         for shape in &robot.links()[l].collision {
             match &shape.source {
-                ShapeSource::Mesh { path, scale } => {
+                Shape::Mesh { path, scale } => {
                     for piece in mesh_pieces(path, *scale, &shape.shape)? {
                         shapes.push(LinkShape {
                             shape: piece,
@@ -276,10 +277,13 @@ impl Solid {
                 points.extend(clipped);
             }
         }
+        // The corners' insideness is computed exactly (not from the cache of cube centres,
+        // which assumes a closed surface between a point and its centre): the cover rests
+        // on it.
         points.extend(
             cell.vertices()
                 .into_iter()
-                .filter(|c| self.inside(c, self.surface.distance_to_local_point(c, false))),
+                .filter(|c| self.winding(c) >= 0.5),
         );
         let Some((vertices, faces)) = hull(&points).or_else(|| hull(&thickened(&points))) else {
             return (mine, None);

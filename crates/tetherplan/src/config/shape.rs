@@ -65,7 +65,8 @@ pub enum Shape {
         /// Length of the segment between the two hemisphere centres (m).
         length: f64,
     },
-    /// A mesh file, used as its convex hull.
+    /// A mesh file, used as its convex hull, or as convex pieces when it is concave (robot
+    /// links: `collision::convex_pieces`).
     Mesh {
         /// The mesh file (in files: key `file`; resolved against the file's folder when
         /// loaded).

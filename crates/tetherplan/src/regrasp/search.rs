@@ -7,7 +7,8 @@ use super::route::{return_to, PlannedPrefixes};
 use super::RegraspSettings;
 use crate::error::{Error, NoPlan, NoPlanCause, Result};
 use crate::plan::Plan;
-use crate::task::steps::Stepper;
+use crate::task::arm::invalidity;
+use crate::task::steps::{Stepper, ToolAt};
 use crate::task::{PlanSettings, Task};
 use crate::world::World;
 use std::collections::{HashMap, HashSet};
@@ -28,6 +29,14 @@ pub(super) fn search_and_follow(
         Ok(()) => {}
         Err(Error::NoPlan { cause, why }) => return Ok(Err(NoPlan { cause, why })),
         Err(other) => return Err(other),
+    }
+    // The start is checked once, before any node or motion: a start in collision is one
+    // cause, named with the pair and the rule that has it checked, not one per grasp.
+    if let Some(why) = invalidity(world, settings, task.constrained, start, ToolAt::Free(task.start))? {
+        return Ok(Err(NoPlan::new(
+            NoPlanCause::InvalidStart,
+            format!("the start configuration is invalid, before any motion: {why}"),
+        )));
     }
     if !grasps_left_out(task, regrasp).is_empty() {
         tracing::info!(
