@@ -55,6 +55,9 @@
 //!     ik: IkKind::Ur,
 //!     home_deg: home_deg.to_vec(),
 //!     max_acceleration_deg_s2: 180.0,
+//!     finger_joints: vec![],
+//!     fingers_open: vec![],
+//!     fingers_closed: vec![],
 //! };
 //! let start = Pose { xyz: [0.38, 0.0, 1.32], rpy_deg: [0.0; 3] };
 //! let world = WorldBuilder::new()

@@ -45,6 +45,9 @@ fn world(srdf_reason: Option<&str>) -> World {
             ik: IkKind::Numeric,
             home_deg: vec![0.0],
             max_acceleration_deg_s2: 180.0,
+            finger_joints: vec![],
+            fingers_open: vec![],
+            fingers_closed: vec![],
         })
         .tool(ToolConfig {
             name: "tool".into(),

@@ -133,6 +133,9 @@ fn a_world_opens_the_fingers_at_home_and_grasps_fit_the_opening() {
             ik: IkKind::Numeric,
             home_deg: vec![0.0],
             max_acceleration_deg_s2: 180.0,
+            finger_joints: vec![],
+            fingers_open: vec![],
+            fingers_closed: vec![],
         })
         .tool(ToolConfig {
             name: "tool".into(),
@@ -179,6 +182,123 @@ fn a_world_opens_the_fingers_at_home_and_grasps_fit_the_opening() {
             .expect("the fingers' line meets the tool");
         assert!(w >= 0.01 && w <= 0.07 - 0.005 + 1e-9, "{}: {w}", g.name);
     }
+}
+
+/// The hand world with `group` changed by `edit` and, if given, the SRDF text `srdf`.
+fn hand_world(
+    edit: impl FnOnce(&mut GroupConfig),
+    srdf: Option<&str>,
+) -> tetherplan::error::Result<tetherplan::world::World> {
+    let mut group = GroupConfig {
+        name: "arm".into(),
+        base_link: "base".into(),
+        tip_link: "tcp".into(),
+        ik: IkKind::Numeric,
+        home_deg: vec![0.0],
+        max_acceleration_deg_s2: 180.0,
+        finger_joints: vec![],
+        fingers_open: vec![],
+        fingers_closed: vec![],
+    };
+    edit(&mut group);
+    let mut builder = WorldBuilder::new().urdf_str(HAND, ".").group(group);
+    if let Some(srdf) = srdf {
+        builder = builder.srdf_str(srdf);
+    }
+    builder
+        .tool(ToolConfig {
+            name: "tool".into(),
+            mass_kg: 0.3,
+            center_of_mass: [0.0; 3],
+            connection_point: [0.0, 0.0, 0.05],
+            shapes: vec![ToolShape {
+                shape: Shape::Cylinder {
+                    radius: 0.015,
+                    length: 0.1,
+                },
+                pose: Pose::default(),
+            }],
+            start: Pose {
+                xyz: [0.0, 0.3, 0.56],
+                rpy_deg: [0.0; 3],
+            },
+        })
+        .balancer(BalancerConfig::new([0.0, 0.3, 1.5]))
+        .build()
+}
+
+/// The open and closed values of the world's only group's finger joints.
+fn finger_values(world: &tetherplan::world::World) -> (Vec<f64>, Vec<f64>) {
+    let fingers = world.arm("arm").unwrap().fingers().expect("fingers").clone();
+    (fingers.open, fingers.closed)
+}
+
+#[test]
+fn a_group_names_its_fingers_and_their_values_and_an_srdf_end_effector_serves_too() {
+    // Found on the model: open at the limit that spreads them, closed at the other.
+    let found = hand_world(|_| {}, None).unwrap();
+    assert_eq!(finger_values(&found), (vec![0.03, 0.03], vec![0.0, 0.0]));
+
+    // Named in the group: the mimic follows its leader.
+    let named = hand_world(
+        |g| {
+            g.finger_joints = vec!["left_finger".into()];
+            g.fingers_open = vec![0.025];
+            g.fingers_closed = vec![0.004];
+        },
+        None,
+    )
+    .unwrap();
+    assert_eq!(finger_values(&named), (vec![0.025, 0.025], vec![0.004, 0.004]));
+    let home = named.home_configuration();
+    let right = named.joint_names().iter().position(|n| n == "right_finger").unwrap();
+    assert_eq!(home[right], 0.025, "home opens the fingers");
+
+    // Values without joints, and a value out of the limits, name their field.
+    let err = hand_world(|g| g.fingers_open = vec![0.02], None)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("robot.groups[0].fingers_open"), "{err}");
+    let err = hand_world(
+        |g| {
+            g.finger_joints = vec!["left_finger".into()];
+            g.fingers_closed = vec![0.5];
+        },
+        None,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(err.contains("robot.groups[0].finger_joints") && err.contains("0.5"), "{err}");
+
+    // An SRDF end effector of the arm, with "open" and "closed" states.
+    let srdf = |closed: &str| {
+        format!(
+            r#"<robot name="hand">
+  <group name="hand"><joint name="left_finger"/><joint name="right_finger"/></group>
+  <group_state name="open" group="hand"><joint name="left_finger" value="0.02"/></group_state>
+  <group_state name="{closed}" group="hand"><joint name="left_finger" value="0.001"/></group_state>
+  <end_effector name="gripper" parent_link="tcp" group="hand" parent_group="arm"/>
+</robot>"#
+        )
+    };
+    for closed in ["close", "closed"] {
+        let world = hand_world(|_| {}, Some(&srdf(closed))).unwrap();
+        assert_eq!(finger_values(&world), (vec![0.02, 0.02], vec![0.001, 0.001]));
+    }
+    // The group's own keys come first.
+    let world = hand_world(
+        |g| {
+            g.finger_joints = vec!["left_finger".into()];
+            g.fingers_open = vec![0.025];
+        },
+        Some(&srdf("close")),
+    )
+    .unwrap();
+    assert_eq!(finger_values(&world).0, vec![0.025, 0.025]);
+    // A state value that is no number names the end effector.
+    let bad = srdf("close").replace("value=\"0.001\"", "value=\"shut\"");
+    let err = hand_world(|_| {}, Some(&bad)).unwrap_err().to_string();
+    assert!(err.contains("robot.srdf") && err.contains("gripper"), "{err}");
 }
 
 /// Indices of the joints called `names`.

@@ -34,6 +34,7 @@ fn a_reachable_panda_pose_gets_at_least_four_distinct_valid_branches_on_average(
     let chain = group.chain();
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     let (mut poses, mut branches, mut least) = (0usize, 0usize, usize::MAX);
+    let mut spent = 0.0;
     while poses < 60 {
         // A reachable pose: the TCP at a valid configuration drawn within the limits.
         let arm: Vec<f64> = (0..chain.dof())
@@ -48,7 +49,9 @@ fn a_reachable_panda_pose_gets_at_least_four_distinct_valid_branches_on_average(
             continue;
         }
         let target = tcp_pose(world, group, &arm).expect("fk");
+        let started = Instant::now();
         let solutions = call.ik(group, &target, &reference).expect("ik");
+        spent += started.elapsed().as_secs_f64();
         for (i, a) in solutions.iter().enumerate() {
             let reached = tcp_pose(world, group, a).expect("fk");
             assert!(
@@ -65,7 +68,10 @@ fn a_reachable_panda_pose_gets_at_least_four_distinct_valid_branches_on_average(
         least = least.min(solutions.len());
     }
     let mean = branches as f64 / poses as f64;
-    eprintln!("{poses} reachable poses: {mean:.2} valid branches on average, least {least}");
+    eprintln!(
+        "{poses} reachable poses: {mean:.2} valid branches on average, least {least}, {:.0} µs per call (IK and validity checks)",
+        spent / poses as f64 * 1e6
+    );
     assert!(mean >= 4.0, "{mean:.2} valid branches on average");
 }
 

@@ -29,6 +29,9 @@ pub fn world(urdf: &Path) -> tetherplan::Result<World> {
         ik: IkKind::Ur,
         home_deg: home_deg.to_vec(),
         max_acceleration_deg_s2: 180.0,
+        finger_joints: vec![],
+        fingers_open: vec![],
+        fingers_closed: vec![],
     };
     let cylinder = |radius, length, z| ToolShape {
         shape: Shape::Cylinder { radius, length },

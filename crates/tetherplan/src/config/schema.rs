@@ -113,6 +113,19 @@ pub struct GroupConfig {
     /// none (default: 180).
     #[serde(default = "default_max_acceleration_deg_s2")]
     pub max_acceleration_deg_s2: f64,
+    /// The joints that move the gripper's fingers, by name; joints that mimic them are
+    /// added (default: none named: an SRDF `end_effector` of the group, or the joints found
+    /// on the model, `grasp::Fingers::detect`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub finger_joints: Vec<String>,
+    /// Value (m or rad) of each of `finger_joints` with the gripper open (default: the limit
+    /// that spreads the fingers).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub fingers_open: Vec<f64>,
+    /// Value (m or rad) of each of `finger_joints` with the gripper closed (default: the
+    /// other limit).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub fingers_closed: Vec<f64>,
 }
 
 fn default_max_acceleration_deg_s2() -> f64 {

@@ -449,6 +449,96 @@ fn link_pose(robot: &Robot, link: usize, set: &[(usize, f64)]) -> Iso3 {
     poses_with(robot, set)[link]
 }
 
+/// The SRDF spellings of the closed state of an end effector's group (`group_state` names).
+const CLOSED_STATES: [&str; 2] = ["close", "closed"];
+
+impl Fingers {
+    /// The fingers of the SRDF `xml`'s `end_effector` that belongs to the arm `arm` (its
+    /// `parent_group`) or hangs off a link rigidly attached to the TCP `tcp_link` (its
+    /// `parent_link`), moved by the joints of its group's `group_state` named "open", open
+    /// at those values and closed at the state named "close" or "closed" (at the limits
+    /// without one). `None` when no end effector of the SRDF matches or its group has no
+    /// "open" state.
+    ///
+    /// # Errors
+    /// [`Error::Robot`] for an SRDF that does not parse, a state value that is not a number,
+    /// a closed state that leaves out a joint of the open one, or as [`Fingers::named`].
+    pub fn from_srdf(robot: &Robot, tcp_link: usize, arm: &str, xml: &str) -> Result<Option<Self>> {
+        let fail = |m: String| Error::Robot(format!("SRDF end effector: {m}"));
+        let doc = roxmltree::Document::parse(xml).map_err(|e| fail(format!("not XML: {e}")))?;
+        let rigid = rigid_set(robot, tcp_link);
+        let mine = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("end_effector"))
+            .find(|n| {
+                n.attribute("parent_group") == Some(arm)
+                    || n
+                        .attribute("parent_link")
+                        .and_then(|l| robot.link_index(l))
+                        .is_some_and(|l| rigid.contains(&l))
+            });
+        let Some(effector) = mine else { return Ok(None) };
+        let Some(group) = effector.attribute("group") else {
+            return Ok(None);
+        };
+        let name = effector.attribute("name").unwrap_or(group);
+        let state = |names: &[&str]| -> Result<Option<Vec<(String, f64)>>> {
+            let Some(node) = doc.descendants().find(|n| {
+                n.has_tag_name("group_state")
+                    && n.attribute("group") == Some(group)
+                    && n.attribute("name").is_some_and(|s| names.contains(&s))
+            }) else {
+                return Ok(None);
+            };
+            node.children()
+                .filter(|c| c.has_tag_name("joint"))
+                .map(|c| {
+                    let joint = c.attribute("name").unwrap_or_default().to_string();
+                    let value = c
+                        .attribute("value")
+                        .and_then(|v| v.trim().parse::<f64>().ok())
+                        .filter(|v| v.is_finite())
+                        .ok_or_else(|| {
+                            fail(format!(
+                                "`{name}`: joint `{joint}` of state `{}` has no numeric value",
+                                node.attribute("name").unwrap_or_default()
+                            ))
+                        })?;
+                    Ok((joint, value))
+                })
+                .collect::<Result<Vec<_>>>()
+                .map(Some)
+        };
+        let Some(open) = state(&["open"])? else {
+            return Ok(None);
+        };
+        let names: Vec<String> = open.iter().map(|(j, _)| j.clone()).collect();
+        let open_values: Vec<f64> = open.iter().map(|(_, v)| *v).collect();
+        let closed_values = match state(&CLOSED_STATES)? {
+            Some(closed) => Some(
+                names
+                    .iter()
+                    .map(|j| {
+                        closed.iter().find(|(c, _)| c == j).map(|(_, v)| *v).ok_or_else(|| {
+                            fail(format!(
+                                "`{name}`: the closed state of group `{group}` has no value for `{j}`"
+                            ))
+                        })
+                    })
+                    .collect::<Result<Vec<f64>>>()?,
+            ),
+            None => None,
+        };
+        let values = FingerValues {
+            open: Some(&open_values),
+            closed: closed_values.as_deref(),
+        };
+        Fingers::named(robot, tcp_link, &names, values)
+            .map(Some)
+            .map_err(|e| fail(format!("`{name}`: {e}")))
+    }
+}
+
 /// The links rigidly attached to `link`: those reached from it through fixed joints only.
 pub(crate) fn rigid_set(robot: &Robot, link: usize) -> Vec<usize> {
     let mut set = vec![link];

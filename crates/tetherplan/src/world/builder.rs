@@ -15,8 +15,8 @@ use crate::config::fields::{self, invalid};
 use crate::config::{
     check_parts, BalancerConfig, GroupConfig, ObstacleConfig, SceneConfig, ToolConfig,
 };
-use crate::error::Result;
-use crate::grasp::Fingers;
+use crate::error::{Error, Result};
+use crate::grasp::{FingerValues, Fingers};
 use crate::math::Vec3;
 use crate::robot::urdf::{load_urdf, parse_urdf};
 use crate::robot::{LinkShape, Robot};
@@ -50,6 +50,9 @@ enum Source {
 ///         ik: IkKind::Ur,
 ///         home_deg: vec![15.0, -60.0, -120.0, -180.0, -120.0, 0.0],
 ///         max_acceleration_deg_s2: 180.0,
+///         finger_joints: vec![],
+///         fingers_open: vec![],
+///         fingers_closed: vec![],
 ///     })
 ///     .tool(ToolConfig {
 ///         name: "screwdriver".into(),
@@ -222,7 +225,14 @@ impl WorldBuilder {
                 .map_err(|e| invalid(&format!("robot.groups[{i}]"), e.to_string()))
             })
             .collect::<Result<Vec<_>>>()?;
-        let groups = with_fingers(&robot, groups)?;
+        let srdf_text = match &self.srdf {
+            Some(Source::File(path)) => {
+                Some(std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?)
+            }
+            Some(Source::Text { text, .. }) => Some(text.clone()),
+            None => None,
+        };
+        let groups = with_fingers(&robot, groups, &self.groups, srdf_text.as_deref())?;
         let obstacles = self
             .obstacles
             .iter()
@@ -279,17 +289,61 @@ pub(super) fn obstacle(config: &ObstacleConfig, field: &str) -> Result<Obstacle>
     })
 }
 
-/// `groups` with their fingers found on the model ([`Fingers::detect`]).
-fn with_fingers(robot: &Robot, mut groups: Vec<Group>) -> Result<Vec<Group>> {
+/// `groups` with their fingers: named by the group's `finger_joints` (`configs`, one per
+/// group), or by an SRDF end effector of the group ([`Fingers::from_srdf`] on `srdf`), or
+/// found on the model ([`Fingers::detect`]).
+fn with_fingers(
+    robot: &Robot,
+    mut groups: Vec<Group>,
+    configs: &[GroupConfig],
+    srdf: Option<&str>,
+) -> Result<Vec<Group>> {
     let arm_joints: Vec<usize> = groups
         .iter()
         .flat_map(|g| g.chain.robot_joints().iter().copied())
         .collect();
-    for (i, group) in groups.iter_mut().enumerate() {
-        group.fingers = Fingers::detect(robot, group.chain.tip_link(), &arm_joints)
-            .map_err(|e| invalid(&format!("robot.groups[{i}]"), e.to_string()))?;
+    for (i, (group, config)) in groups.iter_mut().zip(configs).enumerate() {
+        let field = |key: &str| format!("robot.groups[{i}].{key}");
+        let tcp = group.chain.tip_link();
+        if !config.finger_joints.is_empty() {
+            let values = FingerValues {
+                open: given(&config.fingers_open),
+                closed: given(&config.fingers_closed),
+            };
+            group.fingers = Some(
+                Fingers::named(robot, tcp, &config.finger_joints, values)
+                    .map_err(|e| invalid(&field("finger_joints"), e.to_string()))?,
+            );
+            continue;
+        }
+        for (key, values) in [
+            ("fingers_open", &config.fingers_open),
+            ("fingers_closed", &config.fingers_closed),
+        ] {
+            if !values.is_empty() {
+                return Err(invalid(
+                    &field(key),
+                    "values without `finger_joints`: name the joints they are for",
+                ));
+            }
+        }
+        let from_srdf = match srdf {
+            Some(xml) => Fingers::from_srdf(robot, tcp, &config.name, xml)
+                .map_err(|e| invalid("robot.srdf", e.to_string()))?,
+            None => None,
+        };
+        group.fingers = match from_srdf {
+            Some(fingers) => Some(fingers),
+            None => Fingers::detect(robot, tcp, &arm_joints)
+                .map_err(|e| invalid(&format!("robot.groups[{i}]"), e.to_string()))?,
+        };
     }
     Ok(groups)
+}
+
+/// `values`, or `None` when there are none.
+fn given(values: &[f64]) -> Option<&[f64]> {
+    (!values.is_empty()).then_some(values)
 }
 
 /// Adjacent links, and the SRDF's pairs or (without one) the sampled never-colliding ones.

@@ -83,6 +83,12 @@ pub struct NumericIk {
     settings: NumericIkSettings,
 }
 
+/// Iterations over which a start must cut its squared error by [`STALL_FACTOR`] to go on.
+const STALL_ITERATIONS: usize = 10;
+
+/// See [`STALL_ITERATIONS`].
+const STALL_FACTOR: f64 = 0.5;
+
 /// Smallest and largest damping used while iterating.
 const DAMPING_RANGE: (f64, f64) = (1e-12, 1e6);
 
@@ -285,12 +291,22 @@ impl NumericIk {
         let mut lambda = self.settings.damping.max(DAMPING_RANGE.0);
         let mut columns = Vec::with_capacity(n);
         let mut trial = q.clone();
-        for _ in 0..self.settings.max_iterations {
+        let mut checkpoint = cost;
+        for iteration in 1..=self.settings.max_iterations {
             if self.converged(&err) {
                 return Some(q);
             }
             if work.budget == 0 {
                 return None;
+            }
+            if iteration % STALL_ITERATIONS == 0 {
+                // A start that converges gains orders of magnitude in a few iterations; one
+                // that has not halved its error in this many is caught (often against a
+                // limit): its budget goes to other starts.
+                if cost > STALL_FACTOR * checkpoint {
+                    return None;
+                }
+                checkpoint = cost;
             }
             work.budget -= 1;
             let e = Vector6::new(err.0.x, err.0.y, err.0.z, err.1.x, err.1.y, err.1.z);
