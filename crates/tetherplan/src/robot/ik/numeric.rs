@@ -19,8 +19,8 @@ use rand_chacha::ChaCha8Rng;
 /// assert_eq!(s.tolerance_rotation, 1e-9);
 /// assert_eq!(s.damping, 1e-2);
 /// assert_eq!(s.restarts, 50);
-/// assert_eq!(s.branches, 8);
-/// assert_eq!(s.budget, 400);
+/// assert_eq!(s.branches, 5);
+/// assert_eq!(s.budget, 250);
 /// assert_eq!(s.seed, 0);
 /// ```
 #[derive(Debug, Clone, PartialEq, serde::Deserialize)]
@@ -38,13 +38,15 @@ pub struct NumericIkSettings {
     /// m or rad); it is halved after an accepted step and quadrupled after a rejected one.
     pub damping: f64,
     /// Random starts, uniform within the joint limits, tried after the seed start (until
-    /// enough solutions are found or the budget is spent). Tight limits leave many poses a single in-limit solution whose basin random starts
-    /// must hit, hence the default of 50; a start that stops improving ends early.
+    /// enough solutions are found or the budget is spent). Tight limits leave many poses a
+    /// single in-limit solution whose basin random starts must hit, hence the default of 50;
+    /// a start that stops improving ends early.
     pub restarts: usize,
-    /// At most this many distinct solutions from [`NumericIk::solve_branches`].
+    /// At most this many distinct solutions from [`NumericIk::solve_branches`] (default 5: on
+    /// the Panda, 4.2 of them valid on average, `tests/panda_ik.rs`).
     pub branches: usize,
     /// Iterations one call may spend over all its starts and walks: it bounds the cost of a
-    /// pose that has no solution (default 400, about 0.2 ms on a 7-DOF arm).
+    /// pose that has no solution (default 250).
     pub budget: usize,
     /// Seed of the random starts: a solve depends only on its inputs and this seed.
     pub seed: u64,
@@ -58,8 +60,8 @@ impl Default for NumericIkSettings {
             tolerance_rotation: 1e-9,
             damping: 1e-2,
             restarts: 50,
-            branches: 8,
-            budget: 400,
+            branches: 5,
+            budget: 250,
             seed: 0,
         }
     }
