@@ -7,7 +7,9 @@
 # (python3-venv), in which scripts/test-python.sh builds and tests the Python bindings (PyO3
 # needs no Python headers for an extension module); pip and unzip, with which
 # scripts/fetch-robots.sh fetches the public test robots (PyPI's example-robot-data), which it
-# runs last. Safe to run again: it installs and fetches nothing that is already there.
+# runs last; and Debian's ompl-demos, whose ompl_benchmark_statistics turns an OMPL benchmark
+# log into a Planner Arena database (a test runs it on `tetherplan bench`'s logs). Safe to run
+# again: it installs and fetches nothing that is already there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -19,6 +21,7 @@ command -v node >/dev/null 2>&1 || need+=(nodejs)
 command -v npm >/dev/null 2>&1 || need+=(npm)
 [ -x /usr/bin/chromium ] || need+=(chromium)
 command -v valgrind >/dev/null 2>&1 || need+=(valgrind)
+[ -x /usr/bin/ompl_benchmark_statistics ] || need+=(ompl-demos)
 command -v check_urdf >/dev/null 2>&1 || need+=(liburdfdom-tools)
 command -v python3 >/dev/null 2>&1 || need+=(python3)
 python3 -c 'import ensurepip' >/dev/null 2>&1 || need+=(python3-venv)

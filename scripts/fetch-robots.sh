@@ -52,9 +52,11 @@ done
 
 python3 scripts/compose_robots.py "$ROBOTS" "$OUT" assets/scenes
 SRDF="$OUT/dual_panda/dual_panda.srdf"
-# The sampled pairs depend on the composed robot and its per-arm SRDF only: sample again
-# when either one's content changed since.
+# The sampled pairs depend on the composed robot, its per-arm SRDF and the sampling code:
+# sample again when any one's content changed since. (They are sampled on the collision
+# model of the time; a tighter model later leaves them conservative.)
 key=$(cat "$OUT/dual_panda/dual_panda.urdf" "$OUT/dual_panda/dual_panda_arms.srdf" \
+    crates/tetherplan/examples/srdf_pairs.rs crates/tetherplan/src/collision/sampling.rs \
     | sha256sum | cut -d' ' -f1)
 if [[ ! -f "$SRDF" || "$(cat "$OUT/dual_panda/.sampled-key" 2>/dev/null)" != "$key" ]]; then
     echo "fetch-robots: sampling the dual Panda's pairs between the arms" >&2

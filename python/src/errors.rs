@@ -3,10 +3,14 @@
 //! `tetherplan.Error` is the base of them all; its subclasses sort the library's errors by
 //! what the caller can do about them: fix the input (`SceneError`), fix the planner's
 //! settings or query (`PlannerError`), accept that there is no plan (`NoPlanError`). A
-//! malformed argument of a Python call is a `ValueError`.
+//! malformed argument of a Python call is a `ValueError`. A `NoPlanError` carries the
+//! library's [`NoPlanCause`] as its `cause`, a member of the `tetherplan.NoPlanCause` enum.
 
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::PyDict;
+use tetherplan::error::NoPlanCause;
 use tetherplan::Error;
 
 pub use classes::{
@@ -58,9 +62,39 @@ mod classes {
     );
 }
 
-/// Adds the exception classes to the module.
+/// The `tetherplan.NoPlanCause` enum class, built once per interpreter.
+static NO_PLAN_CAUSE: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+
+/// `tetherplan.NoPlanCause`: a `str` enum with one member per library cause, named in upper
+/// snake case, its value the cause's [`NoPlanCause::name`] (as the plan JSON spells it).
+fn no_plan_cause_enum(py: Python<'_>) -> PyResult<&Bound<'_, PyAny>> {
+    NO_PLAN_CAUSE
+        .get_or_try_init(py, || {
+            let members: Vec<(String, &str)> = NoPlanCause::ALL
+                .iter()
+                .map(|cause| (cause.name().to_uppercase(), cause.name()))
+                .collect();
+            let options = PyDict::new(py);
+            options.set_item("type", py.get_type::<pyo3::types::PyString>())?;
+            options.set_item("module", "tetherplan")?;
+            let class = py
+                .import("enum")?
+                .getattr("Enum")?
+                .call(("NoPlanCause", members), Some(&options))?;
+            class.setattr(
+                "__doc__",
+                "Why planning found no plan: the library's kinds of failure, each value the \
+                 cause's name as the plan JSON spells it.",
+            )?;
+            Ok(class.unbind())
+        })
+        .map(|class| class.bind(py))
+}
+
+/// Adds the exception classes and the `NoPlanCause` enum to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
+    m.add("NoPlanCause", no_plan_cause_enum(py)?)?;
     m.add("Error", py.get_type::<TetherplanError>())?;
     m.add("SceneError", py.get_type::<SceneError>())?;
     m.add("PlannerError", py.get_type::<PlannerError>())?;
@@ -88,10 +122,23 @@ pub fn to_py(err: Error) -> PyErr {
         | Error::Query(_)
         | Error::Ompl(_)
         | Error::CheckerPanic(_) => PlannerError::new_err(message),
-        Error::NoPlan { .. } => NoPlanError::new_err(message),
+        Error::NoPlan { cause, .. } => no_plan_error(cause, message),
         Error::Cancelled => CancelledError::new_err(message),
         _ => TetherplanError::new_err(message),
     }
+}
+
+/// A `NoPlanError` with `message`, its `cause` attribute the enum member of `cause` (kept
+/// through pickling: an exception pickles its attributes).
+fn no_plan_error(cause: NoPlanCause, message: String) -> PyErr {
+    Python::attach(|py| {
+        let err = NoPlanError::new_err(message);
+        let member = no_plan_cause_enum(py).and_then(|class| class.call1((cause.name(),)));
+        match member.and_then(|member| err.value(py).setattr("cause", member)) {
+            Ok(()) => err,
+            Err(failure) => failure,
+        }
+    })
 }
 
 /// The Python exception of a library error about an argument the caller passed (`what`):

@@ -112,8 +112,9 @@ def test_plan_pose_ends_at_the_pose(scene, left, start):
     assert plan.certified
     end = plan.segments[-1].waypoints[-1]
     np.testing.assert_allclose(scene.fk("left_arm", end[left]), target, atol=1e-9)
-    with pytest.raises(tetherplan.NoPlanError, match="no valid IK solution"):
+    with pytest.raises(tetherplan.NoPlanError, match="no valid IK solution") as raised:
         scene.plan_pose("left_arm", tetherplan.pose([3.0, 0.0, 1.2], [0.0, 0.0, 0.0]), start=start)
+    assert raised.value.cause is tetherplan.NoPlanCause.NO_IK_AT_GOAL
 
 
 def test_plan_qpos_with_the_tool_in_hand(scene, left, start):
@@ -160,8 +161,9 @@ def test_an_invalid_goal_is_no_plan_saying_why(scene, left):
             break
     else:
         pytest.fail("no invalid goal found")
-    with pytest.raises(tetherplan.NoPlanError, match="the goal is invalid: " + why.split(" ")[0]):
+    with pytest.raises(tetherplan.NoPlanError, match="the goal is invalid: " + why.split(" ")[0]) as raised:
         scene.plan_qpos("left_arm", goal)
+    assert raised.value.cause is tetherplan.NoPlanCause.NO_IK_AT_GOAL
 
 
 def test_the_single_arm_planner_starts_and_ends_anywhere(scene, left, start):

@@ -148,6 +148,21 @@ def test_every_exception_class_round_trips_through_pickle(cls):
     assert cls.__module__ == "tetherplan" and getattr(tetherplan, cls.__name__) is cls
 
 
+def test_no_plan_cause_is_the_librarys_enum():
+    causes = list(tetherplan.NoPlanCause)
+    assert len(causes) == 10 and tetherplan.NoPlanCause.MOTION_NOT_FOUND == "motion_not_found"
+    assert all(isinstance(c, str) and c.value == c.name.lower() for c in causes)
+    assert pickle.loads(pickle.dumps(tetherplan.NoPlanCause.NO_ROUTE)) is tetherplan.NoPlanCause.NO_ROUTE
+
+
+def test_a_raised_no_plan_error_keeps_its_cause_through_pickle(scene):
+    with pytest.raises(tetherplan.NoPlanError) as raised:
+        scene.plan_pose("left_arm", tetherplan.pose([3.0, 0.0, 1.2], [0.0, 0.0, 0.0]))
+    assert raised.value.cause is tetherplan.NoPlanCause.NO_IK_AT_GOAL
+    again = pickle.loads(pickle.dumps(raised.value))
+    assert type(again) is tetherplan.NoPlanError and again.cause is tetherplan.NoPlanCause.NO_IK_AT_GOAL
+
+
 def test_a_raised_library_error_round_trips_through_pickle(scene):
     with pytest.raises(tetherplan.PlannerError) as raised:
         scene.plan(planner="NoSuchPlanner")

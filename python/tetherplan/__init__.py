@@ -27,8 +27,9 @@ Planning releases the GIL: Python threads plan in parallel; a ``CancelToken`` st
 from another thread and ``timeout_s`` bounds a whole call. ``Plan``, ``Segment`` and
 ``Scene`` pickle (a scene with the contents of its files, so another machine rebuilds it).
 Errors are ``tetherplan.Error`` and its subclasses ``SceneError``, ``PlannerError``,
-``NoPlanError``, ``CancelledError`` (and its ``PlanTimeoutError``), with the library's
-messages; a malformed argument is a ``ValueError`` naming it.
+``NoPlanError`` (its ``cause`` a ``NoPlanCause``, a string enum of the library's causes),
+``CancelledError`` (and its ``PlanTimeoutError``), with the library's messages; a malformed
+argument is a ``ValueError`` naming it.
 """
 
 from ._native import (
@@ -36,6 +37,7 @@ from ._native import (
     CancelToken,
     Error,
     Failure,
+    NoPlanCause,
     NoPlanError,
     Plan,
     PlannerError,
@@ -54,6 +56,7 @@ __all__ = [
     "CancelToken",
     "Error",
     "Failure",
+    "NoPlanCause",
     "NoPlanError",
     "Plan",
     "PlannerError",

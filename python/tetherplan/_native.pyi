@@ -5,6 +5,7 @@ so in their names (``*_deg``). Poses are 4×4 homogeneous matrices in the scene'
 """
 
 from collections.abc import Mapping, Sequence
+from enum import Enum
 from os import PathLike
 from typing import Literal, TypedDict, Union, final
 
@@ -16,6 +17,7 @@ __all__ = [
     "CancelledError",
     "Error",
     "Failure",
+    "NoPlanCause",
     "NoPlanError",
     "Plan",
     "PlanTimeoutError",
@@ -66,8 +68,37 @@ class SceneError(Error):
 class PlannerError(Error):
     """An unknown planner or parameter, a malformed query, or an OMPL failure."""
 
+class NoPlanCause(str, Enum):
+    """Why planning found no plan: the library's kinds of failure (`tetherplan::error::
+    NoPlanCause`). A `str` enum: each value is the cause's name as the plan JSON spells it
+    (`NoPlanCause.MOTION_NOT_FOUND == "motion_not_found"`), and `str()` gives it."""
+
+    NO_GRASPS = "no_grasps"
+    """The task has no grasps to try."""
+    THETA_AT_GOAL = "theta_at_goal"
+    """θ at the goal pose is above the threshold (constrained): no grasp can help."""
+    NO_IK_AT_START = "no_ik_at_start"
+    """No arm has a valid IK branch with a straight approach at the start for any grasp."""
+    NO_IK_AT_GOAL = "no_ik_at_goal"
+    """No arm can hold the tool at the goal (or reach a pose goal) with a valid IK branch."""
+    INVALID_START = "invalid_start"
+    """A state before a motion is already invalid (in collision, or θ past the threshold)."""
+    JOINT_WALL = "joint_wall"
+    """A turn that no state can pass separates the start from every goal branch."""
+    MOTION_NOT_FOUND = "motion_not_found"
+    """The sampling planner found no motion within its budget."""
+    REFUSED = "refused"
+    """The independent certifier refused a planned motion."""
+    NO_ROUTE = "no_route"
+    """The regrasp graph has no route left from the start to the goal."""
+    MOTION_BUDGET = "motion_budget"
+    """Motion planning failed as many times as the regrasp planner allows."""
+
 class NoPlanError(Error):
     """Planning ran and found no plan; the message says which motion failed and why."""
+
+    cause: NoPlanCause
+    """The kind of failure (every `NoPlanError` tetherplan raises has one)."""
 
 class CancelledError(Error):
     """Planning was cancelled through a `CancelToken`, or stopped at its time limit."""

@@ -172,8 +172,14 @@ fn cpp_exceptions_and_refused_parameters_inside_a_benchmark_are_errors() {
 fn ompl_benchmark_statistics_turns_the_log_into_a_planner_arena_database() {
     let script = Path::new("/usr/bin/ompl_benchmark_statistics");
     if !script.exists() {
+        assert!(
+            std::env::var_os("TETHERPLAN_REQUIRE_OMPL_DEMOS").is_none(),
+            "TETHERPLAN_REQUIRE_OMPL_DEMOS is set but {} is missing: run scripts/bootstrap.sh",
+            script.display()
+        );
         eprintln!(
-            "skipped: {} is missing (apt-get install ompl-demos)",
+            "skipped: {} is missing (apt-get install ompl-demos, or run scripts/bootstrap.sh; \
+             set TETHERPLAN_REQUIRE_OMPL_DEMOS=1 to make this a failure)",
             script.display()
         );
         return;

@@ -1,6 +1,7 @@
 //! The soak command's core on a few random tasks: every returned plan re-checks clean.
 
 use std::path::Path;
+use tetherplan::error::NoPlanCause;
 use tetherplan::scene::Scene;
 use tetherplan_cli::experiment::soak::soak;
 
@@ -23,9 +24,16 @@ fn random_tasks_return_only_safe_plans_and_are_reproducible() {
     let lines: Vec<&str> = report.lines().collect();
     let last = format!("plans: {}/4, violations: 0", counts.plans);
     assert_eq!(lines.last().copied(), Some(last.as_str()));
-    assert!(lines
+    let causes = lines
         .iter()
-        .any(|l| l.starts_with("failures by cause: no IK at the start ")));
+        .find(|l| l.starts_with("failures by cause: "))
+        .unwrap_or_else(|| panic!("no causes line in {report}"));
+    for cause in NoPlanCause::ALL {
+        assert!(
+            causes.contains(&format!("{} ", cause.describe())),
+            "{causes}"
+        );
+    }
     assert!(lines
         .iter()
         .any(|l| l.starts_with("time per task: median ")));

@@ -1,10 +1,10 @@
 //! Adds to an SRDF the `disable_collisions` pairs between parts of a composed robot, found by
 //! sampling random configurations as MoveIt's setup assistant does
-//! ([`Acm::sample_never_colliding`]: never in collision over the samples → `Never`, always →
-//! `Always`), on the robot's collision geometry as tetherplan models it. Only pairs whose
-//! links lie in different parts are added: a part is the links whose names start with one of
-//! the given prefixes; links with none of them form one more part (a common stand). Pairs
-//! inside one part keep what the input SRDF says of them.
+//! ([`Acm::sample_never_colliding`]: never in collision over the samples → written `Never`, as
+//! the setup assistant writes them, always → `Always`), on the robot's collision geometry as
+//! tetherplan models it. Only pairs whose links lie in different parts are added: a part is
+//! the links whose names start with one of the given prefixes; links with none of them form
+//! one more part (a common stand). Pairs inside one part keep what the input SRDF says of them.
 //!
 //! Sampling misses rare contacts: two hands meet in few random configurations of two arms,
 //! yet they meet at every handover. So a sampled `Never` pair between parts is kept only
@@ -71,7 +71,9 @@ fn run(
         if base.is_allowed(a, b) || part(na) == part(nb) {
             continue;
         }
-        if reason == AllowReason::Never {
+        // Sampling says `Sampled` for a pair it never saw in collision; the SRDF says `Never`,
+        // and its pairs are trusted, so only pairs that cannot meet are written.
+        let reason = if reason == AllowReason::Sampled {
             let apart = match (ball(a), ball(b)) {
                 (Some((ca, ra)), Some((cb, rb))) => (ca - cb).norm() > ra + rb,
                 _ => false,
@@ -80,7 +82,10 @@ fn run(
                 can_meet += 1;
                 continue;
             }
-        }
+            AllowReason::Never
+        } else {
+            reason
+        };
         added += 1;
         lines.push_str(&format!(
             "  <disable_collisions link1=\"{}\" link2=\"{}\" reason=\"{}\"/>\n",

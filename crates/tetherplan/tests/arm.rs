@@ -104,14 +104,14 @@ fn bad_goals_and_starts_are_refused_with_their_reason() {
     let home = world.home_configuration();
     let call = ArmCall::new(world, &scene.settings, true, &home, resting).expect("call");
     match call.plan_qpos(group, &[0.0; 3]) {
-        Err(Error::Query(message)) => assert!(message.contains("3 values"), "{message}"),
-        other => panic!("expected a query error, got {other:?}"),
+        Err(Error::Invalid { message, .. }) => assert!(message.contains("3 values"), "{message}"),
+        other => panic!("expected an invalid-input error, got {other:?}"),
     }
     let mut short = home.clone();
     short.pop();
     assert!(matches!(
         ArmCall::new(world, &scene.settings, true, &short, resting),
-        Err(Error::Query(_))
+        Err(Error::Invalid { field, .. }) if field == "start"
     ));
     // A goal that the checker refuses: the left arm's shoulder turned down into the torso
     // or the table, found among a few deterministic offsets.

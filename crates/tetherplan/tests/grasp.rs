@@ -277,7 +277,7 @@ fn bad_input_is_an_error() {
     let ok = GraspSamplerSettings::default();
     assert!(matches!(
         sample_grasps(&[], &gripper, &ok),
-        Err(Error::Query(m)) if m.contains("no collision shapes")
+        Err(Error::Invalid { field, message }) if field == "tool.shapes" && message.contains("no collision shapes")
     ));
     let tool = screwdriver();
     let cases = [
@@ -340,7 +340,9 @@ fn bad_input_is_an_error() {
     ];
     for (field, settings) in cases {
         match sample_grasps(&tool, &gripper, &settings) {
-            Err(Error::Query(m)) => assert!(m.contains(&format!("`{field}`")), "{m}"),
+            Err(Error::Invalid { field: named, .. }) => {
+                assert_eq!(named, format!("grasp_sampler.{field}"))
+            }
             other => panic!("{field}: {other:?}"),
         }
     }

@@ -172,14 +172,17 @@ fn a_task_plans_from_any_start_configuration_and_returns_to_an_end() {
     );
     // A configuration of the wrong size or outside the limits is refused by name.
     match planner.plan(&scene.task, &start[..3]) {
-        Err(Error::Query(why)) => assert!(why.contains("start configuration"), "{why}"),
-        other => panic!("expected a query error, got {other:?}"),
+        Err(Error::Invalid { field, message }) => {
+            assert_eq!(field, "start");
+            assert!(message.contains("start configuration"), "{message}");
+        }
+        other => panic!("expected an invalid-input error, got {other:?}"),
     }
     let mut outside = start.clone();
     outside[0] = 100.0;
     assert!(matches!(
         planner.plan(&scene.task, &outside),
-        Err(Error::Query(_))
+        Err(Error::Invalid { field, .. }) if field == "start"
     ));
 }
 

@@ -191,7 +191,7 @@ mod tests {
                         .collision
                         .iter()
                         .map(|s| {
-                            let grown = crate::collision::grown_shape(&s.shape, margin);
+                            let grown = crate::collision::shape::grown_shape(&s.shape, margin);
                             (s.origin, grown.expect("growable"))
                         })
                         .collect();

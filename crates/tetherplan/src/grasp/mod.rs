@@ -99,12 +99,13 @@ impl Default for GraspSamplerSettings {
 }
 
 impl GraspSamplerSettings {
-    /// Checks that every value is usable; [`Error::Invalid`] names the first that is not.
+    /// Checks that every value is usable; [`Error::Invalid`] names the first that is not, as
+    /// `grasp_sampler.FIELD`.
     pub fn validate(&self) -> Result<()> {
         let bad = |field: &str, why: &str| {
             Err(Error::invalid(
-                format!("grasp sampler settings `{field}`"),
-                why,
+                format!("grasp_sampler.{field}"),
+                format!("grasp sampler settings: {why}"),
             ))
         };
         let counts = [

@@ -88,7 +88,7 @@ pub fn plan(
 /// let planner = Planner::new(&scene.world, scene.settings.clone());
 /// let here = scene.world.home_configuration();
 /// let plan = planner.plan(&scene.task, &here)?;
-/// assert!(plan.certified);
+/// assert!(plan.certified());
 /// # Ok(())
 /// # }
 /// ```
