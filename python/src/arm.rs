@@ -97,7 +97,7 @@ impl ArmRequest {
 
     fn group(&self) -> &tetherplan::world::Group {
         // `new` checked the index; `is_valid` alone has no arm and does not ask.
-        &self.scene.world.groups[self.arm.unwrap_or_default()]
+        &self.scene.world.groups()[self.arm.unwrap_or_default()]
     }
 
     /// The arm's valid IK solutions at `pose`, nearest to `reference` (default its home).
@@ -107,7 +107,7 @@ impl ArmRequest {
         reference: Option<Vec<f64>>,
     ) -> tetherplan::Result<Vec<Vec<f64>>> {
         let group = self.group();
-        let reference = reference.unwrap_or_else(|| group.home.clone());
+        let reference = reference.unwrap_or_else(|| group.home().to_vec());
         self.call()?.ik(group, pose, &reference)
     }
 

@@ -81,6 +81,11 @@ fn no_plan_cause_enum(py: Python<'_>) -> PyResult<&Bound<'_, PyAny>> {
                 .import("enum")?
                 .getattr("Enum")?
                 .call(("NoPlanCause", members), Some(&options))?;
+            // `str(cause)` is the name the plan JSON spells, as for a `str`.
+            class.setattr(
+                "__str__",
+                py.get_type::<pyo3::types::PyString>().getattr("__str__")?,
+            )?;
             class.setattr(
                 "__doc__",
                 "Why planning found no plan: the library's kinds of failure, each value the \

@@ -481,7 +481,7 @@ impl Scene {
             .world
             .arm(arm)
             .map_err(|e| argument_error(e, "arm"))?;
-        Ok(group.chain.dof_indices.clone())
+        Ok(group.chain().dof_indices().to_vec())
     }
 
     /// The world pose (4×4) of arm `arm`'s TCP (its tip link, the grasp centre) at the arm's

@@ -151,7 +151,7 @@ def test_every_exception_class_round_trips_through_pickle(cls):
 def test_no_plan_cause_is_the_librarys_enum():
     causes = list(tetherplan.NoPlanCause)
     assert len(causes) == 10 and tetherplan.NoPlanCause.MOTION_NOT_FOUND == "motion_not_found"
-    assert all(isinstance(c, str) and c.value == c.name.lower() for c in causes)
+    assert all(isinstance(c, str) and c.value == c.name.lower() == str(c) for c in causes)
     assert pickle.loads(pickle.dumps(tetherplan.NoPlanCause.NO_ROUTE)) is tetherplan.NoPlanCause.NO_ROUTE
 
 

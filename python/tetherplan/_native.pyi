@@ -73,6 +73,9 @@ class NoPlanCause(str, Enum):
     NoPlanCause`). A `str` enum: each value is the cause's name as the plan JSON spells it
     (`NoPlanCause.MOTION_NOT_FOUND == "motion_not_found"`), and `str()` gives it."""
 
+    def __new__(cls, value: str) -> NoPlanCause:
+        """The member whose value is `value` (a cause's name, as the plan JSON spells it)."""
+
     NO_GRASPS = "no_grasps"
     """The task has no grasps to try."""
     THETA_AT_GOAL = "theta_at_goal"
