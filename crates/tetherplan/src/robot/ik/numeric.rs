@@ -20,7 +20,7 @@ use rand_chacha::ChaCha8Rng;
 /// assert_eq!(s.damping, 1e-2);
 /// assert_eq!(s.restarts, 50);
 /// assert_eq!(s.branches, 5);
-/// assert_eq!(s.budget, 250);
+/// assert_eq!(s.budget, 1000);
 /// assert_eq!(s.seed, 0);
 /// ```
 #[derive(Debug, Clone, PartialEq, serde::Deserialize)]
@@ -46,7 +46,7 @@ pub struct NumericIkSettings {
     /// the Panda, 4.2 of them valid on average, `tests/panda_ik.rs`).
     pub branches: usize,
     /// Iterations one call may spend over all its starts and walks: it bounds the cost of a
-    /// pose that has no solution (default 250).
+    /// pose that has no solution (default 1000).
     pub budget: usize,
     /// Seed of the random starts: a solve depends only on its inputs and this seed.
     pub seed: u64,
@@ -61,7 +61,7 @@ impl Default for NumericIkSettings {
             damping: 1e-2,
             restarts: 50,
             branches: 5,
-            budget: 250,
+            budget: 1000,
             seed: 0,
         }
     }
