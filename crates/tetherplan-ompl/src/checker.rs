@@ -133,6 +133,7 @@ impl ArmValidity {
         let certificate = self.checker.with_dependent(|scene, _| {
             let motion = CertifiedMotion {
                 waypoints: &waypoints,
+                blends: &[],
                 tool: &self.tool,
                 tool_was_grasped: self.tool_was_grasped,
             };

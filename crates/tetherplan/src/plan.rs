@@ -4,9 +4,20 @@
 pub use crate::motion::certificate::{Certificate, CheckKind, Violation};
 pub use crate::motion::description::ToolState;
 
+use crate::motion::blend::Curve;
 use crate::motion::description::Motion;
 use crate::motion::timing;
 use serde::{Deserialize, Serialize};
+
+/// The version of the plan format this library writes ([`Plan::format`]). Format 2 (issue
+/// 18): a segment holds its certified polyline (`path`) and blends, and its `waypoints`,
+/// `times`, `velocities` and `arc_length` are samples of the timed curve. Format 1, plans
+/// without a `format` field, had the polyline in `waypoints` and stopped at every turn.
+pub const PLAN_FORMAT: u32 = 2;
+
+fn format_1() -> u32 {
+    1
+}
 
 /// What a motion segment does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -43,19 +54,34 @@ pub struct Segment {
     pub tool: ToolState,
     /// Whether the moving arm's gripper is closed.
     pub gripper_closed: bool,
-    /// Waypoints: full robot configurations (order of [`Plan::joint_names`]).
+    /// The certified path: the planned polyline of full robot configurations (order of
+    /// [`Plan::joint_names`]). Empty in plans of format 1, whose `waypoints` were the path.
+    #[serde(default)]
+    pub path: Vec<Vec<f64>>,
+    /// The blend length (rad) at each waypoint of [`Segment::path`]: the curve the robot
+    /// runs is the path with these corners rounded by circular arcs
+    /// ([`crate::motion::blend`]); 0 where it goes straight on or stops.
+    #[serde(default)]
+    pub blends: Vec<f64>,
+    /// Samples of the timed curve at its timing grid: full robot configurations.
     pub waypoints: Vec<Vec<f64>>,
-    /// Time (s) of each waypoint from the start of the plan.
+    /// Time (s) of each sample from the start of the plan.
     pub times: Vec<f64>,
-    /// Joint velocity (rad/s or m/s, order of [`Plan::joint_names`]) at each waypoint; the
-    /// acceleration is constant between two waypoints (see [`Plan::sample`]). Empty in plans
-    /// written before velocities were.
+    /// Joint velocity (rad/s or m/s, order of [`Plan::joint_names`]) at each sample. Empty in
+    /// plans written before velocities were.
     #[serde(default)]
     pub velocities: Vec<Vec<f64>>,
-    /// θ (degrees) of the tool at each waypoint.
+    /// Arc length (rad) along the curve of each sample; between two samples the path
+    /// acceleration is constant (see [`Plan::sample`]). Empty in plans of format 1.
+    #[serde(default)]
+    pub arc_length: Vec<f64>,
+    /// How long the segment's motion takes (s).
+    #[serde(default)]
+    pub duration_s: f64,
+    /// θ (degrees) of the tool at each sample.
     pub theta_deg: Vec<f64>,
     /// Joint torques (N·m) that the cable and the tool's weight put on the arm holding the
-    /// tool (the arm of [`ToolState::Held`]) at each waypoint, in that arm's joint order;
+    /// tool (the arm of [`ToolState::Held`]) at each sample, in that arm's joint order;
     /// empty while the tool rests.
     pub torques: Vec<Vec<f64>>,
     /// The independent checker's verdict on this segment.
@@ -65,6 +91,10 @@ pub struct Segment {
 /// A whole plan.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Plan {
+    /// The plan format's version ([`PLAN_FORMAT`] for the plans this library writes; 1 for
+    /// plans written before the field).
+    #[serde(default = "format_1")]
+    pub format: u32,
     /// Names of the robot's movable joints, the order of every waypoint.
     pub joint_names: Vec<String>,
     /// Whether the tether constraints were applied while planning.
@@ -75,6 +105,9 @@ pub struct Plan {
     pub certified: bool,
     /// The first failed check of the whole plan, when not certified.
     pub failure: Option<Violation>,
+    /// How long the whole plan's motion takes (s).
+    #[serde(default)]
+    pub duration_s: f64,
     /// Wall-clock planning time (s), certification included.
     pub planning_time_s: f64,
     /// What failed before this plan was found (a grasp that did not work, a motion whose
@@ -83,14 +116,50 @@ pub struct Plan {
 }
 
 impl Segment {
-    /// The segment as a motion to certify; `tool_was_grasped` is whether the tool has been in
-    /// a gripper at or before it.
+    /// The segment as a motion to certify: its path and blends (the curve it runs);
+    /// `tool_was_grasped` is whether the tool has been in a gripper at or before it.
     pub fn motion(&self, tool_was_grasped: bool) -> Motion<'_> {
         Motion {
-            waypoints: &self.waypoints,
+            waypoints: self.certified_path(),
+            blends: &self.blends,
             tool: &self.tool,
             tool_was_grasped,
         }
+    }
+
+    /// The certified polyline: [`Segment::path`], or the waypoints of a format-1 plan.
+    pub fn certified_path(&self) -> &[Vec<f64>] {
+        if self.path.is_empty() {
+            &self.waypoints
+        } else {
+            &self.path
+        }
+    }
+
+    /// The curve the segment runs: its path with its blends.
+    pub fn curve(&self) -> Curve {
+        Curve::new(self.certified_path(), &self.blends)
+    }
+}
+
+/// Samples a plan's timed curves at any time; it builds each segment's curve once.
+#[derive(Debug, Clone)]
+pub struct Sampler<'a> {
+    plan: &'a Plan,
+    curves: Vec<Curve>,
+}
+
+impl Sampler<'_> {
+    /// The configuration and joint velocity at time `t` (s from the start, clamped to the
+    /// plan's duration), as [`Plan::sample`].
+    pub fn at(&self, t: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+        let segments = &self.plan.segments;
+        let i = segments
+            .iter()
+            .position(|s| s.times.last().is_some_and(|&end| t <= end))
+            .or(segments.len().checked_sub(1))?;
+        let s = &segments[i];
+        timing::sample(&self.curves[i], &s.times, &s.velocities, &s.arc_length, t)
     }
 }
 
@@ -106,7 +175,7 @@ impl Plan {
             .collect()
     }
 
-    /// Total duration (s) of the time-parameterized plan.
+    /// Total duration (s) of the time-parameterized plan: the last sample's time.
     pub fn duration(&self) -> f64 {
         self.segments
             .last()
@@ -115,15 +184,19 @@ impl Plan {
     }
 
     /// The configuration and joint velocity at time `t` (s from the start, clamped to the
-    /// plan's duration): exact, the acceleration being constant between two waypoints. `None`
-    /// for a plan with no waypoints, or one whose segments carry no velocities.
+    /// plan's duration) on the curve the robot runs: exact, the path acceleration being
+    /// constant between two samples. `None` for a plan with no samples, or one of format 1
+    /// (no arc lengths). To sample many times, [`Plan::sampler`] builds the curves once.
     pub fn sample(&self, t: f64) -> Option<(Vec<f64>, Vec<f64>)> {
-        let segment = self
-            .segments
-            .iter()
-            .find(|s| s.times.last().is_some_and(|&end| t <= end))
-            .or(self.segments.last())?;
-        timing::sample(&segment.waypoints, &segment.times, &segment.velocities, t)
+        self.sampler().at(t)
+    }
+
+    /// A sampler of the plan's timed curves.
+    pub fn sampler(&self) -> Sampler<'_> {
+        Sampler {
+            plan: self,
+            curves: self.segments.iter().map(Segment::curve).collect(),
+        }
     }
 
     /// Largest θ (degrees) in the plan: the certifier's dense maximum over the segments in

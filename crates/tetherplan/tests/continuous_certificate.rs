@@ -25,6 +25,10 @@ fn turn_from_home(world: &World, start: Iso3) -> Segment {
         waypoints: vec![from, to],
         times: vec![0.0, 1.0],
         velocities: Vec::new(),
+        path: Vec::new(),
+        blends: Vec::new(),
+        arc_length: Vec::new(),
+        duration_s: 0.0,
         theta_deg: vec![0.0, 0.0],
         torques: vec![Vec::new(), Vec::new()],
         certificate: Certificate {

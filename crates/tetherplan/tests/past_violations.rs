@@ -145,6 +145,7 @@ fn world_of(past: &PastViolation) -> World {
 fn certify(past: &PastViolation, world: &World) -> Certificate {
     let motion = Motion {
         waypoints: &past.segment.waypoints,
+        blends: &[],
         tool: &past.segment.tool,
         tool_was_grasped: past.segment.tool_was_grasped,
     };

@@ -91,6 +91,10 @@ fn certify_with(setup: &Setup, arm_path: &[Vec<f64>], settings: &CertifySettings
         waypoints,
         times: vec![0.0; n],
         velocities: Vec::new(),
+        path: Vec::new(),
+        blends: Vec::new(),
+        arc_length: Vec::new(),
+        duration_s: 0.0,
         theta_deg: vec![0.0; n],
         torques: vec![Vec::new(); n],
         certificate: Certificate {

@@ -21,7 +21,22 @@
 //! in the states checked. Each pair's clearance bound is carried along the walk (conservative
 //! advancement): a pair proven apart by *d* stays proven while it travels less than *d*, so
 //! exact distances are computed only where the known bound and the bounding balls fall short.
+//!
+//! **The curve the robot runs.** A motion with blends ([`Motion::blends`]) is run along its
+//! polyline with the corners rounded by circular arcs ([`super::blend::Curve`]), each within
+//! its deviation `δ` (rad) of the polyline, near its corner. On each step of the polyline that
+//! such a blend reaches, the certifier proves a *tube* safe: every configuration within `δ`,
+//! joint by joint, of every state of the step. It does so with the same bounds, by counting
+//! the travel along the step plus a detour of `δ` out and back on every joint (the clearances
+//! at the step's ends must exceed the travel along `a → p → q → p → b` for any `p` on the
+//! step and `q` within `δ` of it); θ likewise. Every point of an arc lies within its `δ` of
+//! a polyline point within the blend's length of its corner, so the curve itself is proven,
+//! not only the polyline it came from. The arcs lie in the convex hull of polyline points,
+//! so they keep within the joint limits too. A step that the tube cannot be proven for once
+//! it is as short as its margin fails the certificate (the planner then times that motion
+//! along its polyline, stopping where it turns).
 
+use super::blend::{Curve, SAME_DIRECTION};
 use super::certificate::{Certificate, CheckKind, Violation};
 use super::description::{Motion, ToolState};
 use super::sweep::{self, SweepBounds};
@@ -121,6 +136,7 @@ pub fn certify_motion(
 ) -> Certificate {
     let hulls = Hulls::new(world);
     let mut checker = DenseChecker::new(world, &hulls, motion.tool, motion.tool_was_grasped);
+    checker.margins = margins(motion.waypoints, motion.blends);
     let mut tally = Tally::default();
     let outcome = checker.walk(motion.waypoints, settings.max_joint_step, &mut tally);
     Certificate {
@@ -134,6 +150,41 @@ pub fn certify_motion(
         max_theta_deg: tally.max_theta.to_degrees(),
         states_checked: tally.states,
     }
+}
+
+/// The deviation margin (rad, on every joint) of each step between two waypoints: the
+/// largest deviation of a blend that reaches it (within the blend's length of its corner,
+/// along the polyline), plus what the curve's legs may stray from waypoints that keep within
+/// [`SAME_DIRECTION`] of their stretch's direction; 0 where no blend reaches.
+fn margins(waypoints: &[Vec<f64>], blends: &[f64]) -> Vec<f64> {
+    let n = waypoints.len();
+    let mut margins = vec![0.0; n.saturating_sub(1)];
+    if blends.iter().all(|b| !(*b > 0.0)) {
+        return margins;
+    }
+    let mut along = vec![0.0; n];
+    for k in 1..n {
+        let step = waypoints[k]
+            .iter()
+            .zip(&waypoints[k - 1])
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        along[k] = along[k - 1] + step;
+    }
+    let drift = SAME_DIRECTION * along[n - 1];
+    for blend in Curve::new(waypoints, blends).blends() {
+        let (from, to) = (
+            along[blend.corner] - blend.length,
+            along[blend.corner] + blend.length,
+        );
+        for (j, margin) in margins.iter_mut().enumerate() {
+            if along[j + 1] >= from && along[j] <= to {
+                *margin = margin.max(blend.deviation + drift);
+            }
+        }
+    }
+    margins
 }
 
 fn max_abs_difference(a: &[f64], b: &[f64]) -> f64 {
@@ -385,6 +436,8 @@ struct DenseChecker<'a> {
     next_clearance: Vec<f64>,
     /// Scratch link poses.
     poses: Vec<Iso3>,
+    /// The deviation margin of each step between two waypoints ([`margins`]).
+    margins: Vec<f64>,
 }
 
 impl<'a> DenseChecker<'a> {
@@ -432,7 +485,16 @@ impl<'a> DenseChecker<'a> {
                 .collect(),
             pairs,
             poses: vec![Iso3::identity(); world.robot.links().len()],
+            margins: Vec::new(),
         }
+    }
+
+    /// The deviation margin (rad) of the step that starts at `state`.
+    fn margin(&self, state: &Placed) -> f64 {
+        self.margins
+            .get(state.at.max(0.0).floor() as usize)
+            .copied()
+            .unwrap_or(0.0)
     }
 
     /// Checks the states along `waypoints`, at most `max_step` apart, and proves the
@@ -499,12 +561,25 @@ impl<'a> DenseChecker<'a> {
         let Some(unproven) = self.unproven(a, b) else {
             return Ok(());
         };
-        if max_abs_difference(&a.q, &b.q) <= MIN_SWEEP_STEP {
+        let step = max_abs_difference(&a.q, &b.q);
+        if step <= MIN_SWEEP_STEP {
             return Err(Failed {
                 check: unproven.check,
                 at: a.at,
                 detail: format!(
                     "{} between waypoint positions {:.6} and {:.6}, steps of {MIN_SWEEP_STEP:e} rad apart",
+                    unproven.what, a.at, b.at
+                ),
+            });
+        }
+        let margin = self.margin(a);
+        if margin > 0.0 && step <= margin {
+            // Shorter steps cannot prove the tube: its detour does not shrink with them.
+            return Err(Failed {
+                check: unproven.check,
+                at: a.at,
+                detail: format!(
+                    "{} within the blend's deviation of {margin:.2e} rad between waypoint positions {:.6} and {:.6}",
                     unproven.what, a.at, b.at
                 ),
             });
@@ -673,10 +748,17 @@ impl<'a> DenseChecker<'a> {
         Ok(())
     }
 
-    /// How far everything can travel along the straight step from `a` to `b`; `Err` when the
-    /// cable's end may come or go within the step (it passes the grasp clearance).
+    /// How far everything can travel along the straight step from `a` to `b` (and, with a
+    /// deviation margin, out to the tube's edge and back); `Err` when the cable's end may come
+    /// or go within the step (it passes the grasp clearance).
     fn travel(&self, a: &Placed<'a>, b: &Placed<'a>) -> Result<Travel, Unproven> {
-        let dq: Vec<f64> = b.q.iter().zip(&a.q).map(|(y, x)| y - x).collect();
+        // Along the step, and out to the tube's edge and back on every joint.
+        let detour = 2.0 * self.margin(a);
+        let dq: Vec<f64> =
+            b.q.iter()
+                .zip(&a.q)
+                .map(|(y, x)| (y - x).abs() + detour)
+                .collect();
         let links = (0..self.world.robot.links().len())
             .map(|l| self.bounds.link_path(l, &dq))
             .collect();

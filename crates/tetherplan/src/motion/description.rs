@@ -25,11 +25,15 @@ pub enum ToolState {
 }
 
 /// One motion to certify: full robot configurations in order, with the tool where
-/// [`Motion::tool`] says.
+/// [`Motion::tool`] says, and the blends that round the corners of the path between them
+/// (the curve the robot runs, [`crate::motion::blend::Curve`]).
 #[derive(Debug, Clone, Copy)]
 pub struct Motion<'a> {
     /// Full robot configurations (the order of the robot's movable joints).
     pub waypoints: &'a [Vec<f64>],
+    /// The blend length (rad) at each waypoint ([`crate::motion::blend`]); empty or zeros:
+    /// the motion runs the polyline itself.
+    pub blends: &'a [f64],
     /// Where the tool is during the motion.
     pub tool: &'a ToolState,
     /// Whether the tool has been in a gripper at or before this motion; before that,

@@ -1,8 +1,10 @@
 //! Arm motions: the OMPL bridge, free motions (straight first, else OMPL), the state validity
-//! checker, straight-line moves, interpolation, time parameterization, the independent
+//! checker, straight-line moves, interpolation, the blended curves and their time-optimal
+//! parameterization (TOPP-RA), the independent
 //! certifier (what it certifies, its verdict) and the bounds on how far links sweep that it
 //! relies on.
 
+pub mod blend;
 pub mod cancel;
 pub mod certificate;
 pub mod certify;
@@ -14,5 +16,6 @@ pub mod linear;
 pub mod ompl;
 pub mod sweep;
 pub mod timing;
+pub mod toppra;
 
 pub use cancel::CancelToken;

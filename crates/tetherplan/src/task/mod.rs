@@ -102,12 +102,16 @@ pub struct PlanSettings {
     /// Take the straight joint-space motion to the nearest goal when it is valid, before
     /// asking OMPL (default: true; no path is shorter). Off, every free motion is OMPL's.
     pub straight_first: bool,
+    /// Largest joint-space distance (rad) by which the blends that round a path's corners
+    /// may stray from it (default: 0.25°); the certifier proves the blended curve within it.
+    /// 0: no blends, the motion stops wherever its path turns.
+    pub max_blend_deviation: f64,
 }
 
 impl PlanSettings {
     /// Checks every step: `linear_step` in [10 µm, 0.1 m], `output_step` and
-    /// `certify.max_joint_step` in [1e-4, π] rad. A step of 0 (or a tiny one) would make
-    /// a path of unbounded length.
+    /// `certify.max_joint_step` in [1e-4, π] rad (a step of 0, or a tiny one, would make
+    /// a path of unbounded length), and `max_blend_deviation` in [0, 0.1] rad.
     ///
     /// # Errors
     /// [`Error::Invalid`] naming the field.
@@ -119,6 +123,13 @@ impl PlanSettings {
             self.certify.max_joint_step,
             MIN_JOINT_STEP,
             PI,
+            "rad",
+        )?;
+        fields::within(
+            "max_blend_deviation",
+            self.max_blend_deviation,
+            0.0,
+            0.1,
             "rad",
         )
     }
@@ -153,6 +164,7 @@ impl Default for PlanSettings {
             linear_step: 0.005,
             output_step: 2f64.to_radians(),
             straight_first: true,
+            max_blend_deviation: 0.25f64.to_radians(),
         }
     }
 }

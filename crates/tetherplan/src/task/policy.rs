@@ -35,6 +35,31 @@ pub(super) fn certify_step(
     Ok(certificate)
 }
 
+/// Certifies `motion` as [`certify_step`] does, along its blended curve when it has blends:
+/// when the certifier cannot prove the curve, the motion is certified (and will be timed)
+/// along its polyline instead, so the verdict on the path is the polyline's. Returns the
+/// certificate and whether the blends were proven (and are kept).
+pub(super) fn certify_blended(
+    world: &World,
+    index: usize,
+    motion: &Motion,
+    settings: &CertifySettings,
+    constrained: bool,
+    name: &str,
+) -> Result<(Certificate, bool)> {
+    if motion.blends.iter().any(|b| *b > 0.0) {
+        let certificate = certify_motion(world, index, motion, settings);
+        if certificate.certified {
+            return Ok((certificate, true));
+        }
+    }
+    let polyline = Motion {
+        blends: &[],
+        ..*motion
+    };
+    certify_step(world, index, &polyline, settings, constrained, name).map(|c| (c, false))
+}
+
 /// The certificate of segment `index` of a finished plan: refused when it does not start at
 /// `start` where the previous one ended (`previous_end`), else `planned`, the one it was
 /// given when it was planned.

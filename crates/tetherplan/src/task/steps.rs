@@ -8,7 +8,7 @@
 //! branches whose straight approach is valid, a carry that ends in a release takes the goal
 //! branches whose straight retreat is valid.
 
-use super::policy::{certify_step, joined};
+use super::policy::{certify_blended, joined};
 use super::profile::profiles;
 use super::{turns, PlanSettings};
 use crate::error::{Error, Result};
@@ -19,7 +19,8 @@ use crate::motion::description::Motion;
 use crate::motion::free::{closest, planner_settings, FreeMotion};
 use crate::motion::interpolate::{densify, spread_order};
 use crate::motion::linear::straight_line;
-use crate::motion::timing::time_path;
+use crate::motion::blend::{blend_lengths, Curve};
+use crate::motion::timing::time_curve;
 use crate::plan::{Certificate, Plan, Segment, SegmentKind, ToolState};
 use crate::world::{arm_values, set_arm, Group, World};
 use nalgebra::Translation3;
@@ -70,6 +71,8 @@ struct Draft {
     tool: ToolState,
     gripper_closed: bool,
     waypoints: Vec<Vec<f64>>,
+    /// The blend length at each waypoint (zeros when the curve was not proven).
+    blends: Vec<f64>,
     certificate: Certificate,
 }
 
@@ -628,12 +631,14 @@ impl<'w> Stepper<'w> {
             .collect();
         let tool_was_grasped =
             SegmentKind::grasped_after(self.drafts.iter().map(|d| d.kind).chain([kind]));
+        let mut blends = blend_lengths(&waypoints, self.settings.max_blend_deviation);
         let motion = Motion {
             waypoints: &waypoints,
+            blends: &blends,
             tool: &tool,
             tool_was_grasped,
         };
-        let certificate = certify_step(
+        let (certificate, blended) = certify_blended(
             self.world,
             self.drafts.len(),
             &motion,
@@ -641,6 +646,9 @@ impl<'w> Stepper<'w> {
             self.constrained,
             &name,
         )?;
+        if !blended {
+            blends.iter_mut().for_each(|b| *b = 0.0);
+        }
         if let Some(last) = waypoints.last() {
             self.q.clone_from(last);
         }
@@ -651,14 +659,16 @@ impl<'w> Stepper<'w> {
             tool,
             gripper_closed,
             waypoints,
+            blends,
             certificate,
         });
         Ok(())
     }
 
-    /// The plan of the steps so far: time-parameterized under the joints' velocity and
-    /// acceleration limits along the certified path ([`time_path`]), with θ and torques, and
-    /// each segment with the certificate the independent checker gave it when it was planned.
+    /// The plan of the steps so far: each segment's certified curve (its path with the blends
+    /// the certifier proved) timed time-optimally under the joints' velocity and acceleration
+    /// limits ([`time_curve`]), with θ and torques at its samples, and the certificate the
+    /// independent checker gave it when it was planned.
     pub fn finish(self, started: Instant) -> Plan {
         let world = self.world;
         let mut t0 = 0.0;
@@ -675,22 +685,25 @@ impl<'w> Stepper<'w> {
                     draft.certificate,
                 );
                 previous_end = draft.waypoints.last().cloned();
-                let timed = time_path(&draft.waypoints, world.joint_limits(), t0);
-                t0 = timed.times.last().copied().unwrap_or(t0);
+                let curve = Curve::new(&draft.waypoints, &draft.blends);
+                let timed = time_curve(&curve, world.joint_limits(), t0);
+                let end = timed.times.last().copied().unwrap_or(t0);
+                let duration_s = end - t0;
+                t0 = end;
                 let (theta_deg, torques) = profiles(world, &draft.tool, &timed.waypoints);
-                let mut certificate = certificate;
-                if let Some(failure) = &mut certificate.failure {
-                    failure.waypoint = timed.position_of(failure.waypoint);
-                }
                 Segment {
                     name: draft.name,
                     kind: draft.kind,
                     arm: draft.arm,
                     tool: draft.tool,
                     gripper_closed: draft.gripper_closed,
+                    path: draft.waypoints,
+                    blends: draft.blends,
                     waypoints: timed.waypoints,
                     times: timed.times,
                     velocities: timed.velocities,
+                    arc_length: timed.arc_length,
+                    duration_s,
                     theta_deg,
                     torques,
                     certificate,
@@ -699,6 +712,8 @@ impl<'w> Stepper<'w> {
             .collect();
         let failure = segments.iter().find_map(|s| s.certificate.failure.clone());
         Plan {
+            format: crate::plan::PLAN_FORMAT,
+            duration_s: t0,
             joint_names: world
                 .robot
                 .dof_joints()
