@@ -222,7 +222,7 @@ export function start(data, state) {
       (segment.held ? '' : ', tool resting');
     thetaText.className = over ? 'over' : '';
     $('segment').textContent = `segment ${frames.segment[nearest] + 1}/${data.segments.length}: ` +
-      `${segment.name} (arm ${segment.arm})` + (segment.certified ? '' : ` — ${segment.failure}`);
+      `${segment.name} (arm ${segment.arm}, ${segment.duration_s.toFixed(2)} s)` + (segment.certified ? '' : ` — ${segment.failure}`);
     $('time').textContent = `${(t - start).toFixed(2)} / ${(end - start).toFixed(2)} s`;
     scrub.value = String(t);
   }

@@ -62,7 +62,7 @@ fn cells_are_labelled_by_the_independent_checker() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next(),
-        Some("layout,costs,mode,start_roll_deg,goal_pitch_deg,label,symbol,planning_time_s,handovers,peak_torque_left_arm_nm,peak_torque_right_arm_nm,reason")
+        Some("layout,costs,mode,start_roll_deg,goal_pitch_deg,label,symbol,planning_time_s,handovers,duration_s,segment_durations_s,peak_torque_left_arm_nm,peak_torque_right_arm_nm,reason")
     );
     assert!(lines
         .next()

@@ -8,6 +8,7 @@ use crate::motion::blend::Curve;
 use crate::motion::description::Motion;
 use crate::motion::timing;
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 
 /// The version of the plan format this library writes ([`Plan::format`]). Format 2 (issue
 /// 18): a segment holds its certified polyline (`path`) and blends, and its `waypoints`,
@@ -71,8 +72,8 @@ pub struct Segment {
     /// plans written before velocities were.
     #[serde(default)]
     pub velocities: Vec<Vec<f64>>,
-    /// Arc length (rad) along the curve of each sample; between two samples the path
-    /// acceleration is constant (see [`Plan::sample`]). Empty in plans of format 1.
+    /// Arc length (rad, joint space) along the curve of each sample; between two samples the
+    /// path acceleration is constant (see [`Plan::sample`]). Empty in plans of format 1.
     #[serde(default)]
     pub arc_length: Vec<f64>,
     /// How long the segment's motion takes (s).
@@ -84,7 +85,8 @@ pub struct Segment {
     /// tool (the arm of [`ToolState::Held`]) at each sample, in that arm's joint order;
     /// empty while the tool rests.
     pub torques: Vec<Vec<f64>>,
-    /// The independent checker's verdict on this segment.
+    /// The independent checker's verdict on this segment (its curve: the path with its
+    /// blends). A failure's position is in waypoints of [`Segment::path`].
     pub certificate: Certificate,
 }
 
@@ -140,6 +142,28 @@ impl Segment {
     pub fn curve(&self) -> Curve {
         Curve::new(self.certified_path(), &self.blends)
     }
+
+    /// The arc length of each sample: [`Segment::arc_length`], or, in a plan of format 1
+    /// (which ran its polyline, stopping wherever it turns), the length along the waypoints.
+    pub fn sample_arc_lengths(&self) -> Cow<'_, [f64]> {
+        if !self.arc_length.is_empty() || !self.path.is_empty() {
+            return Cow::Borrowed(&self.arc_length);
+        }
+        let mut along = 0.0;
+        let mut lengths = Vec::with_capacity(self.waypoints.len());
+        for (k, q) in self.waypoints.iter().enumerate() {
+            if let Some(previous) = k.checked_sub(1).map(|j| &self.waypoints[j]) {
+                along += q
+                    .iter()
+                    .zip(previous)
+                    .map(|(a, b)| (a - b).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+            }
+            lengths.push(along);
+        }
+        Cow::Owned(lengths)
+    }
 }
 
 /// Samples a plan's timed curves at any time; it builds each segment's curve once.
@@ -147,6 +171,7 @@ impl Segment {
 pub struct Sampler<'a> {
     plan: &'a Plan,
     curves: Vec<Curve>,
+    arc_lengths: Vec<Cow<'a, [f64]>>,
 }
 
 impl Sampler<'_> {
@@ -159,7 +184,13 @@ impl Sampler<'_> {
             .position(|s| s.times.last().is_some_and(|&end| t <= end))
             .or(segments.len().checked_sub(1))?;
         let s = &segments[i];
-        timing::sample(&self.curves[i], &s.times, &s.velocities, &s.arc_length, t)
+        timing::sample(
+            &self.curves[i],
+            &s.times,
+            &s.velocities,
+            &self.arc_lengths[i],
+            t,
+        )
     }
 }
 
@@ -185,8 +216,9 @@ impl Plan {
 
     /// The configuration and joint velocity at time `t` (s from the start, clamped to the
     /// plan's duration) on the curve the robot runs: exact, the path acceleration being
-    /// constant between two samples. `None` for a plan with no samples, or one of format 1
-    /// (no arc lengths). To sample many times, [`Plan::sampler`] builds the curves once.
+    /// constant between two samples (a plan of format 1 is sampled along its polyline). `None`
+    /// for a plan with no samples, or one whose segments carry no velocities. To sample many
+    /// times, [`Plan::sampler`] builds the curves once.
     pub fn sample(&self, t: f64) -> Option<(Vec<f64>, Vec<f64>)> {
         self.sampler().at(t)
     }
@@ -196,6 +228,11 @@ impl Plan {
         Sampler {
             plan: self,
             curves: self.segments.iter().map(Segment::curve).collect(),
+            arc_lengths: self
+                .segments
+                .iter()
+                .map(Segment::sample_arc_lengths)
+                .collect(),
         }
     }
 

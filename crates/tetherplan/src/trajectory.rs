@@ -31,7 +31,8 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
-    /// `plan` sampled every `period_s` seconds ([`Plan::sample`]).
+    /// `plan` sampled every `period_s` seconds on the curve the robot runs ([`Plan::sample`]:
+    /// exact at each sample).
     ///
     /// # Errors
     /// [`Error::Invalid`] for a period that is not a positive number or gives more than
@@ -48,10 +49,12 @@ impl Trajectory {
             ));
         }
         let count = count as usize;
+        let sampler = plan.sampler();
         let samples = (0..=count)
             .map(|k| {
                 let t = (k as f64 * period_s).min(duration);
-                plan.sample(t)
+                sampler
+                    .at(t)
                     .map(|(positions, velocities)| Sample {
                         t,
                         positions,

@@ -73,6 +73,7 @@ fn sweep_certificate(world: &World) -> tetherplan::plan::Certificate {
     };
     let motion = Motion {
         waypoints: &waypoints,
+        blends: &[],
         tool: &tool,
         tool_was_grasped: false,
     };

@@ -317,19 +317,20 @@ fn certifier_fails_every_waypoint_the_planners_checker_rejects() {
     runner
         .run(&perturbation, |(i, k, direction, magnitude)| {
             let mut segment = plan.segments[i].clone();
-            let k = k.index(segment.waypoints.len());
+            // A waypoint of the certified path (the curve's samples follow from it).
+            let k = k.index(segment.path.len());
             let group = scene.world.group(&segment.arm).expect("group");
             let delta = Vector6::from(direction);
             prop_assume!(delta.norm() > 1e-3);
             let delta = delta.normalize() * magnitude;
             for (d, &j) in delta.iter().zip(&group.chain.dof_indices) {
-                segment.waypoints[k][j] += d;
+                segment.path[k][j] += d;
             }
             let arm_q: Vec<f64> = group
                 .chain
                 .dof_indices
                 .iter()
-                .map(|&j| segment.waypoints[k][j])
+                .map(|&j| segment.path[k][j])
                 .collect();
             if checkers[i].check(&arm_q) {
                 return Ok(());

@@ -150,12 +150,12 @@ pub fn run_tasks(
     results
 }
 
-/// The plan's joint-space length (rad): Euclidean distances between consecutive waypoints,
-/// summed over the segments.
+/// The plan's joint-space length (rad): Euclidean distances between consecutive waypoints of
+/// each segment's certified path, summed over the segments.
 pub fn path_length(plan: &Plan) -> f64 {
     plan.segments
         .iter()
-        .flat_map(|s| s.waypoints.windows(2))
+        .flat_map(|s| s.certified_path().windows(2))
         .map(|pair| {
             pair[0]
                 .iter()

@@ -2,10 +2,12 @@
 //! the certifier's proof (`tetherplan::motion::certify`) nor with the planner's checker.
 //!
 //! It computes every link pose with forward kinematics of its own (joint by joint from the
-//! URDF's origins and axes), visits states along every segment at most
-//! [`OracleSettings::max_joint_step`] apart (by default a fifth of the certifier's step),
-//! and at each state asks parry for the exact distance of every shape pair whose world
-//! boxes overlap: link–link (except the pairs the model allows by construction: adjacent,
+//! URDF's origins and axes), visits states along the curve every segment runs (its path with
+//! the corners blended, [`tetherplan::motion::blend::Curve`], which [`Plan::sample`] follows;
+//! not the chord between waypoints) at most [`OracleSettings::max_joint_step`] apart (by
+//! default a fifth of the certifier's step), after checking that the segment's timed samples
+//! lie on that curve, and at each state asks parry for the exact distance of every shape pair
+//! whose world boxes overlap: link–link (except the pairs the model allows by construction: adjacent,
 //! always overlapping, disabled by the user), link–obstacle, tool–link (except the holding
 //! gripper), tool–obstacle and cable–link (the whole cable until the first transfer, after
 //! it all but the grasp clearance next to the tool), with the model's exact shapes and cable
@@ -18,6 +20,7 @@ use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry3d_f64::query;
 use parry3d_f64::shape::{Capsule, Shape};
 use tetherplan::math::{Iso3, Point3};
+use tetherplan::motion::blend::Curve;
 use tetherplan::plan::{Plan, SegmentKind, ToolState};
 use tetherplan::robot::JointKind;
 use tetherplan::tether::ReferenceDirection;
@@ -30,12 +33,12 @@ pub struct OracleSettings {
     pub max_joint_step: f64,
 }
 
-/// What the oracle found wrong first: the segment, the position in waypoints, and what.
+/// What the oracle found wrong first: the segment, the arc length along its curve, and what.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Finding {
     /// Index of the segment.
     pub segment: usize,
-    /// Position along the segment, in waypoints.
+    /// Position along the segment's curve: its arc length (rad, joint space).
     pub at: f64,
     /// What is wrong.
     pub what: String,
@@ -61,12 +64,12 @@ pub fn recheck(world: &World, plan: &Plan, settings: &OracleSettings) -> Option<
             at,
             what,
         };
-        if let (Some(end), Some(first)) = (previous_end, segment.waypoints.first()) {
-            let gap = end
-                .iter()
-                .zip(first)
-                .map(|(a, b)| (a - b).abs())
-                .fold(0.0, f64::max);
+        let path = segment.certified_path();
+        if path.is_empty() {
+            return Some(fault(0.0, "no waypoints".into()));
+        }
+        if let (Some(end), Some(first)) = (previous_end, path.first()) {
+            let gap = max_abs_difference(end, first);
             if gap.is_nan() || gap > 1e-9 {
                 return Some(fault(
                     0.0,
@@ -74,7 +77,11 @@ pub fn recheck(world: &World, plan: &Plan, settings: &OracleSettings) -> Option<
                 ));
             }
         }
-        previous_end = segment.waypoints.last();
+        previous_end = path.last();
+        let curve = segment.curve();
+        if let Some(what) = off_the_curve(segment, &curve) {
+            return Some(fault(0.0, what));
+        }
         let holder = match &segment.tool {
             ToolState::Held { arm, grasp } => match world.group(arm) {
                 Some(group) => Some((group, grasp.inverse())),
@@ -91,32 +98,66 @@ pub fn recheck(world: &World, plan: &Plan, settings: &OracleSettings) -> Option<
             },
             grasped,
         };
-        for (i, pair) in segment.waypoints.windows(2).enumerate() {
-            let travel = pair[0]
+        // Along the curve, each joint's rate of change is its part of the unit tangent: a step
+        // of `max_joint_step` over the largest part moves no joint farther (to first order on
+        // an arc, whose tangent turns little within one step). No step crosses a break between
+        // pieces, where the tangent may jump.
+        let length = curve.length();
+        let breaks = curve.breaks();
+        let mut along = 0.0;
+        loop {
+            let q = curve.point(along);
+            if let Some(what) = state.fault(&q) {
+                return Some(fault(along, what));
+            }
+            if along >= length {
+                break;
+            }
+            let (tangent, _) = curve.derivatives(along, true);
+            let rate = tangent.iter().map(|d| d.abs()).fold(0.0, f64::max);
+            let step = settings.max_joint_step / rate.max(1e-6);
+            let next_break = breaks
                 .iter()
-                .zip(&pair[1])
-                .map(|(a, b)| (a - b).abs())
-                .fold(0.0, f64::max);
-            let steps = (travel / settings.max_joint_step).ceil().max(1.0) as usize;
-            for k in 0..steps {
-                let t = k as f64 / steps as f64;
-                let q: Vec<f64> = pair[0]
-                    .iter()
-                    .zip(&pair[1])
-                    .map(|(a, b)| a + (b - a) * t)
-                    .collect();
-                if let Some(what) = state.fault(&q) {
-                    return Some(fault(i as f64 + t, what));
-                }
-            }
-        }
-        if let Some(last) = segment.waypoints.last() {
-            if let Some(what) = state.fault(last) {
-                return Some(fault(segment.waypoints.len() as f64 - 1.0, what));
-            }
+                .copied()
+                .find(|&b| b > along)
+                .unwrap_or(length);
+            along = (along + step).min(next_break);
         }
     }
     None
+}
+
+/// What is wrong with `segment`'s samples, if anything: each must be the point of `curve`
+/// at its arc length (the samples [`Plan::sample`] interpolates are the curve certified).
+fn off_the_curve(segment: &tetherplan::plan::Segment, curve: &Curve) -> Option<String> {
+    let lengths = segment.sample_arc_lengths();
+    if lengths.len() != segment.waypoints.len() {
+        return Some(format!(
+            "{} samples and {} arc lengths",
+            segment.waypoints.len(),
+            lengths.len()
+        ));
+    }
+    segment
+        .waypoints
+        .iter()
+        .zip(lengths.iter())
+        .enumerate()
+        .find_map(|(k, (q, &s))| {
+            let gap = max_abs_difference(q, &curve.point(s));
+            (gap.is_nan() || gap > 1e-9)
+                .then(|| format!("sample {k} is {gap:.2e} rad off the curve at arc length {s:.4}"))
+        })
+}
+
+fn max_abs_difference(a: &[f64], b: &[f64]) -> f64 {
+    if a.len() != b.len() {
+        return f64::INFINITY;
+    }
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 /// The checks of one state of one segment.

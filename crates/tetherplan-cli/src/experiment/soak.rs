@@ -189,7 +189,7 @@ fn violation(
     };
     recheck(world, plan, &oracle).map(|f| {
         format!(
-            "the oracle: segment {} ({}) at waypoint {:.2}: {}",
+            "the oracle: segment {} ({}) at arc length {:.4} rad: {}",
             f.segment,
             name(f.segment),
             f.at,

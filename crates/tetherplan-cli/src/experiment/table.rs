@@ -174,10 +174,12 @@ pub fn median(values: &[f64]) -> f64 {
 }
 
 /// Writes one row per task: layout, cost model, mode, start roll, goal pitch, label,
-/// planning time, handovers, each arm's peak torque and the reason of a failure.
+/// planning time, handovers, the plan's duration of motion and each segment's (in order,
+/// separated by `;`; both empty without a plan), each arm's peak torque and the reason of a
+/// failure.
 pub fn write_csv(cells: &[Cell], arms: &[&str], path: &Path) -> Result<()> {
     let mut text = String::from(
-        "layout,costs,mode,start_roll_deg,goal_pitch_deg,label,symbol,planning_time_s,handovers",
+        "layout,costs,mode,start_roll_deg,goal_pitch_deg,label,symbol,planning_time_s,handovers,duration_s,segment_durations_s",
     );
     for arm in arms {
         let _ = write!(text, ",peak_torque_{arm}_nm");
@@ -204,6 +206,17 @@ pub fn write_csv(cells: &[Cell], arms: &[&str], path: &Path) -> Result<()> {
             c.planning_time_s,
             c.handovers
         );
+        match &c.plan {
+            Some(plan) => {
+                let segments: Vec<String> = plan
+                    .segments
+                    .iter()
+                    .map(|s| format!("{:.4}", s.duration_s))
+                    .collect();
+                let _ = write!(text, ",{:.4},{}", plan.duration_s, segments.join(";"));
+            }
+            None => text.push_str(",,"),
+        }
         for t in &c.peak_torque {
             let _ = write!(text, ",{t:.4}");
         }

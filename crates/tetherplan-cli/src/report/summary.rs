@@ -3,7 +3,8 @@
 use std::fmt::Write as _;
 use tetherplan::plan::Plan;
 
-/// The plan as a few lines of text: one per segment, then the verdict.
+/// The plan as a few lines of text: one per segment (its path's waypoints and how long its
+/// motion takes), then the verdict.
 pub fn plan_summary(plan: &Plan) -> String {
     let mut out = String::new();
     let mode = if plan.constrained {
@@ -24,8 +25,6 @@ pub fn plan_summary(plan: &Plan) -> String {
         "#", "segment", "waypoints", "time s", "max θ °"
     );
     for (i, s) in plan.segments.iter().enumerate() {
-        let start = s.times.first().copied().unwrap_or(0.0);
-        let end = s.times.last().copied().unwrap_or(0.0);
         let theta = s.theta_deg.iter().copied().fold(0.0, f64::max);
         let verdict = if s.certificate.certified {
             "yes".to_string()
@@ -37,8 +36,8 @@ pub fn plan_summary(plan: &Plan) -> String {
             "  {:<3} {:<40} {:>9} {:>8.2} {:>10.1}  {verdict}",
             i,
             s.name,
-            s.waypoints.len(),
-            end - start,
+            s.certified_path().len(),
+            s.duration_s,
             theta
         );
     }

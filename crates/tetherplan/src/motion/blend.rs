@@ -104,6 +104,19 @@ pub fn corners(path: &[Vec<f64>]) -> Vec<usize> {
     kept
 }
 
+/// A bound (rad) on how far the curve's straight legs (from corner to corner, [`corners`])
+/// stray from the waypoints of `path` they run straight through: 0 when every waypoint is a
+/// corner, else `2 · SAME_DIRECTION` times the path's length (a waypoint strays that far from
+/// the line of its stretch's first direction, and the leg's end likewise), plus
+/// the distance under which two waypoints are one.
+pub fn straight_drift(path: &[Vec<f64>]) -> f64 {
+    if corners(path).len() == path.len() {
+        return 0.0;
+    }
+    let length: f64 = path.windows(2).map(|w| distance(&w[1], &w[0])).sum();
+    2.0 * SAME_DIRECTION * length + SAME_POINT
+}
+
 /// One piece of a curve.
 #[derive(Debug, Clone, PartialEq)]
 enum Shape {
@@ -174,8 +187,7 @@ impl Curve {
         for w in corners.windows(3) {
             let (a, k, b) = (w[0], w[1], w[2]);
             let (p, c, n) = (&path[a], &path[k], &path[b]);
-            let (Some(into), Some(out)) = (unit(&difference(c, p)), unit(&difference(n, c)))
-            else {
+            let (Some(into), Some(out)) = (unit(&difference(c, p)), unit(&difference(n, c))) else {
                 continue;
             };
             let turn = angle(&into, &out);
@@ -418,7 +430,11 @@ mod tests {
 
     #[test]
     fn a_blended_corner_is_tangent_to_both_legs_within_its_deviation() {
-        let path = vec![vec![0.0, 0.0, 0.0], vec![1.0, 0.0, 0.0], vec![1.0, 1.0, 0.5]];
+        let path = vec![
+            vec![0.0, 0.0, 0.0],
+            vec![1.0, 0.0, 0.0],
+            vec![1.0, 1.0, 0.5],
+        ];
         let blends = blend_lengths(&path, 0.05);
         assert!(blends[1] > 0.0 && blends[0] == 0.0 && blends[2] == 0.0);
         let curve = Curve::new(&path, &blends);
@@ -450,7 +466,12 @@ mod tests {
 
     #[test]
     fn blends_fit_within_half_of_each_leg() {
-        let path = vec![vec![0.0, 0.0], vec![0.1, 0.0], vec![0.1, 0.1], vec![0.2, 0.1]];
+        let path = vec![
+            vec![0.0, 0.0],
+            vec![0.1, 0.0],
+            vec![0.1, 0.1],
+            vec![0.2, 0.1],
+        ];
         let blends = blend_lengths(&path, 1.0);
         assert!((blends[1] - 0.05).abs() < 1e-12 && (blends[2] - 0.05).abs() < 1e-12);
         let curve = Curve::new(&path, &blends);

@@ -39,7 +39,7 @@
 //! it is as short as its margin fails the certificate (the planner then times that motion
 //! along its polyline, stopping where it turns).
 
-use super::blend::{Curve, SAME_DIRECTION};
+use super::blend::{straight_drift, Curve};
 use super::certificate::{Certificate, CheckKind, TrustedPair, Violation};
 use super::description::{Motion, ToolState};
 use super::sweep::{self, SweepBounds};
@@ -140,7 +140,7 @@ pub fn certify_motion(
 ) -> Certificate {
     let hulls = Hulls::new(world);
     let mut checker = DenseChecker::new(world, &hulls, motion.tool, motion.tool_was_grasped);
-    checker.margins = margins(motion.waypoints, motion.blends);
+    checker.margins = Margins::new(motion.waypoints, motion.blends);
     let mut tally = Tally::default();
     let outcome = checker.walk(motion.waypoints, settings.max_joint_step, &mut tally);
     Certificate {
@@ -157,39 +157,76 @@ pub fn certify_motion(
     }
 }
 
-/// The deviation margin (rad, on every joint) of each step between two waypoints: the
-/// largest deviation of a blend that reaches it (within the blend's length of its corner,
-/// along the polyline), plus what the curve's legs may stray from waypoints that keep within
-/// [`SAME_DIRECTION`] of their stretch's direction; 0 where no blend reaches.
-fn margins(waypoints: &[Vec<f64>], blends: &[f64]) -> Vec<f64> {
-    let n = waypoints.len();
-    let mut margins = vec![0.0; n.saturating_sub(1)];
-    if blends.iter().all(|b| !(*b > 0.0)) {
-        return margins;
-    }
-    let mut along = vec![0.0; n];
-    for k in 1..n {
-        let step = waypoints[k]
+/// How far (rad, on every joint) the curve a motion runs may stray from the polyline's points
+/// along each part of it: what its straight legs may stray from the waypoints they run
+/// through ([`straight_drift`]) everywhere, plus the deviation of each blend within the
+/// blend's length of its corner, along the polyline.
+#[derive(Debug, Clone, Default)]
+struct Margins {
+    /// The polyline's length from its start to each waypoint.
+    along: Vec<f64>,
+    drift: f64,
+    /// Each blend's stretch of the polyline (from, to, as lengths along it) and deviation.
+    blends: Vec<(f64, f64, f64)>,
+}
+
+impl Margins {
+    fn new(waypoints: &[Vec<f64>], blends: &[f64]) -> Self {
+        let drift = straight_drift(waypoints);
+        if blends.iter().all(|b| !(*b > 0.0)) {
+            return Margins {
+                drift,
+                ..Margins::default()
+            };
+        }
+        let mut along = vec![0.0; waypoints.len()];
+        for k in 1..waypoints.len() {
+            let step = waypoints[k]
+                .iter()
+                .zip(&waypoints[k - 1])
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            along[k] = along[k - 1] + step;
+        }
+        let blends = Curve::new(waypoints, blends)
+            .blends()
             .iter()
-            .zip(&waypoints[k - 1])
-            .map(|(a, b)| (a - b).powi(2))
-            .sum::<f64>()
-            .sqrt();
-        along[k] = along[k - 1] + step;
-    }
-    let drift = SAME_DIRECTION * along[n - 1];
-    for blend in Curve::new(waypoints, blends).blends() {
-        let (from, to) = (
-            along[blend.corner] - blend.length,
-            along[blend.corner] + blend.length,
-        );
-        for (j, margin) in margins.iter_mut().enumerate() {
-            if along[j + 1] >= from && along[j] <= to {
-                *margin = margin.max(blend.deviation + drift);
-            }
+            .map(|b| {
+                // Padded by the drift: the legs are chords of the polyline's stretches.
+                let corner = along[b.corner];
+                let reach = b.length + drift;
+                (corner - reach, corner + reach, b.deviation)
+            })
+            .collect();
+        Margins {
+            along,
+            drift,
+            blends,
         }
     }
-    margins
+
+    /// The polyline's length up to waypoint position `at` (fractional between two).
+    fn length_at(&self, at: f64) -> f64 {
+        let Some(last) = self.along.len().checked_sub(1) else {
+            return 0.0;
+        };
+        let k = (at.max(0.0).floor() as usize).min(last);
+        match self.along.get(k + 1) {
+            Some(next) => self.along[k] + (at - k as f64).clamp(0.0, 1.0) * (next - self.along[k]),
+            None => self.along[last],
+        }
+    }
+
+    /// The margin of the polyline between waypoint positions `from` and `to`.
+    fn between(&self, from: f64, to: f64) -> f64 {
+        let (a, b) = (self.length_at(from), self.length_at(to));
+        self.blends
+            .iter()
+            .filter(|&&(start, end, _)| b >= start && a <= end)
+            .map(|&(_, _, deviation)| deviation + self.drift)
+            .fold(self.drift, f64::max)
+    }
 }
 
 /// The pairs the certifier trusts from the robot's set-up (any allowed reason but
@@ -482,8 +519,8 @@ struct DenseChecker<'a> {
     next_clearance: Vec<f64>,
     /// Scratch link poses.
     poses: Vec<Iso3>,
-    /// The deviation margin of each step between two waypoints ([`margins`]).
-    margins: Vec<f64>,
+    /// How far the curve may stray from the polyline's points along it.
+    margins: Margins,
 }
 
 impl<'a> DenseChecker<'a> {
@@ -531,16 +568,13 @@ impl<'a> DenseChecker<'a> {
                 .collect(),
             pairs,
             poses: vec![Iso3::identity(); world.robot.links().len()],
-            margins: Vec::new(),
+            margins: Margins::default(),
         }
     }
 
-    /// The deviation margin (rad) of the step that starts at `state`.
-    fn margin(&self, state: &Placed) -> f64 {
-        self.margins
-            .get(state.at.max(0.0).floor() as usize)
-            .copied()
-            .unwrap_or(0.0)
+    /// The deviation margin (rad) of the step from `a` to `b`.
+    fn margin(&self, a: &Placed, b: &Placed) -> f64 {
+        self.margins.between(a.at, b.at)
     }
 
     /// Checks the states along `waypoints`, at most `max_step` apart, and proves the
@@ -618,7 +652,7 @@ impl<'a> DenseChecker<'a> {
                 ),
             });
         }
-        let margin = self.margin(a);
+        let margin = self.margin(a, b);
         if margin > 0.0 && step <= margin {
             // Shorter steps cannot prove the tube: its detour does not shrink with them.
             return Err(Failed {
@@ -819,7 +853,7 @@ impl<'a> DenseChecker<'a> {
     /// or go within the step (it passes the grasp clearance).
     fn travel(&self, a: &Placed<'a>, b: &Placed<'a>) -> Result<Travel, Unproven> {
         // Along the step, and out to the tube's edge and back on every joint.
-        let detour = 2.0 * self.margin(a);
+        let detour = 2.0 * self.margin(a, b);
         let dq: Vec<f64> =
             b.q.iter()
                 .zip(&a.q)

@@ -6,6 +6,14 @@
 //! the joint velocity and the arc length `s` of each. Between two samples the path
 //! acceleration `s̈` is constant, so [`sample`] gives the exact configuration and velocity at
 //! any time: `s(t)` from the two samples' speeds, then the curve at `s(t)`.
+//!
+//! Jerk is not limited (there is no `max_jerk_deg_s3`): TOPP-RA works in `x = ṡ²` and
+//! `u = s̈`, where velocity and acceleration limits are linear constraints on each grid
+//! interval and a jerk limit is not (it bounds the change of `u` between intervals, times
+//! `ṡ`, a non-convex coupling that the reachability sets cannot carry exactly). The timings
+//! the field uses on such paths (mplib's TOPP-RA, MoveIt's TOTG) leave it out as well; the
+//! acceleration here is piecewise constant and jumps at gridpoints and where the curve's
+//! curvature does.
 
 use super::blend::Curve;
 use super::toppra;
@@ -147,8 +155,14 @@ mod tests {
         let end = timed.times.last().copied().unwrap_or(0.0);
         assert!(timed.times[0] == 10.0 && end > 12.0);
         let at = |t| {
-            sample(&curve, &timed.times, &timed.velocities, &timed.arc_length, t)
-                .expect("samples")
+            sample(
+                &curve,
+                &timed.times,
+                &timed.velocities,
+                &timed.arc_length,
+                t,
+            )
+            .expect("samples")
         };
         // At a sample's time: the sample.
         let k = timed.times.len() / 3;
@@ -167,7 +181,10 @@ mod tests {
             let now = at(t);
             for j in 0..2 {
                 let mean = 0.5 * (now.1[j] + previous.1[j]);
-                assert!((now.0[j] - previous.0[j] - mean * dt).abs() < 1e-6, "at {t}");
+                assert!(
+                    (now.0[j] - previous.0[j] - mean * dt).abs() < 1e-6,
+                    "at {t}"
+                );
                 assert!(now.1[j].abs() <= 1.0 + 1e-9, "at {t}: {}", now.1[j]);
                 assert!(((now.1[j] - previous.1[j]) / dt).abs() <= 1.01, "at {t}");
             }

@@ -1,4 +1,4 @@
-//! The plan sampled at a fixed frame rate: joint values interpolated between waypoints, then
+//! The plan sampled at a fixed frame rate on the curve the robot runs ([`Plan::sample`]), then
 //! forward kinematics, the tool pose, the cable, θ and the cable-contact check per frame.
 
 use super::encode::pose_array;
@@ -28,8 +28,8 @@ pub(super) struct Frames {
     pub contact_names: Vec<String>,
 }
 
-/// Checks that `plan` was made for `world`'s robot: same joints, known arms, waypoints and
-/// times that agree. Fails with [`Error::Plan`] naming the segment.
+/// Checks that `plan` was made for `world`'s robot: same joints, known arms, waypoints,
+/// times, velocities and arc lengths that agree. Fails with [`Error::Plan`] naming the segment.
 pub(super) fn check_fits(world: &World, plan: &Plan) -> Result<()> {
     let joints = world.joint_names();
     if plan.joint_names != joints {
@@ -61,6 +61,20 @@ pub(super) fn check_fits(world: &World, plan: &Plan) -> Result<()> {
         if s.times.iter().any(|t| !t.is_finite()) || s.times.windows(2).any(|w| w[1] < w[0]) {
             return Err(fail("times are not finite and non-decreasing".into()));
         }
+        if s.velocities.len() != s.waypoints.len() {
+            return Err(fail(format!(
+                "{} velocities for {} waypoints (a plan written before velocities were: plan it again)",
+                s.velocities.len(),
+                s.waypoints.len()
+            )));
+        }
+        if !s.path.is_empty() && s.arc_length.len() != s.waypoints.len() {
+            return Err(fail(format!(
+                "{} arc lengths for {} waypoints",
+                s.arc_length.len(),
+                s.waypoints.len()
+            )));
+        }
         let arms = [Some(s.arm.as_str()), held_by(s)];
         if let Some(arm) = arms
             .into_iter()
@@ -80,21 +94,27 @@ fn held_by(segment: &Segment) -> Option<&str> {
     }
 }
 
-/// Where along the plan a frame is: segment, waypoint, fraction to the next waypoint.
-type Place = (usize, usize, f64);
+/// A frame: its segment, its plan time and the configuration then.
+type Place = (usize, f64, Vec<f64>);
 
-/// The frame places: uniform in time at [`FRAME_RATE`], or every waypoint when the plan has
-/// no duration.
-fn places(plan: &Plan) -> Vec<Place> {
+/// The frames: uniform in time at [`FRAME_RATE`] on the curve the robot runs
+/// ([`Plan::sampler`], exact), or every sample of every segment when the plan has no duration.
+fn places(plan: &Plan) -> Result<Vec<Place>> {
     let duration = plan.duration();
     if duration <= 0.0 {
-        return plan
+        return Ok(plan
             .segments
             .iter()
             .enumerate()
-            .flat_map(|(s, seg)| (0..seg.waypoints.len()).map(move |k| (s, k, 0.0)))
-            .collect();
+            .flat_map(|(s, seg)| {
+                seg.waypoints
+                    .iter()
+                    .zip(&seg.times)
+                    .map(move |(q, &t)| (s, t, q.clone()))
+            })
+            .collect());
     }
+    let sampler = plan.sampler();
     let count = (duration * FRAME_RATE).ceil() as usize + 1;
     (0..count)
         .map(|i| {
@@ -104,17 +124,10 @@ fn places(plan: &Plan) -> Vec<Place> {
                 .iter()
                 .position(|seg| seg.times.last().is_some_and(|&end| end >= t))
                 .unwrap_or(plan.segments.len() - 1);
-            let times = &plan.segments[s].times;
-            let k = times
-                .partition_point(|&x| x <= t)
-                .saturating_sub(1)
-                .min(times.len().saturating_sub(2));
-            let fraction = match (times.get(k), times.get(k + 1)) {
-                (Some(&a), Some(&b)) if b > a => ((t - a) / (b - a)).clamp(0.0, 1.0),
-                (Some(&a), Some(_)) if t > a => 1.0,
-                _ => 0.0,
-            };
-            (s, k, fraction)
+            let (q, _) = sampler.at(t).ok_or_else(|| {
+                Error::Plan(format!("segment {s}: no timed samples to run at {t} s"))
+            })?;
+            Ok((s, t, q))
         })
         .collect()
 }
@@ -137,20 +150,8 @@ pub(super) fn sample(world: &World, plan: &Plan, moving: &[usize]) -> Result<Fra
         contact: Vec::new(),
         contact_names: Vec::new(),
     };
-    for (s, k, fraction) in places(plan) {
+    for (s, time, q) in places(plan)? {
         let segment = &plan.segments[s];
-        let q: Vec<f64> = match segment.waypoints.get(k + 1) {
-            Some(next) => segment.waypoints[k]
-                .iter()
-                .zip(next)
-                .map(|(a, b)| a + (b - a) * fraction)
-                .collect(),
-            None => segment.waypoints[k].clone(),
-        };
-        let time = match segment.times.get(k + 1) {
-            Some(next) => segment.times[k] + (next - segment.times[k]) * fraction,
-            None => segment.times[k],
-        };
         let poses = world.link_poses(&q);
         let tool_pose = match &segment.tool {
             ToolState::Resting { pose } => *pose,

@@ -5,8 +5,9 @@
 //! tables as a page whose cells link to each task's animation.
 //!
 //! Everything the page shows is computed here, in Rust: the plan is sampled at
-//! [`FRAME_RATE`] frames per second of plan time, each frame's robot configuration is
-//! interpolated between waypoints and goes through forward kinematics, and the page only
+//! [`FRAME_RATE`] frames per second of plan time, each frame's robot configuration is the
+//! one on the curve the robot runs at that time ([`Plan::sample`]: the path with its corners
+//! blended, as certified) and goes through forward kinematics, and the page only
 //! interpolates between frames. The shapes drawn are the collision shapes the checks use
 //! (meshes as their convex hulls).
 //!
@@ -46,6 +47,8 @@ struct SegmentData<'a> {
     arm: &'a str,
     kind: tetherplan::plan::SegmentKind,
     held: bool,
+    /// How long its motion takes (s).
+    duration_s: f64,
     certified: bool,
     failure: Option<String>,
 }
@@ -110,6 +113,7 @@ fn page_data(world: &World, plan: &Plan, title: &str, back_link: Option<&str>) -
                 arm: &s.arm,
                 kind: s.kind,
                 held: matches!(s.tool, tetherplan::plan::ToolState::Held { .. }),
+                duration_s: s.duration_s,
                 certified: s.certificate.certified,
                 failure: s.certificate.failure.as_ref().map(describe),
             })
