@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Component, Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
-use tetherplan::robot::ShapeSource;
+use tetherplan::config::Shape;
 use tetherplan::scene::{
     BalancerConfig, GroupConfig, ObstacleConfig, SceneConfig, TaskConfig, ToolConfig,
 };
@@ -108,16 +108,16 @@ pub fn mirrored(root: &Path, path: &Path) -> PathBuf {
 }
 
 /// The mesh files among `shapes`.
-fn meshes<'a>(shapes: impl Iterator<Item = &'a ShapeSource>) -> impl Iterator<Item = &'a Path> {
+fn meshes<'a>(shapes: impl Iterator<Item = &'a Shape>) -> impl Iterator<Item = &'a Path> {
     shapes.filter_map(|s| match s {
-        ShapeSource::Mesh { path, .. } => Some(path.as_path()),
+        Shape::Mesh { path, .. } => Some(path.as_path()),
         _ => None,
     })
 }
 
 /// Every file the world's robot read its link meshes from.
 fn robot_meshes(world: &World) -> Vec<PathBuf> {
-    let links = world.robot.links();
+    let links = world.robot().links();
     meshes(
         links
             .iter()
@@ -228,8 +228,8 @@ fn temporary_folder() -> Result<PathBuf> {
 
 /// `step` with every file path it names moved under `root` ([`mirrored`]).
 fn moved(step: &Step, root: &Path) -> Step {
-    let mesh_moved = |shape: &mut ShapeSource| {
-        if let ShapeSource::Mesh { path, .. } = shape {
+    let mesh_moved = |shape: &mut Shape| {
+        if let Shape::Mesh { path, .. } = shape {
             *path = mirrored(root, path);
         }
     };

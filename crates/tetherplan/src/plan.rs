@@ -76,9 +76,6 @@ pub struct Segment {
     /// path acceleration is constant (see [`Plan::sample`]). Empty in plans of format 1.
     #[serde(default)]
     pub arc_length: Vec<f64>,
-    /// How long the segment's motion takes (s).
-    #[serde(default)]
-    pub duration_s: f64,
     /// θ (degrees) of the tool at each sample.
     pub theta_deg: Vec<f64>,
     /// Joint torques (N·m) that the cable and the tool's weight put on the arm holding the
@@ -90,8 +87,9 @@ pub struct Segment {
     pub certificate: Certificate,
 }
 
-/// A whole plan.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+/// A whole plan. Its verdict, [`Plan::certified`] and [`Plan::failure`], is derived from the
+/// segments' certificates; the plan JSON writes both beside the segments for its readers.
+#[derive(Debug, Clone, Deserialize)]
 pub struct Plan {
     /// The plan format's version ([`PLAN_FORMAT`] for the plans this library writes; 1 for
     /// plans written before the field).
@@ -103,13 +101,6 @@ pub struct Plan {
     pub constrained: bool,
     /// The segments, in execution order.
     pub segments: Vec<Segment>,
-    /// `true` only when every segment is certified.
-    pub certified: bool,
-    /// The first failed check of the whole plan, when not certified.
-    pub failure: Option<Violation>,
-    /// How long the whole plan's motion takes (s).
-    #[serde(default)]
-    pub duration_s: f64,
     /// Wall-clock planning time (s), certification included.
     pub planning_time_s: f64,
     /// What failed before this plan was found (a grasp that did not work, a motion whose
@@ -126,6 +117,14 @@ impl Segment {
             blends: &self.blends,
             tool: &self.tool,
             tool_was_grasped,
+        }
+    }
+
+    /// How long the segment's motion takes (s): from its first sample's time to its last.
+    pub fn duration(&self) -> f64 {
+        match (self.times.first(), self.times.last()) {
+            (Some(start), Some(end)) => end - start,
+            _ => 0.0,
         }
     }
 
@@ -194,7 +193,66 @@ impl Sampler<'_> {
     }
 }
 
+/// The plan as its JSON file holds it: the plan's fields, its derived verdict and its
+/// duration of motion ([`Plan::duration`]).
+#[derive(Serialize)]
+struct PlanJson<'a> {
+    format: u32,
+    joint_names: &'a [String],
+    constrained: bool,
+    segments: Vec<SegmentJson<'a>>,
+    certified: bool,
+    failure: Option<&'a Violation>,
+    duration_s: f64,
+    planning_time_s: f64,
+    repairs: &'a [String],
+}
+
+/// A segment as the plan JSON holds it: its fields and its duration ([`Segment::duration`]).
+#[derive(Serialize)]
+struct SegmentJson<'a> {
+    #[serde(flatten)]
+    segment: &'a Segment,
+    duration_s: f64,
+}
+
+impl Serialize for Plan {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        PlanJson {
+            format: self.format,
+            joint_names: &self.joint_names,
+            constrained: self.constrained,
+            segments: self
+                .segments
+                .iter()
+                .map(|segment| SegmentJson {
+                    segment,
+                    duration_s: segment.duration(),
+                })
+                .collect(),
+            certified: self.certified(),
+            failure: self.failure(),
+            duration_s: self.duration(),
+            planning_time_s: self.planning_time_s,
+            repairs: &self.repairs,
+        }
+        .serialize(serializer)
+    }
+}
+
 impl Plan {
+    /// `true` only when the plan has segments and every one is certified.
+    pub fn certified(&self) -> bool {
+        !self.segments.is_empty() && self.segments.iter().all(|s| s.certificate.certified)
+    }
+
+    /// The first failed check of the whole plan, when not certified.
+    pub fn failure(&self) -> Option<&Violation> {
+        self.segments
+            .iter()
+            .find_map(|s| s.certificate.failure.as_ref())
+    }
+
     /// The segments as motions to certify, in order, each grasped from the first transfer on.
     pub fn motions(&self) -> Vec<Motion<'_>> {
         (0..self.segments.len())

@@ -1,23 +1,24 @@
 //! The certifier proves a motion safe between the states it checks: with states far apart,
 //! an obstacle that only the motion between them meets still fails the certificate.
 
-use std::path::Path;
+mod support;
+
 use tetherplan::math::Iso3;
 use tetherplan::motion::blend::Curve;
 use tetherplan::motion::certify::{certify_motion, CertifySettings};
 use tetherplan::motion::description::Motion;
 use tetherplan::plan::{Certificate, CheckKind, Segment, SegmentKind, ToolState};
-use tetherplan::scene::{ObstacleConfig, Pose, Scene, Shape};
+use tetherplan::scene::{ObstacleConfig, Pose, Shape};
 use tetherplan::world::{arm_values, set_arm, World, WorldBuilder};
 
 /// The left arm turning its first joint by 40° from home, the tool resting at the start.
 fn turn_from_home(world: &World, start: Iso3) -> Segment {
-    let group = world.group("left_arm").expect("left arm");
+    let group = world.arm("left_arm").expect("left arm");
     let from = world.home_configuration();
-    let mut arm = group.home.clone();
+    let mut arm = group.home().to_vec();
     arm[0] += 40f64.to_radians();
     let mut to = from.clone();
-    set_arm(&mut to, &group.chain, &arm);
+    set_arm(&mut to, group.chain(), &arm);
     Segment {
         name: "turn".into(),
         kind: SegmentKind::Transit,
@@ -30,7 +31,6 @@ fn turn_from_home(world: &World, start: Iso3) -> Segment {
         path: Vec::new(),
         blends: Vec::new(),
         arc_length: Vec::new(),
-        duration_s: 0.0,
         theta_deg: vec![0.0, 0.0],
         torques: vec![Vec::new(), Vec::new()],
         certificate: Certificate {
@@ -52,10 +52,7 @@ fn one_step() -> CertifySettings {
 
 #[test]
 fn an_obstacle_met_only_between_two_checked_states_fails_the_certificate() {
-    let scene = Scene::load(
-        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
-    )
-    .expect("paper scene");
+    let scene = support::paper();
     let world = &scene.world;
     let segment = turn_from_home(world, scene.task.start);
     let clear = certify_motion(world, 0, &segment.motion(false), &one_step());
@@ -65,14 +62,14 @@ fn an_obstacle_met_only_between_two_checked_states_fails_the_certificate() {
 
     // A 1 cm ball where the middle of the gripper's base passes halfway: clear of both ends
     // (it moves about 20 cm between them), in the way in the middle.
-    let group = world.group("left_arm").expect("left arm");
+    let group = world.arm("left_arm").expect("left arm");
     let base_link = world
-        .robot
+        .robot()
         .link_index("left_gripper_base")
         .expect("the paper robot's left gripper base");
-    assert!(group.moving_links.contains(&base_link));
+    assert!(group.moving_links().contains(&base_link));
     let centre_at = |q: &[f64]| {
-        let shape = &world.robot.links()[base_link].collision[0];
+        let shape = &world.robot().links()[base_link].collision[0];
         let local = shape.shape.compute_local_bounding_sphere().center;
         world.link_poses(q)[base_link] * shape.origin * local
     };
@@ -112,27 +109,27 @@ fn an_obstacle_met_only_between_two_checked_states_fails_the_certificate() {
 
 /// The certifier proves the blended curve, not only its polyline: a pebble next to a corner
 /// that the polyline keeps clear of, but not by the blend's deviation, fails the blended
-/// motion's certificate and not the polyline's.
+/// motion's certificate and not the polyline's; a blended certificate never passes where the
+/// polyline's fails.
 #[test]
 fn a_blend_is_refused_where_the_polyline_is_clear_by_less_than_its_deviation() {
-    let scene = Scene::load(
-        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join("assets/scenes/paper.toml"),
-    )
-    .expect("paper scene");
+    let scene = support::paper();
     let world = &scene.world;
-    let group = world.group("left_arm").expect("left arm");
+    let group = world.arm("left_arm").expect("left arm");
     // Home, the first joint turned by 30°, then the second by 30°: a 90° corner in joint space.
     let mut path = vec![world.home_configuration()];
     for (joint, turn) in [(0, 30f64), (1, 30f64)] {
-        let mut arm = arm_values(&path[path.len() - 1], &group.chain);
+        let mut arm = arm_values(&path[path.len() - 1], group.chain());
         arm[joint] += turn.to_radians();
         let mut q = path[path.len() - 1].clone();
-        set_arm(&mut q, &group.chain, &arm);
+        set_arm(&mut q, group.chain(), &arm);
         path.push(q);
     }
-    let curve = Curve::new(&path, &[0.0, 0.2, 0.0]);
+    // A blend that strays 0.17° from the corner (the default allows 0.25°).
+    let blends = [0.0, 0.01, 0.0];
+    let curve = Curve::new(&path, &blends);
     let deviation = curve.blends()[0].deviation;
-    assert!(deviation > 0.05, "{deviation}");
+    assert!(deviation > 0.15f64.to_radians(), "{deviation}");
     let tool = ToolState::Resting {
         pose: scene.task.start,
     };
@@ -145,20 +142,20 @@ fn a_blend_is_refused_where_the_polyline_is_clear_by_less_than_its_deviation() {
         }
     }
     let settings = CertifySettings::default();
-    let clear = certify_motion(world, 0, &motion(&path, &[0.0, 0.2, 0.0], &tool), &settings);
+    let clear = certify_motion(world, 0, &motion(&path, &blends, &tool), &settings);
     assert!(clear.certified, "{:?}", clear.failure);
-    // Pebbles ever farther out from the gripper at the corner, towards the arc's middle.
-    let base_link = world
-        .robot
-        .link_index("left_gripper_base")
-        .expect("the paper robot's left gripper base");
-    let centre_at = |q: &[f64]| world.link_poses(q)[base_link].translation.vector;
+    // Pebbles ever farther out from a finger at the corner, away from the arc (which cuts
+    // the corner): there the corner's state is the one nearest the pebble.
+    let finger = world
+        .robot()
+        .link_index("left_finger_a")
+        .expect("the paper robot's left finger");
+    let centre_at = |q: &[f64]| world.link_poses(q)[finger].translation.vector;
     let corner = centre_at(&path[1]);
-    let middle = centre_at(&curve.point(curve.length() / 2.0));
-    let outwards = (middle - corner).normalize();
-    let mut refused_blend_only = false;
-    for cm in [5.0, 5.5, 6.0, 7.0, 8.0, 10.0, 12.0] {
-        let at = corner + outwards * (cm / 100.0);
+    let outwards = (corner - centre_at(&curve.point(curve.length() / 2.0))).normalize();
+    // The certificates with a pebble `mm` millimetres out.
+    let verdicts = |mm: f64| {
+        let at = corner + outwards * (mm / 1000.0);
         let with_pebble = WorldBuilder::from_config(&scene.config)
             .obstacle(ObstacleConfig {
                 name: "pebble".into(),
@@ -171,23 +168,37 @@ fn a_blend_is_refused_where_the_polyline_is_clear_by_less_than_its_deviation() {
             .build()
             .expect("the paper world with a pebble");
         let polyline = certify_motion(&with_pebble, 0, &motion(&path, &[], &tool), &settings);
-        let blended = certify_motion(
-            &with_pebble,
-            0,
-            &motion(&path, &[0.0, 0.2, 0.0], &tool),
-            &settings,
-        );
+        let blended = certify_motion(&with_pebble, 0, &motion(&path, &blends, &tool), &settings);
         // The tube holds the polyline: a blended certificate never passes where the polyline's
         // fails.
-        assert!(polyline.certified || !blended.certified, "at {cm} cm");
-        if polyline.certified && !blended.certified {
-            let failure = blended.failure.expect("a failure");
-            assert!(failure.detail.contains("pebble"), "{failure:?}");
-            refused_blend_only = true;
+        assert!(polyline.certified || !blended.certified, "at {mm} mm");
+        (polyline, blended)
+    };
+    // Near the gripper both fail, far out both pass (a pebble out of reach).
+    let (near, far) = (0.0, 150.0);
+    assert!(!verdicts(near).0.certified && verdicts(far).1.certified);
+    // The nearest pebble each certificate passes with, to 1 µm.
+    let threshold = |blended: bool| {
+        let (mut fails, mut passes) = (near, far);
+        while passes - fails > 1e-3 {
+            let mm = 0.5 * (fails + passes);
+            let (polyline, curve) = verdicts(mm);
+            if if blended { curve.certified } else { polyline.certified } {
+                passes = mm;
+            } else {
+                fails = mm;
+            }
         }
-    }
+        passes
+    };
+    let (for_polyline, for_curve) = (threshold(false), threshold(true));
     assert!(
-        refused_blend_only,
-        "no pebble was near enough for the blend only"
+        for_curve > for_polyline + 0.01,
+        "the curve passes from {for_curve} mm, the polyline from {for_polyline} mm"
     );
+    // Between the two, the pebble fails the blended motion only, and is what it names.
+    let (polyline, blended) = verdicts(0.5 * (for_polyline + for_curve));
+    assert!(polyline.certified, "{:?}", polyline.failure);
+    let failure = blended.failure.expect("the blended motion fails");
+    assert!(failure.detail.contains("pebble"), "{failure:?}");
 }

@@ -149,20 +149,20 @@ fn a_world_opens_the_fingers_at_home_and_grasps_fit_the_opening() {
         .balancer(BalancerConfig::new([0.0, 0.3, 1.5]))
         .build()
         .expect("the hand world builds");
-    let group = world.group("arm").unwrap();
-    let fingers = group.fingers.as_ref().expect("fingers found");
+    let group = world.arm("arm").expect("the arm group");
+    let fingers = group.fingers().expect("fingers found");
     let home = world.home_configuration();
     for (&i, &open) in fingers.dof_indices.iter().zip(&fingers.open) {
         assert_eq!(home[i], open);
     }
     assert!(world.joint_names().contains(&"right_finger".to_string()));
-    let gripper = group.gripper(&world.robot).unwrap();
+    let gripper = group.gripper(world.robot()).unwrap();
     assert_eq!(
         gripper.opening,
         Some((fingers.closed_width(), fingers.open_width()))
     );
     let grasps = sample_grasps(
-        &world.tool.shapes,
+        &world.tool().shapes,
         &gripper,
         &GraspSamplerSettings {
             max_grasps: 40,
@@ -173,7 +173,7 @@ fn a_world_opens_the_fingers_at_home_and_grasps_fit_the_opening() {
     assert!(!grasps.is_empty());
     for g in &grasps {
         let w = gripper
-            .grasp_width(&g.pose, &world.tool.shapes)
+            .grasp_width(&g.pose, &world.tool().shapes)
             .expect("the fingers' line meets the tool");
         assert!(w >= 0.01 && w <= 0.07 - 0.005 + 1e-9, "{}: {w}", g.name);
     }

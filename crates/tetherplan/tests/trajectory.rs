@@ -3,6 +3,8 @@
 //! a blend's arc turns a little between two), runs the certified curve, and exports as JSON
 //! and CSV.
 
+mod support;
+
 use std::path::Path;
 use tetherplan::motion::certify::certify_sequence;
 use tetherplan::plan::{Plan, SegmentKind};
@@ -14,9 +16,7 @@ use tetherplan::Error;
 
 /// The paper scene and its task's plan.
 fn paper_plan() -> (Scene, Plan) {
-    let scene =
-        Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/paper.toml"))
-            .expect("paper scene");
+    let scene = support::paper();
     let plan = regrasp::plan(
         &scene.world,
         &scene.task,
@@ -30,7 +30,7 @@ fn paper_plan() -> (Scene, Plan) {
 #[test]
 fn the_sampled_trajectory_keeps_the_velocity_and_acceleration_limits_and_stays_certified() {
     let (scene, plan) = paper_plan();
-    assert!(plan.certified, "{:?}", plan.failure);
+    assert!(plan.certified(), "{:?}", plan.failure());
     let limits = scene.world.joint_limits();
     let period = 1e-3;
     let trajectory = Trajectory::of(&plan, period).expect("a trajectory");
@@ -163,15 +163,12 @@ fn the_paper_plan_runs_its_certified_curve_without_stopping_at_each_turn() {
     assert_eq!(plan.format, tetherplan::plan::PLAN_FORMAT);
     // Issue 18's figures: at most 4.5 s of motion (7.42 s when every turn stopped), the
     // straight approach and retreat at most 1 s each.
-    assert!(plan.duration_s <= 4.5, "{} s", plan.duration_s);
-    assert!((plan.duration_s - plan.duration()).abs() < 1e-12);
+    assert!(plan.duration() <= 4.5, "{} s", plan.duration());
     let mut total = 0.0;
     for s in &plan.segments {
-        total += s.duration_s;
-        let span = s.times.last().copied().unwrap_or(0.0) - s.times.first().copied().unwrap_or(0.0);
-        assert!((s.duration_s - span).abs() < 1e-12, "{}", s.name);
+        total += s.duration();
         if matches!(s.kind, SegmentKind::Approach | SegmentKind::Retreat) {
-            assert!(s.duration_s <= 1.0, "{}: {} s", s.name, s.duration_s);
+            assert!(s.duration() <= 1.0, "{}: {} s", s.name, s.duration());
             // The straight Cartesian run turns at its waypoints; each turn is blended.
             assert!(
                 s.blends.iter().filter(|b| **b > 0.0).count() + 2 >= s.path.len(),
@@ -192,7 +189,7 @@ fn the_paper_plan_runs_its_certified_curve_without_stopping_at_each_turn() {
         assert_eq!(s.waypoints.first(), s.path.first(), "{}", s.name);
         assert_eq!(s.waypoints.last(), s.path.last(), "{}", s.name);
     }
-    assert!((total - plan.duration_s).abs() < 1e-9);
+    assert!((total - plan.duration()).abs() < 1e-9);
     // Under the limits of today's timing: the URDF's speeds and 180 °/s².
     let limits = scene.world.joint_limits();
     assert!(limits

@@ -211,9 +211,9 @@ pub fn write_csv(cells: &[Cell], arms: &[&str], path: &Path) -> Result<()> {
                 let segments: Vec<String> = plan
                     .segments
                     .iter()
-                    .map(|s| format!("{:.4}", s.duration_s))
+                    .map(|s| format!("{:.4}", s.duration()))
                     .collect();
-                let _ = write!(text, ",{:.4},{}", plan.duration_s, segments.join(";"));
+                let _ = write!(text, ",{:.4},{}", plan.duration(), segments.join(";"));
             }
             None => text.push_str(",,"),
         }

@@ -37,11 +37,11 @@ pub fn plan_summary(plan: &Plan) -> String {
             i,
             s.name,
             s.certified_path().len(),
-            s.duration_s,
+            s.duration(),
             theta
         );
     }
-    match &plan.failure {
+    match plan.failure() {
         None => {
             let _ = writeln!(
                 out,

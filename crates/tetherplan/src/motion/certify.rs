@@ -166,6 +166,8 @@ struct Margins {
     /// The polyline's length from its start to each waypoint.
     along: Vec<f64>,
     drift: f64,
+    /// Whether each joint takes more than one value along the waypoints.
+    moving: Vec<bool>,
     /// Each blend's stretch of the polyline (from, to, as lengths along it) and deviation.
     blends: Vec<(f64, f64, f64)>,
 }
@@ -173,9 +175,16 @@ struct Margins {
 impl Margins {
     fn new(waypoints: &[Vec<f64>], blends: &[f64]) -> Self {
         let drift = straight_drift(waypoints);
+        let moving = match waypoints.first() {
+            Some(first) => (0..first.len())
+                .map(|j| waypoints.iter().any(|q| q[j] != first[j]))
+                .collect(),
+            None => Vec::new(),
+        };
         if blends.iter().all(|b| !(*b > 0.0)) {
             return Margins {
                 drift,
+                moving,
                 ..Margins::default()
             };
         }
@@ -202,6 +211,7 @@ impl Margins {
         Margins {
             along,
             drift,
+            moving,
             blends,
         }
     }
@@ -232,7 +242,7 @@ impl Margins {
 /// The pairs the certifier trusts from the robot's set-up (any allowed reason but
 /// adjacency and tetherplan's own sampling) that have a link moving along `waypoints`.
 fn trusted_pairs(world: &World, waypoints: &[Vec<f64>]) -> Vec<TrustedPair> {
-    let robot = &world.robot;
+    let robot = world.robot();
     let moved_joints: Vec<usize> = match waypoints.first() {
         Some(first) => robot
             .dof_joints()
@@ -369,7 +379,7 @@ impl Hulls {
     fn new(world: &World) -> Self {
         Hulls {
             links: world
-                .robot
+                .robot()
                 .links()
                 .iter()
                 .map(|l| {
@@ -380,7 +390,7 @@ impl Hulls {
                 })
                 .collect(),
             tool: world
-                .tool
+                .tool()
                 .shapes
                 .iter()
                 .map(|s| HullSupport::of(&*s.shape))
@@ -526,14 +536,14 @@ struct DenseChecker<'a> {
 impl<'a> DenseChecker<'a> {
     fn new(world: &'a World, hulls: &'a Hulls, tool: &ToolState, tool_was_grasped: bool) -> Self {
         let (holder, resting, unknown_arm, gripper_links) = match tool {
-            ToolState::Held { arm, grasp } => match world.group(arm) {
-                Some(group) => (
-                    Some((group.chain.tip_link, grasp.inverse())),
+            ToolState::Held { arm, grasp } => match world.arm(arm) {
+                Ok(group) => (
+                    Some((group.chain().tip_link(), grasp.inverse())),
                     Iso3::identity(),
                     None,
-                    group.gripper_links.as_slice(),
+                    group.gripper_links(),
                 ),
-                None => (None, Iso3::identity(), Some(arm.clone()), &[][..]),
+                Err(_) => (None, Iso3::identity(), Some(arm.clone()), &[][..]),
             },
             ToolState::Resting { pose } => (None, *pose, None, &[][..]),
         };
@@ -546,9 +556,9 @@ impl<'a> DenseChecker<'a> {
             holder,
             resting,
             unknown_arm,
-            bounds: SweepBounds::new(&world.robot),
-            tool_reach: sweep::reach(&tool_in_holder, &world.tool.shapes),
-            connection_reach: (tool_in_holder * Point3::from(world.tether.connection_point))
+            bounds: SweepBounds::new(world.robot()),
+            tool_reach: sweep::reach(&tool_in_holder, &world.tool().shapes),
+            connection_reach: (tool_in_holder * Point3::from(world.tether().connection_point))
                 .coords
                 .norm(),
             obstacles: world
@@ -567,7 +577,7 @@ impl<'a> DenseChecker<'a> {
                 })
                 .collect(),
             pairs,
-            poses: vec![Iso3::identity(); world.robot.links().len()],
+            poses: vec![Iso3::identity(); world.robot().links().len()],
             margins: Margins::default(),
         }
     }
@@ -681,7 +691,7 @@ impl<'a> DenseChecker<'a> {
     /// limits or an undefined cable direction.
     fn place(&mut self, q: Vec<f64>, at: f64) -> Result<Placed<'a>, (CheckKind, String)> {
         let world = self.world;
-        let robot = &world.robot;
+        let robot = world.robot();
         if q.len() != robot.dof() || q.iter().any(|v| !v.is_finite()) {
             return Err((
                 CheckKind::JointLimits,
@@ -704,7 +714,7 @@ impl<'a> DenseChecker<'a> {
                 ));
             }
         }
-        robot.link_poses(&q, &world.root_pose, &mut self.poses);
+        robot.link_poses(&q, &world.root_pose(), &mut self.poses);
         let links = robot
             .links()
             .iter()
@@ -720,13 +730,13 @@ impl<'a> DenseChecker<'a> {
             .collect();
         let tool_pose = self.tool_pose();
         let tool = world
-            .tool
+            .tool()
             .shapes
             .iter()
             .zip(&self.hulls.tool)
             .map(|(s, hull)| Placement::of(&*s.shape, hull, tool_pose * s.origin))
             .collect();
-        let tether = &world.tether;
+        let tether = world.tether();
         let connection = tool_pose * Point3::from(tether.connection_point);
         let anchor = Point3::from(tether.anchor);
         let along = anchor - connection;
@@ -778,7 +788,7 @@ impl<'a> DenseChecker<'a> {
 
     fn name(&self, body: Body) -> &str {
         match body {
-            Body::Link(l) => &self.world.robot.links()[l].name,
+            Body::Link(l) => &self.world.robot().links()[l].name,
             Body::Tool => "the tool",
             Body::Obstacle(o) => &self.world.obstacles()[o].name,
             Body::Cable => "the cable",
@@ -791,7 +801,7 @@ impl<'a> DenseChecker<'a> {
         let hit = format!("{} hits {}", self.name(pair.x), self.name(pair.y));
         match (pair.x, pair.y) {
             (Body::Link(a), Body::Link(b)) => {
-                let links = self.world.robot.links();
+                let links = self.world.robot().links();
                 format!(
                     "{hit} ({}; {}: {}; {}: {})",
                     self.world.acm().pair_rule(a, b),
@@ -834,7 +844,7 @@ impl<'a> DenseChecker<'a> {
                 return Err((self.check_of(pair), what));
             }
         }
-        let threshold = self.world.tether.threshold;
+        let threshold = self.world.tether().threshold;
         if state.theta > threshold {
             return Err((
                 CheckKind::Theta,
@@ -853,13 +863,19 @@ impl<'a> DenseChecker<'a> {
     /// or go within the step (it passes the grasp clearance).
     fn travel(&self, a: &Placed<'a>, b: &Placed<'a>) -> Result<Travel, Unproven> {
         // Along the step, and out to the tube's edge and back on every joint.
+        // Only the joints that move along the motion stray: the curve lies in the affine
+        // span of the waypoints, where the others keep their value.
         let detour = 2.0 * self.margin(a, b);
         let dq: Vec<f64> =
             b.q.iter()
                 .zip(&a.q)
-                .map(|(y, x)| (y - x).abs() + detour)
+                .enumerate()
+                .map(|(j, (y, x))| {
+                    let moving = self.margins.moving.get(j).copied().unwrap_or(true);
+                    (y - x).abs() + if moving { detour } else { 0.0 }
+                })
                 .collect();
-        let links = (0..self.world.robot.links().len())
+        let links = (0..self.world.robot().links().len())
             .map(|l| self.bounds.link_path(l, &dq))
             .collect();
         let (tool, connection, turn) = match self.holder {
@@ -875,7 +891,7 @@ impl<'a> DenseChecker<'a> {
         let shortest = (a.cable_length + b.cable_length - connection) / 2.0;
         let longest = (a.cable_length + b.cable_length + connection) / 2.0;
         let clearance = if self.tool_was_grasped {
-            self.world.tether.grasp_clearance
+            self.world.tether().grasp_clearance
         } else {
             0.0
         };
@@ -891,7 +907,7 @@ impl<'a> DenseChecker<'a> {
         };
         // With the cable as reference, its direction turns by at most the connection point's
         // path over the cable's length.
-        let reference_turn = match self.world.tether.reference {
+        let reference_turn = match self.world.tether().reference {
             ReferenceDirection::WorldZ => 0.0,
             ReferenceDirection::Cable if shortest > 0.0 => connection / shortest,
             ReferenceDirection::Cable => f64::INFINITY,
@@ -912,7 +928,7 @@ impl<'a> DenseChecker<'a> {
             Err(unproven) => return Some(unproven),
         };
         if self.holder.is_some() {
-            let threshold = self.world.tether.threshold;
+            let threshold = self.world.tether().threshold;
             if (a.theta + b.theta + travel.theta) / 2.0 > threshold {
                 return Some(Unproven {
                     check: CheckKind::Theta,
@@ -959,7 +975,7 @@ impl<'a> DenseChecker<'a> {
 /// against each obstacle, the tool against every link but the holding gripper's
 /// (`gripper_links`) and against the obstacles, then the cable against every link.
 fn pairs(world: &World, gripper_links: &[usize]) -> Vec<Pair> {
-    let links = world.robot.links();
+    let links = world.robot().links();
     let shaped: Vec<usize> = (0..links.len())
         .filter(|&l| !links[l].collision.is_empty())
         .collect();
@@ -1094,8 +1110,8 @@ fn touch(x: &[Placement], y: &[Placement], axes: &[Cell<Vec3>]) -> bool {
 /// Number of shapes of `body` ([`DenseChecker::body`]; the cable is one capsule).
 fn shape_count(world: &World, body: Body) -> usize {
     match body {
-        Body::Link(l) => world.robot.links()[l].collision.len(),
-        Body::Tool => world.tool.shapes.len(),
+        Body::Link(l) => world.robot().links()[l].collision.len(),
+        Body::Tool => world.tool().shapes.len(),
         Body::Obstacle(_) | Body::Cable => 1,
     }
 }

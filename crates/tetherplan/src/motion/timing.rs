@@ -17,7 +17,7 @@
 
 use super::blend::Curve;
 use super::toppra;
-use crate::error::{Error, Result};
+use crate::robot::JointLimits;
 
 /// A curve timed from rest to rest: samples at the timing grid.
 #[derive(Debug, Clone, PartialEq)]
@@ -30,54 +30,6 @@ pub struct TimedCurve {
     pub velocities: Vec<Vec<f64>>,
     /// Arc length (rad) of each sample along the curve.
     pub arc_length: Vec<f64>,
-}
-
-/// Joint velocity and acceleration limits, one per joint, each positive (infinity: no limit).
-#[derive(Debug, Clone, PartialEq)]
-pub struct JointLimits {
-    velocity: Vec<f64>,
-    acceleration: Vec<f64>,
-}
-
-impl JointLimits {
-    /// The limits `velocity` (rad/s or m/s) and `acceleration` (rad/s² or m/s²) of each joint.
-    ///
-    /// # Errors
-    /// [`Error::Query`] when the lists differ in length or a limit is not positive.
-    pub fn new(velocity: Vec<f64>, acceleration: Vec<f64>) -> Result<Self> {
-        if velocity.len() != acceleration.len() {
-            return Err(Error::Query(format!(
-                "{} velocity and {} acceleration limits",
-                velocity.len(),
-                acceleration.len()
-            )));
-        }
-        for (kind, values) in [("velocity", &velocity), ("acceleration", &acceleration)] {
-            if let Some((i, v)) = values
-                .iter()
-                .enumerate()
-                .find(|(_, v)| v.is_nan() || **v <= 0.0)
-            {
-                return Err(Error::Query(format!(
-                    "the {kind} limit of joint {i} is {v}: it must be positive"
-                )));
-            }
-        }
-        Ok(JointLimits {
-            velocity,
-            acceleration,
-        })
-    }
-
-    /// The speed limit of each joint.
-    pub fn velocity(&self) -> &[f64] {
-        &self.velocity
-    }
-
-    /// The acceleration limit of each joint.
-    pub fn acceleration(&self) -> &[f64] {
-        &self.acceleration
-    }
 }
 
 /// Times `curve` from rest at `t0` to rest under `limits` (one per value of each
@@ -191,11 +143,5 @@ mod tests {
             previous = now;
         }
         assert_eq!(at(end + 1.0).0, path[2]);
-    }
-
-    #[test]
-    fn non_positive_limits_are_refused() {
-        assert!(JointLimits::new(vec![0.0], vec![1.0]).is_err());
-        assert!(JointLimits::new(vec![1.0], vec![f64::NAN]).is_err());
     }
 }

@@ -17,7 +17,7 @@
 //! largest feasible `u` at every gridpoint.
 
 use super::blend::Curve;
-use super::timing::JointLimits;
+use crate::robot::JointLimits;
 
 /// Gridpoints over the whole curve (as many as PyPI `toppra`'s default), before each piece's
 /// own minimum and its breaks are added.

@@ -10,7 +10,7 @@
 
 use super::steps::{Stepper, ToolAt};
 use super::PlanSettings;
-use crate::error::{Error, Result};
+use crate::error::{Error, NoPlanCause, Result};
 use crate::math::Iso3;
 use crate::plan::Plan;
 use crate::world::{arm_values, set_arm, Group, World};
@@ -29,7 +29,7 @@ impl<'w> ArmCall<'w> {
     /// cable's rule after the grasp applies).
     ///
     /// # Errors
-    /// [`Error::Query`] when `start` is not a configuration within the joint limits or a
+    /// [`Error::Invalid`] when `start` is not a configuration within the joint limits or a
     /// holder is not an arm of the world.
     pub fn new(
         world: &'w World,
@@ -43,8 +43,8 @@ impl<'w> ArmCall<'w> {
         let stepper = Stepper::starting_at(world, settings, constrained, 0.0, start.to_vec());
         let stepper = match tool {
             ToolAt::HeldBy { group, .. } => {
-                if group >= world.groups.len() {
-                    return Err(Error::Query(format!("no arm with index {group}")));
+                if group >= world.groups().len() {
+                    return Err(Error::invalid("tool", format!("no arm with index {group}")));
                 }
                 stepper.after_grasp()
             }
@@ -61,7 +61,7 @@ impl<'w> ArmCall<'w> {
     /// of the robot at the start, nearest to `reference` (the arm's joint values) first.
     ///
     /// # Errors
-    /// [`Error::Query`] for a `reference` of the wrong length; the checker's errors.
+    /// [`Error::Invalid`] for a `reference` of the wrong length; the checker's errors.
     pub fn ik(&self, group: &'w Group, tcp: &Iso3, reference: &[f64]) -> Result<Vec<Vec<f64>>> {
         check_arm_values(group, reference, "reference", false)?;
         let base = self
@@ -69,10 +69,10 @@ impl<'w> ArmCall<'w> {
             .arm_base_pose(group, self.stepper.configuration());
         let (checker, _) = self.stepper.motion_checker(group, self.tool)?;
         Ok(group
-            .ik
+            .ik()
             .solve_all(&(base.inverse() * tcp), reference)?
             .into_iter()
-            .filter(|q| group.chain.within_limits(q) && checker.check(q))
+            .filter(|q| group.chain().within_limits(q) && checker.check(q))
             .collect())
     }
 
@@ -81,7 +81,7 @@ impl<'w> ArmCall<'w> {
     /// the tool).
     ///
     /// # Errors
-    /// [`Error::Query`] for a `goal` of the wrong length, not finite or outside the joint
+    /// [`Error::Invalid`] for a `goal` of the wrong length, not finite or outside the joint
     /// limits; [`Error::NoPlan`] when the start or the goal is invalid (saying why), or no
     /// motion is found or certified.
     pub fn plan_qpos(self, group: &'w Group, goal: &[f64]) -> Result<Plan> {
@@ -95,13 +95,13 @@ impl<'w> ArmCall<'w> {
     /// # Errors
     /// [`Error::NoPlan`] when no IK solution is valid there, and as [`ArmCall::plan_qpos`].
     pub fn plan_pose(self, group: &'w Group, tcp: &Iso3) -> Result<Plan> {
-        let start = arm_values(self.stepper.configuration(), &group.chain);
+        let start = arm_values(self.stepper.configuration(), group.chain());
         let goals = self.ik(group, tcp, &start)?;
         if goals.is_empty() {
-            return Err(Error::NoPlan(format!(
-                "{}: no valid IK solution at the TCP pose",
-                group.name
-            )));
+            return Err(Error::no_plan(
+                NoPlanCause::NoIkAtGoal,
+                format!("{}: no valid IK solution at the TCP pose", group.name()),
+            ));
         }
         self.plan_to(group, goals, "pose")
     }
@@ -110,19 +110,19 @@ impl<'w> ArmCall<'w> {
     fn plan_to(mut self, group: &'w Group, goals: Vec<Vec<f64>>, what: &str) -> Result<Plan> {
         let started = Instant::now();
         let (checker, _) = self.stepper.motion_checker(group, self.tool)?;
-        let start = arm_values(self.stepper.configuration(), &group.chain);
+        let start = arm_values(self.stepper.configuration(), group.chain());
         if let Some(why) = checker.explain(&start) {
-            return Err(Error::NoPlan(format!(
-                "{}: the start is invalid: {why}",
-                group.name
-            )));
+            return Err(Error::no_plan(
+                NoPlanCause::InvalidStart,
+                format!("{}: the start is invalid: {why}", group.name()),
+            ));
         }
         if let [goal] = goals.as_slice() {
             if let Some(why) = checker.explain(goal) {
-                return Err(Error::NoPlan(format!(
-                    "{}: the goal is invalid: {why}",
-                    group.name
-                )));
+                return Err(Error::no_plan(
+                    NoPlanCause::NoIkAtGoal,
+                    format!("{}: the goal is invalid: {why}", group.name()),
+                ));
             }
         }
         self.stepper
@@ -134,22 +134,28 @@ impl<'w> ArmCall<'w> {
 /// Checks that `values` has one value per joint of `group`, each finite and (with
 /// `within_limits`) within its limits; `what` names them in the error.
 fn check_arm_values(group: &Group, values: &[f64], what: &str, within_limits: bool) -> Result<()> {
-    let chain = &group.chain;
+    let chain = group.chain();
     if values.len() != chain.dof() {
-        return Err(Error::Query(format!(
-            "the {what} has {} values, {} has {} joints",
-            values.len(),
-            group.name,
-            chain.dof()
-        )));
+        return Err(Error::invalid(
+            what,
+            format!(
+                "the {what} has {} values, {} has {} joints",
+                values.len(),
+                group.name(),
+                chain.dof()
+            ),
+        ));
     }
     for (i, &v) in values.iter().enumerate() {
-        let (lower, upper) = (chain.lower[i], chain.upper[i]);
+        let (lower, upper) = (chain.lower()[i], chain.upper()[i]);
         if !v.is_finite() || (within_limits && !(lower..=upper).contains(&v)) {
-            return Err(Error::Query(format!(
-                "the {what}'s joint `{}` is {v}, outside its limits [{lower}, {upper}]",
-                chain.joints[i].name
-            )));
+            return Err(Error::invalid(
+                what,
+                format!(
+                    "the {what}'s joint `{}` is {v}, outside its limits [{lower}, {upper}]",
+                    chain.joints()[i].name
+                ),
+            ));
         }
     }
     Ok(())
@@ -159,12 +165,12 @@ fn check_arm_values(group: &Group, values: &[f64], what: &str, within_limits: bo
 /// of the robot at home.
 ///
 /// # Errors
-/// [`Error::Query`] for a `q_arm` of the wrong length or not finite.
+/// [`Error::Invalid`] for a `q_arm` of the wrong length or not finite.
 pub fn tcp_pose(world: &World, group: &Group, q_arm: &[f64]) -> Result<Iso3> {
     check_arm_values(group, q_arm, "configuration", false)?;
     let mut q = world.home_configuration();
-    set_arm(&mut q, &group.chain, q_arm);
-    Ok(world.link_poses(&q)[group.chain.tip_link])
+    set_arm(&mut q, group.chain(), q_arm);
+    Ok(world.link_poses(&q)[group.chain().tip_link()])
 }
 
 /// Why the full robot configuration `q` is invalid with the tool at `tool` (the tether
@@ -173,7 +179,7 @@ pub fn tcp_pose(world: &World, group: &Group, q_arm: &[f64]) -> Result<Iso3> {
 /// the arm that holds the tool).
 ///
 /// # Errors
-/// [`Error::Query`] when `q` is not a configuration within the joint limits.
+/// [`Error::Invalid`] when `q` is not a configuration within the joint limits.
 pub fn invalidity(
     world: &World,
     settings: &PlanSettings,
@@ -182,9 +188,9 @@ pub fn invalidity(
     tool: ToolAt,
 ) -> Result<Option<String>> {
     let call = ArmCall::new(world, settings, constrained, q, tool)?;
-    for group in &world.groups {
+    for group in world.groups() {
         let (checker, _) = call.stepper.motion_checker(group, tool)?;
-        if let Some(why) = checker.explain(&arm_values(q, &group.chain)) {
+        if let Some(why) = checker.explain(&arm_values(q, group.chain())) {
             return Ok(Some(why));
         }
     }
