@@ -4,8 +4,10 @@
 //! ([`time_curve`]). The motion each timing gives is printed beside its cost.
 //!
 //! The timing before issue 18 (a trapezoid per straight stretch of the path, stopping
-//! wherever it turns) is not kept as code: its figures are the criterion baseline `before`,
-//! saved by running this bench's benchmark names on that timing, and compared with
+//! wherever it turns) is not kept as code: its figures are meant to be the criterion baseline
+//! `before`, saved by running these benchmark names on that timing (at the commit before
+//! issue 18's merge, with `time_path(&segment.waypoints, limits, 0.0)` in place of
+//! `time_curve`) with `-- --save-baseline before`, and compared with
 //! `cargo bench -p tetherplan-cli --bench timing -- --baseline before`.
 
 mod support;
