@@ -4,9 +4,21 @@
 pub use crate::motion::certificate::{Certificate, CheckKind, TrustedPair, Violation};
 pub use crate::motion::description::ToolState;
 
+use crate::motion::blend::Curve;
 use crate::motion::description::Motion;
 use crate::motion::timing;
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
+
+/// The version of the plan format this library writes ([`Plan::format`]). Format 2 (issue
+/// 18): a segment holds its certified polyline (`path`) and blends, and its `waypoints`,
+/// `times`, `velocities` and `arc_length` are samples of the timed curve. Format 1, plans
+/// without a `format` field, had the polyline in `waypoints` and stopped at every turn.
+pub const PLAN_FORMAT: u32 = 2;
+
+fn format_1() -> u32 {
+    1
+}
 
 /// What a motion segment does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -43,22 +55,35 @@ pub struct Segment {
     pub tool: ToolState,
     /// Whether the moving arm's gripper is closed.
     pub gripper_closed: bool,
-    /// Waypoints: full robot configurations (order of [`Plan::joint_names`]).
+    /// The certified path: the planned polyline of full robot configurations (order of
+    /// [`Plan::joint_names`]). Empty in plans of format 1, whose `waypoints` were the path.
+    #[serde(default)]
+    pub path: Vec<Vec<f64>>,
+    /// The blend length (rad) at each waypoint of [`Segment::path`]: the curve the robot
+    /// runs is the path with these corners rounded by circular arcs
+    /// ([`crate::motion::blend`]); 0 where it goes straight on or stops.
+    #[serde(default)]
+    pub blends: Vec<f64>,
+    /// Samples of the timed curve at its timing grid: full robot configurations.
     pub waypoints: Vec<Vec<f64>>,
-    /// Time (s) of each waypoint from the start of the plan.
+    /// Time (s) of each sample from the start of the plan.
     pub times: Vec<f64>,
-    /// Joint velocity (rad/s or m/s, order of [`Plan::joint_names`]) at each waypoint; the
-    /// acceleration is constant between two waypoints (see [`Plan::sample`]). Empty in plans
-    /// written before velocities were.
+    /// Joint velocity (rad/s or m/s, order of [`Plan::joint_names`]) at each sample. Empty in
+    /// plans written before velocities were.
     #[serde(default)]
     pub velocities: Vec<Vec<f64>>,
-    /// θ (degrees) of the tool at each waypoint.
+    /// Arc length (rad, joint space) along the curve of each sample; between two samples the
+    /// path acceleration is constant (see [`Plan::sample`]). Empty in plans of format 1.
+    #[serde(default)]
+    pub arc_length: Vec<f64>,
+    /// θ (degrees) of the tool at each sample.
     pub theta_deg: Vec<f64>,
     /// Joint torques (N·m) that the cable and the tool's weight put on the arm holding the
-    /// tool (the arm of [`ToolState::Held`]) at each waypoint, in that arm's joint order;
+    /// tool (the arm of [`ToolState::Held`]) at each sample, in that arm's joint order;
     /// empty while the tool rests.
     pub torques: Vec<Vec<f64>>,
-    /// The independent checker's verdict on this segment.
+    /// The independent checker's verdict on this segment (its curve: the path with its
+    /// blends). A failure's position is in waypoints of [`Segment::path`].
     pub certificate: Certificate,
 }
 
@@ -66,6 +91,10 @@ pub struct Segment {
 /// segments' certificates; the plan JSON writes both beside the segments for its readers.
 #[derive(Debug, Clone, Deserialize)]
 pub struct Plan {
+    /// The plan format's version ([`PLAN_FORMAT`] for the plans this library writes; 1 for
+    /// plans written before the field).
+    #[serde(default = "format_1")]
+    pub format: u32,
     /// Names of the robot's movable joints, the order of every waypoint.
     pub joint_names: Vec<String>,
     /// Whether the tether constraints were applied while planning.
@@ -80,37 +109,130 @@ pub struct Plan {
 }
 
 impl Segment {
-    /// The segment as a motion to certify; `tool_was_grasped` is whether the tool has been in
-    /// a gripper at or before it.
+    /// The segment as a motion to certify: its path and blends (the curve it runs);
+    /// `tool_was_grasped` is whether the tool has been in a gripper at or before it.
     pub fn motion(&self, tool_was_grasped: bool) -> Motion<'_> {
         Motion {
-            waypoints: &self.waypoints,
+            waypoints: self.certified_path(),
+            blends: &self.blends,
             tool: &self.tool,
             tool_was_grasped,
         }
     }
+
+    /// How long the segment's motion takes (s): from its first sample's time to its last.
+    pub fn duration(&self) -> f64 {
+        match (self.times.first(), self.times.last()) {
+            (Some(start), Some(end)) => end - start,
+            _ => 0.0,
+        }
+    }
+
+    /// The certified polyline: [`Segment::path`], or the waypoints of a format-1 plan.
+    pub fn certified_path(&self) -> &[Vec<f64>] {
+        if self.path.is_empty() {
+            &self.waypoints
+        } else {
+            &self.path
+        }
+    }
+
+    /// The curve the segment runs: its path with its blends.
+    pub fn curve(&self) -> Curve {
+        Curve::new(self.certified_path(), &self.blends)
+    }
+
+    /// The arc length of each sample: [`Segment::arc_length`], or, in a plan of format 1
+    /// (which ran its polyline, stopping wherever it turns), the length along the waypoints.
+    pub fn sample_arc_lengths(&self) -> Cow<'_, [f64]> {
+        if !self.arc_length.is_empty() || !self.path.is_empty() {
+            return Cow::Borrowed(&self.arc_length);
+        }
+        let mut along = 0.0;
+        let mut lengths = Vec::with_capacity(self.waypoints.len());
+        for (k, q) in self.waypoints.iter().enumerate() {
+            if let Some(previous) = k.checked_sub(1).map(|j| &self.waypoints[j]) {
+                along += q
+                    .iter()
+                    .zip(previous)
+                    .map(|(a, b)| (a - b).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+            }
+            lengths.push(along);
+        }
+        Cow::Owned(lengths)
+    }
 }
 
-/// The plan as its JSON file holds it: the plan's fields and its derived verdict.
+/// Samples a plan's timed curves at any time; it builds each segment's curve once.
+#[derive(Debug, Clone)]
+pub struct Sampler<'a> {
+    plan: &'a Plan,
+    curves: Vec<Curve>,
+    arc_lengths: Vec<Cow<'a, [f64]>>,
+}
+
+impl Sampler<'_> {
+    /// The configuration and joint velocity at time `t` (s from the start, clamped to the
+    /// plan's duration), as [`Plan::sample`].
+    pub fn at(&self, t: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+        let segments = &self.plan.segments;
+        let i = segments
+            .iter()
+            .position(|s| s.times.last().is_some_and(|&end| t <= end))
+            .or(segments.len().checked_sub(1))?;
+        let s = &segments[i];
+        timing::sample(
+            &self.curves[i],
+            &s.times,
+            &s.velocities,
+            &self.arc_lengths[i],
+            t,
+        )
+    }
+}
+
+/// The plan as its JSON file holds it: the plan's fields, its derived verdict and its
+/// duration of motion ([`Plan::duration`]).
 #[derive(Serialize)]
 struct PlanJson<'a> {
+    format: u32,
     joint_names: &'a [String],
     constrained: bool,
-    segments: &'a [Segment],
+    segments: Vec<SegmentJson<'a>>,
     certified: bool,
     failure: Option<&'a Violation>,
+    duration_s: f64,
     planning_time_s: f64,
     repairs: &'a [String],
+}
+
+/// A segment as the plan JSON holds it: its fields and its duration ([`Segment::duration`]).
+#[derive(Serialize)]
+struct SegmentJson<'a> {
+    #[serde(flatten)]
+    segment: &'a Segment,
+    duration_s: f64,
 }
 
 impl Serialize for Plan {
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         PlanJson {
+            format: self.format,
             joint_names: &self.joint_names,
             constrained: self.constrained,
-            segments: &self.segments,
+            segments: self
+                .segments
+                .iter()
+                .map(|segment| SegmentJson {
+                    segment,
+                    duration_s: segment.duration(),
+                })
+                .collect(),
             certified: self.certified(),
             failure: self.failure(),
+            duration_s: self.duration(),
             planning_time_s: self.planning_time_s,
             repairs: &self.repairs,
         }
@@ -142,7 +264,7 @@ impl Plan {
             .collect()
     }
 
-    /// Total duration (s) of the time-parameterized plan.
+    /// Total duration (s) of the time-parameterized plan: the last sample's time.
     pub fn duration(&self) -> f64 {
         self.segments
             .last()
@@ -151,15 +273,25 @@ impl Plan {
     }
 
     /// The configuration and joint velocity at time `t` (s from the start, clamped to the
-    /// plan's duration): exact, the acceleration being constant between two waypoints. `None`
-    /// for a plan with no waypoints, or one whose segments carry no velocities.
+    /// plan's duration) on the curve the robot runs: exact, the path acceleration being
+    /// constant between two samples (a plan of format 1 is sampled along its polyline). `None`
+    /// for a plan with no samples, or one whose segments carry no velocities. To sample many
+    /// times, [`Plan::sampler`] builds the curves once.
     pub fn sample(&self, t: f64) -> Option<(Vec<f64>, Vec<f64>)> {
-        let segment = self
-            .segments
-            .iter()
-            .find(|s| s.times.last().is_some_and(|&end| t <= end))
-            .or(self.segments.last())?;
-        timing::sample(&segment.waypoints, &segment.times, &segment.velocities, t)
+        self.sampler().at(t)
+    }
+
+    /// A sampler of the plan's timed curves.
+    pub fn sampler(&self) -> Sampler<'_> {
+        Sampler {
+            plan: self,
+            curves: self.segments.iter().map(Segment::curve).collect(),
+            arc_lengths: self
+                .segments
+                .iter()
+                .map(Segment::sample_arc_lengths)
+                .collect(),
+        }
     }
 
     /// Largest θ (degrees) in the plan: the certifier's dense maximum over the segments in
