@@ -86,7 +86,7 @@ pub struct NumericIk {
 }
 
 /// Iterations over which a start must cut its squared error by [`STALL_FACTOR`] to go on.
-const STALL_ITERATIONS: usize = 10;
+const STALL_ITERATIONS: usize = 6;
 
 /// See [`STALL_ITERATIONS`].
 const STALL_FACTOR: f64 = 0.5;
