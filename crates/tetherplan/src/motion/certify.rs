@@ -32,7 +32,8 @@
 //! joint by joint, of every state of the step. It does so with the same bounds, by counting
 //! the travel along the step plus a detour of `δ` out and back on every joint (the clearances
 //! at the step's ends must exceed the travel along `a → p → q → p → b` for any `p` on the
-//! step and `q` within `δ` of it); θ likewise. Every point of an arc lies within its `δ` of
+//! step and `q` within `δ` of it); θ likewise. For two links, the detour counts only the
+//! joints that are not above both (those move the two together, [`SweepBounds::pair_path`]). Every point of an arc lies within its `δ` of
 //! a polyline point within the blend's length of its corner, so the curve itself is proven,
 //! not only the polyline it came from. The arcs lie in the convex hull of polyline points,
 //! so they keep within the joint limits too. A step that the tube cannot be proven for once
@@ -478,6 +479,9 @@ struct Placed<'a> {
 /// change.
 struct Travel {
     links: Vec<f64>,
+    /// With a detour (a blend's tube): each link's travel along the step alone, and the
+    /// detour's joint travel (2 δ on each joint that moves).
+    detour: Option<(Vec<f64>, Vec<f64>)>,
     tool: f64,
     cable: f64,
     theta: f64,
@@ -875,9 +879,27 @@ impl<'a> DenseChecker<'a> {
                     (y - x).abs() + if moving { detour } else { 0.0 }
                 })
                 .collect();
-        let links = (0..self.world.robot().links().len())
+        let link_count = self.world.robot().links().len();
+        let links = (0..link_count)
             .map(|l| self.bounds.link_path(l, &dq))
             .collect();
+        let detour = (detour > 0.0).then(|| {
+            let along: Vec<f64> = b.q.iter().zip(&a.q).map(|(y, x)| y - x).collect();
+            let out_and_back = (0..along.len())
+                .map(|j| {
+                    let moving = self.margins.moving.get(j).copied().unwrap_or(true);
+                    if moving {
+                        detour
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
+            let step = (0..link_count)
+                .map(|l| self.bounds.link_path(l, &along))
+                .collect();
+            (step, out_and_back)
+        });
         let (tool, connection, turn) = match self.holder {
             Some((tip, _)) => (
                 self.bounds.path_within(tip, self.tool_reach, &dq),
@@ -914,6 +936,7 @@ impl<'a> DenseChecker<'a> {
         };
         Ok(Travel {
             links,
+            detour,
             tool,
             cable,
             theta: turn + reference_turn,
@@ -940,7 +963,14 @@ impl<'a> DenseChecker<'a> {
             }
         }
         for (i, pair) in self.pairs.iter().enumerate() {
-            let reach = travel.of(pair.x) + travel.of(pair.y);
+            let mut reach = travel.of(pair.x) + travel.of(pair.y);
+            // Two links' distance changes on the tube's detour only by the joints that are
+            // not above both (the step's own travel counted as before).
+            if let (Some((step, out_and_back)), Body::Link(x), Body::Link(y)) =
+                (&travel.detour, pair.x, pair.y)
+            {
+                reach = reach.min(step[x] + step[y] + self.bounds.pair_path(x, y, out_and_back));
+            }
             let known = self.clearance[i];
             self.next_clearance[i] = if reach == 0.0 {
                 // Neither moves: the checks of the two states decide.

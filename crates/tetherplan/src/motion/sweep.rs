@@ -24,10 +24,24 @@ pub struct SweepBounds {
 /// A movable joint above a link.
 #[derive(Debug, Clone, Copy)]
 struct Lever {
+    /// The joint's index in the robot's joints.
+    joint: usize,
     /// The joint's index in a full configuration.
     dof: usize,
     /// How it moves the link.
     kind: LeverKind,
+}
+
+impl Lever {
+    /// A bound (m) on the path of a point within `reach` of the link's origin when the
+    /// joints move by `dq`, from this joint's part of the motion.
+    fn path(&self, reach: f64, dq: &[f64]) -> f64 {
+        let step = dq[self.dof].abs();
+        match self.kind {
+            LeverKind::Turn { to_origin } => step * (to_origin + reach),
+            LeverKind::Slide => step,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -44,7 +58,7 @@ impl SweepBounds {
     pub fn new(robot: &Robot) -> Self {
         let links = robot.links();
         let mut levers: Vec<Vec<Lever>> = vec![Vec::new(); links.len()];
-        for joint in robot.joints() {
+        for (index, joint) in robot.joints().iter().enumerate() {
             // The child's origin is the parent's, moved by the joint's fixed offset and, for a
             // prismatic joint, by at most its longest travel; a rotation leaves it in place.
             let mut offset = joint.origin.translation.vector.norm();
@@ -65,6 +79,7 @@ impl SweepBounds {
                 .collect();
             if let Some(dof) = joint.dof_index {
                 own.push(Lever {
+                    joint: index,
                     dof,
                     kind: match joint.kind {
                         JointKind::Prismatic => LeverKind::Slide,
@@ -95,14 +110,24 @@ impl SweepBounds {
     pub fn path_within(&self, link: usize, reach: f64, dq: &[f64]) -> f64 {
         self.levers[link]
             .iter()
-            .map(|lever| {
-                let step = dq[lever.dof].abs();
-                match lever.kind {
-                    LeverKind::Turn { to_origin } => step * (to_origin + reach),
-                    LeverKind::Slide => step,
-                }
-            })
+            .map(|lever| lever.path(reach, dq))
             .sum()
+    }
+
+    /// A bound (m) on how far the distance between any point of `a`'s collision shapes and
+    /// any point of `b`'s changes when the joints move by `dq` along a straight segment: the
+    /// joints above both links move the two rigidly together and leave their distance as it
+    /// is, so only the others count (each on the link it is above). At most
+    /// `link_path(a, dq) + link_path(b, dq)`.
+    pub fn pair_path(&self, a: usize, b: usize, dq: &[f64]) -> f64 {
+        let own = |link: usize, other: usize| -> f64 {
+            self.levers[link]
+                .iter()
+                .filter(|lever| !self.levers[other].iter().any(|o| o.joint == lever.joint))
+                .map(|lever| lever.path(self.reach[link], dq))
+                .sum()
+        };
+        own(a, b) + own(b, a)
     }
 
     /// A bound (rad) on the angle by which `link`'s frame turns when the joints move by `dq`
@@ -187,6 +212,32 @@ mod tests {
         assert!((bounds.link_path(2, &[0.0, -0.05]) - 0.05).abs() < 1e-12);
         assert_eq!(bounds.link_path(0, &[0.1, 0.1]), 0.0);
         assert!((bounds.rotation(2, &[-0.1, 0.2]) - 0.1).abs() < 1e-12);
+        // The turn moves the upper link and the slider together: only the slide parts them.
+        assert!((bounds.pair_path(1, 2, &[0.1, -0.05]) - 0.05).abs() < 1e-12);
+        assert!((bounds.pair_path(2, 1, &[0.1, 0.0])).abs() < 1e-12);
+        // Against the base, which nothing moves, the whole path counts.
+        assert!((bounds.pair_path(0, 2, &[0.1, 0.0]) - 0.09).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_distance_of_two_links_changes_by_at_most_their_pair_path() {
+        let robot = arm();
+        let bounds = SweepBounds::new(&robot);
+        let mut poses = vec![Iso3::identity(); 3];
+        // The upper ball's far side and the slider ball's near side.
+        let gap = |q: &[f64], poses: &mut Vec<Iso3>| {
+            robot.link_poses(q, &Iso3::identity(), poses);
+            let upper = poses[1] * crate::math::Point3::new(0.6, 0.0, 0.0);
+            let slider = poses[2] * crate::math::Point3::new(-0.1, 0.0, 0.0);
+            (slider - upper).norm()
+        };
+        let (a, b) = ([-1.0, -0.2], [2.0, 0.3]);
+        let dq = [b[0] - a[0], b[1] - a[1]];
+        let change = (gap(&b, &mut poses) - gap(&a, &mut poses)).abs();
+        assert!(change > 0.05, "{change}");
+        assert!(change <= bounds.pair_path(1, 2, &dq) + 1e-12);
+        // Far below the bound without the shared turn's part left out.
+        assert!(bounds.pair_path(1, 2, &dq) < bounds.link_path(1, &dq) + bounds.link_path(2, &dq) - 1.0);
     }
 
     #[test]
