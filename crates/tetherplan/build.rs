@@ -1,4 +1,5 @@
-//! Build script: finds OMPL through pkg-config and compiles the C++ side of the bridge.
+//! Build script: with the `ompl` feature (the default), finds OMPL through pkg-config and
+//! compiles the C++ side of the bridge; without it, does nothing.
 //!
 //! Debian's `ompl.pc` (libompl-dev 1.5.2) has a partly broken `Libs` line
 //! (`-L_link_dirs-NOTFOUND` and absolute boost `.so` paths that need not exist), so it is
@@ -9,6 +10,10 @@ const MISSING: &str =
     "OMPL not found: install Debian's libompl-dev (apt-get install libompl-dev pkg-config)";
 
 fn main() {
+    // Without the `ompl` feature there is no bridge to build and nothing to link.
+    if std::env::var_os("CARGO_FEATURE_OMPL").is_none() {
+        return;
+    }
     let ompl = match pkg_config::Config::new()
         .atleast_version("1.5")
         .cargo_metadata(false)

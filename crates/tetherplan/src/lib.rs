@@ -94,7 +94,7 @@
 //! };
 //! let settings = PlanSettings::default();
 //! let plan = regrasp::plan(&world, &task, &settings, &RegraspSettings::default())?;
-//! assert!(plan.certified);
+//! assert!(plan.certified());
 //! let (q, _velocity) = plan.sample(plan.duration() / 2.0).expect("a timed plan");
 //! assert_eq!(q.len(), plan.joint_names.len());
 //! # Ok(()) }

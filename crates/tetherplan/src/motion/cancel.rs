@@ -18,7 +18,7 @@ use std::sync::Arc;
 /// ```
 ///
 /// [`plan`]: crate::motion::ompl::plan
-/// [`PlannerSettings::cancel`]: crate::motion::ompl::PlannerSettings::cancel
+/// [`PlannerSettings::cancel`]: crate::motion::planner::PlannerSettings::cancel
 #[derive(Debug, Clone, Default)]
 pub struct CancelToken(Arc<AtomicBool>);
 

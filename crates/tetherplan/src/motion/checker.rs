@@ -7,7 +7,7 @@
 //! poses and runs the prebuilt tests. Per-thread scratch memory makes it `Send + Sync`
 //! without locks.
 
-use super::ompl::StateValidity;
+use super::planner::StateValidity;
 use crate::collision::{CheckScratch, Contact, LinkMask, MovingShape, PreparedCheck};
 use crate::error::{Error, Result};
 use crate::math::{Iso3, Point3};

@@ -8,10 +8,13 @@ pub mod certificate;
 pub mod certify;
 pub mod checker;
 pub mod description;
+#[cfg(feature = "ompl")]
 pub mod free;
 pub mod interpolate;
 pub mod linear;
+#[cfg(feature = "ompl")]
 pub mod ompl;
+pub mod planner;
 pub mod sweep;
 pub mod timing;
 

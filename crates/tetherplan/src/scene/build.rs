@@ -6,7 +6,7 @@ use crate::config::{Pose, SceneConfig, TaskConfig, TaskMode};
 use crate::error::{Error, Result};
 use crate::grasp::{combine, sample_grasps, Grasp, GraspSamplerSettings};
 use crate::motion::certify::CertifySettings;
-use crate::motion::ompl::PlannerSettings;
+use crate::motion::planner::PlannerSettings;
 use crate::regrasp::handover::{HandoverSettings, Orientations};
 use crate::regrasp::RegraspSettings;
 use crate::task::{PlanSettings, Task};

@@ -6,10 +6,13 @@
 //!
 //! [`Plan`]: crate::plan::Plan
 
+#[cfg(feature = "ompl")]
 pub mod arm;
 mod policy;
 mod profile;
+#[cfg(feature = "ompl")]
 pub mod single_arm;
+#[cfg(feature = "ompl")]
 pub mod steps;
 pub mod turns;
 
@@ -24,7 +27,7 @@ pub const MIN_JOINT_STEP: f64 = 1e-4;
 pub use crate::config::MAX_APPROACH_DISTANCE_M;
 use crate::math::Iso3;
 use crate::motion::certify::CertifySettings;
-use crate::motion::ompl::PlannerSettings;
+use crate::motion::planner::PlannerSettings;
 use crate::world::World;
 
 /// Pick the hanging tool and bring it to a goal pose.
@@ -132,6 +135,7 @@ impl PlanSettings {
     ///
     /// # Errors
     /// [`Error::UnknownPlanner`] for a name OMPL does not have.
+    #[cfg(feature = "ompl")]
     pub fn switch_planner(&mut self, name: &str) -> Result<Vec<String>> {
         let known = crate::motion::ompl::planner_parameters(name)?;
         let (kept, dropped): (Vec<_>, Vec<_>) = std::mem::take(&mut self.planner.params)
