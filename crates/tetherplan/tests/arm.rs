@@ -1,5 +1,8 @@
 //! The arm-level calls (`task::arm`) and the single-arm task from a start and to an end other
 //! than home, on the bundled paper scene.
+//!
+//! Plans with the OMPL bridge: built with the `ompl` feature (the default).
+#![cfg(feature = "ompl")]
 
 mod support;
 

@@ -1,6 +1,9 @@
 //! Planning from several threads at once gives the same results as planning serially: for
 //! seeded RRTConnect motions (each query's samplers and simplifier are seeded from the
 //! query, see the `ompl` module documentation) and for a whole dual-arm task.
+//!
+//! Plans with the OMPL bridge: built with the `ompl` feature (the default).
+#![cfg(feature = "ompl")]
 
 mod support;
 

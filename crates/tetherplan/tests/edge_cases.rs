@@ -1,5 +1,8 @@
 //! Edge cases of the bundled scene (assets/scenes/paper.toml), each changed in one place:
 //! every one gives a certified plan or an error that says what is wrong, in bounded time.
+//!
+//! Plans with the OMPL bridge: built with the `ompl` feature (the default).
+#![cfg(feature = "ompl")]
 
 mod support;
 

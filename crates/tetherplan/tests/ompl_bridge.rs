@@ -3,6 +3,9 @@
 //! The time limits of the tests that must find a plan are multiplied by
 //! `TETHERPLAN_TEST_TIME_SCALE` (default 1), which `scripts/memcheck.sh` sets for its runs
 //! under valgrind.
+//!
+//! Plans with the OMPL bridge: built with the `ompl` feature (the default).
+#![cfg(feature = "ompl")]
 
 mod time_scale;
 

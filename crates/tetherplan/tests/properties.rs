@@ -1,6 +1,9 @@
 //! Properties, checked on random inputs with proptest: the UR3 arms' FK/IK round trip, the
 //! bending angle θ, the independent certifier against the planner's checker, and the scene
 //! validator against mutated scene files.
+//!
+//! Plans with the OMPL bridge: built with the `ompl` feature (the default).
+#![cfg(feature = "ompl")]
 
 mod support;
 

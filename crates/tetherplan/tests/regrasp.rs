@@ -1,4 +1,7 @@
 //! The dual-arm regrasp planner on the bundled scene.
+//!
+//! Plans with the OMPL bridge: built with the `ompl` feature (the default).
+#![cfg(feature = "ompl")]
 
 mod support;
 

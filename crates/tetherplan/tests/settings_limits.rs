@@ -1,5 +1,8 @@
 //! The library refuses steps, limits and values no real set-up has, with a typed error naming
 //! the field, instead of hanging or running out of memory.
+//!
+//! Plans with the OMPL bridge: built with the `ompl` feature (the default).
+#![cfg(feature = "ompl")]
 
 mod support;
 

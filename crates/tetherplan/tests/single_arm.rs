@@ -1,5 +1,8 @@
 //! The single-arm task on the bundled paper scene: plans, their certificates, reproducibility
 //! and failure reports.
+//!
+//! Plans with the OMPL bridge: built with the `ompl` feature (the default).
+#![cfg(feature = "ompl")]
 
 mod support;
 

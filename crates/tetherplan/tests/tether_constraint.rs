@@ -4,6 +4,9 @@
 //! the last wrist joint by 270° (the tool ends rolled 90° about the horizontal approach
 //! axis, θ = 90°, inside the 95° threshold), so reaching it directly rolls the tool through
 //! upside down. Goal `B` reaches the same tool pose by turning the wrist 90° the other way.
+//!
+//! Plans with the OMPL bridge: built with the `ompl` feature (the default).
+#![cfg(feature = "ompl")]
 
 mod support;
 

@@ -2,6 +2,9 @@
 //!
 //! The overruns allowed are multiplied by `TETHERPLAN_TEST_TIME_SCALE` (default 1), which
 //! `scripts/memcheck.sh` sets for its runs under valgrind.
+//!
+//! Plans with the OMPL bridge: built with the `ompl` feature (the default).
+#![cfg(feature = "ompl")]
 
 mod support;
 

@@ -1,5 +1,8 @@
 //! Executable trajectories: the timed plan respects the joints' velocity and acceleration
 //! limits when sampled, stays on the certified path, and exports as JSON and CSV.
+//!
+//! Plans with the OMPL bridge: built with the `ompl` feature (the default).
+#![cfg(feature = "ompl")]
 
 mod support;
 
