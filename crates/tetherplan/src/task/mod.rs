@@ -8,7 +8,9 @@
 
 #[cfg(feature = "ompl")]
 pub mod arm;
+#[cfg(feature = "ompl")]
 mod policy;
+#[cfg(feature = "ompl")]
 mod profile;
 #[cfg(feature = "ompl")]
 pub mod single_arm;
