@@ -5,6 +5,15 @@
 //! ([`motion::ompl`]), plan each arm motion. Every returned plan carries the verdict of an
 //! independent certifier ([`motion::certify`]).
 //!
+//! # Features
+//!
+//! `ompl` (default) builds the OMPL bridge and everything that plans with it: `motion::ompl`,
+//! `motion::free`, the single-arm steps (`task::steps`, `task::single_arm`, `task::arm`) and
+//! the regrasp planner (`regrasp::plan`, `regrasp::Planner`). Without it
+//! (`default-features = false`) the robot model, collision, tether, grasps, config, scene
+//! loading, the certifier and timing build and test where libompl-dev is absent; planner
+//! names are checked against [`motion::planner::PLANNER_NAMES`], kept beside the bridge.
+//!
 //! # Layers
 //!
 //! The modules form layers, each importing only from those below it (`tests/layers.rs`

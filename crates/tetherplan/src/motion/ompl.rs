@@ -159,6 +159,9 @@ mod ffi {
 
         fn init_process(seed: u64);
         fn install_log_handler();
+        /// The bridge's own planner table, read only by the test that keeps
+        /// `motion::planner::PLANNER_NAMES` equal to it.
+        #[allow(dead_code)]
         fn planner_names() -> Vec<String>;
         fn planner_params(name: &str) -> Result<Vec<String>>;
         fn plan(checker: &CheckerHandle<'_>, request: &PlanRequest<'_>) -> Result<PlanOutcome>;
