@@ -4,10 +4,12 @@
 mod support;
 
 use tetherplan::math::Iso3;
+use tetherplan::motion::blend::Curve;
 use tetherplan::motion::certify::{certify_motion, CertifySettings};
+use tetherplan::motion::description::Motion;
 use tetherplan::plan::{Certificate, CheckKind, Segment, SegmentKind, ToolState};
 use tetherplan::scene::{ObstacleConfig, Pose, Shape};
-use tetherplan::world::{set_arm, World, WorldBuilder};
+use tetherplan::world::{arm_values, set_arm, World, WorldBuilder};
 
 /// The left arm turning its first joint by 40° from home, the tool resting at the start.
 fn turn_from_home(world: &World, start: Iso3) -> Segment {
@@ -26,6 +28,9 @@ fn turn_from_home(world: &World, start: Iso3) -> Segment {
         waypoints: vec![from, to],
         times: vec![0.0, 1.0],
         velocities: Vec::new(),
+        path: Vec::new(),
+        blends: Vec::new(),
+        arc_length: Vec::new(),
         theta_deg: vec![0.0, 0.0],
         torques: vec![Vec::new(), Vec::new()],
         certificate: Certificate {
@@ -100,4 +105,100 @@ fn an_obstacle_met_only_between_two_checked_states_fails_the_certificate() {
         failure.waypoint > 0.0 && failure.waypoint < 1.0,
         "found between the two ends: {failure:?}"
     );
+}
+
+/// The certifier proves the blended curve, not only its polyline: a pebble next to a corner
+/// that the polyline keeps clear of, but not by the blend's deviation, fails the blended
+/// motion's certificate and not the polyline's; a blended certificate never passes where the
+/// polyline's fails.
+#[test]
+fn a_blend_is_refused_where_the_polyline_is_clear_by_less_than_its_deviation() {
+    let scene = support::paper();
+    let world = &scene.world;
+    let group = world.arm("left_arm").expect("left arm");
+    // Home, the first joint turned by 30°, then the second by 30°: a 90° corner in joint space.
+    let mut path = vec![world.home_configuration()];
+    for (joint, turn) in [(0, 30f64), (1, 30f64)] {
+        let mut arm = arm_values(&path[path.len() - 1], group.chain());
+        arm[joint] += turn.to_radians();
+        let mut q = path[path.len() - 1].clone();
+        set_arm(&mut q, group.chain(), &arm);
+        path.push(q);
+    }
+    // A blend that strays 0.17° from the corner (the default allows 0.25°).
+    let blends = [0.0, 0.01, 0.0];
+    let curve = Curve::new(&path, &blends);
+    let deviation = curve.blends()[0].deviation;
+    assert!(deviation > 0.15f64.to_radians(), "{deviation}");
+    let tool = ToolState::Resting {
+        pose: scene.task.start,
+    };
+    fn motion<'a>(path: &'a [Vec<f64>], blends: &'a [f64], tool: &'a ToolState) -> Motion<'a> {
+        Motion {
+            waypoints: path,
+            blends,
+            tool,
+            tool_was_grasped: false,
+        }
+    }
+    let settings = CertifySettings::default();
+    let clear = certify_motion(world, 0, &motion(&path, &blends, &tool), &settings);
+    assert!(clear.certified, "{:?}", clear.failure);
+    // Pebbles ever farther out from a finger at the corner, away from the arc (which cuts
+    // the corner): there the corner's state is the one nearest the pebble.
+    let finger = world
+        .robot()
+        .link_index("left_finger_a")
+        .expect("the paper robot's left finger");
+    let centre_at = |q: &[f64]| world.link_poses(q)[finger].translation.vector;
+    let corner = centre_at(&path[1]);
+    let outwards = (corner - centre_at(&curve.point(curve.length() / 2.0))).normalize();
+    // The certificates with a pebble `mm` millimetres out.
+    let verdicts = |mm: f64| {
+        let at = corner + outwards * (mm / 1000.0);
+        let with_pebble = WorldBuilder::from_config(&scene.config)
+            .obstacle(ObstacleConfig {
+                name: "pebble".into(),
+                shape: Shape::Sphere { radius: 0.005 },
+                pose: Pose {
+                    xyz: [at.x, at.y, at.z],
+                    rpy_deg: [0.0; 3],
+                },
+            })
+            .build()
+            .expect("the paper world with a pebble");
+        let polyline = certify_motion(&with_pebble, 0, &motion(&path, &[], &tool), &settings);
+        let blended = certify_motion(&with_pebble, 0, &motion(&path, &blends, &tool), &settings);
+        // The tube holds the polyline: a blended certificate never passes where the polyline's
+        // fails.
+        assert!(polyline.certified || !blended.certified, "at {mm} mm");
+        (polyline, blended)
+    };
+    // Near the gripper both fail, far out both pass (a pebble out of reach).
+    let (near, far) = (0.0, 150.0);
+    assert!(!verdicts(near).0.certified && verdicts(far).1.certified);
+    // The nearest pebble each certificate passes with, to 1 µm.
+    let threshold = |blended: bool| {
+        let (mut fails, mut passes) = (near, far);
+        while passes - fails > 1e-3 {
+            let mm = 0.5 * (fails + passes);
+            let (polyline, curve) = verdicts(mm);
+            if if blended { curve.certified } else { polyline.certified } {
+                passes = mm;
+            } else {
+                fails = mm;
+            }
+        }
+        passes
+    };
+    let (for_polyline, for_curve) = (threshold(false), threshold(true));
+    assert!(
+        for_curve > for_polyline + 0.01,
+        "the curve passes from {for_curve} mm, the polyline from {for_polyline} mm"
+    );
+    // Between the two, the pebble fails the blended motion only, and is what it names.
+    let (polyline, blended) = verdicts(0.5 * (for_polyline + for_curve));
+    assert!(polyline.certified, "{:?}", polyline.failure);
+    let failure = blended.failure.expect("the blended motion fails");
+    assert!(failure.detail.contains("pebble"), "{failure:?}");
 }

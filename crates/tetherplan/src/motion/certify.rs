@@ -24,7 +24,22 @@
 //! in the states checked. Each pair's clearance bound is carried along the walk (conservative
 //! advancement): a pair proven apart by *d* stays proven while it travels less than *d*, so
 //! exact distances are computed only where the known bound and the bounding balls fall short.
+//!
+//! **The curve the robot runs.** A motion with blends ([`Motion::blends`]) is run along its
+//! polyline with the corners rounded by circular arcs ([`super::blend::Curve`]), each within
+//! its deviation `δ` (rad) of the polyline, near its corner. On each step of the polyline that
+//! such a blend reaches, the certifier proves a *tube* safe: every configuration within `δ`,
+//! joint by joint, of every state of the step. It does so with the same bounds, by counting
+//! the travel along the step plus a detour of `δ` out and back on every joint (the clearances
+//! at the step's ends must exceed the travel along `a → p → q → p → b` for any `p` on the
+//! step and `q` within `δ` of it); θ likewise. Every point of an arc lies within its `δ` of
+//! a polyline point within the blend's length of its corner, so the curve itself is proven,
+//! not only the polyline it came from. The arcs lie in the convex hull of polyline points,
+//! so they keep within the joint limits too. A step that the tube cannot be proven for once
+//! it is as short as its margin fails the certificate (the planner then times that motion
+//! along its polyline, stopping where it turns).
 
+use super::blend::{straight_drift, Curve};
 use super::certificate::{Certificate, CheckKind, TrustedPair, Violation};
 use super::description::{Motion, ToolState};
 use super::sweep::{self, SweepBounds};
@@ -125,6 +140,7 @@ pub fn certify_motion(
 ) -> Certificate {
     let hulls = Hulls::new(world);
     let mut checker = DenseChecker::new(world, &hulls, motion.tool, motion.tool_was_grasped);
+    checker.margins = Margins::new(motion.waypoints, motion.blends);
     let mut tally = Tally::default();
     let outcome = checker.walk(motion.waypoints, settings.max_joint_step, &mut tally);
     Certificate {
@@ -138,6 +154,88 @@ pub fn certify_motion(
         max_theta_deg: tally.max_theta.to_degrees(),
         states_checked: tally.states,
         trusted_pairs: trusted_pairs(world, motion.waypoints),
+    }
+}
+
+/// How far (rad, on every joint) the curve a motion runs may stray from the polyline's points
+/// along each part of it: what its straight legs may stray from the waypoints they run
+/// through ([`straight_drift`]) everywhere, plus the deviation of each blend within the
+/// blend's length of its corner, along the polyline.
+#[derive(Debug, Clone, Default)]
+struct Margins {
+    /// The polyline's length from its start to each waypoint.
+    along: Vec<f64>,
+    drift: f64,
+    /// Whether each joint takes more than one value along the waypoints.
+    moving: Vec<bool>,
+    /// Each blend's stretch of the polyline (from, to, as lengths along it) and deviation.
+    blends: Vec<(f64, f64, f64)>,
+}
+
+impl Margins {
+    fn new(waypoints: &[Vec<f64>], blends: &[f64]) -> Self {
+        let drift = straight_drift(waypoints);
+        let moving = match waypoints.first() {
+            Some(first) => (0..first.len())
+                .map(|j| waypoints.iter().any(|q| q[j] != first[j]))
+                .collect(),
+            None => Vec::new(),
+        };
+        if blends.iter().all(|b| !(*b > 0.0)) {
+            return Margins {
+                drift,
+                moving,
+                ..Margins::default()
+            };
+        }
+        let mut along = vec![0.0; waypoints.len()];
+        for k in 1..waypoints.len() {
+            let step = waypoints[k]
+                .iter()
+                .zip(&waypoints[k - 1])
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            along[k] = along[k - 1] + step;
+        }
+        let blends = Curve::new(waypoints, blends)
+            .blends()
+            .iter()
+            .map(|b| {
+                // Padded by the drift: the legs are chords of the polyline's stretches.
+                let corner = along[b.corner];
+                let reach = b.length + drift;
+                (corner - reach, corner + reach, b.deviation)
+            })
+            .collect();
+        Margins {
+            along,
+            drift,
+            moving,
+            blends,
+        }
+    }
+
+    /// The polyline's length up to waypoint position `at` (fractional between two).
+    fn length_at(&self, at: f64) -> f64 {
+        let Some(last) = self.along.len().checked_sub(1) else {
+            return 0.0;
+        };
+        let k = (at.max(0.0).floor() as usize).min(last);
+        match self.along.get(k + 1) {
+            Some(next) => self.along[k] + (at - k as f64).clamp(0.0, 1.0) * (next - self.along[k]),
+            None => self.along[last],
+        }
+    }
+
+    /// The margin of the polyline between waypoint positions `from` and `to`.
+    fn between(&self, from: f64, to: f64) -> f64 {
+        let (a, b) = (self.length_at(from), self.length_at(to));
+        self.blends
+            .iter()
+            .filter(|&&(start, end, _)| b >= start && a <= end)
+            .map(|&(_, _, deviation)| deviation + self.drift)
+            .fold(self.drift, f64::max)
     }
 }
 
@@ -431,6 +529,8 @@ struct DenseChecker<'a> {
     next_clearance: Vec<f64>,
     /// Scratch link poses.
     poses: Vec<Iso3>,
+    /// How far the curve may stray from the polyline's points along it.
+    margins: Margins,
 }
 
 impl<'a> DenseChecker<'a> {
@@ -478,7 +578,13 @@ impl<'a> DenseChecker<'a> {
                 .collect(),
             pairs,
             poses: vec![Iso3::identity(); world.robot().links().len()],
+            margins: Margins::default(),
         }
+    }
+
+    /// The deviation margin (rad) of the step from `a` to `b`.
+    fn margin(&self, a: &Placed, b: &Placed) -> f64 {
+        self.margins.between(a.at, b.at)
     }
 
     /// Checks the states along `waypoints`, at most `max_step` apart, and proves the
@@ -545,12 +651,25 @@ impl<'a> DenseChecker<'a> {
         let Some(unproven) = self.unproven(a, b) else {
             return Ok(());
         };
-        if max_abs_difference(&a.q, &b.q) <= MIN_SWEEP_STEP {
+        let step = max_abs_difference(&a.q, &b.q);
+        if step <= MIN_SWEEP_STEP {
             return Err(Failed {
                 check: unproven.check,
                 at: a.at,
                 detail: format!(
                     "{} between waypoint positions {:.6} and {:.6}, steps of {MIN_SWEEP_STEP:e} rad apart",
+                    unproven.what, a.at, b.at
+                ),
+            });
+        }
+        let margin = self.margin(a, b);
+        if margin > 0.0 && step <= margin {
+            // Shorter steps cannot prove the tube: its detour does not shrink with them.
+            return Err(Failed {
+                check: unproven.check,
+                at: a.at,
+                detail: format!(
+                    "{} within the blend's deviation of {margin:.2e} rad between waypoint positions {:.6} and {:.6}",
                     unproven.what, a.at, b.at
                 ),
             });
@@ -739,10 +858,23 @@ impl<'a> DenseChecker<'a> {
         Ok(())
     }
 
-    /// How far everything can travel along the straight step from `a` to `b`; `Err` when the
-    /// cable's end may come or go within the step (it passes the grasp clearance).
+    /// How far everything can travel along the straight step from `a` to `b` (and, with a
+    /// deviation margin, out to the tube's edge and back); `Err` when the cable's end may come
+    /// or go within the step (it passes the grasp clearance).
     fn travel(&self, a: &Placed<'a>, b: &Placed<'a>) -> Result<Travel, Unproven> {
-        let dq: Vec<f64> = b.q.iter().zip(&a.q).map(|(y, x)| y - x).collect();
+        // Along the step, and out to the tube's edge and back on every joint.
+        // Only the joints that move along the motion stray: the curve lies in the affine
+        // span of the waypoints, where the others keep their value.
+        let detour = 2.0 * self.margin(a, b);
+        let dq: Vec<f64> =
+            b.q.iter()
+                .zip(&a.q)
+                .enumerate()
+                .map(|(j, (y, x))| {
+                    let moving = self.margins.moving.get(j).copied().unwrap_or(true);
+                    (y - x).abs() + if moving { detour } else { 0.0 }
+                })
+                .collect();
         let links = (0..self.world.robot().links().len())
             .map(|l| self.bounds.link_path(l, &dq))
             .collect();
