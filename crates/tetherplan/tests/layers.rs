@@ -38,6 +38,7 @@ const COLLISION: &[&str] = &[
     "disk_cache",
     "sphere_cache",
     "acm",
+    "pieces",
     "geometry",
     "fixed",
     "model",

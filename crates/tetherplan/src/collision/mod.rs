@@ -10,6 +10,8 @@
 //!
 //! - A link's cylinder with a ball at each end (a capsule in standard URDF) is tested as
 //!   that capsule (`capsules`).
+//! - [`convex_pieces`]: concave meshes as the convex pieces of their VHACD decomposition,
+//!   cached on disk.
 //! - [`spheres`]: the conservative sphere model of each link (balls covering its shapes,
 //!   with inner balls inside them), which proves most pairs apart or touching before any
 //!   exact test; [`hull`]: a hill-climbing support map for convex hulls, for those tests.
@@ -17,8 +19,9 @@
 //! The files form layers, each importing only from those before it (the crate's layer test
 //! holds this order): plain shapes and distances (`hull`, `fit`, `distance`, `mask`,
 //! `shape`); the sphere covers and the allowed-collision matrix (`spheres`, `capsules`,
-//! `disk_cache`, `sphere_cache`, `acm`); the model that assembles them and its checks
-//! (`geometry`, `fixed`, `model`, `prepared`, `sampling`).
+//! `disk_cache`, `sphere_cache`, `acm`); concave meshes as convex pieces (`pieces`); the
+//! model that assembles them and its checks (`geometry`, `fixed`, `model`, `prepared`,
+//! `sampling`).
 //!
 //! No padding is applied here: inflate shapes before building the model if a margin is
 //! wanted.
@@ -33,6 +36,7 @@ mod geometry;
 pub mod hull;
 mod mask;
 mod model;
+mod pieces;
 mod prepared;
 mod sampling;
 mod shape;
@@ -42,6 +46,7 @@ pub mod spheres;
 pub use acm::{Acm, AllowReason};
 pub use mask::LinkMask;
 pub use model::{CollisionModel, MovingShape, PairList};
+pub use pieces::{convex_pieces, mesh_pieces, CONVEX_ENOUGH};
 pub use prepared::{CheckScratch, Contact, PreparedCheck};
 pub use sampling::DEFAULT_SAMPLES;
 pub use shape::{grown_shape, Obstacle, UngrowableShape};
