@@ -2,6 +2,9 @@
 //! (`scripts/fetch-robots.sh`). A reachable pose gets several distinct valid branches (the
 //! self-motion is sampled), and a pose out of reach fails fast. Skips without the fetched
 //! robots unless `TETHERPLAN_REQUIRE_ROBOTS` is set.
+//!
+//! Plans with the OMPL bridge: built with the `ompl` feature (the default).
+#![cfg(feature = "ompl")]
 
 mod support;
 
