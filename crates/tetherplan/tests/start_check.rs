@@ -1,6 +1,9 @@
 //! The regrasp planner checks the start configuration once, before any graph node or motion:
 //! a start in collision is one "no plan" cause (`InvalidStart`) that names what hits what.
 //! (That a valid start passes is held by every test that plans the paper scene.)
+//!
+//! Plans with the OMPL bridge: built with the `ompl` feature (the default).
+#![cfg(feature = "ompl")]
 
 mod support;
 
