@@ -10,10 +10,13 @@ pub mod certificate;
 pub mod certify;
 pub mod checker;
 pub mod description;
+#[cfg(feature = "ompl")]
 pub mod free;
 pub mod interpolate;
 pub mod linear;
+#[cfg(feature = "ompl")]
 pub mod ompl;
+pub mod planner;
 pub mod sweep;
 pub mod timing;
 pub mod toppra;
