@@ -4,10 +4,11 @@
 //! icosphere, spun about that axis at 8 angles (0°, 45°, …, 315°): 336 orientations.
 //!
 //! The default positions are not world coordinates: [`default_positions`] places a grid
-//! between the two arms' bases, in front of the robot, and keeps the points both arms reach.
+//! between the two arms (their bases, or their shoulders when the arms share a base link), in
+//! front of the robot, and keeps the points both arms reach.
 
 use crate::error::{Error, Result};
-use crate::math::{iso_xyz_rpy, Iso3, UnitQuat, Vec3};
+use crate::math::{iso_xyz_rpy, Iso3, Point3, UnitQuat, Vec3};
 use crate::world::World;
 use nalgebra::{Translation3, Unit};
 use std::f64::consts::TAU;
@@ -123,12 +124,25 @@ pub fn icosphere_vertices() -> Vec<Vec3> {
 /// Spacing (m) of the default handover grid.
 pub const GRID_SPACING: f64 = 0.08;
 
-/// The default handover positions of `world`: a 3 × 3 × 3 grid, [`GRID_SPACING`] apart,
-/// centred in front of the midpoint of the first two arms' bases at home (forward: the
-/// direction, across the line between the bases, in which the two home TCPs lie), at the
-/// height of the home TCPs; of its points, those where both arms reach the tool's centre
-/// with their TCP from at least a quarter of the 42 icosphere directions (closed-form IK,
-/// joint limits), the best reached first, at most 9.
+/// Points per side of the largest default grid tried ([`default_positions`]).
+pub const MAX_GRID_SIDE: i32 = 9;
+
+/// Two points closer than this (m) are one point: no line runs between them.
+const SAME_POINT: f64 = 1e-6;
+
+/// The default handover positions of `world`, where both arms reach, for any layout of the
+/// arms.
+///
+/// The grid is centred on the line between the first two arms' "mounts": their base links,
+/// or where these are one link (arms that hang off one torso) the origins of their first
+/// movable joints (the shoulders), or where those coincide too, their home TCPs. Centred in
+/// front of the mounts' midpoint (forward: the direction, across that line, in which the two
+/// home TCPs lie), at the height of the home TCPs. A 3 × 3 × 3 grid, [`GRID_SPACING`] apart;
+/// of its points, those where both arms reach the tool's centre with their TCP from at least
+/// a quarter of the 42 icosphere directions (IK within the joint limits), the best reached
+/// first, at most 9. When no point of it qualifies (arms whose common reach lies off that
+/// centre), the same test runs on wider grids, 5, 7 and up to [`MAX_GRID_SIDE`] points a
+/// side, until one does.
 ///
 /// # Errors
 /// [`Error::Query`] for a world with fewer than two arms.
@@ -145,42 +159,85 @@ pub fn default_positions(world: &World) -> Result<Vec<[f64; 3]>> {
     let poses = world.link_poses(&home);
     let base = |g: &crate::world::Group| poses[g.chain.base_link].translation.vector;
     let tcp = |g: &crate::world::Group| poses[g.chain.tip_link].translation.vector;
-    let middle = (base(a) + base(b)) / 2.0;
-    let across = (base(b) - base(a)).normalize();
+    let shoulder = |g: &crate::world::Group| {
+        g.chain.robot_joints.first().map_or_else(
+            || base(g),
+            |&j| {
+                let joint = &world.robot.joints()[j];
+                (poses[joint.parent_link] * Point3::from(joint.origin.translation.vector)).coords
+            },
+        )
+    };
+    let mounts = [
+        (base(a), base(b)),
+        (shoulder(a), shoulder(b)),
+        (tcp(a), tcp(b)),
+    ];
+    let (mount_a, mount_b) = mounts
+        .into_iter()
+        .find(|(p, q)| (q - p).norm() > SAME_POINT)
+        .unwrap_or((base(a), base(b)));
+    let middle = (mount_a + mount_b) / 2.0;
+    let across = (mount_b - mount_a)
+        .try_normalize(SAME_POINT)
+        .unwrap_or_else(Vec3::y);
     let tcps = (tcp(a) + tcp(b)) / 2.0;
     let ahead = tcps - middle;
     let forward = (ahead - across * ahead.dot(&across))
         .try_normalize(1e-9)
-        .unwrap_or_else(Vec3::x);
+        .unwrap_or_else(|| {
+            across
+                .cross(&Vec3::z())
+                .try_normalize(1e-9)
+                .unwrap_or_else(Vec3::x)
+        });
     let up = across.cross(&forward);
-    // Half the reach ahead of the bases' midpoint, at the TCPs' height.
+    // Half the reach ahead of the mounts' midpoint, at the TCPs' height.
     let centre = Vec3::new(middle.x, middle.y, tcps.z) + forward * (tcps - middle).dot(&forward);
     let directions = icosphere_vertices();
+    let rotations: Vec<UnitQuat> = directions
+        .iter()
+        .map(|z| {
+            UnitQuat::rotation_between(&Vec3::z(), z)
+                .unwrap_or_else(|| UnitQuat::from_axis_angle(&Vec3::x_axis(), std::f64::consts::PI))
+        })
+        .collect();
     let reached = |g: &crate::world::Group, p: &Vec3| -> Result<usize> {
         let base_pose = poses[g.chain.base_link];
         let mut count = 0;
-        for z in &directions {
-            let rotation = UnitQuat::rotation_between(&Vec3::z(), z).unwrap_or_else(|| {
-                UnitQuat::from_axis_angle(&Vec3::x_axis(), std::f64::consts::PI)
-            });
-            let target = base_pose.inverse() * Iso3::from_parts(Translation3::from(*p), rotation);
+        for rotation in &rotations {
+            let target = base_pose.inverse() * Iso3::from_parts(Translation3::from(*p), *rotation);
             if !g.ik.solve_all(&target, &g.home)?.is_empty() {
                 count += 1;
             }
         }
         Ok(count)
     };
+    let mut tested = std::collections::HashSet::new();
     let mut scored = Vec::new();
-    for i in -1..=1 {
-        for j in -1..=1 {
-            for k in -1..=1 {
-                let p = centre
-                    + (forward * i as f64 + across * j as f64 + up * k as f64) * GRID_SPACING;
-                let score = reached(a, &p)?.min(reached(b, &p)?);
-                if score * 4 >= directions.len() {
-                    scored.push((score, (p - centre).norm(), [p.x, p.y, p.z]));
+    for half in 1..=MAX_GRID_SIDE / 2 {
+        for i in -half..=half {
+            for j in -half..=half {
+                for k in -half..=half {
+                    // Wider grids test only the points the narrower ones did not.
+                    if !tested.insert((i, j, k)) {
+                        continue;
+                    }
+                    let p = centre
+                        + (forward * i as f64 + across * j as f64 + up * k as f64) * GRID_SPACING;
+                    let score = reached(a, &p)?;
+                    if score * 4 < directions.len() {
+                        continue;
+                    }
+                    let score = score.min(reached(b, &p)?);
+                    if score * 4 >= directions.len() {
+                        scored.push((score, (p - centre).norm(), [p.x, p.y, p.z]));
+                    }
                 }
             }
+        }
+        if !scored.is_empty() {
+            break;
         }
     }
     scored.sort_by(|x, y| y.0.cmp(&x.0).then(x.1.total_cmp(&y.1)));
