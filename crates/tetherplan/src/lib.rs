@@ -81,6 +81,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod causes;
 pub mod collision;
 pub mod error;
 mod fields;

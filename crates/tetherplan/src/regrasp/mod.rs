@@ -737,6 +737,8 @@ fn search_and_follow(
         )
     };
     let mut failures: Vec<String> = Vec::new();
+    // Each failure's motion and cause, for reports that group identical causes.
+    let mut failure_causes: Vec<(String, String)> = Vec::new();
     let mut planned = PlannedPrefixes::new(Stepper::starting_at(
         world,
         settings,
@@ -778,7 +780,7 @@ fn search_and_follow(
         let Some(route) = route else {
             return Ok(Err(NoPlan::new(
                 NoPlanCause::NoRoute,
-                no_route(task, &tests, regrasp, &failures),
+                no_route(task, &tests, regrasp, &failure_causes),
             )));
         };
         let followed = planned
@@ -794,9 +796,11 @@ fn search_and_follow(
                 }))
             }
             Err((edge, Error::NoPlan(why))) => {
-                let failure = format!("{}: {why}", describe(world, task, &edge));
+                let motion = describe(world, task, &edge);
+                let failure = format!("{motion}: {why}");
                 tracing::debug!(after_s = started.elapsed().as_secs_f64(), "{failure}");
                 failures.push(failure);
+                failure_causes.push((motion, why));
                 if let Edge::Handover(a, b) = edge {
                     *pair_failures.entry(pair(&a, &b)).or_default() += 1.0;
                 }
@@ -810,17 +814,18 @@ fn search_and_follow(
         format!(
             "motion planning failed {} times, the budget: {}",
             failures.len(),
-            failures.join("; ")
+            crate::causes::grouped_items(failure_causes, "motions")
         ),
     )))
 }
 
-/// Why no route is left.
+/// Why no route is left; `failures`: each failed motion and its cause (identical causes are
+/// counted, not repeated).
 fn no_route(
     task: &Task,
     tests: &NodeTests,
     regrasp: &RegraspSettings,
-    failures: &[String],
+    failures: &[(String, String)],
 ) -> String {
     let candidates = tests.candidate_handovers;
     let mut why = format!(
@@ -829,7 +834,10 @@ fn no_route(
         tests.handover_nodes_found()
     );
     if !failures.is_empty() {
-        why.push_str(&format!("; motions that failed: {}", failures.join("; ")));
+        why.push_str(&format!(
+            "; motions that failed: {}",
+            crate::causes::grouped_items(failures.iter().cloned(), "motions")
+        ));
     }
     why.push_str(&grasps_left_out(task, regrasp));
     why
