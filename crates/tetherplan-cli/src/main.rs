@@ -133,6 +133,14 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         seed: u64,
     },
+    /// Checks a new set-up without planning: collisions at home, each arm's reach of the
+    /// tool's start and goal, the gripper against the tool, the grasps that survive, and the
+    /// likely fix of each problem. Exits 0 when ready, 1 on problems, 2 when the scene cannot
+    /// load.
+    Check {
+        /// The scene file (TOML).
+        scene: PathBuf,
+    },
     /// Lists the OMPL planners tetherplan can use, with their parameters.
     Planners,
     /// Benchmarks planner configurations: the tasks' transit and transfer motions through
@@ -544,6 +552,11 @@ fn run(cli: Cli) -> tetherplan::Result<ExitCode> {
             })
         }
         Command::Bench(args) => bench(args),
+        Command::Check { scene } => {
+            let report = tetherplan_cli::check::check_file(&scene);
+            print!("{}", report.text);
+            Ok(ExitCode::from(report.verdict.code()))
+        }
         Command::Planners => {
             for name in tetherplan::motion::ompl::planner_names() {
                 let params = tetherplan::motion::ompl::planner_parameters(&name)?;
