@@ -14,8 +14,9 @@
 
 use std::fmt::Write as _;
 use std::path::Path;
-use tetherplan::causes::{grouped, thousands};
+use tetherplan::causes::{counted, thousands};
 use tetherplan::collision::{Contact, LinkMask};
+use tetherplan::grasp::Grasp;
 use tetherplan::math::{Iso3, Point3};
 use tetherplan::scene::Scene;
 use tetherplan::task::steps::Stepper;
@@ -346,7 +347,13 @@ struct Reach {
     causes: Vec<String>,
 }
 
-fn reach_of(scene: &Scene, stepper: &Stepper, group: &Group, tool: &Iso3) -> Reach {
+fn reach_of(
+    scene: &Scene,
+    stepper: &Stepper,
+    group: &Group,
+    grasps: &[Grasp],
+    tool: &Iso3,
+) -> Reach {
     let world = &scene.world;
     let home = world.home_configuration();
     let base = world.arm_base_pose(group, &home);
@@ -358,7 +365,7 @@ fn reach_of(scene: &Scene, stepper: &Stepper, group: &Group, tool: &Iso3) -> Rea
         valid: Vec::new(),
         causes: Vec::new(),
     };
-    for grasp in &scene.task.grasps {
+    for grasp in grasps {
         let target = base.inverse() * (tool * grasp.pose);
         let branches = group.ik.solve_all(&target, &seed).unwrap_or_default();
         if branches.is_empty() {
@@ -396,19 +403,53 @@ fn reach_of(scene: &Scene, stepper: &Stepper, group: &Group, tool: &Iso3) -> Rea
     r
 }
 
+/// How many distinct causes [`push_causes`] lists; the others are summed up.
+const CAUSES_SHOWN: usize = 4;
+
+/// The causes, grouped with a count, one indented line each, the most frequent first; past
+/// [`CAUSES_SHOWN`], one line sums up the rest.
+fn push_causes(text: &mut String, causes: &[String]) {
+    let counted = counted(causes.iter().cloned());
+    for (n, cause) in counted.iter().take(CAUSES_SHOWN) {
+        let noun = if *n == 1 { "grasp" } else { "grasps" };
+        let _ = writeln!(text, "  {} {noun}: {cause}", thousands(*n));
+    }
+    if counted.len() > CAUSES_SHOWN {
+        let rest = &counted[CAUSES_SHOWN..];
+        let _ = writeln!(
+            text,
+            "  {} grasps: {} other causes",
+            thousands(rest.iter().map(|(n, _)| n).sum()),
+            rest.len()
+        );
+    }
+}
+
 /// Each arm's reach of the start and the goal, the surviving grasps, and the handover.
 fn reach(scene: &Scene, text: &mut String, problems: &mut Vec<Problem>) {
     let world = &scene.world;
     let task = &scene.task;
     let from_scene = scene.config.task.grasps.len().min(task.grasps.len());
+    let regrasp = match scene.regrasp_settings() {
+        Ok(r) => r,
+        Err(e) => {
+            problems.push(Problem {
+                what: format!("the regrasp settings: {e}"),
+                fix: "check the scene's `[regrasp]` and `[handover]` tables".to_string(),
+            });
+            return;
+        }
+    };
+    let grasps = &task.grasps[..task.grasps.len().min(regrasp.max_grasps)];
     let _ = writeln!(
         text,
-        "grasps: {} ({} from the scene, {} sampled)",
-        task.grasps.len(),
-        from_scene,
-        task.grasps.len() - from_scene
+        "grasps: {} ({} from the scene, {} sampled); the regrasp planner uses the first {}, checked below",
+        thousands(task.grasps.len()),
+        thousands(from_scene),
+        thousands(task.grasps.len() - from_scene),
+        grasps.len()
     );
-    if task.grasps.is_empty() {
+    if grasps.is_empty() {
         problems.push(Problem {
             what: "the task has no grasps".to_string(),
             fix: "add `[[task.grasps]]`, or let the sampler find them (`task.sampled_grasps` unset or above 0)".to_string(),
@@ -429,29 +470,25 @@ fn reach(scene: &Scene, text: &mut String, problems: &mut Vec<Problem>) {
         task.approach_distance,
     )
     .after_grasp();
-    let mut at_start = vec![false; task.grasps.len()];
-    let mut at_goal = vec![false; task.grasps.len()];
+    let mut at_start = vec![false; grasps.len()];
+    let mut at_goal = vec![false; grasps.len()];
     let mut pickers = Vec::new();
     let mut placers = Vec::new();
     for (arm, group) in world.groups.iter().enumerate() {
         for (place, pose) in [("start", &task.start), ("goal", &task.goal)] {
-            let r = reach_of(scene, &held, group, pose);
+            let r = reach_of(scene, &held, group, grasps, pose);
             let ok = r.valid.iter().filter(|&&v| v).count();
             let _ = writeln!(
                 text,
-                "{} at the tool's {place}: IK for {} of {} grasps ({} branches), {} valid branches on {} grasps{}",
+                "{} at the tool's {place}: IK for {} of {} grasps ({} branches), {} valid branches on {} grasps",
                 group.name,
                 thousands(r.with_ik),
-                thousands(task.grasps.len()),
+                thousands(grasps.len()),
                 thousands(r.branches),
                 thousands(r.valid_branches),
                 thousands(ok),
-                if r.causes.is_empty() {
-                    String::new()
-                } else {
-                    format!("; {}", grouped(r.causes.iter().cloned(), "grasp", "grasps"))
-                }
             );
+            push_causes(text, &r.causes);
             let (flags, arms) = if place == "start" {
                 (&mut at_start, &mut pickers)
             } else {
@@ -476,7 +513,7 @@ fn reach(scene: &Scene, text: &mut String, problems: &mut Vec<Problem>) {
         thousands(at_start.iter().filter(|&&v| v).count()),
         thousands(at_goal.iter().filter(|&&v| v).count()),
         thousands(survive),
-        thousands(task.grasps.len())
+        thousands(grasps.len())
     );
     let shoulders = |p: &Iso3| {
         world
@@ -510,8 +547,7 @@ fn reach(scene: &Scene, text: &mut String, problems: &mut Vec<Problem>) {
         });
     }
     if !pickers.is_empty() && !placers.is_empty() && !pickers.iter().any(|a| placers.contains(a)) {
-        let regrasp = scene.regrasp_settings();
-        let poses = regrasp.and_then(|r| r.handover.poses(world));
+        let poses = regrasp.handover.poses(world);
         match poses {
             Ok(p) if !p.is_empty() => {
                 let _ = writeln!(

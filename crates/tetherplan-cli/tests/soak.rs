@@ -2,12 +2,18 @@
 
 use std::path::Path;
 use tetherplan::scene::Scene;
-use tetherplan_cli::experiment::soak::soak;
+use tetherplan_cli::experiment::soak::{soak, Region, RegionChoice};
 
 #[test]
 fn random_tasks_return_only_safe_plans_and_are_reproducible() {
     let scene = paper();
-    let counts = soak(&scene, 4, 11).expect("runs");
+    let region = Region::for_scene(&scene, RegionChoice::Auto).expect("a region");
+    assert_eq!(
+        region,
+        Region::Paper,
+        "the paper's robot keeps the paper's draws"
+    );
+    let counts = soak(&scene, &region, 4, 11).expect("runs");
     assert_eq!(counts.tasks, 4);
     assert_eq!(counts.violations, 0, "{counts:?}");
     assert!(counts.plans <= counts.tasks);
@@ -16,7 +22,7 @@ fn random_tasks_return_only_safe_plans_and_are_reproducible() {
     let outcomes = |c: &tetherplan_cli::experiment::soak::SoakCounts| {
         (c.plans, c.violating.clone(), c.failures.clone())
     };
-    let again = soak(&scene, 4, 11).expect("runs");
+    let again = soak(&scene, &region, 4, 11).expect("runs");
     assert_eq!(outcomes(&again), outcomes(&counts));
     // The report ends with the plans and violations, after the causes and the times.
     let report = counts.report();

@@ -202,10 +202,21 @@ pub fn default_positions(world: &World) -> Result<Vec<[f64; 3]>> {
                 .unwrap_or_else(|| UnitQuat::from_axis_angle(&Vec3::x_axis(), std::f64::consts::PI))
         })
         .collect();
+    // A point qualifies for an arm reached from this many directions or more.
+    let needed = directions.len().div_ceil(4);
+    // The directions an arm reaches `p` from, or 0 as soon as it cannot reach `needed` (out of
+    // its reach, or too many directions missed).
     let reached = |g: &crate::world::Group, p: &Vec3| -> Result<usize> {
         let base_pose = poses[g.chain.base_link];
+        let (first_joint, bound) = reach_bound(&g.chain);
+        if (base_pose * Point3::from(first_joint) - Point3::from(*p)).norm() > bound {
+            return Ok(0);
+        }
         let mut count = 0;
-        for rotation in &rotations {
+        for (tried, rotation) in rotations.iter().enumerate() {
+            if count + (rotations.len() - tried) < needed {
+                return Ok(0);
+            }
             let target = base_pose.inverse() * Iso3::from_parts(Translation3::from(*p), *rotation);
             if !g.ik.solve_all(&target, &g.home)?.is_empty() {
                 count += 1;
@@ -226,11 +237,11 @@ pub fn default_positions(world: &World) -> Result<Vec<[f64; 3]>> {
                     let p = centre
                         + (forward * i as f64 + across * j as f64 + up * k as f64) * GRID_SPACING;
                     let score = reached(a, &p)?;
-                    if score * 4 < directions.len() {
+                    if score < needed {
                         continue;
                     }
                     let score = score.min(reached(b, &p)?);
-                    if score * 4 >= directions.len() {
+                    if score >= needed {
                         scored.push((score, (p - centre).norm(), [p.x, p.y, p.z]));
                     }
                 }
@@ -242,4 +253,31 @@ pub fn default_positions(world: &World) -> Result<Vec<[f64; 3]>> {
     }
     scored.sort_by(|x, y| y.0.cmp(&x.0).then(x.1.total_cmp(&y.1)));
     Ok(scored.into_iter().take(9).map(|(_, _, p)| p).collect())
+}
+
+/// The arm's first joint's position in its base link frame, and an upper bound (m) of the
+/// distance from it to the TCP: the lengths of the fixed offsets between the joints and to
+/// the TCP, plus each prismatic joint's longest travel.
+fn reach_bound(chain: &crate::robot::Chain) -> (Vec3, f64) {
+    let offsets: f64 = chain
+        .joints
+        .iter()
+        .skip(1)
+        .map(|j| j.origin.translation.vector.norm())
+        .sum();
+    let travel: f64 = chain
+        .joints
+        .iter()
+        .zip(chain.lower.iter().zip(&chain.upper))
+        .filter(|(j, _)| j.prismatic)
+        .map(|(_, (lo, hi))| lo.abs().max(hi.abs()))
+        .sum();
+    let first = chain
+        .joints
+        .first()
+        .map_or_else(Vec3::zeros, |j| j.origin.translation.vector);
+    (
+        first,
+        offsets + travel + chain.tip_offset.translation.vector.norm(),
+    )
 }
