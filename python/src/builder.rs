@@ -17,9 +17,9 @@ use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use serde::de::DeserializeOwned;
 use serde_json::{json, Map, Value};
 use std::path::{Path, PathBuf};
+use tetherplan::config::Shape;
 use tetherplan::math::Iso3;
 use tetherplan::regrasp::RegraspSettings;
-use tetherplan::robot::ShapeSource;
 use tetherplan::scene::{
     build_task, BalancerConfig, GroupConfig, ObstacleConfig, ReferenceDirection, TaskConfig,
     ToolConfig, ToolShape,
@@ -160,8 +160,8 @@ fn shape_json(shape: &Bound<'_, PyAny>, field: &str) -> PyResult<Map<String, Val
 
 /// A mesh shape's file as an absolute path (the builder's mesh files are relative to the
 /// working directory when given, wherever the scene is rebuilt).
-fn absolute_mesh(shape: &mut ShapeSource) {
-    if let ShapeSource::Mesh { path, .. } = shape {
+fn absolute_mesh(shape: &mut Shape) {
+    if let Shape::Mesh { path, .. } = shape {
         *path = file_key(path);
     }
 }
@@ -178,9 +178,9 @@ pub fn build_scene(
     let world = builder_of(steps, rebuilt.map(|(root, _)| root)).build()?;
     // The task's arm is the one single-arm plans use, and `Scene.plan(arm=...)` names it.
     task.arm = world
-        .groups
+        .groups()
         .first()
-        .map(|g| g.name.clone())
+        .map(|g| g.name().to_string())
         .unwrap_or_default();
     // `build` succeeded, so there is a tool, and its start.
     let start = tool_start(steps).unwrap_or_default();

@@ -84,8 +84,8 @@ fn an_srdf_pair_of_any_reason_is_trusted_by_planner_and_certifier_and_listed() {
     for reason in ["Never", "Default", "User"] {
         let world = world(Some(reason));
         let (bar, post) = (
-            world.robot.link_index("bar").unwrap(),
-            world.robot.link_index("post").unwrap(),
+            world.robot().link_index("bar").unwrap(),
+            world.robot().link_index("post").unwrap(),
         );
         assert!(world.acm().is_trusted(bar, post), "{reason}");
         // The planner's model does not test the pair either.
@@ -111,8 +111,8 @@ fn an_srdf_pair_of_any_reason_is_trusted_by_planner_and_certifier_and_listed() {
 fn a_sampled_pair_is_checked_by_the_certifier_and_its_failure_names_the_rule() {
     let world = world(Some("Sampled"));
     let (bar, post) = (
-        world.robot.link_index("bar").unwrap(),
-        world.robot.link_index("post").unwrap(),
+        world.robot().link_index("bar").unwrap(),
+        world.robot().link_index("post").unwrap(),
     );
     assert_eq!(world.acm().reason(bar, post), Some(AllowReason::Sampled));
     assert!(!world.acm().is_trusted(bar, post));
@@ -132,11 +132,11 @@ fn a_sampled_pair_is_checked_by_the_certifier_and_its_failure_names_the_rule() {
 fn a_pair_no_rule_disables_is_checked_and_named_with_its_rule_and_geometry() {
     let world = world(None);
     let (bar, post) = (
-        world.robot.link_index("bar").unwrap(),
-        world.robot.link_index("post").unwrap(),
+        world.robot().link_index("bar").unwrap(),
+        world.robot().link_index("post").unwrap(),
     );
     assert_eq!(world.acm().reason(bar, post), None);
-    let group = world.group("arm").unwrap();
+    let group = world.arm("arm").expect("the arm group");
     let spec = MotionSpec {
         carry: Carry::Resting(iso_xyz_rpy([1.5, 1.5, 0.5], [0.0; 3])),
         cable: CableRule::Whole,

@@ -440,12 +440,15 @@ fn soak_task(
     seed: u64,
 ) -> Result<(Outcome, f64)> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut world = scene.world.clone();
     let mut task = scene.task.clone();
     let mut settings = scene.settings.clone();
     task.constrained = true;
     let (hang, roll, goal) = draw_places(&mut rng, region, scene, seed).ok_or_else(empty)?;
-    world.tether.anchor = Vec3::new(hang.x, hang.y, scene.world.tether.anchor.z);
+    let world = scene.world.clone().with_anchor(Vec3::new(
+        hang.x,
+        hang.y,
+        scene.world.tether().anchor.z,
+    ))?;
     task.start = iso_xyz_rpy([hang.x, hang.y, hang.z], [roll, 0.0, 0.0]);
     let tilt = MAX_TILT_DEG.to_radians();
     task.goal = iso_xyz_rpy(
@@ -485,7 +488,7 @@ fn violation(
             .map_or("?", |s| s.name.as_str())
             .to_string()
     };
-    if let Some(f) = &plan.failure {
+    if let Some(f) = plan.failure() {
         return Some(format!(
             "its certificate: {:?} in segment {} ({}) at waypoint {:.2}: {}",
             f.check,

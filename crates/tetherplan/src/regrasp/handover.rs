@@ -78,7 +78,7 @@ impl HandoverSettings {
     /// Every candidate pose in `world`, positions outer, orientations inner.
     ///
     /// # Errors
-    /// [`Error::Query`] when the default positions are asked of a world without two arms.
+    /// [`Error::Invalid`] when the default positions are asked of a world without two arms.
     pub fn poses(&self, world: &World) -> Result<Vec<Iso3>> {
         let positions = match &self.positions {
             Some(list) => list.clone(),
@@ -145,25 +145,26 @@ const SAME_POINT: f64 = 1e-6;
 /// side, until one does.
 ///
 /// # Errors
-/// [`Error::Query`] for a world with fewer than two arms.
+/// [`Error::Invalid`] for a world with fewer than two arms.
 pub fn default_positions(world: &World) -> Result<Vec<[f64; 3]>> {
-    let [a, b] = match world.groups.as_slice() {
+    let [a, b] = match world.groups() {
         [a, b, ..] => [a, b],
         _ => {
-            return Err(Error::Query(
-                "handover positions: the world needs two arms".into(),
+            return Err(Error::invalid(
+                "robot.groups",
+                "handover positions: the world needs two arms",
             ))
         }
     };
     let home = world.home_configuration();
     let poses = world.link_poses(&home);
-    let base = |g: &crate::world::Group| poses[g.chain.base_link].translation.vector;
-    let tcp = |g: &crate::world::Group| poses[g.chain.tip_link].translation.vector;
+    let base = |g: &crate::world::Group| poses[g.chain().base_link()].translation.vector;
+    let tcp = |g: &crate::world::Group| poses[g.chain().tip_link()].translation.vector;
     let shoulder = |g: &crate::world::Group| {
-        g.chain.robot_joints.first().map_or_else(
+        g.chain().robot_joints().first().map_or_else(
             || base(g),
             |&j| {
-                let joint = &world.robot.joints()[j];
+                let joint = &world.robot().joints()[j];
                 (poses[joint.parent_link] * Point3::from(joint.origin.translation.vector)).coords
             },
         )
@@ -207,8 +208,8 @@ pub fn default_positions(world: &World) -> Result<Vec<[f64; 3]>> {
     // The directions an arm reaches `p` from, or 0 as soon as it cannot reach `needed` (out of
     // its reach, or too many directions missed).
     let reached = |g: &crate::world::Group, p: &Vec3| -> Result<usize> {
-        let base_pose = poses[g.chain.base_link];
-        let (first_joint, bound) = reach_bound(&g.chain);
+        let base_pose = poses[g.chain().base_link()];
+        let (first_joint, bound) = reach_bound(g.chain());
         if (base_pose * Point3::from(first_joint) - Point3::from(*p)).norm() > bound {
             return Ok(0);
         }
@@ -218,7 +219,7 @@ pub fn default_positions(world: &World) -> Result<Vec<[f64; 3]>> {
                 return Ok(0);
             }
             let target = base_pose.inverse() * Iso3::from_parts(Translation3::from(*p), *rotation);
-            if !g.ik.solve_all(&target, &g.home)?.is_empty() {
+            if !g.ik().solve_all(&target, g.home())?.is_empty() {
                 count += 1;
             }
         }
@@ -260,24 +261,24 @@ pub fn default_positions(world: &World) -> Result<Vec<[f64; 3]>> {
 /// the TCP, plus each prismatic joint's longest travel.
 fn reach_bound(chain: &crate::robot::Chain) -> (Vec3, f64) {
     let offsets: f64 = chain
-        .joints
+        .joints()
         .iter()
         .skip(1)
         .map(|j| j.origin.translation.vector.norm())
         .sum();
     let travel: f64 = chain
-        .joints
+        .joints()
         .iter()
-        .zip(chain.lower.iter().zip(&chain.upper))
+        .zip(chain.lower().iter().zip(chain.upper()))
         .filter(|(j, _)| j.prismatic)
         .map(|(_, (lo, hi))| lo.abs().max(hi.abs()))
         .sum();
     let first = chain
-        .joints
+        .joints()
         .first()
         .map_or_else(Vec3::zeros, |j| j.origin.translation.vector);
     (
         first,
-        offsets + travel + chain.tip_offset.translation.vector.norm(),
+        offsets + travel + chain.tip_offset().translation.vector.norm(),
     )
 }
