@@ -16,6 +16,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 use tetherplan::causes::{counted, thousands};
 use tetherplan::collision::{Contact, LinkMask};
+use tetherplan::config::Shape;
 use tetherplan::grasp::Grasp;
 use tetherplan::math::{Iso3, Point3};
 use tetherplan::scene::Scene;
@@ -125,13 +126,13 @@ pub fn check_scene(scene: &Scene) -> Report {
     let _ = writeln!(
         text,
         "robot `{}`: {} links, {} joints, arms {}",
-        world.robot.name,
-        world.robot.links().len(),
-        world.robot.dof(),
+        world.robot().name,
+        world.robot().links().len(),
+        world.robot().dof(),
         world
-            .groups
+            .groups()
             .iter()
-            .map(|g| format!("{} ({} joints)", g.name, g.chain.dof()))
+            .map(|g| format!("{} ({} joints)", g.name(), g.chain().dof()))
             .collect::<Vec<_>>()
             .join(", ")
     );
@@ -156,7 +157,7 @@ fn home_collisions(scene: &Scene, text: &mut String, problems: &mut Vec<Problem>
     let home = world.home_configuration();
     let poses = world.link_poses(&home);
     let collision = world.collision();
-    let links = world.robot.links().len();
+    let links = world.robot().links().len();
     let mut found = Vec::new();
     for link in 0..links {
         let mut only = LinkMask::new(links);
@@ -166,8 +167,8 @@ fn home_collisions(scene: &Scene, text: &mut String, problems: &mut Vec<Problem>
             if !found.contains(&pair) {
                 found.push(pair);
                 let (na, nb) = (
-                    &world.robot.links()[pair.0].name,
-                    &world.robot.links()[pair.1].name,
+                    &world.robot().links()[pair.0].name,
+                    &world.robot().links()[pair.1].name,
                 );
                 problems.push(Problem {
                     what: format!(
@@ -186,8 +187,7 @@ fn home_collisions(scene: &Scene, text: &mut String, problems: &mut Vec<Problem>
             }
         }
     }
-    let all: Vec<usize> = (0..links).collect();
-    for link in all {
+    for link in 0..links {
         if let Some((l, obstacle)) = collision.env_collision(&poses, &[link]) {
             let what = collision.describe(&Contact::Obstacle { link: l, obstacle });
             problems.push(Problem {
@@ -204,16 +204,16 @@ fn home_collisions(scene: &Scene, text: &mut String, problems: &mut Vec<Problem>
         scene.task.approach_distance,
     );
     let mut tool_hits = 0;
-    for group in &world.groups {
+    for group in world.groups() {
         let Ok(checker) = stepper.resting_checker(group, &scene.task.start) else {
             continue;
         };
-        if let Some(why) = checker.explain(&arm_values(&home, &group.chain)) {
+        if let Some(why) = checker.explain(&arm_values(&home, group.chain())) {
             // Link-link and obstacle contacts are reported above.
             if why.starts_with("the tool hits") || why.ends_with("touches the cable") {
                 tool_hits += 1;
                 problems.push(Problem {
-                    what: format!("at home, with the tool hanging at its start, {}: {why}", group.name),
+                    what: format!("at home, with the tool hanging at its start, {}: {why}", group.name()),
                     fix: "move `tool.start` (and the balancer's `anchor` above it) away from the arm's home, or change `home_deg`".to_string(),
                 });
             }
@@ -236,15 +236,22 @@ fn home_collisions(scene: &Scene, text: &mut String, problems: &mut Vec<Problem>
     );
 }
 
-/// The narrowest width (m) of each tool shape: twice its smallest local half extent.
+/// The width (m) a gripper closes on, per tool shape: across a cylinder, capsule or sphere
+/// (its diameter), a box's smallest side, a mesh's smallest extent.
 fn tool_widths(world: &World) -> Vec<(String, f64)> {
     world
-        .tool
+        .tool()
         .shapes
         .iter()
         .map(|s| {
-            let half = s.shape.compute_local_aabb().half_extents();
-            (s.source.type_name().to_string(), 2.0 * half.min())
+            let width = match &s.source {
+                Shape::Cylinder { radius, .. }
+                | Shape::Capsule { radius, .. }
+                | Shape::Sphere { radius } => 2.0 * radius,
+                Shape::Box { size } => size.iter().copied().fold(f64::INFINITY, f64::min),
+                _ => 2.0 * s.shape.compute_local_aabb().half_extents().min(),
+            };
+            (s.source.type_name().to_string(), width)
         })
         .collect()
 }
@@ -255,8 +262,8 @@ fn grippers(scene: &Scene, text: &mut String, problems: &mut Vec<Problem>) {
     let widths = tool_widths(world);
     let _ = writeln!(
         text,
-        "tool `{}`: narrowest widths {}",
-        world.tool.name,
+        "tool `{}`: widths to grasp {}",
+        world.tool().name,
         widths
             .iter()
             .map(|(kind, w)| format!("{kind} {:.1} mm", w * 1e3))
@@ -265,16 +272,16 @@ fn grippers(scene: &Scene, text: &mut String, problems: &mut Vec<Problem>) {
     );
     let home = world.home_configuration();
     let poses = world.link_poses(&home);
-    for group in &world.groups {
-        let fingers = match &group.fingers {
+    for group in world.groups() {
+        let fingers = match group.fingers() {
             Some(f) => format!("finger joints {}", f.names.join(", ")),
             None => "fingers fixed to the hand".to_string(),
         };
-        let opening = match group.gripper(&world.robot) {
+        let opening = match group.gripper(world.robot()) {
             Ok(g) => g.opening,
             Err(e) => {
                 problems.push(Problem {
-                    what: format!("{}: its gripper cannot be modelled: {e}", group.name),
+                    what: format!("{}: its gripper cannot be modelled: {e}", group.name()),
                     fix: "the links past the arm's last joint must be fixed to the TCP or moved by finger joints".to_string(),
                 });
                 continue;
@@ -287,7 +294,7 @@ fn grippers(scene: &Scene, text: &mut String, problems: &mut Vec<Problem>) {
         let _ = writeln!(
             text,
             "{}: {fingers}; opening {:.1}–{:.1} mm{}",
-            group.name,
+            group.name(),
             low * 1e3,
             high * 1e3,
             if opening.is_none() {
@@ -301,7 +308,7 @@ fn grippers(scene: &Scene, text: &mut String, problems: &mut Vec<Problem>) {
             problems.push(Problem {
                 what: format!(
                     "{}: the gripper opens {:.1}–{:.1} mm, and no part of the tool fits (narrowest {:.1} mm)",
-                    group.name,
+                    group.name(),
                     low * 1e3,
                     high * 1e3,
                     narrowest * 1e3
@@ -313,9 +320,9 @@ fn grippers(scene: &Scene, text: &mut String, problems: &mut Vec<Problem>) {
                 },
             });
         }
-        let tcp = Point3::from(poses[group.chain.tip_link].translation.vector);
-        for &l in &group.gripper_links {
-            let link = &world.robot.links()[l];
+        let tcp = Point3::from(poses[group.chain().tip_link()].translation.vector);
+        for &l in group.gripper_links() {
+            let link = &world.robot().links()[l];
             if link
                 .collision
                 .iter()
@@ -324,8 +331,8 @@ fn grippers(scene: &Scene, text: &mut String, problems: &mut Vec<Problem>) {
                 problems.push(Problem {
                     what: format!(
                         "{}: the TCP `{}` lies inside link `{}`",
-                        group.name,
-                        world.robot.links()[group.chain.tip_link].name,
+                        group.name(),
+                        world.robot().links()[group.chain().tip_link()].name,
                         link.name
                     ),
                     fix: "the TCP must be the grasp centre between the fingertips (z the approach axis, x the closing direction): move the TCP joint's origin along z past the hand".to_string(),
@@ -357,7 +364,7 @@ fn reach_of(
     let world = &scene.world;
     let home = world.home_configuration();
     let base = world.arm_base_pose(group, &home);
-    let seed = arm_values(&home, &group.chain);
+    let seed = arm_values(&home, group.chain());
     let mut r = Reach {
         with_ik: 0,
         branches: 0,
@@ -367,7 +374,7 @@ fn reach_of(
     };
     for grasp in grasps {
         let target = base.inverse() * (tool * grasp.pose);
-        let branches = group.ik.solve_all(&target, &seed).unwrap_or_default();
+        let branches = group.ik().solve_all(&target, &seed).unwrap_or_default();
         if branches.is_empty() {
             r.valid.push(false);
             r.causes
@@ -474,14 +481,14 @@ fn reach(scene: &Scene, text: &mut String, problems: &mut Vec<Problem>) {
     let mut at_goal = vec![false; grasps.len()];
     let mut pickers = Vec::new();
     let mut placers = Vec::new();
-    for (arm, group) in world.groups.iter().enumerate() {
+    for (arm, group) in world.groups().iter().enumerate() {
         for (place, pose) in [("start", &task.start), ("goal", &task.goal)] {
             let r = reach_of(scene, &held, group, grasps, pose);
             let ok = r.valid.iter().filter(|&&v| v).count();
             let _ = writeln!(
                 text,
                 "{} at the tool's {place}: IK for {} of {} grasps ({} branches), {} valid branches on {} grasps",
-                group.name,
+                group.name(),
                 thousands(r.with_ik),
                 thousands(grasps.len()),
                 thousands(r.branches),
@@ -517,13 +524,13 @@ fn reach(scene: &Scene, text: &mut String, problems: &mut Vec<Problem>) {
     );
     let shoulders = |p: &Iso3| {
         world
-            .groups
+            .groups()
             .iter()
             .map(|g| {
                 let home = world.home_configuration();
                 let d = (world.arm_base_pose(g, &home).translation.vector - p.translation.vector)
                     .norm();
-                format!("{} {:.2} m", g.name, d)
+                format!("{} {:.2} m", g.name(), d)
             })
             .collect::<Vec<_>>()
             .join(", ")

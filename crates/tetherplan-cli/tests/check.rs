@@ -121,7 +121,7 @@ fn a_home_in_collision_is_named_with_its_fix() {
         .expect("paper scene");
     let world = &paper.world;
     let left = world.arm("left_arm").expect("left arm");
-    let tcp = world.link_poses(&world.home_configuration())[left.chain.tip_link]
+    let tcp = world.link_poses(&world.home_configuration())[left.chain().tip_link()]
         .translation
         .vector;
     let scene = paper_variant(dir.path(), "home_hit", |t| {

@@ -31,10 +31,15 @@ fn random_tasks_return_only_safe_plans_and_are_reproducible() {
     assert_eq!(lines.last().copied(), Some(last.as_str()));
     assert!(lines
         .iter()
-        .any(|l| l.starts_with("failures by cause: no IK at the start ")));
+        .any(|l| l.starts_with("failures by cause: no grasps ")));
     assert!(lines
         .iter()
         .any(|l| l.starts_with("time per task: median ")));
+    let handovers = format!(
+        "handovers: {} of {} plans",
+        counts.handover_plans, counts.plans
+    );
+    assert_eq!(lines[lines.len() - 2], handovers);
 }
 
 fn paper() -> Scene {

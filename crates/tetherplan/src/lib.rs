@@ -12,7 +12,7 @@
 //!
 //! | layer | modules | what |
 //! |---|---|---|
-//! | 0 | [`math`], [`markup`], [`error`] | no project imports |
+//! | 0 | [`math`], [`markup`], [`error`], [`causes`] | no project imports |
 //! | 1 | [`config`] | the plain serde data of scene files and their field checks |
 //! | 2 | [`robot`] | URDF model, FK, Jacobian, IK, joint limits |
 //! | 3 | [`collision`] | shapes and distances, sphere covers and the ACM, the collision model |

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 
 /// The crate's top modules, bottom first; modules in one entry share a layer.
 const LAYERS: &[&[&str]] = &[
-    &["math", "markup", "error"],
+    &["math", "markup", "error", "causes"],
     &["config"],
     &["robot"],
     &["collision"],

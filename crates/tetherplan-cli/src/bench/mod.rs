@@ -97,14 +97,10 @@ pub fn run(
     settings: &BenchSettings,
 ) -> Result<BenchResults> {
     if settings.runs == 0 {
-        return Err(Error::Query(
-            "the benchmark needs at least 1 run".to_string(),
-        ));
+        return Err(Error::invalid("runs", "the benchmark needs at least 1 run"));
     }
     if settings.configs.is_empty() {
-        return Err(Error::Query(
-            "the benchmark has no planner configuration".to_string(),
-        ));
+        return Err(Error::invalid("planners", "the benchmark has no planner configuration"));
     }
     let mut base = plan_settings.clone();
     if let Some(t) = settings.time_limit_s {

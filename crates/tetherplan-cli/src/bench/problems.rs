@@ -70,7 +70,7 @@ pub fn paper_tasks(scene: &Scene, names: &[String]) -> Result<Vec<BenchTask>> {
                 .find(|t| &t.name == name)
                 .cloned()
                 .ok_or_else(|| {
-                    Error::Query(format!(
+                    Error::invalid("tasks", format!(
                     "no paper task `{name}`; tasks are named like `constrained_roll15_pitch-10` \
                      (rolls {START_ROLLS_DEG:?}, pitches {GOAL_PITCHES_DEG:?}), or `all`"
                 ))

@@ -91,5 +91,5 @@ fn plot_both(dir: &Path, name: &str, plot: impl Fn(&Path) -> tetherplan::Result<
 
 /// The names of the scene's arms.
 fn arm_names(scene: &Scene) -> Vec<&str> {
-    scene.world.groups.iter().map(|g| g.name.as_str()).collect()
+    scene.world.groups().iter().map(|g| g.name()).collect()
 }

@@ -64,7 +64,7 @@ fn telling_cell_pair(cells: &[experiment::Cell]) -> Option<(&Plan, &Plan)> {
                 && u.goal_pitch_deg == c.goal_pitch_deg
         });
         let (Some(constrained), Some(unconstrained)) = (
-            c.plan.as_ref().filter(|p| p.certified),
+            c.plan.as_ref().filter(|p| p.certified()),
             twin.and_then(|u| u.plan.as_ref()),
         ) else {
             continue;
@@ -146,7 +146,7 @@ pub fn run(args: PaperArgs) -> Result<ExitCode> {
         }
         match telling_cell_pair(&cells) {
             Some((constrained, unconstrained)) => {
-                let threshold = first_scene.world.tether.threshold.to_degrees();
+                let threshold = first_scene.world.tether().threshold.to_degrees();
                 plot_both(&dir, "theta", |path| {
                     plots::theta_comparison_plot(constrained, unconstrained, threshold, path)
                 })?;

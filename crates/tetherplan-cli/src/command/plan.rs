@@ -176,7 +176,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         println!("viewer written to {}", html.display());
     }
     if let Some(dir) = args.plots {
-        let threshold = scene.world.tether.threshold.to_degrees();
+        let threshold = scene.world.tether().threshold.to_degrees();
         plot_both(&dir, "theta", |path| {
             plots::theta_plot(&plan, threshold, path)
         })?;
@@ -195,7 +195,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         }
         println!("plots written to {}", dir.display());
     }
-    Ok(if plan.certified {
+    Ok(if plan.certified() {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)

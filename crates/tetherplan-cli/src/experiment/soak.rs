@@ -90,7 +90,7 @@ impl Region {
         match choice {
             RegionChoice::Paper => Ok(Region::Paper),
             RegionChoice::Reach => Region::reach(scene),
-            RegionChoice::Auto if scene.world.robot.name == PAPER_ROBOT => Ok(Region::Paper),
+            RegionChoice::Auto if scene.world.robot().name == PAPER_ROBOT => Ok(Region::Paper),
             RegionChoice::Auto => Region::reach(scene),
         }
     }
@@ -108,7 +108,7 @@ impl Region {
         let home = world.home_configuration();
         let cos_tilt = MAX_TILT_DEG.to_radians().cos();
         let per_arm: Vec<BTreeSet<[i64; 3]>> = world
-            .groups
+            .groups()
             .par_iter()
             .enumerate()
             .map(|(arm, group)| {
@@ -123,12 +123,12 @@ impl Region {
                 if task.grasps.is_empty() {
                     return Ok(cells);
                 }
-                let chain = &group.chain;
+                let chain = group.chain();
                 for i in 0..REACH_SAMPLES {
                     let q: Vec<f64> = chain
-                        .lower
+                        .lower()
                         .iter()
-                        .zip(&chain.upper)
+                        .zip(chain.upper())
                         .map(|(&lo, &hi)| rng.random_range(lo..=hi))
                         .collect();
                     let k = i % task.grasps.len();
@@ -155,7 +155,7 @@ impl Region {
                 arms,
             })
             .collect();
-        let ceiling = world.tether.anchor.z - MIN_CABLE_DROP;
+        let ceiling = world.tether().anchor.z - MIN_CABLE_DROP;
         let starts = goals
             .iter()
             .filter(|c| c.centre[2] <= ceiling)
