@@ -410,19 +410,26 @@ fn reach_of(
     r
 }
 
-/// How many distinct causes [`push_causes`] lists; the others are summed up.
+/// How many distinct causes [`push_causes`] lists when there are more than one more; the
+/// others are summed up in one line.
 const CAUSES_SHOWN: usize = 4;
 
-/// The causes, grouped with a count, one indented line each, the most frequent first; past
-/// [`CAUSES_SHOWN`], one line sums up the rest.
+/// The causes, grouped with a count, one indented line each, the most frequent first; of
+/// more than `CAUSES_SHOWN + 1` distinct causes, the first [`CAUSES_SHOWN`], then one line
+/// that sums up the rest.
 fn push_causes(text: &mut String, causes: &[String]) {
     let counted = counted(causes.iter().cloned());
-    for (n, cause) in counted.iter().take(CAUSES_SHOWN) {
+    let shown = if counted.len() > CAUSES_SHOWN + 1 {
+        CAUSES_SHOWN
+    } else {
+        counted.len()
+    };
+    for (n, cause) in &counted[..shown] {
         let noun = if *n == 1 { "grasp" } else { "grasps" };
         let _ = writeln!(text, "  {} {noun}: {cause}", thousands(*n));
     }
-    if counted.len() > CAUSES_SHOWN {
-        let rest = &counted[CAUSES_SHOWN..];
+    let rest = &counted[shown..];
+    if !rest.is_empty() {
         let _ = writeln!(
             text,
             "  {} grasps: {} other causes",
