@@ -56,3 +56,34 @@ fn paper() -> Scene {
     )
     .expect("paper scene")
 }
+
+/// On another robot than the paper's (here the paper's scene with its region asked for),
+/// the region is where the arms hold the tool: start cells low enough under the balancer,
+/// goal cells held by one arm or both, and its description names them.
+#[test]
+fn the_reach_region_lies_where_the_arms_hold_the_tool() {
+    let scene = paper();
+    let region = Region::for_scene(&scene, RegionChoice::Reach).expect("a region");
+    let Region::Reach { starts, goals } = &region else {
+        panic!("not a reach region: {region:?}");
+    };
+    assert!(!starts.is_empty() && !goals.is_empty(), "{region:?}");
+    let anchor = scene.world.tether().anchor.z;
+    assert!(starts.iter().all(|c| c.centre[2] <= anchor - 0.25));
+    // Both arms hold the tool somewhere, and some cells only one arm reaches.
+    for arm in 0..2 {
+        assert!(goals.iter().any(|c| c.arms.contains(&arm)), "arm {arm}");
+    }
+    assert!(goals.iter().any(|c| c.arms.len() == 1));
+    let text = region.describe(&["left_arm", "right_arm"]);
+    assert!(
+        text.starts_with("region: where the arms hold the tool (0.10 m cells, tilt ≤ 30°): starts in "),
+        "{text}"
+    );
+    assert!(text.contains("left_arm and right_arm "), "{text}");
+    // The same scene gives the same region.
+    assert_eq!(
+        Region::for_scene(&scene, RegionChoice::Reach).expect("a region"),
+        region
+    );
+}
