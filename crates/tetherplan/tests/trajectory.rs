@@ -2,6 +2,9 @@
 //! limits when sampled (within 1 %: the limits are imposed at the timing grid's points, and
 //! a blend's arc turns a little between two), runs the certified curve, and exports as JSON
 //! and CSV.
+//!
+//! Plans with the OMPL bridge: built with the `ompl` feature (the default).
+#![cfg(feature = "ompl")]
 
 mod support;
 
