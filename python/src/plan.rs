@@ -64,7 +64,7 @@ impl Failure {
         self.violation.segment
     }
 
-    /// Where along the segment the check failed, in waypoints (fractional between two).
+    /// Where along the segment the check failed, in rows of `Segment.path` (fractional between two).
     #[getter]
     fn waypoint(&self) -> f64 {
         self.violation.waypoint
@@ -385,8 +385,24 @@ impl Segment {
         Ok(dict)
     }
 
-    /// Waypoints: an (N, joints) array of full robot configurations (rad), columns in the
-    /// order of `Plan.joint_names`.
+    /// The certified path: an (M, joints) array of the planned polyline's full robot
+    /// configurations (rad), columns in the order of `Plan.joint_names`; the robot runs it with
+    /// its corners rounded by `blends`. A `Failure.waypoint` counts in these rows. Empty
+    /// (0 rows) in plans of format 1, whose `waypoints` were the path.
+    #[getter]
+    fn path<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        rows_array(py, &self.segment().path, self.plan.joint_names.len())
+    }
+
+    /// The blend length (rad, joint space) at each row of `path`: an (M,) array; 0 where the
+    /// curve goes straight on or stops.
+    #[getter]
+    fn blends<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.segment().blends.clone().into_pyarray(py)
+    }
+
+    /// Samples of the timed curve at its timing grid: an (N, joints) array of full robot
+    /// configurations (rad), columns in the order of `Plan.joint_names`.
     #[getter]
     fn waypoints<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         rows_array(py, &self.segment().waypoints, self.plan.joint_names.len())

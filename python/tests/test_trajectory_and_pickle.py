@@ -35,6 +35,17 @@ def test_segment_velocities_are_the_timed_waypoints_velocities(plan):
     np.testing.assert_allclose(plan.segments[-1].velocities[-1], 0.0, atol=1e-12)
 
 
+def test_segment_path_is_the_certified_polyline_the_samples_run_from_end_to_end(plan):
+    joints = len(plan.joint_names)
+    for segment in plan.segments:
+        path, blends = segment.path, segment.blends
+        assert path.dtype == np.float64 and path.shape[1] == joints and path.shape[0] >= 2
+        assert blends.shape == (path.shape[0],) and (blends >= 0.0).all()
+        assert blends[0] == 0.0 and blends[-1] == 0.0
+        np.testing.assert_allclose(segment.waypoints[0], path[0], atol=1e-9)
+        np.testing.assert_allclose(segment.waypoints[-1], path[-1], atol=1e-9)
+
+
 def test_sample_meets_every_waypoint_and_its_velocity(plan):
     for segment in plan.segments:
         for t, q, v in zip(segment.times, segment.waypoints, segment.velocities):

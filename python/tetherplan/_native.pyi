@@ -133,7 +133,7 @@ class Failure:
         """Index of the failed segment in `Plan.segments`."""
     @property
     def waypoint(self) -> float:
-        """Where along the segment, in waypoints (fractional between two)."""
+        """Where along the segment, in rows of `Segment.path` (fractional between two)."""
     @property
     def detail(self) -> str:
         """What touched what, or the value out of range."""
@@ -160,8 +160,15 @@ class Segment:
     def tool(self) -> dict[str, object]:
         """{"state": "resting", "pose": 4×4} or {"state": "held", "arm": str, "grasp": 4×4}."""
     @property
+    def path(self) -> _FloatArray:
+        """(M, joints) the certified polyline's full configurations (rad); `Failure.waypoint`
+        counts in its rows; 0 rows in plans of format 1."""
+    @property
+    def blends(self) -> _FloatArray:
+        """(M,) the blend length (rad) at each row of `path`; 0 where the curve stops."""
+    @property
     def waypoints(self) -> _FloatArray:
-        """(N, joints) full configurations (rad)."""
+        """(N, joints) samples of the timed curve: full configurations (rad)."""
     @property
     def times(self) -> _FloatArray:
         """(N,) s from the start of the plan."""
