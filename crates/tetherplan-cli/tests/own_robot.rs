@@ -78,7 +78,10 @@ fn the_guides_commands_run_on_the_dual_panda() {
                 }
             }
             "soak" => {
-                assert!(out.starts_with("region: where the arms hold the tool"), "{out}");
+                assert!(
+                    out.starts_with("region: where the arms hold the tool"),
+                    "{out}"
+                );
                 assert!(out.contains("\nhandovers: "), "{out}");
                 assert!(out.contains("violations: 0"), "{out}");
             }

@@ -77,7 +77,9 @@ fn the_reach_region_lies_where_the_arms_hold_the_tool() {
     assert!(goals.iter().any(|c| c.arms.len() == 1));
     let text = region.describe(&["left_arm", "right_arm"]);
     assert!(
-        text.starts_with("region: where the arms hold the tool (0.10 m cells, tilt ≤ 30°): starts in "),
+        text.starts_with(
+            "region: where the arms hold the tool (0.10 m cells, tilt ≤ 30°): starts in "
+        ),
         "{text}"
     );
     assert!(text.contains("left_arm and right_arm "), "{text}");

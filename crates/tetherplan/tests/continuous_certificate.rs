@@ -183,7 +183,11 @@ fn a_blend_is_refused_where_the_polyline_is_clear_by_less_than_its_deviation() {
         while passes - fails > 1e-3 {
             let mm = 0.5 * (fails + passes);
             let (polyline, curve) = verdicts(mm);
-            if if blended { curve.certified } else { polyline.certified } {
+            if if blended {
+                curve.certified
+            } else {
+                polyline.certified
+            } {
                 passes = mm;
             } else {
                 fails = mm;

@@ -229,7 +229,12 @@ fn hand_world(
 
 /// The open and closed values of the world's only group's finger joints.
 fn finger_values(world: &tetherplan::world::World) -> (Vec<f64>, Vec<f64>) {
-    let fingers = world.arm("arm").unwrap().fingers().expect("fingers").clone();
+    let fingers = world
+        .arm("arm")
+        .unwrap()
+        .fingers()
+        .expect("fingers")
+        .clone();
     (fingers.open, fingers.closed)
 }
 
@@ -249,9 +254,16 @@ fn a_group_names_its_fingers_and_their_values_and_an_srdf_end_effector_serves_to
         None,
     )
     .unwrap();
-    assert_eq!(finger_values(&named), (vec![0.025, 0.025], vec![0.004, 0.004]));
+    assert_eq!(
+        finger_values(&named),
+        (vec![0.025, 0.025], vec![0.004, 0.004])
+    );
     let home = named.home_configuration();
-    let right = named.joint_names().iter().position(|n| n == "right_finger").unwrap();
+    let right = named
+        .joint_names()
+        .iter()
+        .position(|n| n == "right_finger")
+        .unwrap();
     assert_eq!(home[right], 0.025, "home opens the fingers");
 
     // Values without joints, and a value out of the limits, name their field.
@@ -268,7 +280,10 @@ fn a_group_names_its_fingers_and_their_values_and_an_srdf_end_effector_serves_to
     )
     .unwrap_err()
     .to_string();
-    assert!(err.contains("robot.groups[0].finger_joints") && err.contains("0.5"), "{err}");
+    assert!(
+        err.contains("robot.groups[0].finger_joints") && err.contains("0.5"),
+        "{err}"
+    );
 
     // An SRDF end effector of the arm, with "open" and "closed" states.
     let srdf = |closed: &str| {
@@ -283,7 +298,10 @@ fn a_group_names_its_fingers_and_their_values_and_an_srdf_end_effector_serves_to
     };
     for closed in ["close", "closed"] {
         let world = hand_world(|_| {}, Some(&srdf(closed))).unwrap();
-        assert_eq!(finger_values(&world), (vec![0.02, 0.02], vec![0.001, 0.001]));
+        assert_eq!(
+            finger_values(&world),
+            (vec![0.02, 0.02], vec![0.001, 0.001])
+        );
     }
     // The group's own keys come first.
     let world = hand_world(
@@ -298,7 +316,10 @@ fn a_group_names_its_fingers_and_their_values_and_an_srdf_end_effector_serves_to
     // A state value that is no number names the end effector.
     let bad = srdf("close").replace("value=\"0.001\"", "value=\"shut\"");
     let err = hand_world(|_| {}, Some(&bad)).unwrap_err().to_string();
-    assert!(err.contains("robot.srdf") && err.contains("gripper"), "{err}");
+    assert!(
+        err.contains("robot.srdf") && err.contains("gripper"),
+        "{err}"
+    );
 }
 
 /// Indices of the joints called `names`.

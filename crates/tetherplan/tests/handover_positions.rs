@@ -75,8 +75,16 @@ fn the_paper_layout_keeps_its_positions() {
     let world = &scene.world;
     let [a, b] = [0, 1];
     let poses = world.link_poses(&world.home_configuration());
-    let base = |arm: usize| poses[world.groups()[arm].chain().base_link()].translation.vector;
-    let tcp = |arm: usize| poses[world.groups()[arm].chain().tip_link()].translation.vector;
+    let base = |arm: usize| {
+        poses[world.groups()[arm].chain().base_link()]
+            .translation
+            .vector
+    };
+    let tcp = |arm: usize| {
+        poses[world.groups()[arm].chain().tip_link()]
+            .translation
+            .vector
+    };
     let middle = (base(a) + base(b)) / 2.0;
     let across = (base(b) - base(a)).normalize();
     let tcps = (tcp(a) + tcp(b)) / 2.0;

@@ -8,10 +8,10 @@
 
 mod support;
 
-use support::{bundled_scene, fetched, time_scale};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::time::Instant;
+use support::{bundled_scene, fetched, time_scale};
 use tetherplan::math::Iso3;
 use tetherplan::robot::ik::DISTINCT_BRANCHES;
 use tetherplan::scene::Scene;
@@ -63,7 +63,11 @@ fn a_reachable_panda_pose_gets_at_least_four_distinct_valid_branches_on_average(
             );
             for b in &solutions[..i] {
                 let d = a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>();
-                assert!(d.sqrt() >= DISTINCT_BRANCHES, "two branches {} rad apart", d.sqrt());
+                assert!(
+                    d.sqrt() >= DISTINCT_BRANCHES,
+                    "two branches {} rad apart",
+                    d.sqrt()
+                );
             }
         }
         poses += 1;

@@ -7,11 +7,11 @@
 
 mod support;
 
-use support::{bundled_scene, fetched};
 use parry3d_f64::query::{self, PointQuery};
 use parry3d_f64::shape::{SharedShape, TriMesh};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use support::{bundled_scene, fetched};
 use tetherplan::collision::{grown_shape, mesh_pieces};
 use tetherplan::math::{Iso3, Point3};
 use tetherplan::robot::mesh::{load_convex_mesh, load_mesh};
@@ -70,7 +70,11 @@ fn the_torso_s_pieces_cover_it_and_reach_at_most_15_mm_out() {
     let Some(path) = torso() else { return };
     let hull = load_convex_mesh(&path, [1.0; 3]).unwrap();
     let pieces = mesh_pieces(&path, [1.0; 3], &hull).unwrap();
-    assert!(pieces.len() > 1, "the torso is concave: {} piece", pieces.len());
+    assert!(
+        pieces.len() > 1,
+        "the torso is concave: {} piece",
+        pieces.len()
+    );
     let (points, triangles) = load_mesh(&path, [1.0; 3]).unwrap();
     let mesh = TriMesh::new(points.clone(), triangles.clone()).expect("a triangle mesh");
     let mut rng = ChaCha8Rng::seed_from_u64(1);
@@ -87,13 +91,19 @@ fn the_torso_s_pieces_cover_it_and_reach_at_most_15_mm_out() {
         let p = p0 + (p1 - p0) * a + (p2 - p0) * b;
         worst_surface = worst_surface.max(to_pieces(&pieces, &p));
     }
-    assert!(worst_surface <= COVER_TOLERANCE, "surface point {worst_surface} m outside");
+    assert!(
+        worst_surface <= COVER_TOLERANCE,
+        "surface point {worst_surface} m outside"
+    );
 
     // Points inside the mesh, and points outside it: how far out of the mesh the pieces
     // reach at the sampled points.
     let aabb = mesh.local_aabb();
     let grow = 2.0 * PLANNING_MARGIN;
-    let (lo, hi) = (aabb.mins.coords.add_scalar(-grow), aabb.maxs.coords.add_scalar(grow));
+    let (lo, hi) = (
+        aabb.mins.coords.add_scalar(-grow),
+        aabb.maxs.coords.add_scalar(grow),
+    );
     let (mut inner, mut near, mut open) = (0, 0, 0);
     let (mut worst_inside, mut reach) = (0.0f64, 0.0f64);
     for _ in 0..20000 {
@@ -124,7 +134,10 @@ fn the_torso_s_pieces_cover_it_and_reach_at_most_15_mm_out() {
         2.0 * PLANNING_MARGIN
     );
     assert!(inner > 100 && near > 100, "{inner} inside, {near} near");
-    assert!(worst_inside <= COVER_TOLERANCE, "inside point {worst_inside} m outside");
+    assert!(
+        worst_inside <= COVER_TOLERANCE,
+        "inside point {worst_inside} m outside"
+    );
     assert!(
         reach <= REACH_TOLERANCE,
         "the pieces reach {reach} m out of the torso, more than {REACH_TOLERANCE} m"
@@ -185,9 +198,7 @@ fn a_configuration_clear_of_the_real_torso_is_clear_of_its_pieces() {
                 let centre = shape.shape.compute_local_aabb().center();
                 let some_point = at_torso.inverse()
                     * (at * shape.shape.project_local_point(&centre, true).point);
-                if d <= PLANNING_MARGIN
-                    || (d < 0.25 && inside(&points, &triangles, &some_point))
-                {
+                if d <= PLANNING_MARGIN || (d < 0.25 && inside(&points, &triangles, &some_point)) {
                     continue;
                 }
                 checked += 1;
@@ -214,5 +225,8 @@ fn a_configuration_clear_of_the_real_torso_is_clear_of_its_pieces() {
         }
     }
     eprintln!("{checked} link shapes clear of the real torso, {near} of them within 5 cm");
-    assert!(near >= 20, "only {near} shapes came within 5 cm of the torso");
+    assert!(
+        near >= 20,
+        "only {near} shapes came within 5 cm of the torso"
+    );
 }

@@ -7,8 +7,8 @@
 
 mod support;
 
-use support::{fetched, repo_root, time_scale};
 use std::time::Instant;
+use support::{fetched, repo_root, time_scale};
 use tetherplan::collision::LinkMask;
 use tetherplan::scene::Scene;
 
@@ -46,7 +46,10 @@ fn baxter_loads_in_budget_first_and_cached_with_its_home_free() {
         assert!(
             hit.is_none(),
             "home in collision: {:?}",
-            hit.map(|(a, b)| (world.robot().links()[a].name.clone(), world.robot().links()[b].name.clone()))
+            hit.map(|(a, b)| (
+                world.robot().links()[a].name.clone(),
+                world.robot().links()[b].name.clone()
+            ))
         );
     }
     assert_eq!(
@@ -54,4 +57,3 @@ fn baxter_loads_in_budget_first_and_cached_with_its_home_free() {
         cached.world.collision().self_pairs()
     );
 }
-

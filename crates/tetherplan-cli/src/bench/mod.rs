@@ -100,7 +100,10 @@ pub fn run(
         return Err(Error::invalid("runs", "the benchmark needs at least 1 run"));
     }
     if settings.configs.is_empty() {
-        return Err(Error::invalid("planners", "the benchmark has no planner configuration"));
+        return Err(Error::invalid(
+            "planners",
+            "the benchmark has no planner configuration",
+        ));
     }
     let mut base = plan_settings.clone();
     if let Some(t) = settings.time_limit_s {

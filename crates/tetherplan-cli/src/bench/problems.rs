@@ -70,10 +70,13 @@ pub fn paper_tasks(scene: &Scene, names: &[String]) -> Result<Vec<BenchTask>> {
                 .find(|t| &t.name == name)
                 .cloned()
                 .ok_or_else(|| {
-                    Error::invalid("tasks", format!(
+                    Error::invalid(
+                        "tasks",
+                        format!(
                     "no paper task `{name}`; tasks are named like `constrained_roll15_pitch-10` \
                      (rolls {START_ROLLS_DEG:?}, pitches {GOAL_PITCHES_DEG:?}), or `all`"
-                ))
+                ),
+                    )
                 })
         })
         .collect()

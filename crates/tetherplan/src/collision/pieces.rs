@@ -29,10 +29,10 @@
 //! world's robot, so they all test the same pieces.
 
 use super::disk_cache::{cache_dir, fnv1a, write_atomically};
+use crate::config::Shape;
 use crate::error::{Error, Result};
 use crate::math::Point3;
 use crate::robot::mesh::load_mesh;
-use crate::config::Shape;
 use crate::robot::{LinkShape, Robot};
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry3d_f64::query::PointQuery;
@@ -235,9 +235,9 @@ impl Solid {
         let Some(piece) = piece else { return };
         let size = cell.extents();
         let worst = self.overshoot(&piece);
-        let Some((_, out_at)) = worst.filter(|(d, _)| {
-            *d > OVERSHOOT && depth < MAX_DEPTH && size.max() > OVERSHOOT
-        }) else {
+        let Some((_, out_at)) =
+            worst.filter(|(d, _)| *d > OVERSHOOT && depth < MAX_DEPTH && size.max() > OVERSHOOT)
+        else {
             out.push(piece);
             return;
         };
@@ -289,7 +289,13 @@ impl Solid {
             return (mine, None);
         };
         let volume = closed_volume(&vertices, &faces);
-        (mine, Some(Piece { points: vertices, volume }))
+        (
+            mine,
+            Some(Piece {
+                points: vertices,
+                volume,
+            }),
+        )
     }
 
     /// How far the piece reaches out of the solid beyond [`OVERSHOOT`], at the points of a
@@ -338,7 +344,10 @@ fn thickened(points: &[Point3]) -> Vec<Point3> {
         return points.to_vec();
     };
     let offset = normal * FLAT;
-    points.iter().flat_map(|p| [p + offset, p - offset]).collect()
+    points
+        .iter()
+        .flat_map(|p| [p + offset, p - offset])
+        .collect()
 }
 
 /// Half the thickness (m) given to a flat piece.
@@ -444,8 +453,7 @@ fn parse(text: &str) -> std::result::Result<Vec<SharedShape>, String> {
             .map(|c| Point3::new(c[0], c[1], c[2]))
             .collect();
         pieces.push(
-            SharedShape::convex_hull(&points)
-                .ok_or_else(|| format!("line {}: no hull", n + 1))?,
+            SharedShape::convex_hull(&points).ok_or_else(|| format!("line {}: no hull", n + 1))?,
         );
     }
     Ok(pieces)
@@ -468,8 +476,12 @@ mod tests {
             pieces[0].as_convex_polyhedron().unwrap().points().len()
         );
         assert!(parse("other\n").unwrap_err().contains("first line"));
-        assert!(parse(&format!("{FORMAT}\n1 2 3\n")).unwrap_err().contains("hull"));
-        assert!(parse(&format!("{FORMAT}\n1 2 x\n")).unwrap_err().contains("numbers"));
+        assert!(parse(&format!("{FORMAT}\n1 2 3\n"))
+            .unwrap_err()
+            .contains("hull"));
+        assert!(parse(&format!("{FORMAT}\n1 2 x\n"))
+            .unwrap_err()
+            .contains("numbers"));
         assert!(parse(&format!("{FORMAT}\n")).unwrap().is_empty());
     }
 }

@@ -472,12 +472,13 @@ impl Fingers {
             .filter(|n| n.has_tag_name("end_effector"))
             .find(|n| {
                 n.attribute("parent_group") == Some(arm)
-                    || n
-                        .attribute("parent_link")
+                    || n.attribute("parent_link")
                         .and_then(|l| robot.link_index(l))
                         .is_some_and(|l| rigid.contains(&l))
             });
-        let Some(effector) = mine else { return Ok(None) };
+        let Some(effector) = mine else {
+            return Ok(None);
+        };
         let Some(group) = effector.attribute("group") else {
             return Ok(None);
         };

@@ -237,7 +237,9 @@ mod tests {
         assert!(change > 0.05, "{change}");
         assert!(change <= bounds.pair_path(1, 2, &dq) + 1e-12);
         // Far below the bound without the shared turn's part left out.
-        assert!(bounds.pair_path(1, 2, &dq) < bounds.link_path(1, &dq) + bounds.link_path(2, &dq) - 1.0);
+        assert!(
+            bounds.pair_path(1, 2, &dq) < bounds.link_path(1, &dq) + bounds.link_path(2, &dq) - 1.0
+        );
     }
 
     #[test]

@@ -32,7 +32,13 @@ pub(super) fn search_and_follow(
     }
     // The start is checked once, before any node or motion: a start in collision is one
     // cause, named with the pair and the rule that has it checked, not one per grasp.
-    if let Some(why) = invalidity(world, settings, task.constrained, start, ToolAt::Free(task.start))? {
+    if let Some(why) = invalidity(
+        world,
+        settings,
+        task.constrained,
+        start,
+        ToolAt::Free(task.start),
+    )? {
         return Ok(Err(NoPlan::new(
             NoPlanCause::InvalidStart,
             format!("the start configuration is invalid, before any motion: {why}"),

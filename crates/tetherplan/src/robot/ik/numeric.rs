@@ -312,7 +312,9 @@ impl NumericIk {
             }
             work.budget -= 1;
             let e = Vector6::new(err.0.x, err.0.y, err.0.z, err.1.x, err.1.y, err.1.z);
-            let Some(y) = damped_gram(&work.columns, lambda).cholesky().map(|c| c.solve(&e))
+            let Some(y) = damped_gram(&work.columns, lambda)
+                .cholesky()
+                .map(|c| c.solve(&e))
             else {
                 lambda = (lambda * 4.0).min(DAMPING_RANGE.1);
                 continue;
@@ -348,10 +350,11 @@ struct Work {
 
 /// J Jᵀ + λ² I for the Jacobian of `columns`.
 fn damped_gram(columns: &[Vector6<f64>], lambda: f64) -> Matrix6<f64> {
-    columns.iter().fold(
-        Matrix6::identity() * (lambda * lambda),
-        |a, c| a + c * c.transpose(),
-    )
+    columns
+        .iter()
+        .fold(Matrix6::identity() * (lambda * lambda), |a, c| {
+            a + c * c.transpose()
+        })
 }
 
 /// A step of length [`SELF_MOTION_STEP`] along `heading` projected onto the null space of
@@ -364,7 +367,10 @@ fn null_space_step(columns: &[Vector6<f64>], heading: &DVector<f64>) -> Option<D
     let y = damped_gram(columns, 0.0).cholesky()?.solve(&jz);
     let projected = DVector::from_iterator(
         columns.len(),
-        columns.iter().zip(heading.iter()).map(|(c, h)| h - c.dot(&y)),
+        columns
+            .iter()
+            .zip(heading.iter())
+            .map(|(c, h)| h - c.dot(&y)),
     );
     let norm = projected.norm();
     (norm > 1e-6 * heading.norm().max(1.0)).then(|| projected * (SELF_MOTION_STEP / norm))
