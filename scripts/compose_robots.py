@@ -229,8 +229,16 @@ def vec(v):
     return "[" + ", ".join(f"{x:.2f}" for x in v) + "]"
 
 
-def scene(header, robot, start, goal, arm, extra=""):
-    anchor = [start[0], start[1], start[2] + 0.53]
+# The paper's cable length (m) from the balancer down to the tool's start.
+PAPER_CABLE = 0.53
+# Baxter's handover scene hangs the tool from higher up (m): a cable of the paper's length
+# from a start beside the right arm would cross that arm's home and the way to the
+# handover poses in front of the torso.
+BAXTER_HANDOVER_CABLE = 1.0
+
+
+def scene(header, robot, start, goal, arm, extra="", cable=PAPER_CABLE):
+    anchor = [start[0], start[1], start[2] + cable]
     return (header + "\n" + robot + "\n"
             + SCREWDRIVER.format(start=vec(start), anchor=vec(anchor)) + extra + "\n"
             + TASK.format(arm=arm, goal=vec(goal)))
@@ -270,9 +278,11 @@ pose = { xyz = [0.60, 0.0, 0.74] }
     files["baxter.toml"] = scene(
         baxter_header.format(what="Start and goal in\n# front of the right arm: no handover needed."),
         baxter_robot, [0.75, -0.35, 0.15], [0.70, -0.20, 0.20], "right_arm")
+    # The start is 0.3 m inside the right hand's home (0.65, -0.84, 0.06), not under it.
     files["baxter_handover.toml"] = scene(
-        baxter_header.format(what="The tool hangs where\n# only the right arm reaches and the goal is where only the left arm reaches."),
-        baxter_robot, [0.60, -0.85, 0.15], [0.60, 0.85, 0.20], "right_arm")
+        baxter_header.format(what="The tool hangs where\n# only the right arm reaches, beside its home, from a 1 m cable; the goal is where only the\n# left arm reaches."),
+        baxter_robot, [0.40, -0.85, 0.15], [0.40, 0.85, 0.20], "right_arm",
+        cable=BAXTER_HANDOVER_CABLE)
     for name, text in files.items():
         path = os.path.join(scenes, name)
         with open(path + ".tmp", "w") as f:

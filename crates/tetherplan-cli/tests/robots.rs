@@ -148,3 +148,47 @@ fn the_scenes_are_what_the_compose_script_writes() {
         "the fetched dual Panda is not the script's"
     );
 }
+
+/// `tetherplan plan` on Baxter as shipped: `baxter_handover.toml` gives a certified plan in
+/// which the right arm hands the tool over to the left (both arms carry it), `baxter.toml`
+/// one in which a single arm picks and places it.
+#[test]
+fn baxter_plans_certified_with_and_without_a_handover() {
+    let Some(_) = fetched() else { return };
+    for (name, handover) in [("baxter", false), ("baxter_handover", true)] {
+        let out = tempfile::tempdir().expect("temp dir");
+        let json = out.path().join("plan.json");
+        let run = std::process::Command::new(env!("CARGO_BIN_EXE_tetherplan"))
+            .arg("plan")
+            .arg(repo().join(format!("assets/scenes/{name}.toml")))
+            .arg("--out")
+            .arg(&json)
+            .output()
+            .expect("tetherplan runs");
+        let text = String::from_utf8_lossy(&run.stdout);
+        assert_eq!(
+            run.status.code(),
+            Some(0),
+            "{name}:\n{text}\n{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        assert!(text.contains("certified: yes"), "{name}:\n{text}");
+        let plan: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json).expect("plan written"))
+                .expect("plan JSON");
+        assert_eq!(plan["certified"], true, "{name}");
+        let segments = plan["segments"].as_array().expect("segments");
+        let mut carriers: Vec<&str> = segments
+            .iter()
+            .filter(|s| s["kind"] == "transfer")
+            .filter_map(|s| s["arm"].as_str())
+            .collect();
+        carriers.dedup();
+        let expected: &[&str] = if handover {
+            &["right_arm", "left_arm"]
+        } else {
+            &[carriers.first().copied().unwrap_or("none")]
+        };
+        assert_eq!(carriers, expected, "{name}: the arms that carry the tool");
+    }
+}
