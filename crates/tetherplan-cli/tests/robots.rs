@@ -151,7 +151,8 @@ fn the_scenes_are_what_the_compose_script_writes() {
 
 /// `tetherplan plan` on Baxter as shipped: `baxter_handover.toml` gives a certified plan in
 /// which the right arm hands the tool over to the left (both arms carry it), `baxter.toml`
-/// one in which a single arm picks and places it.
+/// one in which a single arm picks and places it. Each arm that carries the tool closes its
+/// gripper once and opens it once (the plan's events).
 #[test]
 fn baxter_plans_certified_with_and_without_a_handover() {
     let Some(_) = fetched() else { return };
@@ -190,5 +191,14 @@ fn baxter_plans_certified_with_and_without_a_handover() {
             &[carriers.first().copied().unwrap_or("none")]
         };
         assert_eq!(carriers, expected, "{name}: the arms that carry the tool");
+        let events = plan["events"].as_array().expect("events");
+        for arm in &carriers {
+            let kinds: Vec<&str> = events
+                .iter()
+                .filter(|e| e["arm"] == *arm)
+                .filter_map(|e| e["kind"].as_str())
+                .collect();
+            assert_eq!(kinds, ["close", "open"], "{name}: {arm}'s gripper");
+        }
     }
 }

@@ -2,7 +2,7 @@
 //! independent checker's verdict on every segment.
 
 pub use crate::motion::certificate::{Certificate, CheckKind, TrustedPair, Violation};
-pub use crate::motion::description::ToolState;
+pub use crate::motion::description::{GripEvent, GripKind, ToolState};
 
 use crate::motion::blend::Curve;
 use crate::motion::description::Motion;
@@ -14,7 +14,10 @@ use std::borrow::Cow;
 /// 18): a segment holds its certified polyline (`path`) and blends, and its `waypoints`,
 /// `times`, `velocities` and `arc_length` are samples of the timed curve. Format 1, plans
 /// without a `format` field, had the polyline in `waypoints` and stopped at every turn.
-pub const PLAN_FORMAT: u32 = 2;
+/// Format 3 (issue 21): moving finger joints close to the grasp's width while an arm holds
+/// the tool, and the plan's `events` mark each close and open ([`GripEvent`]); plans of
+/// format 2 and before have no events, their fingers open throughout.
+pub const PLAN_FORMAT: u32 = 3;
 
 fn format_1() -> u32 {
     1
@@ -53,7 +56,8 @@ pub struct Segment {
     pub arm: String,
     /// Where the tool is.
     pub tool: ToolState,
-    /// Whether the moving arm's gripper is closed.
+    /// Whether the moving arm's gripper is closed (on a gripper with moving fingers, its
+    /// finger joints in the waypoints say how far: [`Plan::events`]).
     pub gripper_closed: bool,
     /// The certified path: the planned polyline of full robot configurations (order of
     /// [`Plan::joint_names`]). Empty in plans of format 1, whose `waypoints` were the path.
@@ -106,17 +110,24 @@ pub struct Plan {
     /// What failed before this plan was found (a grasp that did not work, a motion whose
     /// graph edge was removed), in order.
     pub repairs: Vec<String>,
+    /// Each gripper's closes and opens, in time order: where its finger joints (robot
+    /// joints, in [`Plan::joint_names`]) jump between two segments. Only grippers with
+    /// moving fingers have events; empty in plans of format 2 and before.
+    #[serde(default)]
+    pub events: Vec<GripEvent>,
 }
 
 impl Segment {
     /// The segment as a motion to certify: its path and blends (the curve it runs);
-    /// `tool_was_grasped` is whether the tool has been in a gripper at or before it.
+    /// `tool_was_grasped` is whether the tool has been in a gripper at or before it. The
+    /// motion has no gripper events before it ([`Plan::motions`] gives them).
     pub fn motion(&self, tool_was_grasped: bool) -> Motion<'_> {
         Motion {
             waypoints: self.certified_path(),
             blends: &self.blends,
             tool: &self.tool,
             tool_was_grasped,
+            events: &[],
         }
     }
 
@@ -206,6 +217,7 @@ struct PlanJson<'a> {
     duration_s: f64,
     planning_time_s: f64,
     repairs: &'a [String],
+    events: &'a [GripEvent],
 }
 
 /// A segment as the plan JSON holds it: its fields and its duration ([`Segment::duration`]).
@@ -235,6 +247,7 @@ impl Serialize for Plan {
             duration_s: self.duration(),
             planning_time_s: self.planning_time_s,
             repairs: &self.repairs,
+            events: &self.events,
         }
         .serialize(serializer)
     }
@@ -253,15 +266,28 @@ impl Plan {
             .find_map(|s| s.certificate.failure.as_ref())
     }
 
-    /// The segments as motions to certify, in order, each grasped from the first transfer on.
+    /// The segments as motions to certify, in order, each grasped from the first transfer on
+    /// and with the gripper events just before it.
     pub fn motions(&self) -> Vec<Motion<'_>> {
         (0..self.segments.len())
             .map(|i| {
                 let grasped =
                     SegmentKind::grasped_after(self.segments[..=i].iter().map(|s| s.kind));
-                self.segments[i].motion(grasped)
+                Motion {
+                    events: self.events_before(i),
+                    ..self.segments[i].motion(grasped)
+                }
             })
             .collect()
+    }
+
+    /// The gripper events just before segment `index` (those of [`Plan::events`] that name
+    /// it, in a run: events out of order are not found, and the segment's start then fails
+    /// the continuity check).
+    pub fn events_before(&self, index: usize) -> &[GripEvent] {
+        let from = self.events.partition_point(|e| e.segment < index);
+        let to = from + self.events[from..].partition_point(|e| e.segment == index);
+        &self.events[from..to]
     }
 
     /// Total duration (s) of the time-parameterized plan: the last sample's time.

@@ -149,6 +149,7 @@ fn certify(past: &PastViolation, world: &World) -> Certificate {
         blends: &[],
         tool: &past.segment.tool,
         tool_was_grasped: past.segment.tool_was_grasped,
+        events: &[],
     };
     certify_motion(
         world,

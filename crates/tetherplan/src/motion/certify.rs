@@ -42,7 +42,7 @@
 
 use super::blend::{straight_drift, Curve};
 use super::certificate::{Certificate, CheckKind, TrustedPair, Violation};
-use super::description::{Motion, ToolState};
+use super::description::{GripEvent, Motion, ToolState};
 use super::sweep::{self, SweepBounds};
 use crate::collision::hull::{distance_from, exact_intersection, HullSupport};
 use crate::collision::AllowReason;
@@ -79,7 +79,8 @@ impl Default for CertifySettings {
 }
 
 /// Certifies motions in order, as the segments of a plan. A motion that does not start where
-/// the previous one ended fails with [`CheckKind::Continuity`].
+/// the previous one ended, with its gripper events applied ([`Motion::events`]), fails with
+/// [`CheckKind::Continuity`].
 pub fn certify_sequence(
     world: &World,
     motions: &[Motion],
@@ -92,7 +93,13 @@ pub fn certify_sequence(
             let previous_end = index
                 .checked_sub(1)
                 .and_then(|i| motions[i].waypoints.last());
-            match discontinuity(index, previous_end, motion.waypoints.first()) {
+            match discontinuity(
+                world,
+                index,
+                previous_end,
+                motion.waypoints.first(),
+                motion.events,
+            ) {
                 Some(failure) => refused(failure),
                 None => certify_motion(world, index, motion, settings),
             }
@@ -101,22 +108,60 @@ pub fn certify_sequence(
 }
 
 /// The failure of segment `index` when it starts at `start` away from where the previous
-/// segment ended (`previous_end`); `None` when they meet or either is missing.
+/// segment ended (`previous_end`) with the finger values of the gripper `events` between
+/// them applied; `None` when they meet or either is missing.
 pub fn discontinuity(
+    world: &World,
     index: usize,
     previous_end: Option<&Vec<f64>>,
     start: Option<&Vec<f64>>,
+    events: &[GripEvent],
 ) -> Option<Violation> {
     let (end, start) = (previous_end?, start?);
-    let gap = max_abs_difference(end, start);
-    (gap.is_nan() || gap > 1e-9).then(|| Violation {
+    let failure = |detail: String| Violation {
         check: CheckKind::Continuity,
         segment: index,
         waypoint: 0.0,
-        detail: format!(
-            "starts {gap:.3e} rad away from where segment {} ended",
-            index.saturating_sub(1)
-        ),
+        detail,
+    };
+    let mut expected = end.clone();
+    for event in events {
+        if event.joints.len() != event.values.len() {
+            return Some(failure(format!(
+                "its {:?} event of {} has {} finger joints and {} values",
+                event.kind,
+                event.arm,
+                event.joints.len(),
+                event.values.len()
+            )));
+        }
+        for (name, &value) in event.joints.iter().zip(&event.values) {
+            let dof = world
+                .robot()
+                .joint_index(name)
+                .and_then(|j| world.robot().joints()[j].dof_index);
+            match dof.and_then(|i| expected.get_mut(i)) {
+                Some(q) => *q = value,
+                None => {
+                    return Some(failure(format!(
+                        "its {:?} event of {} sets `{name}`, no movable joint of the robot",
+                        event.kind, event.arm
+                    )))
+                }
+            }
+        }
+    }
+    let gap = max_abs_difference(&expected, start);
+    (gap.is_nan() || gap > 1e-9).then(|| {
+        failure(format!(
+            "starts {gap:.3e} rad away from where segment {} ended{}",
+            index.saturating_sub(1),
+            if events.is_empty() {
+                ""
+            } else {
+                " with its gripper events"
+            }
+        ))
     })
 }
 

@@ -7,6 +7,13 @@
 //! Each step picks its IK branch through OMPL's goal set: the reach's goals are the pre-grasp
 //! branches whose straight approach is valid, a carry that ends in a release takes the goal
 //! branches whose straight retreat is valid.
+//!
+//! A gripper with moving fingers ([`crate::grasp::Fingers`]) is open in every motion before
+//! its grasp and after its release, and closed to the grasp's width
+//! ([`crate::grasp::Gripper::grasp_width`]) while it holds the tool: its finger joints take
+//! those values in the waypoints, the planner's checker and the certifier check them there
+//! (the holding gripper may touch the tool, nothing else), and the plan's events
+//! ([`GripEvent`]) mark each close and open.
 
 use super::policy::{certify_blended, joined};
 use super::profile::profiles;
@@ -21,7 +28,7 @@ use crate::motion::free::{closest, planner_settings, FreeMotion};
 use crate::motion::interpolate::{densify, spread_order};
 use crate::motion::linear::straight_line;
 use crate::motion::timing::time_curve;
-use crate::plan::{Certificate, Plan, Segment, SegmentKind, ToolState};
+use crate::plan::{Certificate, GripEvent, GripKind, Plan, Segment, SegmentKind, ToolState};
 use crate::world::{arm_values, set_arm, Group, World};
 use nalgebra::Translation3;
 use std::time::Instant;
@@ -86,6 +93,8 @@ pub struct Stepper<'w> {
     q: Vec<f64>,
     grasped: bool,
     drafts: Vec<Draft>,
+    /// The gripper events so far; their times are set by [`Stepper::finish`].
+    events: Vec<GripEvent>,
 }
 
 impl<'w> Stepper<'w> {
@@ -122,6 +131,7 @@ impl<'w> Stepper<'w> {
             q,
             grasped: false,
             drafts: Vec::new(),
+            events: Vec::new(),
         }
     }
 
@@ -139,12 +149,84 @@ impl<'w> Stepper<'w> {
     }
 
     fn checker(&self, group: &'w Group, carry: Carry) -> Result<ArmChecker<'w>> {
+        self.checker_at(&self.q, group, carry)
+    }
+
+    /// As [`Stepper::checker`], with the robot's other joints at `q` instead.
+    fn checker_at(&self, q: &[f64], group: &'w Group, carry: Carry) -> Result<ArmChecker<'w>> {
         let spec = MotionSpec {
             carry,
             cable: self.cable(),
             check_theta: self.constrained,
         };
-        ArmChecker::new(self.world, group, &self.q, spec)
+        ArmChecker::new(self.world, group, q, spec)
+    }
+
+    /// The finger values of `group`'s gripper and the opening (m) they give: closed on the
+    /// tool to the width of `grasp` ([`crate::grasp::Gripper::grasp_width`], within the
+    /// gripper's opening; fully closed where the closing line misses the tool), or open
+    /// without a grasp. `None` for fingers fixed to the hand.
+    ///
+    /// # Errors
+    /// As [`Group::gripper`].
+    fn finger_setting(
+        &self,
+        group: &Group,
+        grasp: Option<&Grasp>,
+    ) -> Result<Option<(Vec<f64>, f64)>> {
+        let Some(fingers) = group.fingers() else {
+            return Ok(None);
+        };
+        Ok(Some(match grasp {
+            None => (fingers.open.clone(), fingers.open_width()),
+            Some(grasp) => {
+                let width = group
+                    .gripper(self.world.robot())?
+                    .grasp_width(&grasp.pose, &self.world.tool().shapes)
+                    .unwrap_or_else(|| fingers.closed_width())
+                    .max(fingers.closed_width())
+                    .min(fingers.open_width());
+                (fingers.values_for_width(width), width)
+            }
+        }))
+    }
+
+    /// `q` with `group`'s fingers closed on the tool with `grasp`, or open without one
+    /// ([`Stepper::finger_setting`]).
+    fn with_fingers(&self, q: &[f64], group: &Group, grasp: Option<&Grasp>) -> Result<Vec<f64>> {
+        let mut q = q.to_vec();
+        if let (Some(fingers), Some((values, _))) =
+            (group.fingers(), self.finger_setting(group, grasp)?)
+        {
+            fingers.set(&mut q, &values);
+        }
+        Ok(q)
+    }
+
+    /// `group`'s gripper closes on the tool with `grasp` (or opens, without a grasp) before
+    /// the next segment: its finger joints take the values of [`Stepper::finger_setting`]
+    /// and a [`GripEvent`] marks it. Nothing for fingers fixed to the hand.
+    fn grip(&mut self, group: &Group, grasp: Option<&Grasp>) -> Result<()> {
+        let (Some(fingers), Some((values, width))) =
+            (group.fingers(), self.finger_setting(group, grasp)?)
+        else {
+            return Ok(());
+        };
+        fingers.set(&mut self.q, &values);
+        self.events.push(GripEvent {
+            segment: self.drafts.len(),
+            time: 0.0,
+            arm: group.name().to_string(),
+            kind: if grasp.is_some() {
+                GripKind::Close
+            } else {
+                GripKind::Open
+            },
+            width_m: width,
+            joints: fingers.names.clone(),
+            values,
+        });
+        Ok(())
     }
 
     /// `paths` (each starting at a goal of a motion of `group` with the tool `carry`) moved
@@ -381,10 +463,11 @@ impl<'w> Stepper<'w> {
         holding: &[f64],
         then: ThenCarry,
     ) -> Result<()> {
-        let mut q = self.q.clone();
+        let mut q = self.with_fingers(&self.q, group, Some(grasp))?;
         set_arm(&mut q, group.chain(), holding);
         if let Some(home_first) = then.home_first {
             set_arm(&mut q, home_first.chain(), home_first.home());
+            q = self.with_fingers(&q, home_first, None)?;
         }
         let held = Stepper {
             world: self.world,
@@ -394,14 +477,15 @@ impl<'w> Stepper<'w> {
             q,
             grasped: true,
             drafts: Vec::new(),
+            events: Vec::new(),
         };
         held.carry_motion(group, grasp, then.to, then.then_release)
             .map(|_| ())
     }
 
     /// Transit and straight approach of `group` to `grasp` on the tool at `tool`; the
-    /// gripper closes at the end. With `then`, the approach ends in a branch from which that
-    /// transfer can start ([`Stepper::reach_motion`]).
+    /// gripper closes at the end ([`Stepper::grip`]). With `then`, the approach ends in a
+    /// branch from which that transfer can start ([`Stepper::reach_motion`]).
     pub fn reach(
         &mut self,
         group: &'w Group,
@@ -429,6 +513,7 @@ impl<'w> Stepper<'w> {
             false,
             &approach,
         )?;
+        self.grip(group, Some(grasp))?;
         self.grasped = true;
         Ok(())
     }
@@ -500,14 +585,17 @@ impl<'w> Stepper<'w> {
         })
     }
 
-    /// The checker of `group` moving while it holds the tool with `grasp`.
+    /// The checker of `group` moving while it holds the tool with `grasp`, its fingers
+    /// closed on it.
     pub fn holding_checker(&self, group: &'w Group, grasp: &Grasp) -> Result<ArmChecker<'w>> {
-        self.checker(group, Carry::Held(grasp.pose))
+        let q = self.with_fingers(&self.q, group, Some(grasp))?;
+        self.checker_at(&q, group, Carry::Held(grasp.pose))
     }
 
     /// The checker of `group` moving with an open gripper while the tool rests at `pose`.
     pub fn resting_checker(&self, group: &'w Group, pose: &Iso3) -> Result<ArmChecker<'w>> {
-        self.checker(group, Carry::Resting(*pose))
+        let q = self.with_fingers(&self.q, group, None)?;
+        self.checker_at(&q, group, Carry::Resting(*pose))
     }
 
     /// The same stepper as if the tool had been grasped already (the cable rule after the
@@ -567,6 +655,7 @@ impl<'w> Stepper<'w> {
         )?;
         if then_release {
             let retreat = retreats[closest(&motion.goals, transfer.last())].clone();
+            self.grip(group, None)?;
             self.push(
                 group,
                 format!("{} release and retreat", group.name()),
@@ -582,6 +671,7 @@ impl<'w> Stepper<'w> {
     /// `group` opens its gripper and retreats straight along its axis, leaving the tool
     /// at `tool` (held by the other arm in a handover).
     pub fn release(&mut self, group: &'w Group, tool: ToolAt) -> Result<()> {
+        self.grip(group, None)?;
         let (_, carry, tool_state) = self.still_tool(tool)?;
         let checker = self.checker(group, carry)?;
         let q = arm_values(&self.q, group.chain());
@@ -731,6 +821,7 @@ impl<'w> Stepper<'w> {
             blends: &blends,
             tool: &tool,
             tool_was_grasped,
+            events: &[],
         };
         let (certificate, blended) = certify_blended(
             self.world,
@@ -761,24 +852,16 @@ impl<'w> Stepper<'w> {
 
     /// The plan of the steps so far: each segment's certified curve (its path with the blends
     /// the certifier proved) timed time-optimally under the joints' velocity and acceleration
-    /// limits ([`time_curve`]), with θ and torques at its samples, and the certificate the
-    /// independent checker gave it when it was planned.
+    /// limits ([`time_curve`]), with θ and torques at its samples, the certificate the
+    /// independent checker gave it when it was planned, and the gripper events, each at the
+    /// start time of the segment it precedes.
     pub fn finish(self, started: Instant) -> Plan {
         let world = self.world;
         let mut t0 = 0.0;
-        let mut previous_end: Option<Vec<f64>> = None;
         let segments: Vec<Segment> = self
             .drafts
             .into_iter()
-            .enumerate()
-            .map(|(index, draft)| {
-                let certificate = joined(
-                    index,
-                    previous_end.as_ref(),
-                    draft.waypoints.first(),
-                    draft.certificate,
-                );
-                previous_end = draft.waypoints.last().cloned();
+            .map(|draft| {
                 let curve = Curve::new(&draft.waypoints, &draft.blends);
                 let timed = time_curve(&curve, world.joint_limits(), t0);
                 t0 = timed.times.last().copied().unwrap_or(t0);
@@ -797,11 +880,22 @@ impl<'w> Stepper<'w> {
                     arc_length: timed.arc_length,
                     theta_deg,
                     torques,
-                    certificate,
+                    certificate: draft.certificate,
                 }
             })
             .collect();
-        Plan {
+        let events = self
+            .events
+            .into_iter()
+            .map(|event| GripEvent {
+                time: segments
+                    .get(event.segment)
+                    .and_then(|s| s.times.first().copied())
+                    .unwrap_or(t0),
+                ..event
+            })
+            .collect();
+        let mut plan = Plan {
             format: crate::plan::PLAN_FORMAT,
             joint_names: world
                 .robot()
@@ -813,7 +907,27 @@ impl<'w> Stepper<'w> {
             segments,
             planning_time_s: started.elapsed().as_secs_f64(),
             repairs: Vec::new(),
+            events,
+        };
+        let certificates: Vec<Certificate> = (0..plan.segments.len())
+            .map(|index| {
+                let segment = &plan.segments[index];
+                joined(
+                    world,
+                    index,
+                    index
+                        .checked_sub(1)
+                        .and_then(|i| plan.segments[i].path.last()),
+                    segment.path.first(),
+                    plan.events_before(index),
+                    segment.certificate.clone(),
+                )
+            })
+            .collect();
+        for (segment, certificate) in plan.segments.iter_mut().zip(certificates) {
+            segment.certificate = certificate;
         }
+        plan
     }
 }
 
