@@ -13,7 +13,10 @@
 # tetherplan's. Under valgrind everything runs 20-50 times slower: the overruns that
 # tests/time_limit.rs allows and the time limit of the test of every planner in
 # tests/ompl_bridge.rs are scaled (TETHERPLAN_TEST_TIME_SCALE), and the two tests whose
-# planners must *succeed* within a short wall-clock limit are skipped.
+# planners must *succeed* within a short wall-clock limit are skipped. Valgrind runs one
+# thread at a time; --fair-sched=yes hands the core round in turn, without which a planner's
+# worker thread can starve the thread that checks for a solution (PRM's roadmap grew for
+# 200 s without its solution check running, in a CI run on 2026-12-24).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -37,7 +40,7 @@ for name in "${tests[@]}"; do
     exit 2
   fi
   echo "memcheck: $name ($binary)" >&2
-  valgrind --tool=memcheck --leak-check=full --errors-for-leak-kinds=definite \
+  valgrind --fair-sched=yes --tool=memcheck --leak-check=full --errors-for-leak-kinds=definite \
     --error-exitcode=1 --suppressions=scripts/memcheck.supp --quiet \
     "$binary" --test-threads=1 --skip optimizing_planners_respect_the_time_limit \
     --skip bitrrt_joins_its_trees_at_a_fine_resolution
