@@ -123,9 +123,9 @@ fn rrtconnect_solves_narrow_passage() {
 fn prm_solves_narrow_passage() {
     let start = [0.1, 0.8];
     let goals = vec![vec![0.9, 0.2]];
-    // PRM stops at its first solution, so a generous limit costs nothing when it finds one;
-    // under valgrind, where every thread of the test binary shares one core, 2 s (scaled)
-    // was once not enough (40 s without a solution in a CI run on 2026-12-24).
+    // PRM stops at its first solution, so a generous limit costs nothing when it finds one.
+    // (Under valgrind its solution-check thread starved without --fair-sched=yes, which
+    // scripts/memcheck.sh now passes.)
     let settings = PlannerSettings {
         time_limit_s: 10.0 * time_scale(),
         ..settings("PRM")
