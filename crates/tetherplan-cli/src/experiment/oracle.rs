@@ -12,7 +12,8 @@
 //! gripper), tool–obstacle and cable–link (the whole cable until the first transfer, after
 //! it all but the grasp clearance next to the tool), with the model's exact shapes and cable
 //! radius. θ is `acos` of the normalized dot product, checked whenever an arm holds the tool.
-//! Joint limits are checked too. It samples (no proof between its states): a disagreement
+//! Joint limits are checked too, and that each segment starts where the one before ended
+//! (but for the finger joints that a gripper event between them sets). It samples (no proof between its states): a disagreement
 //! with the certifier at this density means the certifier is wrong.
 
 use nalgebra::{Translation3, UnitQuaternion};
@@ -69,7 +70,17 @@ pub fn recheck(world: &World, plan: &Plan, settings: &OracleSettings) -> Option<
             return Some(fault(0.0, "no waypoints".into()));
         }
         if let (Some(end), Some(first)) = (previous_end, path.first()) {
-            let gap = max_abs_difference(end, first);
+            // A gripper event between the two segments sets its finger joints (by name).
+            let mut expected = end.clone();
+            for event in plan.events.iter().filter(|e| e.segment == index) {
+                for (name, &value) in event.joints.iter().zip(&event.values) {
+                    match plan.joint_names.iter().position(|n| n == name) {
+                        Some(i) if i < expected.len() => expected[i] = value,
+                        _ => return Some(fault(0.0, format!("an event sets `{name}`, no joint"))),
+                    }
+                }
+            }
+            let gap = max_abs_difference(&expected, first);
             if gap.is_nan() || gap > 1e-9 {
                 return Some(fault(
                     0.0,
