@@ -35,7 +35,8 @@ pub struct ArmRequest {
 
 impl ArmRequest {
     /// The call on `scene` for arm `arm` ("" for none) from `start` (default home), the tool
-    /// `tool` ("resting" or a grasp name held by `arm`), in `mode` (default the scene's),
+    /// `tool` ("resting", a grasp name held by `arm`, or `None`: no tool and no cable), in
+    /// `mode` (default the scene's),
     /// with the planner `options`. `ValueError` for an unknown arm, grasp or mode.
     pub fn new(
         scene: &Scene,
@@ -65,11 +66,7 @@ impl ArmRequest {
                 })?;
                 ToolAt::HeldBy { group, grasp: pose }
             }
-            None => {
-                return Err(pyo3::exceptions::PyNotImplementedError::new_err(
-                    "tool: None (no tool and no cable) is not supported: the planner's checker and the certifier always place the tool and its cable; pass \"resting\" or a grasp name",
-                ))
-            }
+            None => ToolAt::Absent,
         };
         let constrained = match mode {
             Some(mode) => constrained(mode)?,

@@ -366,8 +366,9 @@ impl Segment {
         self.segment().gripper_closed
     }
 
-    /// Where the tool is: {"state": "resting", "pose": 4×4} or
-    /// {"state": "held", "arm": name, "grasp": 4×4 TCP pose in the tool frame}.
+    /// Where the tool is: {"state": "resting", "pose": 4×4},
+    /// {"state": "held", "arm": name, "grasp": 4×4 TCP pose in the tool frame}, or
+    /// {"state": "absent"} (an arm-level motion planned with `tool=None`).
     #[getter]
     fn tool<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let dict = PyDict::new(py);
@@ -381,6 +382,7 @@ impl Segment {
                 dict.set_item("arm", arm)?;
                 dict.set_item("grasp", pose_matrix(py, grasp))?;
             }
+            ToolState::Absent => dict.set_item("state", "absent")?,
         }
         Ok(dict)
     }

@@ -544,8 +544,8 @@ impl Scene {
     /// Whether the full robot configuration `q` (rad, (joints,) in `joint_names` order, or a
     /// dict from arm names to their values) is valid, as the planner's checker sees it, and
     /// why not: `(True, None)` or `(False, reason)`. `tool` is `"resting"` (at `tool_start`,
-    /// its cable an obstacle) or a grasp name, the tool held by `holder` (an arm name) with
-    /// that grasp. `mode` as `plan`'s (default the scene's): unconstrained, the cable is not
+    /// its cable an obstacle), a grasp name, the tool held by `holder` (an arm name) with
+    /// that grasp, or `None` (no tool and no cable). `mode` as `plan`'s (default the scene's): unconstrained, the cable is not
     /// an obstacle and θ is not checked. Raises `ValueError` for a malformed argument (a `q`
     /// outside the joint limits among them).
     #[pyo3(signature = (q, tool="resting", holder=None, *, mode=None))]
@@ -563,6 +563,11 @@ impl Scene {
             (Some("resting"), Some(_)) => {
                 return Err(PyValueError::new_err(
                     "holder: a resting tool has no holder; give a grasp name as `tool`",
+                ))
+            }
+            (None, Some(_)) => {
+                return Err(PyValueError::new_err(
+                    "holder: there is no tool to hold (tool=None); give a grasp name as `tool`",
                 ))
             }
             (Some(_), None) => {
@@ -586,8 +591,9 @@ impl Scene {
     ///
     /// - `start`: the whole robot's configuration (rad; default `home`): (joints,) in
     ///   `joint_names` order, or a dict from arm names to their values.
-    /// - `tool`: `"resting"` (at `tool_start`, its cable an obstacle while constrained), or a
-    ///   grasp name (`grasps`): the tool held by `arm` with that grasp.
+    /// - `tool`: `"resting"` (at `tool_start`, its cable an obstacle while constrained), a
+    ///   grasp name (`grasps`): the tool held by `arm` with that grasp, or `None`: no tool
+    ///   and no cable (the segment's `tool` is `{"state": "absent"}`).
     /// - `mode`, `planner`, `params`, `seed`, `time_limit_s`, `cancel`, `timeout_s`: as
     ///   `plan`'s.
     ///

@@ -130,6 +130,37 @@ def test_plan_qpos_with_the_tool_in_hand(scene, left, start):
     assert scene.is_valid(start, tool="front", holder="left_arm") == (True, None)
 
 
+def _rotation(axis, degrees):
+    c, s = np.cos(degrees * DEG), np.sin(degrees * DEG)
+    i, j = [(1, 2), (2, 0), (0, 1)][axis]
+    r = np.eye(4)
+    r[i, i], r[i, j], r[j, i], r[j, j] = c, -s, s, c
+    return r
+
+
+def test_without_a_tool_the_arm_goes_where_the_resting_tool_is(scene, left):
+    # The TCP at the resting tool's frame, in a few orientations: without the tool (and its
+    # cable) the arm may go there, to configurations that hit the tool where it rests.
+    orientations = [_rotation(axis, d) for axis in range(3) for d in (0, 90, 180, 270)]
+    blocked = 0
+    for turn in orientations:
+        try:
+            plan = scene.plan_pose("left_arm", scene.tool_start @ turn, tool=None)
+        except tetherplan.NoPlanError:
+            continue
+        assert plan.certified
+        segment = plan.segments[0]
+        assert segment.tool == {"state": "absent"}
+        assert np.all(segment.theta_deg == 0.0)
+        end = segment.waypoints[-1]
+        assert scene.is_valid(end, tool=None) == (True, None)
+        valid, why = scene.is_valid(end)
+        if not valid:
+            assert "tool" in why or "cable" in why, why
+            blocked += 1
+    assert blocked > 0, "no plan without the tool ends where the resting tool is in the way"
+
+
 def test_arm_level_argument_errors(scene, left, start):
     with pytest.raises(ValueError, match="^goal_q: the goal has 3 values, left_arm has 6 joints"):
         scene.plan_qpos("left_arm", [0.0, 0.0, 0.0])
@@ -145,8 +176,8 @@ def test_arm_level_argument_errors(scene, left, start):
         scene.fk("third_arm", np.zeros(6))
     with pytest.raises(ValueError, match="^q_arm: "):
         scene.fk("left_arm", np.zeros(2))
-    with pytest.raises(NotImplementedError, match="tool: None"):
-        scene.plan_qpos("left_arm", scene.home[left], tool=None)
+    with pytest.raises(ValueError, match="^holder: there is no tool"):
+        scene.is_valid(scene.home, tool=None, holder="left_arm")
 
 
 def test_an_invalid_goal_is_no_plan_saying_why(scene, left):

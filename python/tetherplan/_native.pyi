@@ -303,21 +303,21 @@ class Scene:
     def is_valid(
         self,
         q: _Configuration,
-        tool: str = "resting",
+        tool: str | None = "resting",
         holder: str | None = None,
         *,
         mode: _Mode | None = None,
     ) -> tuple[bool, str | None]:
         """Whether the full configuration `q` (rad, (joints,)) is valid as the planner's
-        checker sees it: `(True, None)` or `(False, reason)`. `tool` is "resting" or a grasp
-        name, the tool held by `holder` (an arm)."""
+        checker sees it: `(True, None)` or `(False, reason)`. `tool` is "resting", a grasp
+        name, the tool held by `holder` (an arm), or None (no tool and no cable)."""
     def plan_qpos(
         self,
         arm: str,
         goal_q: npt.ArrayLike,
         *,
         start: _Configuration | None = None,
-        tool: str = "resting",
+        tool: str | None = "resting",
         mode: _Mode | None = None,
         planner: str | None = None,
         params: Mapping[str, _ParamValue] | None = None,
@@ -328,7 +328,8 @@ class Scene:
     ) -> Plan:
         """Plans arm `arm` from `start` (the whole robot's configuration, rad, (joints,);
         default home) to its joint values `goal_q` (rad, (arm joints,)): a certified plan of
-        one segment. `tool` is "resting" (at `tool_start`) or a grasp name held by `arm`.
+        one segment. `tool` is "resting" (at `tool_start`), a grasp name held by `arm`, or
+        None (no tool and no cable).
         Raises `NoPlanError` (invalid start or goal, no motion) or `ValueError`."""
     def plan_pose(
         self,
@@ -336,7 +337,7 @@ class Scene:
         tcp_pose: _PoseLike,
         *,
         start: _Configuration | None = None,
-        tool: str = "resting",
+        tool: str | None = "resting",
         mode: _Mode | None = None,
         planner: str | None = None,
         params: Mapping[str, _ParamValue] | None = None,

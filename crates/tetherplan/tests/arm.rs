@@ -161,3 +161,76 @@ fn the_single_arm_task_starts_and_ends_anywhere() {
     assert_eq!(last.kind, SegmentKind::Transit);
     assert!(matches!(last.tool, ToolState::Resting { .. }));
 }
+
+#[test]
+fn without_a_tool_the_arm_goes_where_the_resting_tool_and_its_cable_are() {
+    let scene = paper();
+    let world = &scene.world;
+    let group = world.arm("left_arm").expect("left arm");
+    let home = world.home_configuration();
+    let resting = ToolAt::Free(scene.task.start);
+    // TCP poses of the grasps pushed 0–6 cm deeper along the approach axis (the TCP's z),
+    // into the resting tool: their IK solutions that are valid without the tool but hit
+    // the tool or its cable when it rests there.
+    let absent = ArmCall::new(world, &scene.settings, true, &home, ToolAt::Absent).expect("call");
+    let reference = arm_values(&home, group.chain());
+    let mut blocked = None;
+    'search: for grasp in &scene.task.grasps {
+        for depth in [0.0, 0.02, 0.04, 0.06] {
+            let tcp = scene.task.start * grasp.pose * nalgebra::Translation3::new(0.0, 0.0, depth);
+            for goal in absent.ik(group, &tcp, &reference).expect("ik") {
+                let mut q = home.clone();
+                set_arm(&mut q, group.chain(), &goal);
+                let with_tool =
+                    invalidity(world, &scene.settings, true, &q, resting).expect("checks");
+                if let Some(why) = with_tool {
+                    assert_eq!(
+                        invalidity(world, &scene.settings, true, &q, ToolAt::Absent)
+                            .expect("checks"),
+                        None
+                    );
+                    blocked = Some((goal, why));
+                    break 'search;
+                }
+            }
+        }
+    }
+    let (goal, why) = blocked.expect("a grasp pose pushed into the tool hits it");
+    assert!(why.contains("tool") || why.contains("cable"), "{why}");
+
+    let call = ArmCall::new(world, &scene.settings, true, &home, ToolAt::Absent).expect("call");
+    let plan = call
+        .plan_qpos(group, &goal)
+        .expect("plans without the tool");
+    assert!(plan.certified(), "{:?}", plan.failure());
+    let segment = &plan.segments[0];
+    assert_eq!(segment.tool, ToolState::Absent);
+    assert!(segment.theta_deg.iter().all(|&t| t == 0.0));
+
+    // The independent certifier refuses the same path with the tool resting there.
+    let tool = ToolState::Resting {
+        pose: scene.task.start,
+    };
+    let motion = tetherplan::motion::description::Motion {
+        waypoints: &segment.path,
+        blends: &segment.blends,
+        tool: &tool,
+        tool_was_grasped: false,
+    };
+    let certificate = tetherplan::motion::certify::certify_motion(
+        world,
+        0,
+        &motion,
+        &tetherplan::motion::certify::CertifySettings::default(),
+    );
+    assert!(!certificate.certified, "{certificate:?}");
+
+    let call = ArmCall::new(world, &scene.settings, true, &home, resting).expect("call");
+    assert!(matches!(
+        call.plan_qpos(group, &goal),
+        Err(Error::NoPlan {
+            cause: NoPlanCause::NoIkAtGoal,
+            ..
+        })
+    ));
+}

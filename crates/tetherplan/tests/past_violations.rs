@@ -138,6 +138,7 @@ fn world_of(past: &PastViolation) -> World {
             assert!(world.arm(arm).is_ok(), "{}: no arm {arm}", past.found_at);
             assert!(past.segment.tool_was_grasped, "{}", past.found_at);
         }
+        ToolState::Absent => panic!("{}: the soak's tasks always have the tool", past.found_at),
     }
     world
 }

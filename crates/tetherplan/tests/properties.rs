@@ -229,6 +229,7 @@ fn planner_checker<'w>(world: &'w World, plan: &Plan, index: usize) -> ArmChecke
     let carry = match &segment.tool {
         ToolState::Resting { pose } => Carry::Resting(*pose),
         ToolState::Held { grasp, .. } => Carry::Held(*grasp),
+        ToolState::Absent => Carry::Absent,
     };
     let cable = if index < first_transfer(plan) {
         CableRule::Whole

@@ -87,14 +87,14 @@ pub fn recheck(world: &World, plan: &Plan, settings: &OracleSettings) -> Option<
                 Ok(group) => Some((group, grasp.inverse())),
                 Err(_) => return Some(fault(0.0, format!("unknown arm `{arm}`"))),
             },
-            ToolState::Resting { .. } => None,
+            ToolState::Resting { .. } | ToolState::Absent => None,
         };
         let state = StateCheck {
             world,
             holder,
             resting: match segment.tool {
-                ToolState::Resting { pose } => pose,
-                ToolState::Held { .. } => Iso3::identity(),
+                ToolState::Resting { pose } => Some(pose),
+                ToolState::Held { .. } | ToolState::Absent => None,
             },
             grasped,
         };
@@ -165,8 +165,8 @@ struct StateCheck<'w> {
     world: &'w World,
     /// The arm holding the tool, and the tool's pose in its TCP frame.
     holder: Option<(&'w tetherplan::world::Group, Iso3)>,
-    /// Where the tool rests when no arm holds it.
-    resting: Iso3,
+    /// Where the tool rests when no arm holds it (neither: there is no tool, nor its cable).
+    resting: Option<Iso3>,
     /// Whether the tool has been transferred at or before this segment.
     grasped: bool,
 }
@@ -196,11 +196,11 @@ impl StateCheck<'_> {
         }
         let poses = own_forward_kinematics(world, q);
         let tool_pose = match self.holder {
-            Some((group, tool_in_tcp)) => poses[group.chain().tip_link()] * tool_in_tcp,
+            Some((group, tool_in_tcp)) => Some(poses[group.chain().tip_link()] * tool_in_tcp),
             None => self.resting,
         };
         let tether = world.tether();
-        if self.holder.is_some() {
+        if let (Some(_), Some(tool_pose)) = (self.holder, tool_pose) {
             let b = tool_pose.rotation * tether.connection_point;
             let connection = tool_pose * Point3::from(tether.connection_point);
             let a = match tether.reference {
@@ -217,15 +217,17 @@ impl StateCheck<'_> {
                 ));
             }
         }
-        let cable = self.cable(&tool_pose);
+        let cable = tool_pose.and_then(|pose| self.cable(&pose));
         let mut placed: Vec<Placed> = Vec::new();
         for (l, link) in robot.links().iter().enumerate() {
             for s in &link.collision {
                 placed.push(place(Body::Link(l), &*s.shape, poses[l] * s.origin));
             }
         }
-        for s in &world.tool().shapes {
-            placed.push(place(Body::Tool, &*s.shape, tool_pose * s.origin));
+        if let Some(tool_pose) = tool_pose {
+            for s in &world.tool().shapes {
+                placed.push(place(Body::Tool, &*s.shape, tool_pose * s.origin));
+            }
         }
         for (o, obstacle) in world.obstacles().iter().enumerate() {
             placed.push(place(Body::Obstacle(o), &*obstacle.shape, obstacle.pose));

@@ -509,6 +509,8 @@ struct DenseChecker<'a> {
     world: &'a World,
     hulls: &'a Hulls,
     tool_was_grasped: bool,
+    /// Whether there is a tool (and its cable) at all ([`ToolState::Absent`]).
+    tool_present: bool,
     /// The arm holding the tool: its TCP link and the tool's pose in that link's frame.
     holder: Option<(usize, Iso3)>,
     /// Where the tool rests, when no arm holds it.
@@ -550,13 +552,16 @@ impl<'a> DenseChecker<'a> {
                 Err(_) => (None, Iso3::identity(), Some(arm.clone()), &[][..]),
             },
             ToolState::Resting { pose } => (None, *pose, None, &[][..]),
+            ToolState::Absent => (None, Iso3::identity(), None, &[][..]),
         };
+        let tool_present = *tool != ToolState::Absent;
         let tool_in_holder = holder.map_or(Iso3::identity(), |(_, pose)| pose);
-        let pairs = pairs(world, gripper_links);
+        let pairs = pairs(world, gripper_links, tool_present);
         DenseChecker {
             world,
             hulls,
             tool_was_grasped,
+            tool_present,
             holder,
             resting,
             unknown_arm,
@@ -732,6 +737,19 @@ impl<'a> DenseChecker<'a> {
                     .collect()
             })
             .collect();
+        if !self.tool_present {
+            // No tool, no cable, no θ: a cable of length 0 never passes the grasp
+            // clearance, so [`DenseChecker::travel`] gives it no travel.
+            return Ok(Placed {
+                at,
+                q,
+                links,
+                tool: Vec::new(),
+                cable: Vec::new(),
+                cable_length: 0.0,
+                theta: 0.0,
+            });
+        }
         let tool_pose = self.tool_pose();
         let tool = world
             .tool()
@@ -1003,8 +1021,9 @@ impl<'a> DenseChecker<'a> {
 /// Every pair of bodies the certifier keeps apart, in the order it reports them: link
 /// against link (but for the pairs the allowed-collision matrix allows by construction) and
 /// against each obstacle, the tool against every link but the holding gripper's
-/// (`gripper_links`) and against the obstacles, then the cable against every link.
-fn pairs(world: &World, gripper_links: &[usize]) -> Vec<Pair> {
+/// (`gripper_links`) and against the obstacles, then the cable against every link; the
+/// tool's and the cable's only when there is a tool (`tool_present`).
+fn pairs(world: &World, gripper_links: &[usize], tool_present: bool) -> Vec<Pair> {
     let links = world.robot().links();
     let shaped: Vec<usize> = (0..links.len())
         .filter(|&l| !links[l].collision.is_empty())
@@ -1026,6 +1045,9 @@ fn pairs(world: &World, gripper_links: &[usize]) -> Vec<Pair> {
                 y: Body::Obstacle(o),
             });
         }
+    }
+    if !tool_present {
+        return pairs;
     }
     for &l in &shaped {
         if !gripper_links.contains(&l) {

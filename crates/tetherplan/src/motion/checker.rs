@@ -34,6 +34,8 @@ pub enum Carry {
         /// Index in [`World::groups`] of the arm that holds it.
         holder: usize,
     },
+    /// There is no tool: neither it nor its cable is an obstacle, and θ does not apply.
+    Absent,
 }
 
 impl Carry {
@@ -41,7 +43,7 @@ impl Carry {
     fn still_pose(&self) -> Option<Iso3> {
         match *self {
             Carry::Resting(pose) | Carry::HeldByOther { pose, .. } => Some(pose),
-            Carry::Held(_) => None,
+            Carry::Held(_) | Carry::Absent => None,
         }
     }
 }
@@ -140,9 +142,10 @@ impl<'w> ArmChecker<'w> {
             Carry::Held(_) => (0..links)
                 .filter(|l| with_geometry(l) && !group.gripper_links().contains(l))
                 .collect(),
+            Carry::Absent => Vec::new(),
         };
         let mut cable_links: Vec<usize> = match (spec.cable, spec.carry) {
-            (CableRule::Ignore, _) => Vec::new(),
+            (CableRule::Ignore, _) | (_, Carry::Absent) => Vec::new(),
             (_, Carry::Resting(_) | Carry::HeldByOther { .. }) => group
                 .moving_links()
                 .iter()
@@ -308,6 +311,7 @@ impl<'w> ArmChecker<'w> {
         let tool_pose = match self.spec.carry {
             Carry::Held(_) => poses[self.group.chain().tip_link()] * self.tool_in_tcp,
             Carry::Resting(pose) | Carry::HeldByOther { pose, .. } => pose,
+            Carry::Absent => return self.robot_check.check(poses, scratch).map(Rejection::Robot),
         };
         if self.spec.check_theta && held && !world.tether().within_threshold(&tool_pose) {
             return Some(Rejection::Theta);

@@ -22,6 +22,9 @@ pub enum ToolState {
         #[serde(with = "crate::math::pose_json")]
         grasp: Iso3,
     },
+    /// There is no tool (an arm-level motion without it): neither the tool nor its cable is
+    /// in the scene, and θ does not apply.
+    Absent,
 }
 
 /// One motion to certify: full robot configurations in order, with the tool where

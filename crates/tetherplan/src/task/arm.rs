@@ -3,8 +3,8 @@
 //! ([`ArmCall::plan_pose`]), the arm's valid IK solutions ([`ArmCall::ik`]), its TCP pose
 //! ([`tcp_pose`]) and why a configuration is invalid ([`invalidity`]).
 //!
-//! The tool rests (hanging, its cable an obstacle while the constraints apply), or an arm
-//! holds it with a grasp ([`ToolAt`]). Every motion is planned and certified as the task
+//! The tool rests (hanging, its cable an obstacle while the constraints apply), an arm
+//! holds it with a grasp, or there is none ([`ToolAt`]). Every motion is planned and certified as the task
 //! planners' steps are ([`Stepper::move_to`]): the planner's checker, then the independent
 //! certifier on the dense path.
 
@@ -48,7 +48,7 @@ impl<'w> ArmCall<'w> {
                 }
                 stepper.after_grasp()
             }
-            ToolAt::Free(_) => stepper,
+            ToolAt::Free(_) | ToolAt::Absent => stepper,
         };
         Ok(ArmCall {
             world,

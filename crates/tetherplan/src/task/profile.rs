@@ -6,7 +6,7 @@ use crate::tether::{joint_torques, Wrench};
 use crate::world::{arm_values, World};
 
 /// θ (degrees) at every waypoint, and the joint torques that the cable and the tool's weight
-/// put on the arm holding the tool (empty while no arm holds it).
+/// put on the arm holding the tool (empty while no arm holds it). Without a tool θ is 0.
 pub(super) fn profiles(
     world: &World,
     tool: &ToolState,
@@ -18,6 +18,10 @@ pub(super) fn profiles(
         match tool {
             ToolState::Resting { pose } => {
                 theta.push(world.tether().theta(pose).to_degrees());
+                torques.push(Vec::new());
+            }
+            ToolState::Absent => {
+                theta.push(0.0);
                 torques.push(Vec::new());
             }
             ToolState::Held { arm, grasp } => {

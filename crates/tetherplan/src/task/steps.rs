@@ -38,6 +38,9 @@ pub enum ToolAt {
         /// Its grasp: TCP pose in the tool frame.
         grasp: Iso3,
     },
+    /// There is no tool (arm-level motions without it): neither it nor its cable is an
+    /// obstacle, and no step can reach for it.
+    Absent,
 }
 
 /// How many of a target's usable IK branches a search for them returns.
@@ -188,16 +191,22 @@ impl<'w> Stepper<'w> {
             .ok_or_else(|| Error::invalid("arm", format!("no arm with index {index}")))
     }
 
-    /// The tool's world pose and the checker's view of it, for an arm that does not hold it.
-    fn still_tool(&self, tool: ToolAt) -> Result<(Iso3, Carry, ToolState)> {
+    /// The tool's world pose (none without a tool) and the checker's view of it, for an arm
+    /// that does not hold it.
+    fn still_tool(&self, tool: ToolAt) -> Result<(Option<Iso3>, Carry, ToolState)> {
         Ok(match tool {
-            ToolAt::Free(pose) => (pose, Carry::Resting(pose), ToolState::Resting { pose }),
+            ToolAt::Free(pose) => (
+                Some(pose),
+                Carry::Resting(pose),
+                ToolState::Resting { pose },
+            ),
+            ToolAt::Absent => (None, Carry::Absent, ToolState::Absent),
             ToolAt::HeldBy { group, grasp } => {
                 let holder = self.group(group)?;
                 let pose =
                     self.world.link_poses(&self.q)[holder.chain().tip_link()] * grasp.inverse();
                 (
-                    pose,
+                    Some(pose),
                     Carry::HeldByOther {
                         pose,
                         holder: group,
@@ -277,6 +286,7 @@ impl<'w> Stepper<'w> {
         then: Option<ThenCarry>,
     ) -> Result<(FreeMotion<'w>, Vec<Vec<Vec<f64>>>)> {
         let (pose, carry, _) = self.still_tool(tool)?;
+        let pose = pose.ok_or_else(|| Error::invalid("tool", "there is no tool to reach for"))?;
         let checker = self.checker(group, carry)?;
         if let Some(contact) = checker.static_contact() {
             return Err(Error::no_plan(
@@ -664,7 +674,7 @@ impl<'w> Stepper<'w> {
     fn holds(&self, group: &Group, tool: ToolAt) -> Result<bool> {
         Ok(match tool {
             ToolAt::HeldBy { group: holder, .. } => std::ptr::eq(self.group(holder)?, group),
-            ToolAt::Free(_) => false,
+            ToolAt::Free(_) | ToolAt::Absent => false,
         })
     }
 

@@ -86,7 +86,7 @@ pub(super) fn check_fits(world: &World, plan: &Plan) -> Result<()> {
 fn held_by(segment: &Segment) -> Option<&str> {
     match &segment.tool {
         ToolState::Held { arm, .. } => Some(arm),
-        ToolState::Resting { .. } => None,
+        ToolState::Resting { .. } | ToolState::Absent => None,
     }
 }
 
@@ -156,6 +156,12 @@ pub(super) fn sample(world: &World, plan: &Plan, moving: &[usize]) -> Result<Fra
                     .arm(arm)
                     .map_err(|_| Error::Plan(format!("unknown arm `{arm}`")))?;
                 poses[group.chain().tip_link()] * grasp.inverse()
+            }
+            ToolState::Absent => {
+                return Err(Error::Plan(format!(
+                    "segment `{}` has no tool: the viewer shows plans with the tool",
+                    segment.name
+                )))
             }
         };
         for &l in moving {
