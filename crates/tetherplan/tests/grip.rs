@@ -24,7 +24,7 @@ const WIDTH_TOLERANCE: f64 = 1e-4;
 fn holder(s: &tetherplan::plan::Segment) -> Option<&str> {
     match &s.tool {
         ToolState::Held { arm, .. } => Some(arm),
-        ToolState::Resting { .. } => None,
+        ToolState::Resting { .. } | ToolState::Absent => None,
     }
 }
 
