@@ -214,6 +214,7 @@ fn cell(constrained: bool, roll: f64, pitch: f64, label: Label, plan: Option<Pla
         start_roll_deg: roll,
         goal_pitch_deg: pitch,
         label,
+        paper_label: label,
         planning_time_s: 0.1,
         handovers: 0,
         peak_torque: vec![0.0, 0.0],

@@ -1,6 +1,9 @@
 //! The paper's experiment (its Table 1): 5 goal pitches × 8 start rolls × {constrained,
-//! unconstrained}, each task planned with the regrasp planner and labelled by the
-//! independent checker.
+//! unconstrained}, each task planned with the regrasp planner and labelled twice: by the
+//! independent checker ([`Cell::label`], ours: every check counts), and by the paper's own
+//! criterion ([`Cell::paper_label`]: only a bend past θ, the cable hit before the grasp and
+//! no plan fail), from θ re-checked over the whole plan and the cable before the grasp
+//! ([`oracle::paper_findings`]).
 //!
 //! A cell's start pose is the scene's start turned by the row's roll about the tool's own x
 //! axis; its goal is the scene's goal turned by the column's pitch about the tool's own y
@@ -15,6 +18,7 @@ pub mod reach;
 pub mod soak;
 pub mod table;
 
+use oracle::{paper_findings, OracleSettings, PaperFindings};
 use rayon::prelude::*;
 use serde::Serialize;
 use tetherplan::error::{Error, Result};
@@ -71,6 +75,36 @@ impl Label {
             },
         }
     }
+
+    /// The label of a planning result by the paper's own criterion: `⊗` without a plan;
+    /// `⋆` when the robot touches the cable before the grasp, `×` when θ passes the
+    /// threshold, each by any segment's certificate or by `findings` (the whole plan
+    /// re-checked, [`paper_findings`]); `⋆` first, as it happens before any bend can (the
+    /// tool moves only once grasped); else `∘`. Other failed checks (a collision, the cable
+    /// touched after the grasp) do not count: the paper has no label for them.
+    pub fn by_paper(result: &Result<Plan>, findings: &PaperFindings) -> Label {
+        let Ok(plan) = result else {
+            return Label::NoPlan;
+        };
+        let certified = |kind: CheckKind| {
+            plan.segments
+                .iter()
+                .filter_map(|s| s.certificate.failure.as_ref())
+                .any(|f| f.check == kind)
+        };
+        if findings.cable_before_grasp.is_some() || certified(CheckKind::CableBeforeGrasp) {
+            Label::CableCollision
+        } else if findings.bend.is_some() || certified(CheckKind::Theta) {
+            Label::Bend
+        } else {
+            Label::Success
+        }
+    }
+
+    /// Whether the label is a success.
+    pub fn is_success(self) -> bool {
+        self == Label::Success
+    }
 }
 
 /// One task of the experiment and its outcome.
@@ -86,8 +120,10 @@ pub struct Cell {
     pub start_roll_deg: f64,
     /// The column: goal pitch (degrees).
     pub goal_pitch_deg: f64,
-    /// The label given by the independent checker.
+    /// The label given by the independent checker (ours: every failed check counts).
     pub label: Label,
+    /// The label by the paper's criterion ([`Label::by_paper`]).
+    pub paper_label: Label,
     /// Wall-clock planning time (s), graph, motions and certification.
     pub planning_time_s: f64,
     /// Number of handovers in the plan.
@@ -157,6 +193,17 @@ pub fn run_cell(
     let result = regrasp::plan(&scene.world, &task, &scene.settings, regrasp_settings);
     let planning_time_s = started.elapsed().as_secs_f64();
     let label = Label::of(&result);
+    let findings = match &result {
+        Ok(plan) => paper_findings(
+            &scene.world,
+            plan,
+            &OracleSettings {
+                max_joint_step: scene.settings.certify.max_joint_step,
+            },
+        ),
+        Err(_) => PaperFindings::default(),
+    };
+    let paper_label = Label::by_paper(&result, &findings);
     let (reason, plan) = match result {
         Ok(plan) => (
             plan.failure()
@@ -175,6 +222,7 @@ pub fn run_cell(
         start_roll_deg,
         goal_pitch_deg,
         label,
+        paper_label,
         planning_time_s,
         handovers: plan.as_ref().map_or(0, handovers),
         peak_torque: groups
@@ -228,13 +276,24 @@ pub fn peak_torque(plan: &Plan, arm: &str) -> f64 {
         .fold(0.0, |peak, t| peak.max(t.abs()))
 }
 
-/// Success rate (fraction) of the cells of one mode.
+/// Success rate (fraction) of the cells of one mode, by our criterion ([`Cell::label`]).
 pub fn success_rate(cells: &[Cell], constrained: bool) -> f64 {
+    success_rate_by(cells, constrained, |c| c.label)
+}
+
+/// Success rate (fraction) of the cells of one mode, by the paper's criterion
+/// ([`Cell::paper_label`]).
+pub fn paper_success_rate(cells: &[Cell], constrained: bool) -> f64 {
+    success_rate_by(cells, constrained, |c| c.paper_label)
+}
+
+/// Success rate (fraction) of the cells of one mode with the label `label(cell)`.
+fn success_rate_by(cells: &[Cell], constrained: bool, label: impl Fn(&Cell) -> Label) -> f64 {
     let mode: Vec<&Cell> = cells
         .iter()
         .filter(|c| c.constrained == constrained)
         .collect();
-    let successes = mode.iter().filter(|c| c.label == Label::Success).count();
+    let successes = mode.iter().filter(|c| label(c).is_success()).count();
     if mode.is_empty() {
         0.0
     } else {

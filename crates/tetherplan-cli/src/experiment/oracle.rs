@@ -82,49 +82,106 @@ pub fn recheck(world: &World, plan: &Plan, settings: &OracleSettings) -> Option<
         if let Some(what) = off_the_curve(segment, &curve) {
             return Some(fault(0.0, what));
         }
-        let holder = match &segment.tool {
-            ToolState::Held { arm, grasp } => match world.arm(arm) {
-                Ok(group) => Some((group, grasp.inverse())),
-                Err(_) => return Some(fault(0.0, format!("unknown arm `{arm}`"))),
-            },
-            ToolState::Resting { .. } => None,
+        let state = match StateCheck::of(world, segment, grasped) {
+            Ok(state) => state,
+            Err(what) => return Some(fault(0.0, what)),
         };
-        let state = StateCheck {
-            world,
-            holder,
-            resting: match segment.tool {
-                ToolState::Resting { pose } => pose,
-                ToolState::Held { .. } => Iso3::identity(),
-            },
-            grasped,
-        };
-        // Along the curve, each joint's rate of change is its part of the unit tangent: a step
-        // of `max_joint_step` over the largest part moves no joint farther (to first order on
-        // an arc, whose tangent turns little within one step). No step crosses a break between
-        // pieces, where the tangent may jump.
-        let length = curve.length();
-        let breaks = curve.breaks();
-        let mut along = 0.0;
-        loop {
-            let q = curve.point(along);
-            if let Some(what) = state.fault(&q) {
-                return Some(fault(along, what));
-            }
-            if along >= length {
-                break;
-            }
-            let (tangent, _) = curve.derivatives(along, true);
-            let rate = tangent.iter().map(|d| d.abs()).fold(0.0, f64::max);
-            let step = settings.max_joint_step / rate.max(1e-6);
-            let next_break = breaks
-                .iter()
-                .copied()
-                .find(|&b| b > along)
-                .unwrap_or(length);
-            along = (along + step).min(next_break);
+        let mut found = None;
+        walk(&curve, settings.max_joint_step, |q, along| {
+            found = state.fault(q).map(|what| fault(along, what));
+            found.is_none()
+        });
+        if found.is_some() {
+            return found;
         }
     }
     None
+}
+
+/// What the paper's success criterion looks at in a plan, found over the whole plan (every
+/// state of every segment, not stopping at the first fault of another kind): θ above the
+/// threshold while an arm holds the tool (the paper's `×`) and a link touching the cable
+/// before the grasp (`⋆`), each the first in the plan's order.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PaperFindings {
+    /// The first state where θ is above the threshold with the tool in a gripper.
+    pub bend: Option<Finding>,
+    /// The first state before the grasp (before the first transfer) where a link touches
+    /// the cable.
+    pub cable_before_grasp: Option<Finding>,
+    /// The largest θ (degrees) met with the tool in a gripper; 0 when no arm holds it.
+    pub max_theta_deg: f64,
+}
+
+/// Re-checks θ over the whole of `plan` and the cable before the grasp, as
+/// [`recheck`] does but without its other checks and without stopping: states along every
+/// segment's curve at most [`OracleSettings::max_joint_step`] apart. A segment whose arm is
+/// not in `world` is skipped (its fault is [`recheck`]'s to report).
+pub fn paper_findings(world: &World, plan: &Plan, settings: &OracleSettings) -> PaperFindings {
+    let mut findings = PaperFindings::default();
+    let mut grasped = false;
+    for (index, segment) in plan.segments.iter().enumerate() {
+        grasped |= segment.kind == SegmentKind::Transfer;
+        let Ok(state) = StateCheck::of(world, segment, grasped) else {
+            continue;
+        };
+        if state.holder.is_none() && grasped {
+            continue;
+        }
+        let finding = |at: f64, what: String| Finding {
+            segment: index,
+            at,
+            what,
+        };
+        walk(&segment.curve(), settings.max_joint_step, |q, along| {
+            let poses = own_forward_kinematics(world, q);
+            let tool_pose = state.tool_pose(&poses);
+            if let Some(theta) = state.theta(&tool_pose) {
+                findings.max_theta_deg = findings.max_theta_deg.max(theta.to_degrees());
+                if findings.bend.is_none() {
+                    findings.bend = state.bend(theta).map(|what| finding(along, what));
+                }
+            }
+            if !grasped && findings.cable_before_grasp.is_none() {
+                findings.cable_before_grasp = state
+                    .contact(&poses, &tool_pose, |x, y| {
+                        matches!(
+                            (x, y),
+                            (Body::Cable, Body::Link(_)) | (Body::Link(_), Body::Cable)
+                        )
+                    })
+                    .map(|what| finding(along, what));
+            }
+            true
+        });
+    }
+    findings
+}
+
+/// Visits states along `curve` in order, from its start to its end, with `visit(q, along)`
+/// (`along` its arc length) until `visit` returns `false`. Along the curve, each joint's
+/// rate of change is its part of the unit tangent: a step of `max_joint_step` over the
+/// largest part moves no joint farther (to first order on an arc, whose tangent turns little
+/// within one step). No step crosses a break between pieces, where the tangent may jump.
+fn walk(curve: &Curve, max_joint_step: f64, mut visit: impl FnMut(&[f64], f64) -> bool) {
+    let length = curve.length();
+    let breaks = curve.breaks();
+    let mut along = 0.0;
+    loop {
+        let q = curve.point(along);
+        if !visit(&q, along) || along >= length {
+            return;
+        }
+        let (tangent, _) = curve.derivatives(along, true);
+        let rate = tangent.iter().map(|d| d.abs()).fold(0.0, f64::max);
+        let step = max_joint_step / rate.max(1e-6);
+        let next_break = breaks
+            .iter()
+            .copied()
+            .find(|&b| b > along)
+            .unwrap_or(length);
+        along = (along + step).min(next_break);
+    }
 }
 
 /// What is wrong with `segment`'s samples, if anything: each must be the point of `curve`
@@ -179,11 +236,35 @@ struct Placed<'a> {
     aabb: Aabb,
 }
 
-impl StateCheck<'_> {
+impl<'w> StateCheck<'w> {
+    /// The checks of the states of `segment` of a plan in `world`; `grasped`: whether the
+    /// tool has been transferred at or before it. Fails naming an arm that `world` lacks.
+    fn of(
+        world: &'w World,
+        segment: &tetherplan::plan::Segment,
+        grasped: bool,
+    ) -> Result<Self, String> {
+        let holder = match &segment.tool {
+            ToolState::Held { arm, grasp } => match world.arm(arm) {
+                Ok(group) => Some((group, grasp.inverse())),
+                Err(_) => return Err(format!("unknown arm `{arm}`")),
+            },
+            ToolState::Resting { .. } => None,
+        };
+        Ok(StateCheck {
+            world,
+            holder,
+            resting: match segment.tool {
+                ToolState::Resting { pose } => pose,
+                ToolState::Held { .. } => Iso3::identity(),
+            },
+            grasped,
+        })
+    }
+
     /// What is wrong at full configuration `q`, if anything.
     fn fault(&self, q: &[f64]) -> Option<String> {
-        let world = self.world;
-        let robot = world.robot();
+        let robot = self.world.robot();
         for &j in robot.dof_joints() {
             let joint = &robot.joints()[j];
             let v = joint.dof_index.map_or(0.0, |i| q[i]);
@@ -194,32 +275,61 @@ impl StateCheck<'_> {
                 ));
             }
         }
-        let poses = own_forward_kinematics(world, q);
-        let tool_pose = match self.holder {
+        let poses = own_forward_kinematics(self.world, q);
+        let tool_pose = self.tool_pose(&poses);
+        if let Some(what) = self.theta(&tool_pose).and_then(|theta| self.bend(theta)) {
+            return Some(what);
+        }
+        self.contact(&poses, &tool_pose, |x, y| self.must_keep_apart(x, y))
+    }
+
+    /// The tool's pose with the links at `poses`.
+    fn tool_pose(&self, poses: &[Iso3]) -> Iso3 {
+        match self.holder {
             Some((group, tool_in_tcp)) => poses[group.chain().tip_link()] * tool_in_tcp,
             None => self.resting,
-        };
-        let tether = world.tether();
-        if self.holder.is_some() {
-            let b = tool_pose.rotation * tether.connection_point;
-            let connection = tool_pose * Point3::from(tether.connection_point);
-            let a = match tether.reference {
-                ReferenceDirection::WorldZ => nalgebra::Vector3::z(),
-                ReferenceDirection::Cable => tether.anchor - connection.coords,
-            };
-            let cos = a.dot(&b) / (a.norm() * b.norm());
-            let theta = cos.clamp(-1.0, 1.0).acos();
-            if theta.is_nan() || theta > tether.threshold + 1e-9 {
-                return Some(format!(
-                    "θ {:.3}° above the {:.1}° threshold",
-                    theta.to_degrees(),
-                    tether.threshold.to_degrees()
-                ));
-            }
         }
-        let cable = self.cable(&tool_pose);
+    }
+
+    /// θ (rad, `acos` of the normalized dot product) of the tool at `tool_pose` when an arm
+    /// holds it; `None` when it rests.
+    fn theta(&self, tool_pose: &Iso3) -> Option<f64> {
+        self.holder?;
+        let tether = self.world.tether();
+        let b = tool_pose.rotation * tether.connection_point;
+        let connection = tool_pose * Point3::from(tether.connection_point);
+        let a = match tether.reference {
+            ReferenceDirection::WorldZ => nalgebra::Vector3::z(),
+            ReferenceDirection::Cable => tether.anchor - connection.coords,
+        };
+        let cos = a.dot(&b) / (a.norm() * b.norm());
+        Some(cos.clamp(-1.0, 1.0).acos())
+    }
+
+    /// What is wrong with θ `theta` (rad): above the threshold, or not a number.
+    fn bend(&self, theta: f64) -> Option<String> {
+        let threshold = self.world.tether().threshold;
+        (theta.is_nan() || theta > threshold + 1e-9).then(|| {
+            format!(
+                "θ {:.3}° above the {:.1}° threshold",
+                theta.to_degrees(),
+                threshold.to_degrees()
+            )
+        })
+    }
+
+    /// The first contact, with the links at `poses` and the tool at `tool_pose`, between two
+    /// bodies for which `keep_apart` holds.
+    fn contact(
+        &self,
+        poses: &[Iso3],
+        tool_pose: &Iso3,
+        keep_apart: impl Fn(Body, Body) -> bool,
+    ) -> Option<String> {
+        let world = self.world;
+        let cable = self.cable(tool_pose);
         let mut placed: Vec<Placed> = Vec::new();
-        for (l, link) in robot.links().iter().enumerate() {
+        for (l, link) in world.robot().links().iter().enumerate() {
             for s in &link.collision {
                 placed.push(place(Body::Link(l), &*s.shape, poses[l] * s.origin));
             }
@@ -235,7 +345,7 @@ impl StateCheck<'_> {
         }
         for (i, x) in placed.iter().enumerate() {
             for y in &placed[i + 1..] {
-                if !self.must_keep_apart(x.body, y.body) || !x.aabb.intersects(&y.aabb) {
+                if !keep_apart(x.body, y.body) || !x.aabb.intersects(&y.aabb) {
                     continue;
                 }
                 match query::distance(&x.pose, x.shape, &y.pose, y.shape) {

@@ -1,6 +1,9 @@
 //! The experiment's tables in the paper's layout, beside the paper's own, and its CSV.
 
-use super::{mean_peak_torque, success_rate, Cell, GOAL_PITCHES_DEG, START_ROLLS_DEG};
+use super::{
+    mean_peak_torque, paper_success_rate, success_rate, Cell, Label, GOAL_PITCHES_DEG,
+    START_ROLLS_DEG,
+};
 use std::fmt::Write as _;
 use std::path::Path;
 use tetherplan::error::{Error, Result};
@@ -41,8 +44,30 @@ pub fn find(cells: &[Cell], constrained: bool, roll: f64, pitch: f64) -> Option<
     })
 }
 
-fn symbol(cells: &[Cell], constrained: bool, roll: f64, pitch: f64) -> &'static str {
-    find(cells, constrained, roll, pitch).map_or(" ", |c| c.label.symbol())
+/// The symbol of the cell at (`constrained`, `roll`, `pitch`) by `label(cell)`; blank
+/// where there is no such cell.
+fn symbol(
+    cells: &[Cell],
+    constrained: bool,
+    roll: f64,
+    pitch: f64,
+    label: impl Fn(&Cell) -> Label,
+) -> &'static str {
+    find(cells, constrained, roll, pitch).map_or(" ", |c| label(c).symbol())
+}
+
+/// The change from `unconstrained` to `constrained` in percent of `unconstrained`, signed,
+/// with its direction in words: `+12.3% (more)`, `-8.1% (less)`.
+pub fn relative_change(constrained: f64, unconstrained: f64) -> String {
+    let change = 100.0 * (constrained - unconstrained) / unconstrained;
+    let words = if change > 0.0 {
+        "more"
+    } else if change < 0.0 {
+        "less"
+    } else {
+        "the same"
+    };
+    format!("{change:+.1}% ({words})")
 }
 
 /// The cells of `cells` grouped by run: one (layout, cost model) group each, in the order
@@ -80,28 +105,43 @@ pub fn render_runs(cells: &[Cell], arms: &[&str]) -> String {
         .join("\n")
 }
 
-/// Both tables of one run, each beside the paper's, then the success rates, the handovers
-/// per plan and the torque comparison.
+/// Both tables of one run, each beside the paper's; the tables by the paper's criterion
+/// where any cell's label differs from ours; then the success rates by both criteria, the
+/// handovers per plan and the torque comparison.
 pub fn render(cells: &[Cell], arms: &[&str]) -> String {
     let mut out = String::new();
     let header: String = GOAL_PITCHES_DEG.iter().map(|p| format!("{p:>4}")).collect();
-    for (constrained, paper) in [(true, &PAPER_CONSTRAINED), (false, &PAPER_UNCONSTRAINED)] {
-        let name = if constrained {
-            "constrained"
-        } else {
-            "unconstrained"
-        };
-        let _ = writeln!(out, "{name}: tetherplan{:>14}paper", "");
-        let _ = writeln!(out, "roll\\pitch{header}   {header}");
-        for (row, roll) in START_ROLLS_DEG.iter().enumerate() {
-            let ours: String = GOAL_PITCHES_DEG
+    let ours = |c: &Cell| c.label;
+    let papers = |c: &Cell| c.paper_label;
+    for (criterion, label) in [
+        ("", &ours as &dyn Fn(&Cell) -> Label),
+        (", the paper's criterion", &papers),
+    ] {
+        for (constrained, paper) in [(true, &PAPER_CONSTRAINED), (false, &PAPER_UNCONSTRAINED)] {
+            let mode: Vec<&Cell> = cells
                 .iter()
-                .map(|&p| format!("{:>4}", symbol(cells, constrained, *roll, p)))
+                .filter(|c| c.constrained == constrained)
                 .collect();
-            let theirs: String = paper[row].chars().map(|c| format!("{c:>4}")).collect();
-            let _ = writeln!(out, "{:>9}°{ours}   {theirs}", roll);
+            if !criterion.is_empty() && mode.iter().all(|c| c.label == c.paper_label) {
+                continue;
+            }
+            let name = if constrained {
+                "constrained"
+            } else {
+                "unconstrained"
+            };
+            let _ = writeln!(out, "{name}{criterion}: tetherplan{:>14}paper", "");
+            let _ = writeln!(out, "roll\\pitch{header}   {header}");
+            for (row, roll) in START_ROLLS_DEG.iter().enumerate() {
+                let ours: String = GOAL_PITCHES_DEG
+                    .iter()
+                    .map(|&p| format!("{:>4}", symbol(cells, constrained, *roll, p, label)))
+                    .collect();
+                let theirs: String = paper[row].chars().map(|c| format!("{c:>4}")).collect();
+                let _ = writeln!(out, "{:>9}°{ours}   {theirs}", roll);
+            }
+            let _ = writeln!(out);
         }
-        let _ = writeln!(out);
     }
     let (paper_c, paper_u) = PAPER_SUCCESS;
     let _ = writeln!(
@@ -111,6 +151,12 @@ pub fn render(cells: &[Cell], arms: &[&str]) -> String {
         100.0 * paper_c,
         100.0 * success_rate(cells, false),
         100.0 * paper_u
+    );
+    let _ = writeln!(
+        out,
+        "success by the paper's criterion (only ×, ⋆, ⊗ fail): constrained {:.1}%, unconstrained {:.1}%",
+        100.0 * paper_success_rate(cells, true),
+        100.0 * paper_success_rate(cells, false),
     );
     for constrained in [true, false] {
         let handovers: Vec<usize> = cells
@@ -135,14 +181,18 @@ pub fn render(cells: &[Cell], arms: &[&str]) -> String {
     let paper_reduction = [PAPER_TORQUE_REDUCTION.0, PAPER_TORQUE_REDUCTION.1];
     for (i, arm) in arms.iter().enumerate() {
         let paper = paper_reduction.get(i).map_or(String::new(), |r| {
-            format!(" (paper: {:.1}% less)", 100.0 * r)
+            format!(" (paper: {})", relative_change(1.0 - r, 1.0))
         });
         match (
             mean_peak_torque(cells, true, i),
             mean_peak_torque(cells, false, i),
         ) {
             (Some(c), Some(u)) => {
-                let _ = writeln!(out, "{arm}: mean peak cable torque {c:.3} N·m constrained, {u:.3} N·m unconstrained: {:.1}% less{paper}", 100.0 * (u - c) / u);
+                let _ = writeln!(
+                    out,
+                    "{arm}: mean peak cable torque {c:.3} N·m constrained, {u:.3} N·m unconstrained: {} with the constraint{paper}",
+                    relative_change(c, u)
+                );
             }
             _ => {
                 let _ = writeln!(
@@ -173,13 +223,13 @@ pub fn median(values: &[f64]) -> f64 {
     }
 }
 
-/// Writes one row per task: layout, cost model, mode, start roll, goal pitch, label,
-/// planning time, handovers, the plan's duration of motion and each segment's (in order,
+/// Writes one row per task: layout, cost model, mode, start roll, goal pitch, our label and
+/// its symbol, the label by the paper's criterion and its symbol, planning time, handovers, the plan's duration of motion and each segment's (in order,
 /// separated by `;`; both empty without a plan), each arm's peak torque and the reason of a
 /// failure.
 pub fn write_csv(cells: &[Cell], arms: &[&str], path: &Path) -> Result<()> {
     let mut text = String::from(
-        "layout,costs,mode,start_roll_deg,goal_pitch_deg,label,symbol,planning_time_s,handovers,duration_s,segment_durations_s",
+        "layout,costs,mode,start_roll_deg,goal_pitch_deg,label,symbol,paper_label,paper_symbol,planning_time_s,handovers,duration_s,segment_durations_s",
     );
     for arm in arms {
         let _ = write!(text, ",peak_torque_{arm}_nm");
@@ -191,18 +241,23 @@ pub fn write_csv(cells: &[Cell], arms: &[&str], path: &Path) -> Result<()> {
         } else {
             "unconstrained"
         };
-        let label = serde_json::to_value(c.label)
-            .ok()
-            .and_then(|v| v.as_str().map(String::from))
-            .unwrap_or_default();
+        let name = |label: Label| {
+            serde_json::to_value(label)
+                .ok()
+                .and_then(|v| v.as_str().map(String::from))
+                .unwrap_or_default()
+        };
         let _ = write!(
             text,
-            "{},{},{mode},{},{},{label},{},{:.4},{}",
+            "{},{},{mode},{},{},{},{},{},{},{:.4},{}",
             c.layout,
             c.costs.name(),
             c.start_roll_deg,
             c.goal_pitch_deg,
+            name(c.label),
             c.label.symbol(),
+            name(c.paper_label),
+            c.paper_label.symbol(),
             c.planning_time_s,
             c.handovers
         );
