@@ -84,6 +84,63 @@ fn a_bad_scene_names_the_field() {
     assert!(stderr.contains("balancer.threshold_deg"), "{stderr}");
 }
 
+/// A scene whose `[regrasp] costs` is `"torque"` loads and plans a certified plan, and
+/// `--costs` overrides a scene's model on `plan`; an unknown name lists every model.
+#[test]
+fn the_torque_costs_plan_from_the_scene_and_the_command_line() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let text = std::fs::read_to_string(paper()).expect("paper scene");
+    let commented = "# [regrasp]\n# costs = \"tetherplan\"";
+    assert!(
+        text.contains(commented),
+        "paper.toml's [regrasp] example moved"
+    );
+    let scene = dir.path().join("torque.toml");
+    std::fs::write(
+        &scene,
+        text.replace(commented, "[regrasp]\ncosts = \"torque\"")
+            .replace(
+                "../robots/",
+                &format!("{}/../../assets/robots/", env!("CARGO_MANIFEST_DIR")),
+            ),
+    )
+    .expect("write");
+    let run = tetherplan().arg("plan").arg(&scene).output().expect("runs");
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        run.status.success() && stdout.contains("certified: yes"),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let run = tetherplan()
+        .arg("plan")
+        .arg(paper())
+        .args(["--costs", "torque"])
+        .output()
+        .expect("runs");
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    for command in ["plan", "paper"] {
+        let mut run = tetherplan();
+        run.arg(command);
+        if command == "plan" {
+            run.arg(paper());
+        }
+        let run = run.args(["--costs", "fewest"]).output().expect("runs");
+        assert_eq!(run.status.code(), Some(2), "{command}");
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert!(
+            ["--costs", "fewest", "`tetherplan`", "`wan`", "`torque`"]
+                .iter()
+                .all(|word| stderr.contains(word)),
+            "{command}: {stderr}"
+        );
+    }
+}
+
 #[test]
 fn an_unknown_planner_lists_the_valid_ones() {
     let run = tetherplan()

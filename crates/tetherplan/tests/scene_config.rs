@@ -464,7 +464,9 @@ fn wrong_types_and_enum_values_are_named() {
     );
     assert_field(&append("[planner]\nseed = -1"), "planner.seed");
     let message = assert_field(&append("[regrasp]\ncosts = \"fewest\""), "regrasp.costs");
-    assert!(message.contains("wan"), "{message}");
+    for name in ["tetherplan", "wan", "torque"] {
+        assert!(message.contains(name), "{name}: {message}");
+    }
 }
 
 #[test]
@@ -476,6 +478,10 @@ fn the_regrasp_cost_model_is_read_from_the_scene() {
         .parse(&append("[planner]\nseed = 9\n[regrasp]\ncosts = \"wan\""))
         .expect("parses");
     assert_eq!(wan.regrasp.costs, CostModel::Wan);
+    let torque = fixture
+        .parse(&append("[regrasp]\ncosts = \"torque\""))
+        .expect("parses");
+    assert_eq!(torque.regrasp.costs, CostModel::Torque);
 }
 
 #[test]

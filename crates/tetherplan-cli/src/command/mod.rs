@@ -71,6 +71,18 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
     }
 }
 
+/// Parses a cost model's name for clap (`--costs`); the message lists every name.
+fn parse_cost_model(
+    name: &str,
+) -> std::result::Result<tetherplan::regrasp::graph::CostModel, String> {
+    tetherplan::regrasp::graph::CostModel::from_name(name).ok_or_else(|| {
+        format!(
+            "unknown cost model `{name}` (expected one of {})",
+            tetherplan::regrasp::graph::CostModel::names()
+        )
+    })
+}
+
 /// Loads a scene file, with the number of sampled grasps overridden when given.
 fn load(path: &Path, sampled_grasps: Option<usize>) -> Result<Scene> {
     let mut config = tetherplan::scene::load_scene(path)?;

@@ -1,7 +1,7 @@
 //! `tetherplan paper`: the paper's experiment on one or more layouts, its tables, files,
 //! plots and pages.
 
-use super::{arm_names, load, plot_both};
+use super::{arm_names, load, parse_cost_model, plot_both};
 use crate::error::{CliError, Result};
 use crate::experiment::{self, table};
 use crate::report::{plots, viewer};
@@ -20,9 +20,10 @@ pub struct PaperArgs {
     #[arg(long = "scene", default_value = "assets/scenes/paper.toml")]
     pub scenes: Vec<PathBuf>,
     /// The regrasp graph's edge-cost models, comma separated: `tetherplan` (handovers
-    /// cost more, transfers more the more the tool turns) and `wan` (Wan et al.'s: every
-    /// edge 1, ties shuffled by the scene's planner seed) [default: each scene's
-    /// `[regrasp] costs`].
+    /// cost more, transfers more the more the tool turns), `wan` (Wan et al.'s: every
+    /// edge 1, ties shuffled by the scene's planner seed) and `torque` (tetherplan's, plus
+    /// the cable-induced torque and the θ margin where the tool is held) [default: each
+    /// scene's `[regrasp] costs`].
     #[arg(long, value_delimiter = ',', value_parser = parse_cost_model)]
     pub costs: Vec<CostModel>,
     /// Write `experiment.csv` and `experiment.json` (with the plans) into this folder.
@@ -41,12 +42,6 @@ pub struct PaperArgs {
     /// there are several).
     #[arg(long)]
     pub html: Option<PathBuf>,
-}
-
-/// Parses a cost model's name for clap.
-fn parse_cost_model(name: &str) -> std::result::Result<CostModel, String> {
-    CostModel::from_name(name)
-        .ok_or_else(|| format!("unknown cost model `{name}` (expected `tetherplan` or `wan`)"))
 }
 
 /// The experiment's most telling task for the θ and torque plots: of the tasks with a

@@ -1,7 +1,7 @@
 //! `tetherplan plan SCENE`: plans the scene's task and prints its summary; writes the plan,
 //! its trajectory, its viewer page and its plots on request.
 
-use super::{arm_names, load, plot_both};
+use super::{arm_names, load, parse_cost_model, plot_both};
 use crate::error::{CliError, Result};
 use crate::report::{plots, summary::plan_summary, viewer, write_plan_json};
 use clap::{Args, ValueEnum};
@@ -34,6 +34,10 @@ pub struct PlanArgs {
     /// Override the scene's seed.
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Override the scene's edge-cost model of the regrasp graph (`regrasp.costs`):
+    /// `tetherplan`, `wan` or `torque` (see `tetherplan paper --help`).
+    #[arg(long, value_parser = parse_cost_model)]
+    pub costs: Option<tetherplan::regrasp::graph::CostModel>,
     /// Override the scene's number of sampled grasps (`task.sampled_grasps`).
     #[arg(long)]
     pub sampled_grasps: Option<usize>,
@@ -119,6 +123,9 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         scene.settings.planner.seed = seed;
     }
     let mut regrasp_settings = scene.regrasp_settings()?;
+    if let Some(model) = args.costs {
+        regrasp_settings.costs = model.costs(scene.settings.planner.seed);
+    }
     if let Some(positions) = args.handover_positions {
         regrasp_settings.handover.positions = Some(parse_positions(&positions)?);
     }

@@ -48,8 +48,11 @@ pub struct SceneConfig {
 #[serde(deny_unknown_fields)]
 pub struct RegraspConfig {
     /// The edge-cost model: `"tetherplan"` (handovers cost two transfers, a transfer more
-    /// the more the tool turns) or `"wan"` (Wan et al.'s: every edge 1, ties between
-    /// equally short routes shuffled by `planner.seed`) (default: `"tetherplan"`).
+    /// the more the tool turns), `"wan"` (Wan et al.'s: every edge 1, ties between
+    /// equally short routes shuffled by `planner.seed`) or `"torque"` (tetherplan's, a
+    /// transfer costing more the larger the cable-induced joint torque and the smaller the θ
+    /// margin where the tool is held: `regrasp::graph::Costs::torque`) (default:
+    /// `"tetherplan"`).
     #[serde(default)]
     pub costs: CostModel,
 }
@@ -392,7 +395,8 @@ pub fn deserialize_params<'de, D: Deserializer<'de>>(
     Ok(raw.into_iter().map(|(k, v)| (k, v.0)).collect())
 }
 
-/// The named edge-cost models (the scene's `[regrasp] costs`, `tetherplan paper --costs`).
+/// The named edge-cost models (the scene's `[regrasp] costs`, `tetherplan plan --costs`,
+/// `tetherplan paper --costs`).
 #[derive(
     Debug, Clone, Copy, Default, PartialEq, Eq, Hash, serde::Deserialize, serde::Serialize,
 )]
@@ -404,22 +408,38 @@ pub enum CostModel {
     Tetherplan,
     /// Wan et al.'s (`Costs::wan`): every edge 1, ties shuffled by the seed.
     Wan,
+    /// tetherplan's costs with the cable's load (`Costs::torque`): a transfer costs more the
+    /// larger the cable-induced joint torque and the smaller the θ margin where the arm
+    /// holds the tool.
+    Torque,
 }
 
 impl CostModel {
+    /// Every cost model, in the order their names are listed in messages.
+    pub const ALL: [CostModel; 3] = [CostModel::Tetherplan, CostModel::Wan, CostModel::Torque];
+
     /// The model's name, as in scene files and on the command line.
     pub fn name(self) -> &'static str {
         match self {
             CostModel::Tetherplan => "tetherplan",
             CostModel::Wan => "wan",
+            CostModel::Torque => "torque",
         }
     }
 
-    /// The model called `name` (`tetherplan` or `wan`).
+    /// The model called `name` (one of [`CostModel::names`]).
     pub fn from_name(name: &str) -> Option<Self> {
-        [CostModel::Tetherplan, CostModel::Wan]
-            .into_iter()
-            .find(|m| m.name() == name)
+        CostModel::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// Every model's name, quoted and separated by commas, for messages: "`tetherplan`,
+    /// `wan`, `torque`".
+    pub fn names() -> String {
+        CostModel::ALL
+            .iter()
+            .map(|m| format!("`{}`", m.name()))
+            .collect::<Vec<_>>()
+            .join(", ")
     }
 }
 

@@ -1,12 +1,13 @@
 //! The node and edge tests of a task's regrasp graph, each run at most once, when the
 //! search first asks for it.
 
-use super::graph::{Edge, Node, Place};
+use super::graph::{Costs, Edge, Node, Place};
 use super::RegraspSettings;
 use crate::error::{Error, Result};
 use crate::grasp::{Grasp, Gripper};
 use crate::math::Iso3;
 use crate::motion::checker::ArmChecker;
+use crate::task::held_load;
 use crate::task::steps::{Branches, Stepper, ThenCarry};
 use crate::task::{PlanSettings, Task};
 use crate::world::{Group, World};
@@ -49,6 +50,8 @@ pub(super) struct NodeTests<'w> {
     reaches: RefCell<HashMap<Node, bool>>,
     lets_go: RefCell<HashMap<Node, bool>>,
     reaches_goal: RefCell<HashMap<Node, bool>>,
+    /// [`NodeTests::peak_torque`] of each node asked for.
+    peak_torques: RefCell<HashMap<Node, Option<f64>>>,
     /// Whether two grippers (arm and grasp each) can hold the tool together, decided once in
     /// the tool frame and reused at every pose.
     shareable: RefCell<HashMap<[(usize, usize); 2], bool>>,
@@ -135,6 +138,7 @@ impl<'w> NodeTests<'w> {
             reaches: RefCell::new(HashMap::new()),
             lets_go: RefCell::new(HashMap::new()),
             reaches_goal: RefCell::new(HashMap::new()),
+            peak_torques: RefCell::new(HashMap::new()),
             shareable: RefCell::new(HashMap::new()),
         })
     }
@@ -369,15 +373,68 @@ impl<'w> NodeTests<'w> {
     /// cheaper.
     pub(super) fn reaches(&self, node: &Node) -> Result<bool> {
         Self::cached(&self.reaches, node, || {
-            let group = self.arm(node)?.group;
-            let q = self.after.configuration();
-            let target = self.world.arm_base_pose(group, q).inverse()
-                * (self.pose(node.place) * self.grasp(node)?.pose);
-            Ok(!group
-                .ik()
-                .solve_all(&target, &crate::world::arm_values(q, group.chain()))?
-                .is_empty())
+            Ok(!self.holding_branches(node)?.is_empty())
         })
+    }
+
+    /// The full configurations, the other arms at rest, in which the arm of `node` holds the
+    /// tool with its grasp at its place: its IK branches within the joint limits, nearest
+    /// the rest configuration first (no collision or θ test).
+    fn holding_branches(&self, node: &Node) -> Result<Vec<Vec<f64>>> {
+        let group = self.arm(node)?.group;
+        let q = self.after.configuration();
+        let target = self.world.arm_base_pose(group, q).inverse()
+            * (self.pose(node.place) * self.grasp(node)?.pose);
+        let branches = group
+            .ik()
+            .solve_all(&target, &crate::world::arm_values(q, group.chain()))?;
+        Ok(branches
+            .into_iter()
+            .map(|arm| {
+                let mut full = q.to_vec();
+                crate::world::set_arm(&mut full, group.chain(), &arm);
+                full
+            })
+            .collect())
+    }
+
+    /// The peak cable-induced joint torque (N·m, the largest `|τ_j|` of `τ = Jᵀ w`) on the
+    /// arm of `node` holding the tool there with its grasp, at its IK branch nearest the
+    /// rest configuration; `None` when it has none. Computed once per node.
+    pub(super) fn peak_torque(&self, node: &Node) -> Result<Option<f64>> {
+        if let Some(&known) = self.peak_torques.borrow().get(node) {
+            return Ok(known);
+        }
+        let (group, grasp) = (self.arm(node)?.group, self.grasp(node)?);
+        let peak = self.holding_branches(node)?.first().map(|q| {
+            held_load(self.world, group, &grasp.pose, q)
+                .1
+                .iter()
+                .fold(0.0, |peak: f64, t| peak.max(t.abs()))
+        });
+        self.peak_torques.borrow_mut().insert(*node, peak);
+        Ok(peak)
+    }
+
+    /// The load part of the cost of a transfer from `from` to `to` under `costs`
+    /// ([`Costs::torque`]'s formula): 0 when the costs do not weigh the load.
+    pub(super) fn transfer_load(&self, from: &Node, to: &Node, costs: &Costs) -> Result<f64> {
+        if !costs.weighs_load() {
+            return Ok(0.0);
+        }
+        let tether = self.world.tether();
+        let mut torque: f64 = 0.0;
+        let mut theta: f64 = 0.0;
+        for node in [from, to] {
+            torque = torque.max(self.peak_torque(node)?.unwrap_or(0.0));
+            theta = theta.max(tether.theta(&self.pose(node.place)));
+        }
+        Ok(costs.load(
+            torque,
+            theta,
+            tether.reference_torque(&self.world.tool().mass),
+            tether.threshold,
+        ))
     }
 
     /// Whether `edge`, from a node reached by the search (or the virtual start), is an edge

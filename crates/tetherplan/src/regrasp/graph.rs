@@ -58,6 +58,12 @@ pub struct Costs {
     /// ties go to the nodes' order, arm, then grasp, then place). With a seed, the tie order
     /// is a pseudo-random shuffle of the nodes that depends on the seed alone.
     pub tie_shuffle_seed: Option<u64>,
+    /// Weight `a` of the cable-induced joint torque in a transfer's cost (default: 0); see
+    /// [`Costs::torque`] for the formula. The search adds it ([`Graph`] itself does not know
+    /// the arms' configurations).
+    pub per_torque: f64,
+    /// Weight `b` of the θ margin in a transfer's cost (default: 0); see [`Costs::torque`].
+    pub per_margin: f64,
 }
 
 impl Default for Costs {
@@ -75,6 +81,8 @@ impl Default for Costs {
             handover: 2.0,
             per_radian: 0.1,
             tie_shuffle_seed: None,
+            per_torque: 0.0,
+            per_margin: 0.0,
         }
     }
 }
@@ -97,7 +105,81 @@ impl Costs {
             handover: 1.0,
             per_radian: 0.0,
             tie_shuffle_seed: Some(seed),
+            per_torque: 0.0,
+            per_margin: 0.0,
         }
+    }
+
+    /// tetherplan's costs ([`Costs::default`]) with the cable's load on the arm: a transfer
+    /// of the tool from node `n` to node `m` (one arm, one grasp) costs
+    ///
+    /// ```text
+    /// transfer + per_radian·turn + a·max(τ_n, τ_m)/τ_ref + b·(1 − min(margin_n, margin_m)/θ_max)
+    /// ```
+    ///
+    /// with `a` = [`Costs::per_torque`] = 1 and `b` = [`Costs::per_margin`] = 1, where, with
+    /// the arm holding the tool at the node (its IK branch nearest the rest configuration):
+    /// - `τ` is the peak cable-induced joint torque `max_j |τ_j|`, `τ = Jᵀ w`, of the wrench
+    ///   `w` that the cable's tension and the tool's weight put on the gripper;
+    /// - `τ_ref` = `T·|t_b| + m·g·|c|` ([`crate::tether::Tether::reference_torque`]): the
+    ///   moment that the tension `T` at the connection point `t_b` and the weight at the
+    ///   centre of mass `c` make about the tool frame's origin with the tool lying
+    ///   horizontal under a vertical cable. It is the scale of the torque the tool itself
+    ///   makes on the wrist joints, which bear the moment (0.313 N·m in the paper's scene:
+    ///   3 N × 0.075 m + 0.3 kg × g × 0.03 m); the force, near zero where the balancer
+    ///   carries the tool's weight, adds more only where the arm's lever is long;
+    /// - `margin = θ_max − θ` with `θ_max` the tether's threshold, so the last term is
+    ///   `b·max(θ_n, θ_m)/θ_max`: 0 for a tool hanging straight, `b` at the threshold.
+    ///
+    /// With `a = b = 1`, a torque of `τ_ref` or a bend at the threshold costs as much as a
+    /// transfer: enough to choose among the grasps, arms and handover poses of routes of
+    /// equally many motions, not enough to take two motions more (a handover costs two
+    /// transfers) for less torque. The torque and θ are those of the two ends of the
+    /// transfer, the only holding states known before the motion is planned; a handover's
+    /// load is counted in the transfers into and out of it, picking and placing carry no
+    /// load (the tool rests). Ties are broken by the nodes' order, as with
+    /// [`Costs::default`].
+    ///
+    /// ```
+    /// let c = tetherplan::regrasp::graph::Costs::torque();
+    /// assert_eq!((c.per_torque, c.per_margin), (1.0, 1.0));
+    /// assert_eq!(c.handover, tetherplan::regrasp::graph::Costs::default().handover);
+    /// ```
+    pub fn torque() -> Self {
+        Costs {
+            per_torque: 1.0,
+            per_margin: 1.0,
+            ..Costs::default()
+        }
+    }
+
+    /// Whether the costs weigh the cable's load ([`Costs::per_torque`] or
+    /// [`Costs::per_margin`] not 0): the search then needs each node's load.
+    pub fn weighs_load(&self) -> bool {
+        self.per_torque != 0.0 || self.per_margin != 0.0
+    }
+
+    /// The load part of a transfer's cost ([`Costs::torque`]) between two holding states of
+    /// peak torque `torque` (the larger of the two, N·m) and θ `theta` (the larger, rad),
+    /// with the reference torque `reference_torque` (N·m) and the threshold `threshold`
+    /// (rad). Never negative; a reference or threshold of 0 leaves its term out.
+    ///
+    /// ```
+    /// let c = tetherplan::regrasp::graph::Costs::torque();
+    /// // τ = τ_ref and θ = half the threshold: 1 + 0.5.
+    /// assert!((c.load(0.3, 0.5, 0.3, 1.0) - 1.5).abs() < 1e-12);
+    /// assert_eq!(tetherplan::regrasp::graph::Costs::default().load(0.3, 0.5, 0.3, 1.0), 0.0);
+    /// ```
+    pub fn load(&self, torque: f64, theta: f64, reference_torque: f64, threshold: f64) -> f64 {
+        let ratio = |x: f64, reference: f64| {
+            if reference > 0.0 && x.is_finite() {
+                (x / reference).max(0.0)
+            } else {
+                0.0
+            }
+        };
+        self.per_torque * ratio(torque, reference_torque)
+            + self.per_margin * ratio(theta, threshold)
     }
 
     /// The rank among routes of equal cost (smaller first) of search vertex `vertex`, which
@@ -151,6 +233,7 @@ impl CostModel {
         match self {
             CostModel::Tetherplan => Costs::default(),
             CostModel::Wan => Costs::wan(seed),
+            CostModel::Torque => Costs::torque(),
         }
     }
 }
@@ -638,11 +721,15 @@ mod tests {
 
     #[test]
     fn cost_models_are_named() {
-        for model in [CostModel::Tetherplan, CostModel::Wan] {
+        for model in CostModel::ALL {
             assert_eq!(CostModel::from_name(model.name()), Some(model));
+            assert!(CostModel::names().contains(model.name()));
         }
         assert_eq!(CostModel::from_name("fewest"), None);
         assert_eq!(CostModel::Wan.costs(3), Costs::wan(3));
+        assert_eq!(CostModel::Torque.costs(3), Costs::torque());
+        assert!(Costs::torque().weighs_load());
+        assert!(!Costs::default().weighs_load() && !Costs::wan(3).weighs_load());
     }
 
     /// With a direct route, the search tests no handover and no node beyond its cost.

@@ -106,12 +106,20 @@ pub(super) fn search_and_follow(
         start.to_vec(),
     ));
     while failures.len() < regrasp.max_motion_failures {
+        let load_error = std::cell::Cell::new(None);
         let cost = |edge: &Edge, base: f64| match edge {
             _ if removed.contains(edge) => None,
             Edge::Handover(a, b) => Some(
                 base + regrasp.costs.handover
                     * pair_failures.get(&pair(a, b)).copied().unwrap_or(0.0),
             ),
+            Edge::Transfer(a, b) => match tests.transfer_load(a, b, &regrasp.costs) {
+                Ok(load) => Some(base + load),
+                Err(e) => {
+                    load_error.set(Some(e));
+                    None
+                }
+            },
             _ => Some(base),
         };
         let mut test_error = None;
@@ -127,7 +135,7 @@ pub(super) fn search_and_follow(
                 })
             },
         );
-        if let Some(e) = test_error {
+        if let Some(e) = test_error.or(load_error.take()) {
             return Err(e);
         }
         tracing::debug!(

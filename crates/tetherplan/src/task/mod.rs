@@ -13,6 +13,8 @@ mod policy;
 #[cfg(feature = "ompl")]
 mod profile;
 #[cfg(feature = "ompl")]
+pub(crate) use profile::held_load;
+#[cfg(feature = "ompl")]
 pub mod single_arm;
 #[cfg(feature = "ompl")]
 pub mod steps;

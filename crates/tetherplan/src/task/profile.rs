@@ -1,9 +1,10 @@
 //! The physics along a plan's segments: θ, and the joint torques that the cable and the
 //! tool's weight put on the arm holding the tool (the timing is [`crate::motion::timing`]'s).
 
+use crate::math::Iso3;
 use crate::plan::ToolState;
 use crate::tether::{joint_torques, Wrench};
-use crate::world::{arm_values, World};
+use crate::world::{arm_values, Group, World};
 
 /// θ (degrees) at every waypoint, and the joint torques that the cable and the tool's weight
 /// put on the arm holding the tool (empty while no arm holds it).
@@ -26,24 +27,34 @@ pub(super) fn profiles(
                     torques.push(Vec::new());
                     continue;
                 };
-                let poses = world.link_poses(q);
-                let tcp = poses[group.chain().tip_link()];
-                let tool_pose = tcp * grasp.inverse();
-                theta.push(world.tether().theta(&tool_pose).to_degrees());
-                let wrench = world.tether().gripper_wrench(
-                    &world.tool().mass,
-                    &tool_pose,
-                    &tcp.translation.vector,
-                );
-                let to_base = poses[group.chain().base_link()].rotation.inverse();
-                let in_base = Wrench {
-                    force: to_base * wrench.force,
-                    moment: to_base * wrench.moment,
-                };
-                let jacobian = group.chain().jacobian(&arm_values(q, group.chain()));
-                torques.push(joint_torques(&jacobian, &in_base).iter().copied().collect());
+                let (th, tau) = held_load(world, group, grasp, q);
+                theta.push(th.to_degrees());
+                torques.push(tau);
             }
         }
     }
     (theta, torques)
+}
+
+/// θ (rad) of the tool and the joint torques `τ = Jᵀ w` (N·m, the arm's joint order) that
+/// the cable and the tool's weight put on `group` holding the tool with `grasp` (the TCP in
+/// the tool frame) at full configuration `q`.
+pub(crate) fn held_load(world: &World, group: &Group, grasp: &Iso3, q: &[f64]) -> (f64, Vec<f64>) {
+    let poses = world.link_poses(q);
+    let tcp = poses[group.chain().tip_link()];
+    let tool_pose = tcp * grasp.inverse();
+    let wrench =
+        world
+            .tether()
+            .gripper_wrench(&world.tool().mass, &tool_pose, &tcp.translation.vector);
+    let to_base = poses[group.chain().base_link()].rotation.inverse();
+    let in_base = Wrench {
+        force: to_base * wrench.force,
+        moment: to_base * wrench.moment,
+    };
+    let jacobian = group.chain().jacobian(&arm_values(q, group.chain()));
+    (
+        world.tether().theta(&tool_pose),
+        joint_torques(&jacobian, &in_base).iter().copied().collect(),
+    )
 }

@@ -159,6 +159,18 @@ impl Tether {
     }
 }
 
+impl Tether {
+    /// The reference torque (N·m) of the torque-aware edge costs
+    /// ([`crate::regrasp::graph::Costs::torque`]): `T·|t_b| + m·g·|c|`, the moment that the
+    /// cable's tension at the connection point and the tool's weight at its centre of mass
+    /// make about the tool frame's origin with the tool lying horizontal under a vertical
+    /// cable.
+    pub fn reference_torque(&self, tool: &ToolMass) -> f64 {
+        self.tension * self.connection_point.norm()
+            + tool.mass * GRAVITY * tool.center_of_mass.norm()
+    }
+}
+
 /// Joint torques `τ = Jᵀ w` that an external wrench `w` on the tip induces, for a geometric
 /// Jacobian `J` (rows: linear, angular) expressed in the same frame and about the same point
 /// as `w`.
@@ -257,6 +269,24 @@ mod tests {
             moment: Vec3::new(0.0, 0.0, 3.0),
         };
         assert!((joint_torques(&jac, &w)[0] - 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_reference_torque_is_the_horizontal_tools_moment() {
+        let t = tether();
+        let tool = ToolMass {
+            mass: 1.0,
+            center_of_mass: Vec3::new(0.0, 0.0, -0.1),
+        };
+        // Lying horizontal, the cable pulls up 0.1 m from the origin, the weight pulls down
+        // 0.1 m on the other side: both turn the same way.
+        let lying = iso_xyz_rpy([0.0, 0.0, 1.0], [FRAC_PI_2, 0.0, 0.0]);
+        let mut vertical = t.clone();
+        vertical.anchor = t.connection_world(&lying) + Vec3::new(0.0, 0.0, 1.0);
+        let w = vertical.gripper_wrench(&tool, &lying, &lying.translation.vector);
+        let expected = 10.0 * 0.1 + GRAVITY * 0.1;
+        assert!((t.reference_torque(&tool) - expected).abs() < 1e-12);
+        assert!((w.moment.norm() - expected).abs() < 1e-9, "{:?}", w.moment);
     }
 
     #[test]
