@@ -224,9 +224,9 @@ pub fn median(values: &[f64]) -> f64 {
 }
 
 /// Writes one row per task: layout, cost model, mode, start roll, goal pitch, our label and
-/// its symbol, the label by the paper's criterion and its symbol, planning time, handovers, the plan's duration of motion and each segment's (in order,
-/// separated by `;`; both empty without a plan), each arm's peak torque and the reason of a
-/// failure.
+/// its symbol, the label by the paper's criterion and its symbol, planning time, handovers,
+/// the plan's duration of motion and each segment's (in order, separated by `;`; both empty
+/// without a plan), each arm's peak torque and the reason of a failure.
 pub fn write_csv(cells: &[Cell], arms: &[&str], path: &Path) -> Result<()> {
     let mut text = String::from(
         "layout,costs,mode,start_roll_deg,goal_pitch_deg,label,symbol,paper_label,paper_symbol,planning_time_s,handovers,duration_s,segment_durations_s",
