@@ -136,7 +136,7 @@ pub fn paper_findings(world: &World, plan: &Plan, settings: &OracleSettings) -> 
         walk(&segment.curve(), settings.max_joint_step, |q, along| {
             let poses = own_forward_kinematics(world, q);
             let tool_pose = state.tool_pose(&poses);
-            if let Some(theta) = state.theta(&tool_pose) {
+            if let Some(theta) = tool_pose.and_then(|pose| state.theta(&pose)) {
                 findings.max_theta_deg = findings.max_theta_deg.max(theta.to_degrees());
                 if findings.bend.is_none() {
                     findings.bend = state.bend(theta).map(|what| finding(along, what));
@@ -144,7 +144,7 @@ pub fn paper_findings(world: &World, plan: &Plan, settings: &OracleSettings) -> 
             }
             if !grasped && findings.cable_before_grasp.is_none() {
                 findings.cable_before_grasp = state
-                    .contact(&poses, &tool_pose, |x, y| {
+                    .contact(&poses, tool_pose.as_ref(), |x, y| {
                         matches!(
                             (x, y),
                             (Body::Cable, Body::Link(_)) | (Body::Link(_), Body::Cable)
@@ -222,8 +222,8 @@ struct StateCheck<'w> {
     world: &'w World,
     /// The arm holding the tool, and the tool's pose in its TCP frame.
     holder: Option<(&'w tetherplan::world::Group, Iso3)>,
-    /// Where the tool rests when no arm holds it.
-    resting: Iso3,
+    /// Where the tool rests when no arm holds it (neither: there is no tool, nor its cable).
+    resting: Option<Iso3>,
     /// Whether the tool has been transferred at or before this segment.
     grasped: bool,
 }
@@ -249,14 +249,14 @@ impl<'w> StateCheck<'w> {
                 Ok(group) => Some((group, grasp.inverse())),
                 Err(_) => return Err(format!("unknown arm `{arm}`")),
             },
-            ToolState::Resting { .. } => None,
+            ToolState::Resting { .. } | ToolState::Absent => None,
         };
         Ok(StateCheck {
             world,
             holder,
             resting: match segment.tool {
-                ToolState::Resting { pose } => pose,
-                ToolState::Held { .. } => Iso3::identity(),
+                ToolState::Resting { pose } => Some(pose),
+                ToolState::Held { .. } | ToolState::Absent => None,
             },
             grasped,
         })
@@ -277,16 +277,21 @@ impl<'w> StateCheck<'w> {
         }
         let poses = own_forward_kinematics(self.world, q);
         let tool_pose = self.tool_pose(&poses);
-        if let Some(what) = self.theta(&tool_pose).and_then(|theta| self.bend(theta)) {
+        if let Some(what) = tool_pose
+            .and_then(|pose| self.theta(&pose))
+            .and_then(|theta| self.bend(theta))
+        {
             return Some(what);
         }
-        self.contact(&poses, &tool_pose, |x, y| self.must_keep_apart(x, y))
+        self.contact(&poses, tool_pose.as_ref(), |x, y| {
+            self.must_keep_apart(x, y)
+        })
     }
 
-    /// The tool's pose with the links at `poses`.
-    fn tool_pose(&self, poses: &[Iso3]) -> Iso3 {
+    /// The tool's pose with the links at `poses`; `None` without a tool.
+    fn tool_pose(&self, poses: &[Iso3]) -> Option<Iso3> {
         match self.holder {
-            Some((group, tool_in_tcp)) => poses[group.chain().tip_link()] * tool_in_tcp,
+            Some((group, tool_in_tcp)) => Some(poses[group.chain().tip_link()] * tool_in_tcp),
             None => self.resting,
         }
     }
@@ -318,24 +323,26 @@ impl<'w> StateCheck<'w> {
         })
     }
 
-    /// The first contact, with the links at `poses` and the tool at `tool_pose`, between two
-    /// bodies for which `keep_apart` holds.
+    /// The first contact, with the links at `poses` and the tool at `tool_pose` (neither the
+    /// tool nor its cable when `None`), between two bodies for which `keep_apart` holds.
     fn contact(
         &self,
         poses: &[Iso3],
-        tool_pose: &Iso3,
+        tool_pose: Option<&Iso3>,
         keep_apart: impl Fn(Body, Body) -> bool,
     ) -> Option<String> {
         let world = self.world;
-        let cable = self.cable(tool_pose);
+        let cable = tool_pose.and_then(|pose| self.cable(pose));
         let mut placed: Vec<Placed> = Vec::new();
         for (l, link) in world.robot().links().iter().enumerate() {
             for s in &link.collision {
                 placed.push(place(Body::Link(l), &*s.shape, poses[l] * s.origin));
             }
         }
-        for s in &world.tool().shapes {
-            placed.push(place(Body::Tool, &*s.shape, tool_pose * s.origin));
+        if let Some(tool_pose) = tool_pose {
+            for s in &world.tool().shapes {
+                placed.push(place(Body::Tool, &*s.shape, tool_pose * s.origin));
+            }
         }
         for (o, obstacle) in world.obstacles().iter().enumerate() {
             placed.push(place(Body::Obstacle(o), &*obstacle.shape, obstacle.pose));
