@@ -181,6 +181,7 @@ fn minimal_scene_parses_with_defaults() {
     assert!(scene.planner.simplify);
     assert_eq!(scene.planner.resolution, 0.005);
     assert_eq!(scene.planner.seed, 1);
+    assert_eq!(scene.planner.max_blend_deviation_deg, 0.25);
     assert!(scene.planner.params.is_empty());
     assert_eq!(scene.certify.max_joint_step_deg, 0.5);
     assert!((scene.certify.max_joint_step_rad() - 0.5f64.to_radians()).abs() < 1e-15);
@@ -568,6 +569,12 @@ fn planner_and_certify_ranges() {
     assert_field(&append("[planner]\nresolution = 1.0"), "planner.resolution");
     assert_field(&append("[planner]\nresolution = 0.0"), "planner.resolution");
     assert_field(&append("[planner]\nname = \"\""), "planner.name");
+    for deviation in ["-0.1", "6.0"] {
+        assert_field(
+            &append(&format!("[planner]\nmax_blend_deviation_deg = {deviation}")),
+            "planner.max_blend_deviation_deg",
+        );
+    }
     assert_field(
         &append("[certify]\nmax_joint_step_deg = 0.0"),
         "certify.max_joint_step_deg",

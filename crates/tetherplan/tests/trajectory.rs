@@ -200,3 +200,31 @@ fn the_paper_plan_runs_its_certified_curve_without_stopping_at_each_turn() {
         .iter()
         .all(|a| (a.to_degrees() - 180.0).abs() < 1e-9));
 }
+
+#[test]
+fn the_scene_file_sets_the_blend_deviation_and_zero_stops_at_every_corner() {
+    let (scene, blended) = paper_plan();
+    assert!((scene.settings.max_blend_deviation - 0.25f64.to_radians()).abs() < 1e-15);
+    assert!(blended
+        .segments
+        .iter()
+        .any(|s| s.blends.iter().any(|&b| b > 0.0)));
+    let mut config = support::paper_config();
+    config.planner.max_blend_deviation_deg = 0.0;
+    let scene = Scene::from_config(config).expect("the paper scene without blends");
+    assert_eq!(scene.settings.max_blend_deviation, 0.0);
+    let plan = regrasp::plan(
+        &scene.world,
+        &scene.task,
+        &scene.settings,
+        &RegraspSettings::default(),
+    )
+    .expect("the paper task plans without blends");
+    assert!(plan.certified(), "{:?}", plan.failure());
+    assert!(plan
+        .segments
+        .iter()
+        .all(|s| s.blends.iter().all(|&b| b == 0.0)));
+    // Stopping at every corner takes longer than running through them.
+    assert!(plan.duration() > blended.duration());
+}

@@ -295,6 +295,11 @@ pub struct PlannerConfig {
     /// Take a free motion's straight joint-space path to the nearest goal when it is valid,
     /// before asking OMPL (default: true).
     pub straight_first: bool,
+    /// Largest joint-space distance (degrees) by which the blends that round a path's
+    /// corners may stray from the certified path, in [0, 5.73] (0.1 rad); the certifier
+    /// proves the blended curve within it. 0: no blends, the motion stops wherever its path
+    /// turns (default: 0.25).
+    pub max_blend_deviation_deg: f64,
     /// `[planner.params]`: planner parameters for OMPL's `ParamSet`, sorted by key. TOML
     /// strings are kept, integers and floats are written in Rust's shortest form, booleans
     /// become `"1"`/`"0"` (default: none).
@@ -312,6 +317,7 @@ impl Default for PlannerConfig {
             seed: 1,
             max_iterations: 0,
             straight_first: true,
+            max_blend_deviation_deg: 0.25,
             params: BTreeMap::new(),
         }
     }

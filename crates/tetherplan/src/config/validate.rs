@@ -70,6 +70,13 @@ fn check(scene: &SceneConfig) -> Result<()> {
             format!("{} is outside (0, 1)", p.resolution),
         ));
     }
+    fields::within(
+        "planner.max_blend_deviation_deg",
+        p.max_blend_deviation_deg,
+        0.0,
+        0.1f64.to_degrees(),
+        "°",
+    )?;
     fields::positive(
         "certify.max_joint_step_deg",
         scene.certify.max_joint_step_deg,

@@ -67,6 +67,7 @@ impl Scene {
                 max_joint_step: config.certify.max_joint_step_rad(),
             },
             straight_first: p.straight_first,
+            max_blend_deviation: p.max_blend_deviation_deg.to_radians(),
             ..PlanSettings::default()
         };
         Ok(Scene {
