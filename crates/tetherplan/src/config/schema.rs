@@ -48,8 +48,11 @@ pub struct SceneConfig {
 #[serde(deny_unknown_fields)]
 pub struct RegraspConfig {
     /// The edge-cost model: `"tetherplan"` (handovers cost two transfers, a transfer more
-    /// the more the tool turns) or `"wan"` (Wan et al.'s: every edge 1, ties between
-    /// equally short routes shuffled by `planner.seed`) (default: `"tetherplan"`).
+    /// the more the tool turns), `"wan"` (Wan et al.'s: every edge 1, ties between
+    /// equally short routes shuffled by `planner.seed`) or `"torque"` (tetherplan's, a
+    /// transfer costing more the larger the cable-induced joint torque and the smaller the θ
+    /// margin where the tool is held: `regrasp::graph::Costs::torque`) (default:
+    /// `"tetherplan"`).
     #[serde(default)]
     pub costs: CostModel,
 }
@@ -295,6 +298,11 @@ pub struct PlannerConfig {
     /// Take a free motion's straight joint-space path to the nearest goal when it is valid,
     /// before asking OMPL (default: true).
     pub straight_first: bool,
+    /// Largest joint-space distance (degrees) by which the blends that round a path's
+    /// corners may stray from the certified path, in [0, 5.73] (0.1 rad); the certifier
+    /// proves the blended curve within it. 0: no blends, the motion stops wherever its path
+    /// turns (default: 0.25).
+    pub max_blend_deviation_deg: f64,
     /// `[planner.params]`: planner parameters for OMPL's `ParamSet`, sorted by key. TOML
     /// strings are kept, integers and floats are written in Rust's shortest form, booleans
     /// become `"1"`/`"0"` (default: none).
@@ -312,6 +320,7 @@ impl Default for PlannerConfig {
             seed: 1,
             max_iterations: 0,
             straight_first: true,
+            max_blend_deviation_deg: 0.25,
             params: BTreeMap::new(),
         }
     }
@@ -392,7 +401,8 @@ pub fn deserialize_params<'de, D: Deserializer<'de>>(
     Ok(raw.into_iter().map(|(k, v)| (k, v.0)).collect())
 }
 
-/// The named edge-cost models (the scene's `[regrasp] costs`, `tetherplan paper --costs`).
+/// The named edge-cost models (the scene's `[regrasp] costs`, `tetherplan plan --costs`,
+/// `tetherplan paper --costs`).
 #[derive(
     Debug, Clone, Copy, Default, PartialEq, Eq, Hash, serde::Deserialize, serde::Serialize,
 )]
@@ -404,22 +414,38 @@ pub enum CostModel {
     Tetherplan,
     /// Wan et al.'s (`Costs::wan`): every edge 1, ties shuffled by the seed.
     Wan,
+    /// tetherplan's costs with the cable's load (`Costs::torque`): a transfer costs more the
+    /// larger the cable-induced joint torque and the smaller the θ margin where the arm
+    /// holds the tool.
+    Torque,
 }
 
 impl CostModel {
+    /// Every cost model, in the order their names are listed in messages.
+    pub const ALL: [CostModel; 3] = [CostModel::Tetherplan, CostModel::Wan, CostModel::Torque];
+
     /// The model's name, as in scene files and on the command line.
     pub fn name(self) -> &'static str {
         match self {
             CostModel::Tetherplan => "tetherplan",
             CostModel::Wan => "wan",
+            CostModel::Torque => "torque",
         }
     }
 
-    /// The model called `name` (`tetherplan` or `wan`).
+    /// The model called `name` (one of [`CostModel::names`]).
     pub fn from_name(name: &str) -> Option<Self> {
-        [CostModel::Tetherplan, CostModel::Wan]
-            .into_iter()
-            .find(|m| m.name() == name)
+        CostModel::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// Every model's name, quoted and separated by commas, for messages: "`tetherplan`,
+    /// `wan`, `torque`".
+    pub fn names() -> String {
+        CostModel::ALL
+            .iter()
+            .map(|m| format!("`{}`", m.name()))
+            .collect::<Vec<_>>()
+            .join(", ")
     }
 }
 
