@@ -43,7 +43,7 @@ pub struct NumericIkSettings {
     /// a start that stops improving ends early.
     pub restarts: usize,
     /// At most this many distinct solutions from [`NumericIk::solve_branches`] (default 5: on
-    /// the Panda, 4.2 of them valid on average, `tests/panda_ik.rs`).
+    /// the Panda, 4.92 of them valid on average in `tests/panda_ik.rs`, 2026-12-24).
     pub branches: usize,
     /// Iterations one call may spend over all its starts and walks: it bounds the cost of a
     /// pose that has no solution (default 1000).
@@ -85,8 +85,16 @@ pub struct NumericIk {
     settings: NumericIkSettings,
 }
 
-/// Iterations over which a start must cut its squared error by [`STALL_FACTOR`] to go on.
-const STALL_ITERATIONS: usize = 6;
+/// Iterations over which a start must cut its squared error by [`STALL_FACTOR`] to go on
+/// (4: a start that fails is dropped sooner, and on the Panda's bench poses no fewer
+/// branches are found; 3 begins to lose some).
+const STALL_ITERATIONS: usize = 4;
+
+/// Random configurations drawn for each random start, of which the search iterates from the
+/// one whose tip lies nearest the target: a forward-kinematics pass each (about 0.3 µs on
+/// the Panda) against some 20 iterations for a start that fails (4: fewer starts fail, 8
+/// gains little more on the Panda's bench poses).
+const START_CANDIDATES: usize = 4;
 
 /// See [`STALL_ITERATIONS`].
 const STALL_FACTOR: f64 = 0.5;
@@ -185,7 +193,7 @@ impl NumericIk {
                     .map(|(i, &v)| self.clamp(i, v))
                     .collect()
             } else {
-                self.random_start(&mut rng)
+                self.random_start(target, &mut rng)
             };
             let Some(q) = self.iterate(target, q, &mut work) else {
                 continue;
@@ -258,8 +266,26 @@ impl NumericIk {
         (target.translation.vector - first).norm() <= reach + self.settings.tolerance_position
     }
 
-    /// A start drawn uniformly within the joint limits (0, clamped, for an unbounded joint).
-    fn random_start(&self, rng: &mut ChaCha8Rng) -> Vec<f64> {
+    /// A random start: of [`START_CANDIDATES`] configurations drawn uniformly within the
+    /// joint limits, the one whose tip lies nearest the position of `target`.
+    fn random_start(&self, target: &Iso3, rng: &mut ChaCha8Rng) -> Vec<f64> {
+        let gap =
+            |q: &[f64]| (self.chain.fk(q).translation.vector - target.translation.vector).norm();
+        let mut best = self.uniform_start(rng);
+        let mut nearest = gap(&best);
+        for _ in 1..START_CANDIDATES {
+            let q = self.uniform_start(rng);
+            let d = gap(&q);
+            if d < nearest {
+                (best, nearest) = (q, d);
+            }
+        }
+        best
+    }
+
+    /// A configuration drawn uniformly within the joint limits (0, clamped, for an unbounded
+    /// joint).
+    fn uniform_start(&self, rng: &mut ChaCha8Rng) -> Vec<f64> {
         (0..self.chain.dof())
             .map(|i| {
                 let (lo, hi) = (self.chain.lower()[i], self.chain.upper()[i]);
