@@ -228,3 +228,38 @@ fn the_scene_file_sets_the_blend_deviation_and_zero_stops_at_every_corner() {
     // Stopping at every corner takes longer than running through them.
     assert!(plan.duration() > blended.duration());
 }
+
+#[test]
+fn a_refused_blend_stops_the_motion_at_its_corner_only() {
+    // On the handover layout the transfers run θ within a fraction of a degree of the
+    // threshold: some of their corners cannot be blended, the others still are.
+    let scene = support::bundled_scene("paper_handover.toml");
+    let plan = regrasp::plan(
+        &scene.world,
+        &scene.task,
+        &scene.settings,
+        &RegraspSettings::default(),
+    )
+    .expect("the handover task plans");
+    assert!(plan.certified(), "{:?}", plan.failure());
+    let partly_blended = plan.segments.iter().any(|s| {
+        let turns: Vec<usize> = (1..s.path.len().saturating_sub(1))
+            .filter(|&i| {
+                let (a, m, c) = (&s.path[i - 1], &s.path[i], &s.path[i + 1]);
+                let u: Vec<f64> = m.iter().zip(a).map(|(y, x)| y - x).collect();
+                let v: Vec<f64> = c.iter().zip(m).map(|(y, x)| y - x).collect();
+                let dot: f64 = u.iter().zip(&v).map(|(x, y)| x * y).sum();
+                let norm = |w: &[f64]| w.iter().map(|x| x * x).sum::<f64>().sqrt();
+                dot < (1.0 - 1e-9) * norm(&u) * norm(&v)
+            })
+            .collect();
+        turns.iter().any(|&i| s.blends[i] > 0.0) && turns.iter().any(|&i| s.blends[i] == 0.0)
+    });
+    assert!(
+        partly_blended,
+        "no segment keeps some blends and stops at other corners"
+    );
+    // The certificate is the blended curve's: it re-certifies as timed.
+    let recertified = certify_sequence(&scene.world, &plan.motions(), &scene.settings.certify);
+    assert!(recertified.iter().all(|c| c.certified), "{recertified:?}");
+}

@@ -38,10 +38,16 @@ pub(super) fn certify_step(
     Ok(certificate)
 }
 
-/// Certifies `motion` as [`certify_step`] does, along its blended curve when it has blends:
-/// when the certifier cannot prove the curve, the motion is certified (and will be timed)
-/// along its polyline instead, so the verdict on the path is the polyline's. Returns the
-/// certificate and whether the blends were proven (and are kept).
+/// How many times a blended curve that the certifier refuses is certified again, each time
+/// without the blends next to the refusal, before the whole polyline is certified instead.
+const BLEND_RETRIES: usize = 3;
+
+/// Certifies `motion` as [`certify_step`] does, along its blended curve when it has blends.
+/// Where the certifier cannot prove the curve, the corners next to the refusal are run
+/// unblended (the motion stops there) and the curve is certified again, up to
+/// [`BLEND_RETRIES`] times; then the motion is certified (and will be timed) along its
+/// polyline, so the verdict on the path is the polyline's. Returns the certificate and the
+/// blends it proved (all zero for the polyline).
 pub(super) fn certify_blended(
     world: &World,
     index: usize,
@@ -49,18 +55,38 @@ pub(super) fn certify_blended(
     settings: &CertifySettings,
     constrained: bool,
     name: &str,
-) -> Result<(Certificate, bool)> {
-    if motion.blends.iter().any(|b| *b > 0.0) {
-        let certificate = certify_motion(world, index, motion, settings);
-        if certificate.certified {
-            return Ok((certificate, true));
+) -> Result<(Certificate, Vec<f64>)> {
+    let mut blends = motion.blends.to_vec();
+    for _ in 0..=BLEND_RETRIES {
+        if !blends.iter().any(|b| *b > 0.0) {
+            break;
+        }
+        let blended = Motion {
+            blends: &blends,
+            ..*motion
+        };
+        let certificate = certify_motion(world, index, &blended, settings);
+        let Some(failure) = &certificate.failure else {
+            return Ok((certificate, blends));
+        };
+        // A blend rounds the corner at its waypoint within the two path pieces beside it:
+        // the refusal between waypoints i and i + 1 is near the blends of both.
+        let near = failure.waypoint.floor().max(0.0) as usize;
+        let mut removed = false;
+        for blend in blends.iter_mut().skip(near).take(2) {
+            removed |= *blend > 0.0;
+            *blend = 0.0;
+        }
+        if !removed {
+            break;
         }
     }
     let polyline = Motion {
         blends: &[],
         ..*motion
     };
-    certify_step(world, index, &polyline, settings, constrained, name).map(|c| (c, false))
+    let certificate = certify_step(world, index, &polyline, settings, constrained, name)?;
+    Ok((certificate, vec![0.0; motion.blends.len()]))
 }
 
 /// The certificate of segment `index` of a finished plan: refused when it does not start at

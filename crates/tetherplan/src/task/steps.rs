@@ -81,7 +81,7 @@ struct Draft {
     tool: ToolState,
     gripper_closed: bool,
     waypoints: Vec<Vec<f64>>,
-    /// The blend length at each waypoint (zeros when the curve was not proven).
+    /// The blend length at each waypoint (zero where the curve was not proven).
     blends: Vec<f64>,
     certificate: Certificate,
 }
@@ -825,7 +825,7 @@ impl<'w> Stepper<'w> {
             .collect();
         let tool_was_grasped =
             SegmentKind::grasped_after(self.drafts.iter().map(|d| d.kind).chain([kind]));
-        let mut blends = blend_lengths(&waypoints, self.settings.max_blend_deviation);
+        let blends = blend_lengths(&waypoints, self.settings.max_blend_deviation);
         let motion = Motion {
             waypoints: &waypoints,
             blends: &blends,
@@ -833,7 +833,7 @@ impl<'w> Stepper<'w> {
             tool_was_grasped,
             events: &[],
         };
-        let (certificate, blended) = certify_blended(
+        let (certificate, blends) = certify_blended(
             self.world,
             self.drafts.len(),
             &motion,
@@ -841,9 +841,6 @@ impl<'w> Stepper<'w> {
             self.constrained,
             &name,
         )?;
-        if !blended {
-            blends.iter_mut().for_each(|b| *b = 0.0);
-        }
         if let Some(last) = waypoints.last() {
             self.q.clone_from(last);
         }
