@@ -39,14 +39,14 @@ pub(super) fn certify_step(
 }
 
 /// How many times a blended curve that the certifier refuses is certified again, each time
-/// without the blends next to the refusal, before the whole polyline is certified instead.
+/// with smaller blends next to the refusal, before the whole polyline is certified instead.
 const BLEND_RETRIES: usize = 3;
 
 /// Certifies `motion` as [`certify_step`] does, along its blended curve when it has blends.
-/// Where the certifier cannot prove the curve, the corners next to the refusal are run
-/// unblended (the motion stops there) and the curve is certified again, up to
-/// [`BLEND_RETRIES`] times; then the motion is certified (and will be timed) along its
-/// polyline, so the verdict on the path is the polyline's. Returns the certificate and the
+/// Where the certifier cannot prove the curve, the blends of the corners next to the refusal
+/// shrink to a quarter, then to nothing (the motion stops there), and the curve is certified
+/// again, up to [`BLEND_RETRIES`] times; then the motion is certified (and will be timed)
+/// along its polyline, so the verdict on the path is the polyline's. Returns the certificate and the
 /// blends it proved (all zero for the polyline).
 pub(super) fn certify_blended(
     world: &World,
@@ -69,15 +69,27 @@ pub(super) fn certify_blended(
         let Some(failure) = &certificate.failure else {
             return Ok((certificate, blends));
         };
-        // A blend rounds the corner at its waypoint within the two path pieces beside it:
-        // the refusal between waypoints i and i + 1 is near the blends of both.
-        let near = failure.waypoint.floor().max(0.0) as usize;
-        let mut removed = false;
-        for blend in blends.iter_mut().skip(near).take(2) {
-            removed |= *blend > 0.0;
-            *blend = 0.0;
+        // A blend rounds its corner within half of each leg beside it: a refusal between two
+        // corners is near the blends of those two, the nearest blended waypoints on either
+        // side. Each is first cut to a quarter (a quarter of the deviation), then removed.
+        let at = failure.waypoint.max(0.0);
+        let before = (0..=at.floor() as usize)
+            .rev()
+            .find(|&i| blends.get(i).is_some_and(|b| *b > 0.0));
+        let after = (at.ceil() as usize..blends.len()).find(|&i| blends[i] > 0.0);
+        let mut changed = false;
+        for i in [before, after.filter(|&a| Some(a) != before)]
+            .into_iter()
+            .flatten()
+        {
+            changed = true;
+            blends[i] = if blends[i] == motion.blends[i] {
+                blends[i] / 4.0
+            } else {
+                0.0
+            };
         }
-        if !removed {
+        if !changed {
             break;
         }
     }
