@@ -17,16 +17,21 @@ use tetherplan::scene::Scene;
 use tetherplan::trajectory::Trajectory;
 use tetherplan::Error;
 
-/// The paper scene and its task's plan.
-fn paper_plan() -> (Scene, Plan) {
-    let scene = support::paper();
-    let plan = regrasp::plan(
+/// The plan of `scene`'s task.
+fn planned(scene: &Scene) -> Plan {
+    regrasp::plan(
         &scene.world,
         &scene.task,
         &scene.settings,
         &RegraspSettings::default(),
     )
-    .expect("the paper task plans");
+    .unwrap_or_else(|e| panic!("the task plans: {e}"))
+}
+
+/// The paper scene and its task's plan.
+fn paper_plan() -> (Scene, Plan) {
+    let scene = support::paper();
+    let plan = planned(&scene);
     (scene, plan)
 }
 
@@ -213,13 +218,7 @@ fn the_scene_file_sets_the_blend_deviation_and_zero_stops_at_every_corner() {
     config.planner.max_blend_deviation_deg = 0.0;
     let scene = Scene::from_config(config).expect("the paper scene without blends");
     assert_eq!(scene.settings.max_blend_deviation, 0.0);
-    let plan = regrasp::plan(
-        &scene.world,
-        &scene.task,
-        &scene.settings,
-        &RegraspSettings::default(),
-    )
-    .expect("the paper task plans without blends");
+    let plan = planned(&scene);
     assert!(plan.certified(), "{:?}", plan.failure());
     assert!(plan
         .segments
@@ -230,17 +229,12 @@ fn the_scene_file_sets_the_blend_deviation_and_zero_stops_at_every_corner() {
 }
 
 #[test]
-fn a_refused_blend_stops_the_motion_at_its_corner_only() {
+fn a_refused_blend_changes_only_the_corners_next_to_it() {
     // On the handover layout the transfers run θ within a fraction of a degree of the
-    // threshold: some of their corners cannot be blended, the others still are.
+    // threshold: some of their corners cannot be blended (or only a little), the others
+    // keep their blends.
     let scene = support::bundled_scene("paper_handover.toml");
-    let plan = regrasp::plan(
-        &scene.world,
-        &scene.task,
-        &scene.settings,
-        &RegraspSettings::default(),
-    )
-    .expect("the handover task plans");
+    let plan = planned(&scene);
     assert!(plan.certified(), "{:?}", plan.failure());
     let partly_blended = plan.segments.iter().any(|s| {
         let turns: Vec<usize> = (1..s.path.len().saturating_sub(1))
