@@ -10,7 +10,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use std::sync::Arc;
-use tetherplan::plan::{Plan as CorePlan, Segment as CoreSegment, ToolState, Violation};
+use tetherplan::plan::{GripKind, Plan as CorePlan, Segment as CoreSegment, ToolState, Violation};
 use tetherplan::trajectory::Trajectory;
 
 /// The time step (s) of the one-sided difference of the library's velocities that gives a
@@ -161,6 +161,35 @@ impl Plan {
     #[getter]
     fn repairs(&self) -> Vec<String> {
         self.plan.repairs.clone()
+    }
+
+    /// The grippers' events, in order: each a dict with `segment` (the index of the segment
+    /// that starts with the fingers as the event leaves them), `time` (s), `arm`, `kind`
+    /// ("close" or "open"), `width_m` (the opening after it), `joints` (finger joint names)
+    /// and `values` (their values after it, m or rad). Empty for grippers with fixed fingers.
+    #[getter]
+    fn events<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        self.plan
+            .events
+            .iter()
+            .map(|event| {
+                let dict = PyDict::new(py);
+                dict.set_item("segment", event.segment)?;
+                dict.set_item("time", event.time)?;
+                dict.set_item("arm", &event.arm)?;
+                dict.set_item(
+                    "kind",
+                    match event.kind {
+                        GripKind::Close => "close",
+                        GripKind::Open => "open",
+                    },
+                )?;
+                dict.set_item("width_m", event.width_m)?;
+                dict.set_item("joints", &event.joints)?;
+                dict.set_item("values", &event.values)?;
+                Ok(dict)
+            })
+            .collect()
     }
 
     /// Total duration (s) of the time-parameterized plan.

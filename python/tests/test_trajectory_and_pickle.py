@@ -1,6 +1,7 @@
 """The plan in time (velocities, `Plan.sample`, `Plan.trajectory`), the independent checker's
 failure as an object, and pickling: plans by their JSON, segments, every exception class."""
 
+import json
 import pickle
 from pathlib import Path
 
@@ -117,6 +118,25 @@ def test_a_plan_pickles_by_its_json_and_reads_back_exactly(plan):
     assert tetherplan.Plan.from_json(plan.to_json()).to_json() == plan.to_json()
     with pytest.raises(ValueError, match="^text: not a plan's JSON: "):
         tetherplan.Plan.from_json('{"segments": 3}')
+
+
+def test_events_read_as_the_plan_json_holds_them(plan):
+    # The paper's gripper has fixed fingers: no events. A plan with one reads it back.
+    assert plan.events == []
+    data = json.loads(plan.to_json())
+    event = {
+        "segment": 1,
+        "time": 1.25,
+        "arm": "left_arm",
+        "kind": "close",
+        "width_m": 0.021,
+        "joints": ["left_finger_joint"],
+        "values": [0.0105],
+    }
+    data["events"] = [event]
+    again = tetherplan.Plan.from_json(json.dumps(data))
+    assert again.events == [event]
+    assert pickle.loads(pickle.dumps(again)).events == [event]
 
 
 def test_a_segment_pickles_with_its_plan(plan):

@@ -59,6 +59,17 @@ class _Trajectory(TypedDict):
     acceleration: _FloatArray
     segment: npt.NDArray[np.int64]
 
+class _GripEvent(TypedDict):
+    """One of `Plan.events`: a gripper closing on the tool or opening."""
+
+    segment: int
+    time: float
+    arm: str
+    kind: Literal["close", "open"]
+    width_m: float
+    joints: list[str]
+    values: list[float]
+
 class Error(Exception):
     """Any error of tetherplan; the message is the library's."""
 
@@ -217,6 +228,9 @@ class Plan:
     @property
     def repairs(self) -> list[str]:
         """What failed before this plan was found, in order."""
+    @property
+    def events(self) -> list[_GripEvent]:
+        """The grippers' close and open events in order (empty for fixed fingers)."""
     @property
     def duration(self) -> float:
         """Total duration (s) of the timed plan."""
