@@ -9,6 +9,7 @@
 mod support;
 
 use std::path::Path;
+use tetherplan::motion::blend::corners;
 use tetherplan::motion::certify::certify_sequence;
 use tetherplan::plan::{Plan, SegmentKind};
 use tetherplan::regrasp::{self, RegraspSettings};
@@ -237,16 +238,11 @@ fn a_refused_blend_changes_only_the_corners_next_to_it() {
     let plan = planned(&scene);
     assert!(plan.certified(), "{:?}", plan.failure());
     let partly_blended = plan.segments.iter().any(|s| {
-        let turns: Vec<usize> = (1..s.path.len().saturating_sub(1))
-            .filter(|&i| {
-                let (a, m, c) = (&s.path[i - 1], &s.path[i], &s.path[i + 1]);
-                let u: Vec<f64> = m.iter().zip(a).map(|(y, x)| y - x).collect();
-                let v: Vec<f64> = c.iter().zip(m).map(|(y, x)| y - x).collect();
-                let dot: f64 = u.iter().zip(&v).map(|(x, y)| x * y).sum();
-                let norm = |w: &[f64]| w.iter().map(|x| x * x).sum::<f64>().sqrt();
-                dot < (1.0 - 1e-9) * norm(&u) * norm(&v)
-            })
-            .collect();
+        // The path's corners as the blends see them, without its two ends.
+        let corners = corners(&s.path);
+        let turns = corners
+            .get(1..corners.len().saturating_sub(1))
+            .unwrap_or(&[]);
         turns.iter().any(|&i| s.blends[i] > 0.0) && turns.iter().any(|&i| s.blends[i] == 0.0)
     });
     assert!(
