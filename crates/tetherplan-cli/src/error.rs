@@ -12,6 +12,18 @@ pub enum CliError {
         /// What is wrong with it.
         message: String,
     },
+    /// A problem file of `tetherplan bench mbm` is malformed: `field` is the path of the
+    /// offending value (`problems.box[3].cylinder[0].radius`; empty for JSON that does not
+    /// parse at all).
+    #[error("problems {}: `{field}`: {message}", file.display())]
+    Problems {
+        /// The problem file.
+        file: std::path::PathBuf,
+        /// The path of the field.
+        field: String,
+        /// What is wrong with it.
+        message: String,
+    },
     /// An error of the core library (a scene that does not load, no plan, a file not
     /// written, ...).
     #[error(transparent)]

@@ -295,16 +295,30 @@ impl World {
     ///
     /// # Errors
     /// [`Error::Invalid`] (field `environment`) for a duplicate name or an unusable shape.
-    pub fn with_obstacle(mut self, obstacle: ObstacleConfig) -> Result<Self> {
-        fields::shape("environment", &obstacle.shape, &obstacle.pose)?;
-        if self.obstacles.iter().any(|o| o.name == obstacle.name) {
-            return Err(fields::invalid(
-                "environment",
-                format!("duplicate name `{}`", obstacle.name),
-            ));
+    pub fn with_obstacle(self, obstacle: ObstacleConfig) -> Result<Self> {
+        self.with_obstacles([obstacle])
+    }
+
+    /// The same world with more static obstacles; the planner's collision model is rebuilt
+    /// once, with all of them.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] (field `environment`) for a duplicate name or an unusable shape.
+    pub fn with_obstacles(
+        mut self,
+        obstacles: impl IntoIterator<Item = ObstacleConfig>,
+    ) -> Result<Self> {
+        for obstacle in obstacles {
+            fields::shape("environment", &obstacle.shape, &obstacle.pose)?;
+            if self.obstacles.iter().any(|o| o.name == obstacle.name) {
+                return Err(fields::invalid(
+                    "environment",
+                    format!("duplicate name `{}`", obstacle.name),
+                ));
+            }
+            self.obstacles
+                .push(builder::obstacle(&obstacle, "environment")?);
         }
-        self.obstacles
-            .push(builder::obstacle(&obstacle, "environment")?);
         self.collision = planning_collision(
             &self.robot,
             &self.acm,

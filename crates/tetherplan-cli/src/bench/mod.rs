@@ -13,6 +13,9 @@
 //!
 //! Planner configurations are named, MoveIt style ([`configs`], `assets/planners.toml`).
 //!
+//! Apart from those, [`mbm`] runs the Panda MotionBenchMaker problems that VAMP ships with
+//! the single-arm RRTConnect query (`tetherplan bench mbm PROBLEMS.json`).
+//!
 //! # Seeds, threads and OMPL's global seed
 //! OMPL's `RNG::setSeed` is process-global and takes effect only once, before OMPL's first
 //! generator; [`motion::ompl`](tetherplan::motion::ompl) sets it once per process (from the first
@@ -31,6 +34,7 @@
 //! runs sequentially (OMPL's `Benchmark` silences OMPL's process-wide log while it runs).
 
 pub mod configs;
+pub mod mbm;
 pub mod motion;
 pub mod plots;
 pub mod problems;

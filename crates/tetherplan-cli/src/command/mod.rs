@@ -54,7 +54,8 @@ pub enum Command {
     /// Lists the OMPL planners tetherplan can use, with their parameters.
     Planners,
     /// Benchmarks planner configurations: the tasks' transit and transfer motions through
-    /// OMPL's Benchmark (OMPL logs), and the whole regrasp planner (CSV, JSON, table, plots).
+    /// OMPL's Benchmark (OMPL logs), and the whole regrasp planner (CSV, JSON, table, plots);
+    /// `bench mbm PROBLEMS.json`: the Panda MotionBenchMaker suite.
     Bench(bench::BenchArgs),
 }
 

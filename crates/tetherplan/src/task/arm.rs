@@ -12,6 +12,7 @@ use super::steps::{Stepper, ToolAt};
 use super::PlanSettings;
 use crate::error::{Error, NoPlanCause, Result};
 use crate::math::Iso3;
+use crate::motion::free::FreeMotion;
 use crate::plan::Plan;
 use crate::world::{arm_values, set_arm, Group, World};
 use std::time::Instant;
@@ -87,6 +88,22 @@ impl<'w> ArmCall<'w> {
     pub fn plan_qpos(self, group: &'w Group, goal: &[f64]) -> Result<Plan> {
         check_arm_values(group, goal, "goal", true)?;
         self.plan_to(group, vec![goal.to_vec()], "goal")
+    }
+
+    /// The free motion that [`ArmCall::plan_qpos`] plans for `group` to `goal`, before it is
+    /// planned: its start, goal, checker and planner settings, as `plan_qpos` builds them.
+    /// [`FreeMotion::plan`] plans it alone (no certification, no timing), which is the query
+    /// a benchmark of the planner times.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] for a `goal` of the wrong length, not finite or outside the joint
+    /// limits; the checker's errors.
+    pub fn motion(&self, group: &'w Group, goal: &[f64]) -> Result<FreeMotion<'w>> {
+        check_arm_values(group, goal, "goal", true)?;
+        let (checker, _) = self.stepper.motion_checker(group, self.tool)?;
+        Ok(self
+            .stepper
+            .free_motion(group, vec![goal.to_vec()], checker, "to the goal"))
     }
 
     /// The motion of `group` from the start to TCP pose `tcp` (world): to whichever of its

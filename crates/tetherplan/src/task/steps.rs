@@ -332,7 +332,10 @@ impl<'w> Stepper<'w> {
         }
     }
 
-    fn free_motion(
+    /// The free motion of `group` from where it is to one of `goals`, checked by `checker`,
+    /// with the settings' planner (no coarser than the certifier's joint step); `what` names
+    /// it in failure reports.
+    pub(super) fn free_motion(
         &self,
         group: &'w Group,
         goals: Vec<Vec<f64>>,
