@@ -16,11 +16,14 @@
 # problem, the environment from `problem_dict_to_vamp`, a problem valid when `validate`
 # passes its start and a goal; the time is its planning time (`nanoseconds`, no
 # simplification). tetherplan: `tetherplan bench mbm` (its doc comment says what is timed).
+# Each side's median is over the problems it solved; the last columns take only the problems
+# both solved (the robots differ: the two Pandas' fingers and joint limits, see
+# docs/benchmarks.md).
 set -euo pipefail
 
 problems=${1:?usage: VAMP_PYTHONPATH=DIR scripts/vamp_compare.sh PROBLEMS.json [OUT_DIR]}
 out=${2:-target/mbm}
-: "${VAMP_PYTHONPATH:?set VAMP_PYTHONPATH to a folder with a build of VAMP's Python module}"
+: "${VAMP_PYTHONPATH:?set VAMP_PYTHONPATH to a folder with a build of the VAMP Python module}"
 python=${VAMP_PYTHON:-python3}
 root=$(cd "$(dirname "$0")/.." && pwd)
 mkdir -p "$out"
@@ -80,24 +83,33 @@ def quantile(values, p):
 
 vamp = json.load(open(sys.argv[1]))["runs"]
 tether = json.load(open(sys.argv[2]))
-tp_sets = {s["set"]: s for s in tether["sets"]}
-print("| set | VAMP valid/solved | VAMP median | tetherplan valid/solved | tetherplan median | ratio |")
-print("|---|---|---|---|---|---|")
-ratios = []
-for name, summary in tp_sets.items():
+tp_runs = {(r["set"], r["index"]): r for r in tether["runs"]}
+shown = lambda value, scale, form: "-" if value is None else format(value * scale, form)
+print("| set | VAMP valid/solved | VAMP median | tetherplan valid/solved | tetherplan median "
+      "| ratio | both solved | ratio on those |")
+print("|---|---|---|---|---|---|---|---|")
+ratios, common_ratios = [], []
+for summary in tether["sets"]:
+    name = summary["set"]
     runs = [r for r in vamp if r["set"] == name]
-    times = [r["time_s"] for r in runs if r["solved"]]
-    v_median = quantile(times, 0.5)
+    v_median = quantile([r["time_s"] for r in runs if r["solved"]], 0.5)
     t_median = summary["median_s"]
     ratio = t_median / v_median if v_median and t_median else None
-    if ratio:
-        ratios.append(ratio)
+    # The problems both solved: the same starts, goals and obstacles on both sides.
+    both = [(r, tp_runs[(name, r["index"])]) for r in runs
+            if r["solved"] and tp_runs.get((name, r["index"]), {}).get("solved")]
+    v_both = quantile([v["time_s"] for v, _ in both], 0.5)
+    t_both = quantile([t["time_s"] for _, t in both], 0.5)
+    common = t_both / v_both if v_both and t_both else None
+    ratios += [ratio] if ratio else []
+    common_ratios += [common] if common else []
+    solved = sum(r["solved"] for r in runs)
     valid = sum(r["valid"] for r in runs)
-    shown = lambda value, scale, form: "-" if value is None else format(value * scale, form)
-    print(f"| {name} | {valid}/{len(times)} of {len(runs)} | "
-          f"{shown(v_median, 1e6, '.0f')} µs | {summary['valid']}/{summary['solved']} of "
-          f"{summary['problems']} | {shown(t_median, 1e3, '.3f')} ms | "
-          f"{shown(ratio, 1, '.1f')}× |")
+    print(f"| {name} | {valid}/{solved} of {len(runs)} | {shown(v_median, 1e6, '.0f')} µs | "
+          f"{summary['valid']}/{summary['solved']} of {summary['problems']} | "
+          f"{shown(t_median, 1e3, '.2f')} ms | {shown(ratio, 1, '.1f')}× | {len(both)} | "
+          f"{shown(common, 1, '.1f')}× |")
 if ratios:
-    print(f"\nmedian of the {len(ratios)} per-set ratios: {statistics.median(ratios):.1f}×")
+    print(f"\nmedian of the {len(ratios)} per-set ratios: {statistics.median(ratios):.1f}× "
+          f"(on the problems both solved: {statistics.median(common_ratios):.1f}×)")
 EOF

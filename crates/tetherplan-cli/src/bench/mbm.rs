@@ -427,6 +427,8 @@ pub struct ProblemRun {
     pub invalid: Option<String>,
     /// Whether the query found a path.
     pub solved: bool,
+    /// The states of the path found (2: the straight motion); 0 when none was.
+    pub waypoints: usize,
     /// Wall time of the query (s); 0 for an invalid problem.
     pub time_s: f64,
 }
@@ -472,14 +474,15 @@ pub fn run(
                     message: e.to_string(),
                 })?;
             let plan_settings = settings.plan_settings(seed);
-            let (invalid, solved, time_s) = plan_problem(&scene, &plan_settings, problem)?;
+            let outcome = plan_problem(&scene, &plan_settings, problem)?;
             runs.push(ProblemRun {
                 set: set.name.clone(),
                 index: problem.index,
                 seed,
-                invalid,
-                solved,
-                time_s,
+                invalid: outcome.invalid,
+                solved: outcome.waypoints > 0,
+                waypoints: outcome.waypoints,
+                time_s: outcome.time_s,
             });
         }
         on_set(set, &runs[first..]);
@@ -487,15 +490,26 @@ pub fn run(
     Ok(runs)
 }
 
-/// Plans `problem` in `scene`: why it is invalid, or whether the query solved it and its
-/// time (s).
-fn plan_problem(
-    scene: &World,
-    settings: &PlanSettings,
-    problem: &Problem,
-) -> Result<(Option<String>, bool, f64)> {
+/// What planning one problem gave.
+struct Outcome {
+    /// Why it is invalid; `None` when it was planned.
+    invalid: Option<String>,
+    /// The states of the path found; 0 when none was.
+    waypoints: usize,
+    /// The query's wall time (s).
+    time_s: f64,
+}
+
+/// Plans `problem` in `scene`.
+fn plan_problem(scene: &World, settings: &PlanSettings, problem: &Problem) -> Result<Outcome> {
     let group = scene.arm(PANDA_ARM)?;
-    let invalid = |why: String| Ok((Some(why), false, 0.0));
+    let invalid = |why: String| {
+        Ok(Outcome {
+            invalid: Some(why),
+            waypoints: 0,
+            time_s: 0.0,
+        })
+    };
     let mut q = scene.home_configuration();
     set_arm(&mut q, group.chain(), &problem.start);
     let call = match ArmCall::new(scene, settings, false, &q, ToolAt::Absent) {
@@ -529,11 +543,16 @@ fn plan_problem(
     let started = Instant::now();
     let result = motion.plan();
     let time_s = started.elapsed().as_secs_f64();
-    match result {
-        Ok(_) => Ok((None, true, time_s)),
-        Err(Error::NoPlan { .. }) => Ok((None, false, time_s)),
-        Err(e) => Err(e.into()),
-    }
+    let waypoints = match result {
+        Ok(path) => path.len(),
+        Err(Error::NoPlan { .. }) => 0,
+        Err(e) => return Err(e.into()),
+    };
+    Ok(Outcome {
+        invalid: None,
+        waypoints,
+        time_s,
+    })
 }
 
 /// What one set gave.
