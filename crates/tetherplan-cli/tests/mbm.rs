@@ -153,6 +153,14 @@ fn the_cli_names_the_file_and_field_of_a_malformed_problem_and_exits_2() {
 fn the_tiny_suite_is_solved_around_the_wall_and_reproducible() {
     let Some([urdf, srdf]) = panda() else { return };
     let world = mbm::panda_world(&urdf, &srdf).expect("the Panda loads");
+    let fingers = world.arm(mbm::PANDA_ARM).expect("the arm").fingers();
+    let home = world.home_configuration();
+    let open = fingers.expect("the fingers").open.clone();
+    assert_eq!(open, [mbm::PANDA_FINGERS_OPEN]);
+    let names = world.joint_names();
+    let finger = |name: &str| home[names.iter().position(|n| n == name).expect(name)];
+    assert_eq!(finger("panda_finger_joint1"), mbm::PANDA_FINGERS_OPEN);
+    assert_eq!(finger("panda_finger_joint2"), mbm::PANDA_FINGERS_OPEN);
     let file = ProblemFile::load(&fixture()).expect("the fixture loads");
     let sets = file.select(&[]).expect("every set");
     let settings = MbmSettings::default();

@@ -51,6 +51,9 @@ pub const MBM_SETS: [&str; 7] = [
 /// The arm's group: `panda_link0` to `panda_hand_tcp` (the SRDF's end effector).
 pub const PANDA_ARM: &str = "panda_arm";
 
+/// Each finger's opening (m) in every configuration of the suite: the URDF's upper limit.
+pub const PANDA_FINGERS_OPEN: f64 = 0.04;
+
 /// The Panda's files under the fetched robots (`scripts/fetch-robots.sh`):
 /// `example-robot-data`'s `panda_description`, URDF and SRDF.
 pub const PANDA_FILES: [&str; 2] = [
@@ -324,7 +327,7 @@ fn pose(position: [f64; 3], xyzw: [f64; 4], at: &str) -> std::result::Result<Pos
 }
 
 /// The Panda of `example-robot-data` from `urdf` and `srdf`, its arm [`PANDA_ARM`] with
-/// numeric IK, planning margin 0 and no obstacle. A world needs a tool and a balancer: the
+/// numeric IK, the fingers at [`PANDA_FINGERS_OPEN`], planning margin 0 and no obstacle. A world needs a tool and a balancer: the
 /// paper's screwdriver hangs 5 m away, and the suite plans without it ([`ToolAt::Absent`]).
 ///
 /// # Errors
@@ -341,9 +344,11 @@ pub fn panda_world(urdf: &Path, srdf: &Path) -> Result<World> {
             ik: IkKind::Numeric,
             home_deg: vec![0.0, -45.0, 0.0, -135.0, 0.0, 90.0, 45.0],
             max_acceleration_deg_s2: 180.0,
-            finger_joints: vec![],
-            fingers_open: vec![],
-            fingers_closed: vec![],
+            // Open as far as the URDF lets them (MotionBenchMaker's Panda holds them at
+            // 0.065 m, beyond this one's limit).
+            finger_joints: vec!["panda_finger_joint1".into()],
+            fingers_open: vec![PANDA_FINGERS_OPEN],
+            fingers_closed: vec![0.0],
         })
         .tool(ToolConfig {
             name: "screwdriver".into(),
