@@ -155,8 +155,9 @@ fn the_tiny_suite_is_solved_around_the_wall_and_reproducible() {
     let world = mbm::panda_world(&urdf, &srdf).expect("the Panda loads");
     let fingers = world.arm(mbm::PANDA_ARM).expect("the arm").fingers();
     let home = world.home_configuration();
+    // The finger joint and the one that mimics it.
     let open = fingers.expect("the fingers").open.clone();
-    assert_eq!(open, [mbm::PANDA_FINGERS_OPEN]);
+    assert_eq!(open, [mbm::PANDA_FINGERS_OPEN; 2]);
     let names = world.joint_names();
     let finger = |name: &str| home[names.iter().position(|n| n == name).expect(name)];
     assert_eq!(finger("panda_finger_joint1"), mbm::PANDA_FINGERS_OPEN);
@@ -225,6 +226,14 @@ fn the_tiny_suite_is_solved_around_the_wall_and_reproducible() {
     };
     assert_eq!(outline(&runs), outline(&again));
     assert_ne!(free.seed, around.seed);
+
+    // A file whose joints are not the arm's, in its order, is refused naming `joints`.
+    let mut swapped = file.clone();
+    swapped.joints.swap(0, 1);
+    match mbm::run(&world, &swapped, &sets, &settings, |_, _| {}) {
+        Err(CliError::Problems { field, .. }) => assert_eq!(field, "joints"),
+        other => panic!("expected a problem file error, got {other:?}"),
+    }
 }
 
 #[test]

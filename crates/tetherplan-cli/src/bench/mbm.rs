@@ -598,7 +598,7 @@ pub fn summarize(set: &str, runs: &[ProblemRun]) -> SetSummary {
 /// ```
 /// use tetherplan_cli::bench::mbm::quantile;
 /// assert_eq!(quantile(&[1.0, 2.0, 3.0, 4.0], 0.5), Some(2.5));
-/// assert_eq!(quantile(&[1.0, 2.0, 3.0, 4.0], 0.95), Some(3.85));
+/// assert_eq!(quantile(&[1.0, 2.0, 3.0, 4.0], 0.75), Some(3.25));
 /// assert_eq!(quantile(&[], 0.5), None);
 /// ```
 pub fn quantile(sorted: &[f64], p: f64) -> Option<f64> {
