@@ -163,8 +163,9 @@ impl Plan {
         self.plan.repairs.clone()
     }
 
-    /// The grippers' events, in order: each a dict with `segment` (the index of the segment
-    /// that starts with the fingers as the event leaves them), `time` (s), `arm`, `kind`
+    /// The grippers' events, in order: each a dict with `segment` (the index of the segment,
+    /// of kind "close" or "open", in which the fingers move while the arm stands still),
+    /// `time` (s, when they start), `duration_s` (how long they take), `arm`, `kind`
     /// ("close" or "open"), `width_m` (the opening after it), `joints` (finger joint names)
     /// and `values` (their values after it, m or rad). Empty for grippers with fixed fingers.
     #[getter]
@@ -176,6 +177,7 @@ impl Plan {
                 let dict = PyDict::new(py);
                 dict.set_item("segment", event.segment)?;
                 dict.set_item("time", event.time)?;
+                dict.set_item("duration_s", event.duration_s)?;
                 dict.set_item("arm", &event.arm)?;
                 dict.set_item(
                     "kind",
@@ -377,7 +379,8 @@ impl Segment {
         self.segment().name.clone()
     }
 
-    /// What the segment does: "transit", "approach", "transfer" or "retreat".
+    /// What the segment does: "transit", "approach", "transfer" or "retreat", or "close" or
+    /// "open" (the arm stands still while its gripper's fingers move).
     #[getter]
     fn kind(&self) -> String {
         snake_name(&self.segment().kind)

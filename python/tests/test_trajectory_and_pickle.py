@@ -127,6 +127,7 @@ def test_events_read_as_the_plan_json_holds_them(plan):
     event = {
         "segment": 1,
         "time": 1.25,
+        "duration_s": 0.31,
         "arm": "left_arm",
         "kind": "close",
         "width_m": 0.021,
@@ -137,6 +138,10 @@ def test_events_read_as_the_plan_json_holds_them(plan):
     again = tetherplan.Plan.from_json(json.dumps(data))
     assert again.events == [event]
     assert pickle.loads(pickle.dumps(again)).events == [event]
+    # Format 3's events had no duration (the fingers jumped): read as 0.
+    del event["duration_s"]
+    data["events"] = [event]
+    assert tetherplan.Plan.from_json(json.dumps(data)).events == [{**event, "duration_s": 0.0}]
 
 
 def test_a_segment_pickles_with_its_plan(plan):

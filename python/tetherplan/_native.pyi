@@ -64,6 +64,7 @@ class _GripEvent(TypedDict):
 
     segment: int
     time: float
+    duration_s: float
     arm: str
     kind: Literal["close", "open"]
     width_m: float
@@ -159,8 +160,8 @@ class Segment:
     def name(self) -> str:
         """Readable name, for example "left_arm transfer"."""
     @property
-    def kind(self) -> Literal["transit", "approach", "transfer", "retreat"]:
-        """What the segment does."""
+    def kind(self) -> Literal["transit", "approach", "transfer", "retreat", "close", "open"]:
+        """What the segment does ("close", "open": the arm stands still while its fingers move)."""
     @property
     def arm(self) -> str:
         """The arm (planning group) that moves."""

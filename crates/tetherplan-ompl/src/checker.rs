@@ -137,7 +137,7 @@ impl ArmValidity {
                 blends: &[],
                 tool: &self.tool,
                 tool_was_grasped: self.tool_was_grasped,
-                events: &[],
+                gripping: None,
             };
             certify_motion(&scene.world, 0, &motion, &scene.settings.certify)
         });

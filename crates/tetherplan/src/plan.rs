@@ -16,8 +16,13 @@ use std::borrow::Cow;
 /// without a `format` field, had the polyline in `waypoints` and stopped at every turn.
 /// Format 3 (issue 21): moving finger joints close to the grasp's width while an arm holds
 /// the tool, and the plan's `events` mark each close and open ([`GripEvent`]); plans of
-/// format 2 and before have no events, their fingers open throughout.
-pub const PLAN_FORMAT: u32 = 3;
+/// format 2 and before have no events, their fingers open throughout. Format 4: the fingers
+/// no longer jump at an event; they close and open in segments of their own
+/// ([`SegmentKind::Close`], [`SegmentKind::Open`]), timed under the finger joints' limits
+/// while the arm stands still, and each event names its segment and gives its
+/// `duration_s`. Plans of format 3 are still read; their jumps fail the certifier's
+/// continuity check (a controller cannot run them).
+pub const PLAN_FORMAT: u32 = 4;
 
 fn format_1() -> u32 {
     1
@@ -35,6 +40,13 @@ pub enum SegmentKind {
     Transfer,
     /// Straight-line retreat along the gripper axis after releasing the tool.
     Retreat,
+    /// The arm stands still while its gripper's finger joints close on the tool, from open
+    /// to the grasp's width (grippers with moving fingers only); the tool is where it was
+    /// before (resting, or held by the other arm in a handover).
+    Close,
+    /// The arm stands still while its gripper's finger joints open, releasing the tool; the
+    /// tool is where it stays after (resting, or held by the other arm in a handover).
+    Open,
 }
 
 impl SegmentKind {
@@ -42,6 +54,11 @@ impl SegmentKind {
     /// transfer on (the certifier's rule for when the cable's grasp clearance applies).
     pub fn grasped_after(kinds: impl IntoIterator<Item = SegmentKind>) -> bool {
         kinds.into_iter().any(|kind| kind == SegmentKind::Transfer)
+    }
+
+    /// Whether a segment of this kind moves only a gripper's fingers (a close or an open).
+    pub fn is_grip(self) -> bool {
+        matches!(self, SegmentKind::Close | SegmentKind::Open)
     }
 }
 
@@ -56,8 +73,9 @@ pub struct Segment {
     pub arm: String,
     /// Where the tool is.
     pub tool: ToolState,
-    /// Whether the moving arm's gripper is closed (on a gripper with moving fingers, its
-    /// finger joints in the waypoints say how far: [`Plan::events`]).
+    /// Whether the moving arm's gripper is closed (at the end, for a close or an open; on a
+    /// gripper with moving fingers, its finger joints in the waypoints say how far:
+    /// [`Plan::events`]).
     pub gripper_closed: bool,
     /// The certified path: the planned polyline of full robot configurations (order of
     /// [`Plan::joint_names`]). Empty in plans of format 1, whose `waypoints` were the path.
@@ -110,24 +128,25 @@ pub struct Plan {
     /// What failed before this plan was found (a grasp that did not work, a motion whose
     /// graph edge was removed), in order.
     pub repairs: Vec<String>,
-    /// Each gripper's closes and opens, in time order: where its finger joints (robot
-    /// joints, in [`Plan::joint_names`]) jump between two segments. Only grippers with
-    /// moving fingers have events; empty in plans of format 2 and before.
+    /// Each gripper's closes and opens, in time order: the segments in which its finger
+    /// joints (robot joints, in [`Plan::joint_names`]) move (in plans of format 3: where they
+    /// jumped between two segments). Only grippers with moving fingers have events; empty in
+    /// plans of format 2 and before.
     #[serde(default)]
     pub events: Vec<GripEvent>,
 }
 
 impl Segment {
-    /// The segment as a motion to certify: its path and blends (the curve it runs);
-    /// `tool_was_grasped` is whether the tool has been in a gripper at or before it. The
-    /// motion has no gripper events before it ([`Plan::motions`] gives them).
+    /// The segment as a motion to certify: its path and blends (the curve it runs), its arm
+    /// gripping in a close or an open; `tool_was_grasped` is whether the tool has been in a
+    /// gripper at or before it.
     pub fn motion(&self, tool_was_grasped: bool) -> Motion<'_> {
         Motion {
             waypoints: self.certified_path(),
             blends: &self.blends,
             tool: &self.tool,
             tool_was_grasped,
-            events: &[],
+            gripping: self.kind.is_grip().then_some(self.arm.as_str()),
         }
     }
 
@@ -266,28 +285,15 @@ impl Plan {
             .find_map(|s| s.certificate.failure.as_ref())
     }
 
-    /// The segments as motions to certify, in order, each grasped from the first transfer on
-    /// and with the gripper events just before it.
+    /// The segments as motions to certify, in order, each grasped from the first transfer on.
     pub fn motions(&self) -> Vec<Motion<'_>> {
         (0..self.segments.len())
             .map(|i| {
                 let grasped =
                     SegmentKind::grasped_after(self.segments[..=i].iter().map(|s| s.kind));
-                Motion {
-                    events: self.events_before(i),
-                    ..self.segments[i].motion(grasped)
-                }
+                self.segments[i].motion(grasped)
             })
             .collect()
-    }
-
-    /// The gripper events just before segment `index` (those of [`Plan::events`] that name
-    /// it, in a run: events out of order are not found, and the segment's start then fails
-    /// the continuity check).
-    pub fn events_before(&self, index: usize) -> &[GripEvent] {
-        let from = self.events.partition_point(|e| e.segment < index);
-        let to = from + self.events[from..].partition_point(|e| e.segment == index);
-        &self.events[from..to]
     }
 
     /// Total duration (s) of the time-parameterized plan: the last sample's time.

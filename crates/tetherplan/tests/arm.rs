@@ -216,7 +216,7 @@ fn without_a_tool_the_arm_goes_where_the_resting_tool_and_its_cable_are() {
         blends: &segment.blends,
         tool: &tool,
         tool_was_grasped: false,
-        events: &[],
+        gripping: None,
     };
     let certificate = tetherplan::motion::certify::certify_motion(
         world,

@@ -79,7 +79,7 @@ fn sweep_certificate(world: &World) -> tetherplan::plan::Certificate {
         blends: &[],
         tool: &tool,
         tool_was_grasped: false,
-        events: &[],
+        gripping: None,
     };
     certify_motion(world, 0, &motion, &CertifySettings::default())
 }

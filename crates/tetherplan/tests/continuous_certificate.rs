@@ -139,7 +139,7 @@ fn a_blend_is_refused_where_the_polyline_is_clear_by_less_than_its_deviation() {
             blends,
             tool,
             tool_was_grasped: false,
-            events: &[],
+            gripping: None,
         }
     }
     let settings = CertifySettings::default();

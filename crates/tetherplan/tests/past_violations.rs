@@ -150,7 +150,7 @@ fn certify(past: &PastViolation, world: &World) -> Certificate {
         blends: &[],
         tool: &past.segment.tool,
         tool_was_grasped: past.segment.tool_was_grasped,
-        events: &[],
+        gripping: None,
     };
     certify_motion(
         world,

@@ -13,7 +13,9 @@
 //! it all but the grasp clearance next to the tool), with the model's exact shapes and cable
 //! radius. θ is `acos` of the normalized dot product, checked whenever an arm holds the tool.
 //! Joint limits are checked too, and that each segment starts where the one before ended
-//! (but for the finger joints that a gripper event between them sets). It samples (no proof between its states): a disagreement
+//! (nothing jumps, a gripper's fingers included). In a close or an open (the arm's fingers
+//! move, [`SegmentKind::is_grip`]) no other joint may move, and that arm's gripper may touch
+//! the tool as the holder's does. It samples (no proof between its states): a disagreement
 //! with the certifier at this density means the certifier is wrong.
 
 use nalgebra::{Translation3, UnitQuaternion};
@@ -70,17 +72,7 @@ pub fn recheck(world: &World, plan: &Plan, settings: &OracleSettings) -> Option<
             return Some(fault(0.0, "no waypoints".into()));
         }
         if let (Some(end), Some(first)) = (previous_end, path.first()) {
-            // A gripper event between the two segments sets its finger joints (by name).
-            let mut expected = end.clone();
-            for event in plan.events.iter().filter(|e| e.segment == index) {
-                for (name, &value) in event.joints.iter().zip(&event.values) {
-                    match plan.joint_names.iter().position(|n| n == name) {
-                        Some(i) if i < expected.len() => expected[i] = value,
-                        _ => return Some(fault(0.0, format!("an event sets `{name}`, no joint"))),
-                    }
-                }
-            }
-            let gap = max_abs_difference(&expected, first);
+            let gap = max_abs_difference(end, first);
             if gap.is_nan() || gap > 1e-9 {
                 return Some(fault(
                     0.0,
@@ -97,6 +89,9 @@ pub fn recheck(world: &World, plan: &Plan, settings: &OracleSettings) -> Option<
             Ok(state) => state,
             Err(what) => return Some(fault(0.0, what)),
         };
+        if let Some(what) = state.moves_beside_the_fingers(path) {
+            return Some(fault(0.0, what));
+        }
         let mut found = None;
         walk(&curve, settings.max_joint_step, |q, along| {
             found = state.fault(q).map(|what| fault(along, what));
@@ -233,6 +228,8 @@ struct StateCheck<'w> {
     world: &'w World,
     /// The arm holding the tool, and the tool's pose in its TCP frame.
     holder: Option<(&'w tetherplan::world::Group, Iso3)>,
+    /// The arm whose fingers move in a close or an open.
+    gripping: Option<&'w tetherplan::world::Group>,
     /// Where the tool rests when no arm holds it (neither: there is no tool, nor its cable).
     resting: Option<Iso3>,
     /// Whether the tool has been transferred at or before this segment.
@@ -262,14 +259,42 @@ impl<'w> StateCheck<'w> {
             },
             ToolState::Resting { .. } | ToolState::Absent => None,
         };
+        let gripping = match segment.kind.is_grip() {
+            true => Some(
+                world
+                    .arm(&segment.arm)
+                    .map_err(|_| format!("unknown arm `{}`", segment.arm))?,
+            ),
+            false => None,
+        };
         Ok(StateCheck {
             world,
             holder,
+            gripping,
             resting: match segment.tool {
                 ToolState::Resting { pose } => Some(pose),
                 ToolState::Held { .. } | ToolState::Absent => None,
             },
             grasped,
+        })
+    }
+
+    /// In a close or an open: the first joint other than the gripping arm's fingers that
+    /// takes another value along `path` than at its start.
+    fn moves_beside_the_fingers(&self, path: &[Vec<f64>]) -> Option<String> {
+        let group = self.gripping?;
+        let fingers = group.fingers().map_or(&[][..], |f| &f.dof_indices[..]);
+        let first = path.first()?;
+        let robot = self.world.robot();
+        robot.dof_joints().iter().enumerate().find_map(|(i, &j)| {
+            let moves = !fingers.contains(&i) && path.iter().any(|q| q.get(i) != first.get(i));
+            moves.then(|| {
+                format!(
+                    "joint `{}` moves while {} grips",
+                    robot.joints()[j].name,
+                    group.name()
+                )
+            })
         })
     }
 
@@ -407,13 +432,16 @@ impl<'w> StateCheck<'w> {
     }
 
     fn must_keep_apart(&self, x: Body, y: Body) -> bool {
-        let holder_gripper = |l: usize| {
+        let may_touch_tool = |l: usize| {
             self.holder
-                .is_some_and(|(group, _)| group.gripper_links().contains(&l))
+                .iter()
+                .map(|(group, _)| *group)
+                .chain(self.gripping)
+                .any(|group| group.gripper_links().contains(&l))
         };
         match (x, y) {
             (Body::Link(a), Body::Link(b)) => a != b && !self.world.acm().is_trusted(a, b),
-            (Body::Tool, Body::Link(l)) | (Body::Link(l), Body::Tool) => !holder_gripper(l),
+            (Body::Tool, Body::Link(l)) | (Body::Link(l), Body::Tool) => !may_touch_tool(l),
             (Body::Cable, Body::Link(_)) | (Body::Link(_), Body::Cable) => true,
             (Body::Link(_) | Body::Tool, Body::Obstacle(_))
             | (Body::Obstacle(_), Body::Link(_) | Body::Tool) => true,

@@ -9,7 +9,9 @@ use serde::{Deserialize, Serialize};
 pub enum CheckKind {
     /// A joint value outside its limits.
     JointLimits,
-    /// Two consecutive waypoints are not connected (a jump larger than the planner allows).
+    /// Two consecutive waypoints are not connected (a jump larger than the planner allows),
+    /// a segment does not start where the one before ended, or a joint other than the
+    /// gripper's fingers moves in a close or an open.
     Continuity,
     /// Robot–robot, robot–environment or tool–environment/robot collision.
     Collision,

@@ -42,7 +42,7 @@
 
 use super::blend::{straight_drift, Curve};
 use super::certificate::{Certificate, CheckKind, TrustedPair, Violation};
-use super::description::{GripEvent, Motion, ToolState};
+use super::description::{Motion, ToolState};
 use super::sweep::{self, SweepBounds};
 use crate::collision::hull::{distance_from, exact_intersection, HullSupport};
 use crate::collision::AllowReason;
@@ -79,8 +79,8 @@ impl Default for CertifySettings {
 }
 
 /// Certifies motions in order, as the segments of a plan. A motion that does not start where
-/// the previous one ended, with its gripper events applied ([`Motion::events`]), fails with
-/// [`CheckKind::Continuity`].
+/// the previous one ended fails with [`CheckKind::Continuity`]: nothing jumps, the fingers
+/// of a gripper included (they move in motions of their own, [`Motion::gripping`]).
 pub fn certify_sequence(
     world: &World,
     motions: &[Motion],
@@ -93,13 +93,7 @@ pub fn certify_sequence(
             let previous_end = index
                 .checked_sub(1)
                 .and_then(|i| motions[i].waypoints.last());
-            match discontinuity(
-                world,
-                index,
-                previous_end,
-                motion.waypoints.first(),
-                motion.events,
-            ) {
+            match discontinuity(index, previous_end, motion.waypoints.first()) {
                 Some(failure) => refused(failure),
                 None => certify_motion(world, index, motion, settings),
             }
@@ -108,60 +102,22 @@ pub fn certify_sequence(
 }
 
 /// The failure of segment `index` when it starts at `start` away from where the previous
-/// segment ended (`previous_end`) with the finger values of the gripper `events` between
-/// them applied; `None` when they meet or either is missing.
+/// segment ended (`previous_end`); `None` when they meet or either is missing.
 pub fn discontinuity(
-    world: &World,
     index: usize,
     previous_end: Option<&Vec<f64>>,
     start: Option<&Vec<f64>>,
-    events: &[GripEvent],
 ) -> Option<Violation> {
     let (end, start) = (previous_end?, start?);
-    let failure = |detail: String| Violation {
+    let gap = max_abs_difference(end, start);
+    (gap.is_nan() || gap > 1e-9).then(|| Violation {
         check: CheckKind::Continuity,
         segment: index,
         waypoint: 0.0,
-        detail,
-    };
-    let mut expected = end.clone();
-    for event in events {
-        if event.joints.len() != event.values.len() {
-            return Some(failure(format!(
-                "its {:?} event of {} has {} finger joints and {} values",
-                event.kind,
-                event.arm,
-                event.joints.len(),
-                event.values.len()
-            )));
-        }
-        for (name, &value) in event.joints.iter().zip(&event.values) {
-            let dof = world
-                .robot()
-                .joint_index(name)
-                .and_then(|j| world.robot().joints()[j].dof_index);
-            match dof.and_then(|i| expected.get_mut(i)) {
-                Some(q) => *q = value,
-                None => {
-                    return Some(failure(format!(
-                        "its {:?} event of {} sets `{name}`, no movable joint of the robot",
-                        event.kind, event.arm
-                    )))
-                }
-            }
-        }
-    }
-    let gap = max_abs_difference(&expected, start);
-    (gap.is_nan() || gap > 1e-9).then(|| {
-        failure(format!(
-            "starts {gap:.3e} rad away from where segment {} ended{}",
-            index.saturating_sub(1),
-            if events.is_empty() {
-                ""
-            } else {
-                " with its gripper events"
-            }
-        ))
+        detail: format!(
+            "starts {gap:.3e} rad away from where segment {} ended",
+            index.saturating_sub(1)
+        ),
     })
 }
 
@@ -185,7 +141,7 @@ pub fn certify_motion(
     settings: &CertifySettings,
 ) -> Certificate {
     let hulls = Hulls::new(world);
-    let mut checker = DenseChecker::new(world, &hulls, motion.tool, motion.tool_was_grasped);
+    let mut checker = DenseChecker::new(world, &hulls, motion);
     checker.margins = Margins::new(motion.waypoints, motion.blends);
     let mut tally = Tally::default();
     let outcome = checker.walk(motion.waypoints, settings.max_joint_step, &mut tally);
@@ -562,6 +518,9 @@ struct DenseChecker<'a> {
     resting: Iso3,
     /// An arm named by the segment that the world does not have.
     unknown_arm: Option<String>,
+    /// In a close or an open ([`Motion::gripping`]): the gripping arm, and the indices (in a
+    /// full configuration) of its finger joints, the only joints that may move.
+    gripping: Option<(String, Vec<usize>)>,
     bounds: SweepBounds,
     /// How far the tool's shapes and its cable connection point are from the holder's TCP.
     tool_reach: f64,
@@ -585,31 +544,47 @@ struct DenseChecker<'a> {
 }
 
 impl<'a> DenseChecker<'a> {
-    fn new(world: &'a World, hulls: &'a Hulls, tool: &ToolState, tool_was_grasped: bool) -> Self {
-        let (holder, resting, unknown_arm, gripper_links) = match tool {
-            ToolState::Held { arm, grasp } => match world.arm(arm) {
-                Ok(group) => (
+    /// The checks of `motion`: the tool where [`Motion::tool`] says, and the links that may
+    /// touch it those of the holder's gripper and of the gripping arm's
+    /// ([`Motion::gripping`]).
+    fn new(world: &'a World, hulls: &'a Hulls, motion: &Motion) -> Self {
+        let mut unknown_arm = None;
+        let mut group_of = |arm: &str| match world.arm(arm) {
+            Ok(group) => Some(group),
+            Err(_) => {
+                unknown_arm.get_or_insert_with(|| arm.to_string());
+                None
+            }
+        };
+        let (holder, resting, mut touching) = match motion.tool {
+            ToolState::Held { arm, grasp } => match group_of(arm) {
+                Some(group) => (
                     Some((group.chain().tip_link(), grasp.inverse())),
                     Iso3::identity(),
-                    None,
-                    group.gripper_links(),
+                    group.gripper_links().to_vec(),
                 ),
-                Err(_) => (None, Iso3::identity(), Some(arm.clone()), &[][..]),
+                None => (None, Iso3::identity(), Vec::new()),
             },
-            ToolState::Resting { pose } => (None, *pose, None, &[][..]),
-            ToolState::Absent => (None, Iso3::identity(), None, &[][..]),
+            ToolState::Resting { pose } => (None, *pose, Vec::new()),
+            ToolState::Absent => (None, Iso3::identity(), Vec::new()),
         };
-        let tool_present = *tool != ToolState::Absent;
+        let gripping = motion.gripping.and_then(&mut group_of).map(|group| {
+            touching.extend_from_slice(group.gripper_links());
+            let fingers = group.fingers().map_or(&[][..], |f| &f.dof_indices[..]);
+            (group.name().to_string(), fingers.to_vec())
+        });
+        let tool_present = *motion.tool != ToolState::Absent;
         let tool_in_holder = holder.map_or(Iso3::identity(), |(_, pose)| pose);
-        let pairs = pairs(world, gripper_links, tool_present);
+        let pairs = pairs(world, &touching, tool_present);
         DenseChecker {
             world,
             hulls,
-            tool_was_grasped,
+            tool_was_grasped: motion.tool_was_grasped,
             tool_present,
             holder,
             resting,
             unknown_arm,
+            gripping,
             bounds: SweepBounds::new(world.robot()),
             tool_reach: sweep::reach(&tool_in_holder, &world.tool().shapes),
             connection_reach: (tool_in_holder * Point3::from(world.tether().connection_point))
@@ -663,6 +638,25 @@ impl<'a> DenseChecker<'a> {
                 detail: "segment has no waypoints".into(),
             });
         };
+        if let Some((arm, fingers)) = &self.gripping {
+            let names = self.world.robot().dof_joints();
+            for (k, q) in waypoints.iter().enumerate() {
+                let moved = (0..q.len().min(waypoints[0].len()))
+                    .find(|i| !fingers.contains(i) && q[*i] != waypoints[0][*i]);
+                if let Some(i) = moved {
+                    return Err(Failed {
+                        check: CheckKind::Continuity,
+                        at: k as f64,
+                        detail: format!(
+                            "`{}` moves while {arm} grips: only its finger joints may",
+                            names
+                                .get(i)
+                                .map_or("?", |&j| &self.world.robot().joints()[j].name)
+                        ),
+                    });
+                }
+            }
+        }
         let mut previous: Option<Placed> = None;
         for k in 0..=last {
             let steps = if k == last {

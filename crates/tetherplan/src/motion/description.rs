@@ -1,6 +1,6 @@
 //! What a motion is, as the independent certifier sees it: the robot's configurations in
-//! order, where the tool is, whether it has been grasped yet, and the gripper events that
-//! set finger joints just before it starts.
+//! order, where the tool is, whether it has been grasped yet, and the arm whose gripper
+//! closes on the tool or opens from it during the motion.
 
 use crate::math::Iso3;
 use serde::{Deserialize, Serialize};
@@ -43,10 +43,11 @@ pub struct Motion<'a> {
     /// Whether the tool has been in a gripper at or before this motion; before that,
     /// touching the cable at all is a failure.
     pub tool_was_grasped: bool,
-    /// The gripper events between the previous motion and this one: the only joints in
-    /// which this motion may start away from where the previous one ended are the finger
-    /// joints they set, at the values they set.
-    pub events: &'a [GripEvent],
+    /// The arm whose gripper closes on the tool or opens from it in this motion (a segment
+    /// of kind close or open, [`crate::plan::SegmentKind`]: its arm stands still while its
+    /// finger joints move): its gripper links may touch the tool, as the holder's do, and no
+    /// joint but its fingers may move. `None` for every other motion.
+    pub gripping: Option<&'a str>,
 }
 
 /// What a gripper does at a [`GripEvent`].
@@ -59,16 +60,25 @@ pub enum GripKind {
     Open,
 }
 
-/// A gripper closing on the tool or opening, between two segments of a plan: the arm stands
-/// still while its finger joints go from the values the previous segment ends with to
-/// [`GripEvent::values`], which the segment `segment` starts with.
+/// A gripper closing on the tool or opening. From plan format 4 on it is a timed motion, the
+/// segment `segment` of kind close or open ([`crate::plan::SegmentKind`]): the arm stands
+/// still while its finger joints go from the values the segment before ends with to
+/// [`GripEvent::values`], timed from rest to rest under the finger joints' own velocity
+/// limits and the arm's acceleration limit, and certified as every segment is. In plans of
+/// format 3 the fingers jumped at the event, between the segment before `segment` and
+/// `segment` itself (`duration_s` 0); such a jump fails the certifier's continuity check.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GripEvent {
-    /// Index of the segment that starts with the fingers as the event leaves them (the
-    /// event happens just before it).
+    /// Index of the segment in which the fingers move (format 3: the segment that starts
+    /// with the fingers as the event leaves them).
     pub segment: usize,
-    /// Time (s from the start of the plan) of the event: the start of that segment.
+    /// Time (s from the start of the plan) at which the fingers start moving: the start of
+    /// that segment.
     pub time: f64,
+    /// How long (s) the fingers take to move: the duration of that segment (0 in plans of
+    /// format 3, whose fingers jumped).
+    #[serde(default)]
+    pub duration_s: f64,
     /// The planning group (arm) whose gripper acts.
     pub arm: String,
     /// Whether the gripper closes or opens.
@@ -78,6 +88,7 @@ pub struct GripEvent {
     pub width_m: f64,
     /// The finger joints the event sets, by name (entries of the plan's `joint_names`).
     pub joints: Vec<String>,
-    /// Their values (m or rad) after the event, in the order of [`GripEvent::joints`].
+    /// Their values (m or rad) after the event (where the segment `segment` ends), in the
+    /// order of [`GripEvent::joints`].
     pub values: Vec<f64>,
 }

@@ -3,7 +3,7 @@
 
 use crate::error::{Error, NoPlanCause, Result};
 use crate::motion::certify::{certify_motion, discontinuity, refused, CertifySettings};
-use crate::motion::description::{GripEvent, Motion};
+use crate::motion::description::Motion;
 use crate::plan::{Certificate, CheckKind};
 use crate::world::World;
 
@@ -102,17 +102,15 @@ pub(super) fn certify_blended(
 }
 
 /// The certificate of segment `index` of a finished plan: refused when it does not start at
-/// `start` where the previous one ended (`previous_end`) with the gripper `events` between
-/// them applied, else `planned`, the one it was given when it was planned.
+/// `start` where the previous one ended (`previous_end`), else `planned`, the one it was
+/// given when it was planned.
 pub(super) fn joined(
-    world: &World,
     index: usize,
     previous_end: Option<&Vec<f64>>,
     start: Option<&Vec<f64>>,
-    events: &[GripEvent],
     planned: Certificate,
 ) -> Certificate {
-    match discontinuity(world, index, previous_end, start, events) {
+    match discontinuity(index, previous_end, start) {
         Some(failure) => refused(failure),
         None => planned,
     }

@@ -12,8 +12,11 @@
 //! its grasp and after its release, and closed to the grasp's width
 //! ([`crate::grasp::Gripper::grasp_width`]) while it holds the tool: its finger joints take
 //! those values in the waypoints, the planner's checker and the certifier check them there
-//! (the holding gripper may touch the tool, nothing else), and the plan's events
-//! ([`GripEvent`]) mark each close and open.
+//! (the holding gripper may touch the tool, nothing else). The fingers close and open in
+//! segments of their own ([`SegmentKind::Close`], [`SegmentKind::Open`]): the arm stands
+//! still while they move, timed as every segment is (under the finger joints' velocity
+//! limits) and certified densely (the closing or opening gripper may touch the tool too);
+//! the plan's events ([`GripEvent`]) mark each of them.
 
 use super::policy::{certify_blended, joined};
 use super::profile::profiles;
@@ -206,30 +209,49 @@ impl<'w> Stepper<'w> {
         Ok(q)
     }
 
-    /// `group`'s gripper closes on the tool with `grasp` (or opens, without a grasp) before
-    /// the next segment: its finger joints take the values of [`Stepper::finger_setting`]
-    /// and a [`GripEvent`] marks it. Nothing for fingers fixed to the hand.
-    fn grip(&mut self, group: &Group, grasp: Option<&Grasp>) -> Result<()> {
+    /// `group`'s gripper closes on the tool with `grasp` (or opens, without a grasp), the
+    /// tool at `tool` meanwhile: a segment (certified as [`Stepper::push`] does) in which the
+    /// arm stands still while its finger joints go to the values of
+    /// [`Stepper::finger_setting`], and a [`GripEvent`] that marks it. Nothing for fingers
+    /// fixed to the hand, or fingers already there.
+    fn grip(&mut self, group: &Group, grasp: Option<&Grasp>, tool: ToolState) -> Result<()> {
         let (Some(fingers), Some((values, width))) =
             (group.fingers(), self.finger_setting(group, grasp)?)
         else {
             return Ok(());
         };
-        fingers.set(&mut self.q, &values);
+        let mut after = self.q.clone();
+        fingers.set(&mut after, &values);
+        if after == self.q {
+            return Ok(());
+        }
+        let (kind, grip_kind, what) = match grasp {
+            Some(_) => (SegmentKind::Close, GripKind::Close, "closes on the tool"),
+            None => (
+                SegmentKind::Open,
+                GripKind::Open,
+                "opens, releasing the tool",
+            ),
+        };
         self.events.push(GripEvent {
             segment: self.drafts.len(),
             time: 0.0,
+            duration_s: 0.0,
             arm: group.name().to_string(),
-            kind: if grasp.is_some() {
-                GripKind::Close
-            } else {
-                GripKind::Open
-            },
+            kind: grip_kind,
             width_m: width,
             joints: fingers.names.clone(),
             values,
         });
-        Ok(())
+        let waypoints = vec![self.q.clone(), after];
+        self.push_waypoints(
+            group,
+            format!("{} {what}", group.name()),
+            kind,
+            tool,
+            grasp.is_some(),
+            waypoints,
+        )
     }
 
     /// `paths` (each starting at a goal of a motion of `group` with the tool `carry`) moved
@@ -519,11 +541,11 @@ impl<'w> Stepper<'w> {
             group,
             format!("{} approach and grasp", group.name()),
             SegmentKind::Approach,
-            tool_state,
+            tool_state.clone(),
             false,
             &approach,
         )?;
-        self.grip(group, Some(grasp))?;
+        self.grip(group, Some(grasp), tool_state)?;
         self.grasped = true;
         Ok(())
     }
@@ -665,12 +687,13 @@ impl<'w> Stepper<'w> {
         )?;
         if then_release {
             let retreat = retreats[closest(&motion.goals, transfer.last())].clone();
-            self.grip(group, None)?;
+            let left = ToolState::Resting { pose: *to };
+            self.grip(group, None, left.clone())?;
             self.push(
                 group,
                 format!("{} release and retreat", group.name()),
                 SegmentKind::Retreat,
-                ToolState::Resting { pose: *to },
+                left,
                 false,
                 &retreat,
             )?;
@@ -681,8 +704,8 @@ impl<'w> Stepper<'w> {
     /// `group` opens its gripper and retreats straight along its axis, leaving the tool
     /// at `tool` (held by the other arm in a handover).
     pub fn release(&mut self, group: &'w Group, tool: ToolAt) -> Result<()> {
-        self.grip(group, None)?;
         let (_, carry, tool_state) = self.still_tool(tool)?;
+        self.grip(group, None, tool_state.clone())?;
         let checker = self.checker(group, carry)?;
         let q = arm_values(&self.q, group.chain());
         let tcp = self.world.link_poses(&self.q)[group.chain().tip_link()];
@@ -823,6 +846,21 @@ impl<'w> Stepper<'w> {
                 q
             })
             .collect();
+        self.push_waypoints(group, name, kind, tool, gripper_closed, waypoints)
+    }
+
+    /// Certifies the motion of `group` through the full configurations `waypoints` (in a
+    /// close or an open, its gripper may touch the tool: [`Motion::gripping`]) and appends it
+    /// as the next segment; fails as [`certify_step`] does.
+    fn push_waypoints(
+        &mut self,
+        group: &Group,
+        name: String,
+        kind: SegmentKind,
+        tool: ToolState,
+        gripper_closed: bool,
+        waypoints: Vec<Vec<f64>>,
+    ) -> Result<()> {
         let tool_was_grasped =
             SegmentKind::grasped_after(self.drafts.iter().map(|d| d.kind).chain([kind]));
         let blends = blend_lengths(&waypoints, self.settings.max_blend_deviation);
@@ -831,7 +869,7 @@ impl<'w> Stepper<'w> {
             blends: &blends,
             tool: &tool,
             tool_was_grasped,
-            events: &[],
+            gripping: kind.is_grip().then_some(group.name()),
         };
         let (certificate, blends) = certify_blended(
             self.world,
@@ -860,8 +898,8 @@ impl<'w> Stepper<'w> {
     /// The plan of the steps so far: each segment's certified curve (its path with the blends
     /// the certifier proved) timed time-optimally under the joints' velocity and acceleration
     /// limits ([`time_curve`]), with θ and torques at its samples, the certificate the
-    /// independent checker gave it when it was planned, and the gripper events, each at the
-    /// start time of the segment it precedes.
+    /// independent checker gave it when it was planned, and the gripper events, each with
+    /// the start time and the duration of its segment.
     pub fn finish(self, started: Instant) -> Plan {
         let world = self.world;
         let mut t0 = 0.0;
@@ -894,12 +932,13 @@ impl<'w> Stepper<'w> {
         let events = self
             .events
             .into_iter()
-            .map(|event| GripEvent {
-                time: segments
-                    .get(event.segment)
-                    .and_then(|s| s.times.first().copied())
-                    .unwrap_or(t0),
-                ..event
+            .map(|event| {
+                let segment = segments.get(event.segment);
+                GripEvent {
+                    time: segment.and_then(|s| s.times.first().copied()).unwrap_or(t0),
+                    duration_s: segment.map_or(0.0, Segment::duration),
+                    ..event
+                }
             })
             .collect();
         let mut plan = Plan {
@@ -920,13 +959,11 @@ impl<'w> Stepper<'w> {
             .map(|index| {
                 let segment = &plan.segments[index];
                 joined(
-                    world,
                     index,
                     index
                         .checked_sub(1)
                         .and_then(|i| plan.segments[i].path.last()),
                     segment.path.first(),
-                    plan.events_before(index),
                     segment.certificate.clone(),
                 )
             })
