@@ -12,9 +12,7 @@
 
 mod support;
 
-use parry3d_f64::bounding_volume::BoundingVolume;
-use support::{bundled_scene, fetched};
-use tetherplan::config::{ObstacleConfig, Pose, Shape};
+use support::{ball_in_the_fingers_way, bundled_scene, fetched, BALL};
 use tetherplan::motion::certify::{certify_motion, certify_sequence};
 use tetherplan::plan::{CheckKind, GripKind, Plan, SegmentKind, ToolState};
 use tetherplan::regrasp::Planner;
@@ -356,44 +354,8 @@ fn a_close_whose_fingers_sweep_through_an_obstacle_is_refused_between_its_ends()
     let Some((scene, plan)) = handover_plan() else {
         return;
     };
-    let world = &scene.world;
-    let event = &plan.events[0];
-    let index = event.segment;
-    let path = &plan.segments[index].path;
-    let (open, closed) = (&path[0], path.last().expect("a path"));
-    let halfway: Vec<f64> = open
-        .iter()
-        .zip(closed)
-        .map(|(a, b)| (a + b) / 2.0)
-        .collect();
-    // The centre of the first finger link's shapes there.
-    let fingers = world
-        .arm(&event.arm)
-        .expect("the arm")
-        .fingers()
-        .expect("fingers");
-    let robot = world.robot();
-    let link = robot.joints()[fingers.joints[0]].child_link;
-    let pose = world.link_poses(&halfway)[link];
-    let boxes = robot.links()[link]
-        .collision
-        .iter()
-        .map(|s| s.shape.compute_aabb(&(pose * s.origin)));
-    let centre = boxes
-        .reduce(|a, b| a.merged(&b))
-        .expect("the finger has collision shapes")
-        .center();
-    let world = world
-        .clone()
-        .with_obstacle(ObstacleConfig {
-            name: "ball_in_the_fingers_way".into(),
-            shape: Shape::Sphere { radius: 0.001 },
-            pose: Pose {
-                xyz: centre.coords.into(),
-                rpy_deg: [0.0; 3],
-            },
-        })
-        .expect("a ball");
+    let index = plan.events[0].segment;
+    let world = ball_in_the_fingers_way(&scene.world, &plan, 0);
     let motions = plan.motions();
     let certificate = certify_motion(&world, index, &motions[index], &scene.settings.certify);
     let failure = certificate.failure.expect("the close is refused");

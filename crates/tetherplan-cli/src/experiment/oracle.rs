@@ -81,15 +81,15 @@ pub fn recheck(world: &World, plan: &Plan, settings: &OracleSettings) -> Option<
             }
         }
         previous_end = path.last();
-        let curve = segment.curve();
-        if let Some(what) = off_the_curve(segment, &curve) {
-            return Some(fault(0.0, what));
-        }
         let state = match StateCheck::of(world, segment, grasped) {
             Ok(state) => state,
             Err(what) => return Some(fault(0.0, what)),
         };
         if let Some(what) = state.moves_beside_the_fingers(path) {
+            return Some(fault(0.0, what));
+        }
+        let curve = segment.curve();
+        if let Some(what) = off_the_curve(segment, &curve) {
             return Some(fault(0.0, what));
         }
         let mut found = None;

@@ -4,7 +4,11 @@
 
 use std::path::{Path, PathBuf};
 
+use parry3d_f64::bounding_volume::BoundingVolume;
+use tetherplan::config::{ObstacleConfig, Pose, Shape};
+use tetherplan::plan::Plan;
 use tetherplan::scene::{load_scene, Scene, SceneConfig};
+use tetherplan::world::World;
 
 /// The repository's root folder (the workspace above `crates/tetherplan`).
 pub fn repo_root() -> PathBuf {
@@ -65,4 +69,44 @@ pub fn time_scale() -> f64 {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(1.0)
+}
+
+/// The name of the ball of [`ball_in_the_fingers_way`].
+pub const BALL: &str = "ball_in_the_fingers_way";
+
+/// `world` with a ball of 1 mm radius (named [`BALL`]) at the centre of the shapes of the
+/// first finger link of `plan`'s event `event` halfway through its close or open: where the
+/// fingers pass in the middle of that sweep, and (for fingers that travel farther than the
+/// ball's distance to their sides) in neither its first nor its last state.
+pub fn ball_in_the_fingers_way(world: &World, plan: &Plan, event: usize) -> World {
+    let event = &plan.events[event];
+    let path = &plan.segments[event.segment].path;
+    let (from, to) = (&path[0], path.last().expect("a path"));
+    let halfway: Vec<f64> = from.iter().zip(to).map(|(a, b)| (a + b) / 2.0).collect();
+    let fingers = world
+        .arm(&event.arm)
+        .expect("the event's arm")
+        .fingers()
+        .expect("fingers");
+    let robot = world.robot();
+    let link = robot.joints()[fingers.joints[0]].child_link;
+    let pose = world.link_poses(&halfway)[link];
+    let centre = robot.links()[link]
+        .collision
+        .iter()
+        .map(|s| s.shape.compute_aabb(&(pose * s.origin)))
+        .reduce(|a, b| a.merged(&b))
+        .expect("the finger has collision shapes")
+        .center();
+    world
+        .clone()
+        .with_obstacle(ObstacleConfig {
+            name: BALL.into(),
+            shape: Shape::Sphere { radius: 0.001 },
+            pose: Pose {
+                xyz: centre.coords.into(),
+                rpy_deg: [0.0; 3],
+            },
+        })
+        .expect("a ball")
 }
