@@ -205,18 +205,40 @@ impl Costs {
 
 impl Costs {
     /// A lower bound on the cost from search vertex `vertex` (which is `node`; `None` for the
-    /// virtual start, 0, and goal, 1) to the virtual goal, for the search's A*: the tool
-    /// still has to be carried to the goal (a transfer) from every node not at the goal, and
-    /// picked first from the virtual start. It holds while the search's cost hook only
-    /// raises the graph's costs.
-    fn remaining(&self, vertex: usize, node: Option<&Node>) -> f64 {
+    /// virtual start, 0, and goal, 1) to the virtual goal, for the search's A*. The tool still
+    /// has to be picked (from the virtual start) and carried to the goal from every node not
+    /// at the goal: a transfer, which turns it at least by `turn_to_goal` (rad; the angle
+    /// between the node's tool pose and the goal's, as transfers' turns add up along a
+    /// route). An arm that `cannot_end` (it holds the tool at the goal with none of its
+    /// grasps) must hand the tool over before that, at a handover pose: from the start, it
+    /// carries it there first. It holds while the search's cost hook only raises the graph's
+    /// costs.
+    fn remaining(
+        &self,
+        vertex: usize,
+        node: Option<&Node>,
+        turn_to_goal: impl Fn(&Node) -> f64,
+        cannot_end: impl Fn(usize) -> bool,
+    ) -> f64 {
         match (vertex, node) {
             (0, None) => self.pick + self.transfer,
             (_, None) => 0.0,
             (_, Some(n)) if n.place == Place::Goal => 0.0,
-            (_, Some(_)) => self.transfer,
+            (_, Some(n)) => {
+                let relay = match (cannot_end(n.arm), n.place) {
+                    (false, _) => 0.0,
+                    (true, Place::Start) => self.handover + self.transfer,
+                    (true, _) => self.handover,
+                };
+                self.transfer + self.per_radian * turn_to_goal(n) + relay
+            }
         }
     }
+}
+
+/// The angle (rad) between the tool's orientations at `place` and at the goal.
+fn turn_to_goal(pose: &impl Fn(Place) -> Iso3, place: Place) -> f64 {
+    pose(place).rotation.angle_to(&pose(Place::Goal).rotation)
 }
 
 /// One step of the SplitMix64 generator: a well-mixed 64-bit function of `x`.
@@ -247,6 +269,9 @@ pub struct Graph {
     pub edges: Vec<(Edge, f64)>,
     /// The costs it was built with (their tie order serves its searches).
     pub costs: Costs,
+    /// The angle (rad) between each node's tool pose and the goal's, in the order of
+    /// `nodes` (for the searches' bound on the cost left).
+    turns_to_goal: Vec<f64>,
 }
 
 /// The nodes of a graph (sorted, no duplicates) indexed for [`out_edges`]: the nodes of one
@@ -345,10 +370,12 @@ impl Graph {
                 }),
             );
         }
+        let turns_to_goal = nodes.iter().map(|n| turn_to_goal(&pose, n.place)).collect();
         Graph {
             nodes,
             edges,
             costs: *costs,
+            turns_to_goal,
         }
     }
 
@@ -368,6 +395,12 @@ impl Graph {
     ) -> Option<Vec<Edge>> {
         // Vertex 0 is the virtual start, 1 the virtual goal, 2 + i node i.
         let index = |n: &Node| self.nodes.binary_search(n).ok().map(|i| i + 2);
+        let ending_arms: HashSet<usize> = self
+            .nodes
+            .iter()
+            .filter(|n| n.place == Place::Goal)
+            .map(|n| n.arm)
+            .collect();
         let mut out: Vec<Vec<(usize, f64, Edge)>> = vec![Vec::new(); self.nodes.len() + 2];
         for &(edge, base) in &self.edges {
             let Some(cost) = cost(&edge, base) else {
@@ -391,8 +424,13 @@ impl Graph {
                     .tie_rank(v, v.checked_sub(2).map(|i| &self.nodes[i]))
             },
             |v| {
-                self.costs
-                    .remaining(v, v.checked_sub(2).map(|i| &self.nodes[i]))
+                let i = v.checked_sub(2);
+                self.costs.remaining(
+                    v,
+                    i.map(|i| &self.nodes[i]),
+                    |_| i.map_or(0.0, |i| self.turns_to_goal[i]),
+                    |arm| !ending_arms.contains(&arm),
+                )
             },
         )
     }
@@ -404,11 +442,15 @@ impl Graph {
 /// edge's target node is valid and, for a handover, whether the handover can happen. It is
 /// called only for the edges the search reaches, cheapest first, so that costly node tests
 /// run only where the route might go. The route is the one [`Graph::new`] of the valid nodes
-/// followed by [`Graph::shortest_path_with`] would give.
+/// followed by [`Graph::shortest_path_with`] would give, when `ending_arms` are the arms
+/// with a valid goal node (an arm without one hands the tool over first: the search's bound
+/// on the cost left counts that handover, so it reaches far fewer nodes on a task that
+/// needs one).
 pub fn lazy_shortest_path(
     candidates: &[Node],
     pose: impl Fn(Place) -> Iso3,
     costs: &Costs,
+    ending_arms: &HashSet<usize>,
     cost: impl Fn(&Edge, f64) -> Option<f64>,
     exists: impl FnMut(&Edge) -> bool,
 ) -> Option<Vec<Edge>> {
@@ -441,7 +483,14 @@ pub fn lazy_shortest_path(
         out,
         |edge| matches!(edge, Edge::Place(_)) || exists(edge),
         |v| costs.tie_rank(v, v.checked_sub(2).map(|i| &candidates[i])),
-        |v| costs.remaining(v, v.checked_sub(2).map(|i| &candidates[i])),
+        |v| {
+            costs.remaining(
+                v,
+                v.checked_sub(2).map(|i| &candidates[i]),
+                |n| turn_to_goal(&pose, n.place),
+                |arm| !ending_arms.contains(&arm),
+            )
+        },
     )
 }
 
@@ -674,11 +723,17 @@ mod tests {
                 .filter(|_| rng.random_bool(0.2))
                 .collect();
             let cost = |e: &Edge, base: f64| (!removed.contains(e)).then_some(base);
-            let lazy = lazy_shortest_path(&candidates, pose, &costs, cost, |e| match e {
-                Edge::Pick(n) | Edge::Transfer(_, n) => valid.contains(n),
-                Edge::Handover(a, b) => valid.contains(b) && can_hand_over(a, b),
-                Edge::Place(_) => true,
-            });
+            let ending_arms: HashSet<usize> = valid
+                .iter()
+                .filter(|n| n.place == Place::Goal)
+                .map(|n| n.arm)
+                .collect();
+            let lazy =
+                lazy_shortest_path(&candidates, pose, &costs, &ending_arms, cost, |e| match e {
+                    Edge::Pick(n) | Edge::Transfer(_, n) => valid.contains(n),
+                    Edge::Handover(a, b) => valid.contains(b) && can_hand_over(a, b),
+                    Edge::Place(_) => true,
+                });
             let whole = graph.shortest_path(&removed);
             assert_eq!(lazy, whole);
             routes += usize::from(whole.is_some());
@@ -743,6 +798,7 @@ mod tests {
             &candidates,
             |_| Iso3::identity(),
             &Costs::default(),
+            &HashSet::from([0]),
             |_, c| Some(c),
             |e| {
                 tested.push(*e);
@@ -754,6 +810,49 @@ mod tests {
         assert!(
             !tested.iter().any(|e| matches!(e, Edge::Handover(..))),
             "{tested:?}"
+        );
+    }
+
+    /// When the arm that picks the tool cannot end a route, the search's bound counts the
+    /// handover it needs, and the turn to the goal: of 50 handover poses, turned more and
+    /// more away from the start's and the goal's orientation, it tests only the one on the
+    /// way (without the bound it would test every pose, each cheaper than the route).
+    #[test]
+    fn a_task_that_needs_a_handover_tests_only_the_handover_poses_that_can_beat_the_route() {
+        let poses = 50;
+        let mut candidates = vec![node(0, 0, Place::Start), node(1, 0, Place::Goal)];
+        for k in 0..poses {
+            candidates.push(node(0, 0, Place::Handover(k)));
+            candidates.push(node(1, 0, Place::Handover(k)));
+        }
+        candidates.sort();
+        let pose = |p: Place| match p {
+            Place::Handover(k) => Iso3::rotation(crate::math::Vec3::z() * (k as f64 * 0.05)),
+            _ => Iso3::identity(),
+        };
+        let mut tested = HashSet::new();
+        let route = lazy_shortest_path(
+            &candidates,
+            pose,
+            &Costs::default(),
+            &HashSet::from([1]),
+            |_, c| Some(c),
+            |e| {
+                if let Edge::Transfer(_, n) = e {
+                    tested.insert(n.place);
+                }
+                true
+            },
+        )
+        .expect("a route");
+        assert_eq!(
+            route[1],
+            Edge::Transfer(node(0, 0, Place::Start), node(0, 0, Place::Handover(0)))
+        );
+        assert!(
+            tested.len() <= 3,
+            "{} places tested: {tested:?}",
+            tested.len()
         );
     }
 }

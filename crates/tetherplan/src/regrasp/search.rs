@@ -70,7 +70,14 @@ pub(super) fn search_and_follow(
             ),
         )));
     }
-    if !any_valid(Place::Goal)? {
+    // The arms that can end a route: they hold the tool at the goal with some grasp.
+    let mut ending_arms = HashSet::new();
+    for node in candidates.iter().filter(|n| n.place == Place::Goal) {
+        if !ending_arms.contains(&node.arm) && tests.valid(node)? {
+            ending_arms.insert(node.arm);
+        }
+    }
+    if ending_arms.is_empty() {
         return Ok(Err(NoPlan::new(
             NoPlanCause::NoIkAtGoal,
             format!(
@@ -127,6 +134,7 @@ pub(super) fn search_and_follow(
             &candidates,
             |p| tests.pose(p),
             &regrasp.costs,
+            &ending_arms,
             cost,
             |edge| {
                 tests.exists(edge).unwrap_or_else(|e| {
