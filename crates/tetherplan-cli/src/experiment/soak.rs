@@ -20,7 +20,10 @@ use tetherplan::plan::Plan;
 use tetherplan::regrasp::handover::default_positions;
 use tetherplan::regrasp::{self, NoPlanCause, RegraspSettings};
 use tetherplan::scene::Scene;
-use tetherplan::task::steps::Stepper;
+use tetherplan::task::arm::invalidity;
+use tetherplan::task::steps::{Branches, Stepper, ToolAt};
+use tetherplan::task::{PlanSettings, Task};
+use tetherplan::world::World;
 
 /// How much denser than the certifier's joint step the oracle re-checks.
 pub const ORACLE_DENSITY: f64 = 5.0;
@@ -44,6 +47,10 @@ pub const MAX_TILT_DEG: f64 = 30.0;
 
 /// The least drop (m) of a start cell's centre below the balancer's anchor.
 const MIN_CABLE_DROP: f64 = 0.25;
+
+/// Draws a [`Region::Reach`] task may take until its ends are [`holdable`]; after the last,
+/// the task is planned as drawn (and its failure counted).
+pub const MAX_DRAWS: usize = 50;
 
 /// A cell of a [`Region::reach`]: its centre, and the arms that hold the tool in it.
 #[derive(Debug, Clone, PartialEq)]
@@ -164,6 +171,17 @@ impl Region {
         Ok(Region::Reach { starts, goals })
     }
 
+    /// Whether some start cell and goal cell have no arm in common (a task between them
+    /// needs a handover). Always `false` for [`Region::Paper`].
+    fn has_handover_pairs(&self) -> bool {
+        match self {
+            Region::Paper => false,
+            Region::Reach { starts, goals } => starts
+                .iter()
+                .any(|s| goals.iter().any(|g| s.arms.is_disjoint(&g.arms))),
+        }
+    }
+
     /// The region in words, for the report: the paper's box, or the cells' bounds and which
     /// arms reach them.
     pub fn describe(&self, arm_names: &[&str]) -> String {
@@ -251,6 +269,8 @@ pub struct SoakCounts {
     pub failures: BTreeMap<NoPlanCause, usize>,
     /// The planning time (s) of every task, planned or not, in task order.
     pub times_s: Vec<f64>,
+    /// Draws of [`Region::Reach`] tasks put back because an end was not [`holdable`].
+    pub redrawn: usize,
 }
 
 impl SoakCounts {
@@ -288,6 +308,11 @@ impl SoakCounts {
             self.time_quantile(0.95)
         ));
         out.push_str(&format!(
+            "redrawn: {} draws (the tool blocked where it hangs, or held at neither end by \
+             the arms the task is drawn for)\n",
+            self.redrawn
+        ));
+        out.push_str(&format!(
             "handovers: {} of {} plans\n",
             self.handover_plans, self.plans
         ));
@@ -303,8 +328,20 @@ impl SoakCounts {
 enum Outcome {
     /// A plan: its number of handovers, and the first fault found in it (`None`: safe).
     Planned(usize, Option<String>),
-    /// No plan, for this cause.
-    Unplanned(NoPlanCause),
+    /// No plan, for this cause (and why, in the planner's words).
+    Unplanned(NoPlanCause, String),
+}
+
+impl std::fmt::Display for Outcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Outcome::Planned(handovers, None) => write!(f, "planned, {handovers} handovers"),
+            Outcome::Planned(handovers, Some(fault)) => {
+                write!(f, "planned, {handovers} handovers, UNSAFE: {fault}")
+            }
+            Outcome::Unplanned(cause, why) => write!(f, "no plan ({}): {why}", cause.describe()),
+        }
+    }
 }
 
 /// Plans `tasks` random constrained tasks on `scene`, drawn from `region`: the tool hangs
@@ -329,20 +366,21 @@ pub fn soak(scene: &Scene, region: &Region, tasks: usize, seed: u64) -> Result<S
     if settings.handover.positions.is_none() {
         settings.handover.positions = Some(default_positions(&scene.world)?);
     }
-    let outcomes: Vec<(u64, Outcome, f64)> = (0..tasks)
+    let outcomes: Vec<(u64, Outcome, f64, usize)> = (0..tasks)
         .into_par_iter()
         .map(|i| {
             let task_seed = seed.wrapping_add(i as u64);
             soak_task(scene, &settings, region, task_seed)
-                .map(|(outcome, time)| (task_seed, outcome, time))
+                .map(|(outcome, time, redrawn)| (task_seed, outcome, time, redrawn))
         })
         .collect::<Result<_>>()?;
     let mut counts = SoakCounts {
         tasks,
         ..SoakCounts::default()
     };
-    for (task_seed, outcome, time) in outcomes {
+    for (task_seed, outcome, time, redrawn) in outcomes {
         counts.times_s.push(time);
+        counts.redrawn += redrawn;
         match outcome {
             Outcome::Planned(handovers, fault) => {
                 counts.plans += 1;
@@ -353,7 +391,7 @@ pub fn soak(scene: &Scene, region: &Region, tasks: usize, seed: u64) -> Result<S
                     counts.violating.push((task_seed, why));
                 }
             }
-            Outcome::Unplanned(cause) => *counts.failures.entry(cause).or_default() += 1,
+            Outcome::Unplanned(cause, _) => *counts.failures.entry(cause).or_default() += 1,
         }
     }
     counts.violations = counts.violating.len();
@@ -432,47 +470,123 @@ fn draw_places(
 }
 
 /// One random task, planned with `regrasp_settings` (their handover positions found): how it
-/// ended, and its planning time (s).
+/// ended, its planning time (s), and how many of its draws were put back (see
+/// [`MAX_DRAWS`]).
 fn soak_task(
     scene: &Scene,
     regrasp_settings: &RegraspSettings,
     region: &Region,
     seed: u64,
-) -> Result<(Outcome, f64)> {
+) -> Result<(Outcome, f64, usize)> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut task = scene.task.clone();
     let mut settings = scene.settings.clone();
     task.constrained = true;
-    let (hang, roll, goal) = draw_places(&mut rng, region, scene, seed).ok_or_else(empty)?;
-    let world = scene.world.clone().with_anchor(Vec3::new(
-        hang.x,
-        hang.y,
-        scene.world.tether().anchor.z,
-    ))?;
-    task.start = iso_xyz_rpy([hang.x, hang.y, hang.z], [roll, 0.0, 0.0]);
-    let tilt = MAX_TILT_DEG.to_radians();
-    task.goal = iso_xyz_rpy(
-        [goal.x, goal.y, goal.z],
-        [
-            rng.random_range(-tilt..tilt),
-            rng.random_range(-tilt..tilt),
-            rng.random_range(-std::f64::consts::PI..std::f64::consts::PI),
-        ],
-    );
+    let mut draws = 0;
+    let world = loop {
+        draws += 1;
+        let (hang, roll, goal) = draw_places(&mut rng, region, scene, seed).ok_or_else(empty)?;
+        let world = scene.world.clone().with_anchor(Vec3::new(
+            hang.x,
+            hang.y,
+            scene.world.tether().anchor.z,
+        ))?;
+        task.start = iso_xyz_rpy([hang.x, hang.y, hang.z], [roll, 0.0, 0.0]);
+        let tilt = MAX_TILT_DEG.to_radians();
+        task.goal = iso_xyz_rpy(
+            [goal.x, goal.y, goal.z],
+            [
+                rng.random_range(-tilt..tilt),
+                rng.random_range(-tilt..tilt),
+                rng.random_range(-std::f64::consts::PI..std::f64::consts::PI),
+            ],
+        );
+        let kept = match region {
+            Region::Paper => true,
+            Region::Reach { .. } => {
+                draws == MAX_DRAWS
+                    || holdable(
+                        &world,
+                        &task,
+                        &scene.settings,
+                        region,
+                        regrasp_settings.max_grasps,
+                        seed % 2 == 1,
+                    )?
+            }
+        };
+        if kept {
+            break world;
+        }
+    };
     settings.planner.seed = rng.random();
     let started = Instant::now();
     let outcome = regrasp::plan_or_cause(&world, &task, &settings, regrasp_settings)?;
     let time = started.elapsed().as_secs_f64();
-    Ok((
-        match outcome {
-            Ok(plan) => Outcome::Planned(
-                handovers(&plan),
-                violation(&world, &plan, &settings.certify),
-            ),
-            Err(no) => Outcome::Unplanned(no.cause),
-        },
-        time,
-    ))
+    let outcome = match outcome {
+        Ok(plan) => Outcome::Planned(
+            handovers(&plan),
+            violation(&world, &plan, &settings.certify),
+        ),
+        Err(no) => Outcome::Unplanned(no.cause, no.why),
+    };
+    tracing::info!(seed, time_s = time, draws, "soak task: {outcome}");
+    Ok((outcome, time, draws - 1))
+}
+
+/// Whether a drawn task's ends are ones the soak means to plan: the tool hangs at
+/// `task.start` clear of the robot at home (with its cable); some arm picks it there (a
+/// valid straight approach to one of the first `max_grasps` of the task's grasps, those the
+/// regrasp graph uses) and some arm places it at `task.goal` (holding it there with θ below
+/// the threshold, and retreating straight), as the planner's own node tests decide. With
+/// `handover` (odd task seeds), no arm does both with one grasp, when the region has start
+/// and goal cells that no arm shares at all; else some arm does.
+fn holdable(
+    world: &World,
+    task: &Task,
+    settings: &PlanSettings,
+    region: &Region,
+    max_grasps: usize,
+    handover: bool,
+) -> Result<bool> {
+    let home = world.home_configuration();
+    if invalidity(world, settings, true, &home, ToolAt::Free(task.start))?.is_some() {
+        return Ok(false);
+    }
+    let before = Stepper::new(world, settings, true, task.approach_distance);
+    let after = Stepper::new(world, settings, true, task.approach_distance).after_grasp();
+    let found = |test: Result<Vec<Vec<Vec<f64>>>>| match test {
+        Ok(_) => Ok(true),
+        Err(Error::NoPlan { .. }) => Ok(false),
+        Err(other) => Err(other),
+    };
+    let handover = handover && region.has_handover_pairs();
+    let (mut picks, mut places) = (false, false);
+    for group in world.groups() {
+        let at_start = before.resting_checker(group, &task.start)?;
+        let at_goal = after.resting_checker(group, &task.goal)?;
+        for grasp in task.grasps.iter().take(max_grasps) {
+            let picked =
+                found(before.approaches(group, &task.start, grasp, &at_start, Branches::First))?;
+            if !picked && !(handover && !places) {
+                continue;
+            }
+            let hold = after.holding_checker(group, grasp)?;
+            let placed = found(after.target_branches_with(
+                group,
+                grasp,
+                &task.goal,
+                &hold,
+                Some(&at_goal),
+                Branches::First,
+            ))?;
+            if picked && placed {
+                return Ok(!handover);
+            }
+            (picks, places) = (picks || picked, places || placed);
+        }
+    }
+    Ok(handover && picks && places)
 }
 
 /// The first failure of the plan's own certificate, else the oracle's first finding at
