@@ -202,3 +202,77 @@ fn baxter_plans_certified_with_and_without_a_handover() {
         }
     }
 }
+
+/// The dual Panda scene with its goal changed by `edit` (its robot paths made absolute), in
+/// `dir`.
+fn dual_panda_variant(dir: &Path, name: &str, edit: impl Fn(&str) -> String) -> PathBuf {
+    let text = std::fs::read_to_string(repo().join("assets/scenes/dual_panda.toml"))
+        .expect("the scene reads");
+    let fetched = repo().join("assets/robots/fetched");
+    let text = edit(&text).replace("../robots/fetched", &fetched.to_string_lossy());
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, text).expect("written");
+    path
+}
+
+/// `tetherplan plan` on the dual Panda answers fast, with exit 2 and the cause, where no plan
+/// exists: a goal 1.5 m above the scene's, out of both arms' reach, and the scene's goal
+/// (which the left arm reaches) boxed in by six 1 cm walls, 0.40 m apart, around it; each
+/// names its cause per arm and grasp (out of reach, or the wall a link hits). The
+/// bound is a guard against a search that runs for minutes (the release build answers in
+/// about 1 s), scaled by `TETHERPLAN_TEST_TIME_SCALE`.
+#[test]
+fn dual_panda_goals_out_of_reach_or_boxed_in_answer_fast_with_the_cause() {
+    let Some(_) = fetched() else { return };
+    let dir = tempfile::tempdir().expect("temp dir");
+    let goal = "[task.goal]\nxyz = [0.45, 0.70, 1.10]";
+    let far = dual_panda_variant(dir.path(), "far", |text| {
+        assert!(text.contains(goal), "the scene's goal moved");
+        text.replace(goal, "[task.goal]\nxyz = [0.45, 0.70, 2.60]")
+    });
+    let boxed = dual_panda_variant(dir.path(), "boxed", |text| {
+        let mut walls = String::new();
+        for axis in 0..3 {
+            for side in [-1.0, 1.0] {
+                let mut size = [0.42; 3];
+                size[axis] = 0.01;
+                let mut centre = [0.45, 0.70, 1.10];
+                centre[axis] += side * 0.205;
+                walls.push_str(&format!(
+                    "[[environment]]\nname = \"wall_{axis}_{side}\"\ntype = \"box\"\n\
+                     size = {size:?}\npose = {{ xyz = {centre:?} }}\n\n"
+                ));
+            }
+        }
+        text.replacen("[task]\n", &format!("{walls}[task]\n"), 1)
+    });
+    let scale: f64 = std::env::var("TETHERPLAN_TEST_TIME_SCALE")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1.0);
+    let cases = [
+        (
+            "out of reach",
+            far,
+            "left_arm: 32 grasps: no IK (the pose is out of the arm's reach)",
+        ),
+        ("boxed in", boxed, "hits wall_"),
+    ];
+    for (name, scene, cause) in cases {
+        let started = std::time::Instant::now();
+        let run = std::process::Command::new(env!("CARGO_BIN_EXE_tetherplan"))
+            .arg("plan")
+            .arg(&scene)
+            .output()
+            .expect("tetherplan runs");
+        let took = started.elapsed().as_secs_f64();
+        let err = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(2), "{name}: {err}");
+        assert!(
+            err.contains("no plan: no arm has an IK branch at the goal") && err.contains(cause),
+            "{name}: {err}"
+        );
+        eprintln!("{name}: exit 2 in {took:.2} s: {err}");
+        assert!(took <= 10.0 * scale, "{name}: {took:.1} s");
+    }
+}

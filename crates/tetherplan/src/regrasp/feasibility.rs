@@ -239,6 +239,27 @@ impl<'w> NodeTests<'w> {
         })
     }
 
+    /// Why goal node `node` is not valid, in words that do not name its grasp (so that
+    /// identical causes can be counted): out of reach, the fault of its IK branch nearest the
+    /// rest configuration holding the tool there, or that no branch retreats straight.
+    pub(super) fn goal_failure(&self, node: &Node) -> Result<String> {
+        let branches = self.holding_branches(node)?;
+        let Some(nearest) = branches.first() else {
+            return Ok("no IK (the pose is out of the arm's reach)".to_string());
+        };
+        let arm = self.arm(node)?;
+        let (group, grasp) = (arm.group, self.grasp(node)?);
+        let hold = built(&arm.hold[node.grasp], || {
+            self.after.holding_checker(group, grasp)
+        })?;
+        let q = crate::world::arm_values(nearest, group.chain());
+        Ok(match hold.explain(&q) {
+            Some(why) => format!("holding the tool there, {why}"),
+            None if self.valid(node)? => "valid".to_string(),
+            None => "no IK branch both holds the tool there and retreats straight".to_string(),
+        })
+    }
+
     /// Whether the arm of the valid handover node `node` can reach its grasp there with a
     /// straight approach (and so receive the tool).
     pub(super) fn receiver(&self, node: &Node) -> Result<bool> {

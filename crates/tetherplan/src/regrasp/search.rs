@@ -78,10 +78,26 @@ pub(super) fn search_and_follow(
         }
     }
     if ending_arms.is_empty() {
+        let mut why_per_arm = Vec::new();
+        for group in world.groups() {
+            let mut causes = Vec::new();
+            for node in candidates.iter().filter(|n| n.place == Place::Goal) {
+                if world.groups()[node.arm].name() == group.name() {
+                    causes.push(tests.goal_failure(node)?);
+                }
+            }
+            why_per_arm.push(format!(
+                "{}: {}",
+                group.name(),
+                crate::causes::grouped(causes, "grasp", "grasps")
+            ));
+        }
         return Ok(Err(NoPlan::new(
             NoPlanCause::NoIkAtGoal,
             format!(
-                "no arm has an IK branch at the goal for any grasp that passes collision and θ{}",
+                "no arm has an IK branch at the goal for any grasp that passes collision and θ \
+                 ({}){}",
+                why_per_arm.join(" — "),
                 grasps_left_out(task, regrasp)
             ),
         )));
