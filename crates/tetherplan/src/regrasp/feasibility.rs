@@ -239,9 +239,10 @@ impl<'w> NodeTests<'w> {
         })
     }
 
-    /// Why goal node `node` is not valid, in words that do not name its grasp (so that
-    /// identical causes can be counted): out of reach, the fault of its IK branch nearest the
-    /// rest configuration holding the tool there, or that no branch retreats straight.
+    /// Why goal node `node`, which [`NodeTests::valid`] found invalid, is not valid, in words
+    /// that do not name its grasp (so that identical causes can be counted): out of reach,
+    /// the fault of its IK branch nearest the rest configuration holding the tool there, or
+    /// that no branch both holds it and retreats straight.
     pub(super) fn goal_failure(&self, node: &Node) -> Result<String> {
         let branches = self.holding_branches(node)?;
         let Some(nearest) = branches.first() else {
@@ -255,7 +256,6 @@ impl<'w> NodeTests<'w> {
         let q = crate::world::arm_values(nearest, group.chain());
         Ok(match hold.explain(&q) {
             Some(why) => format!("holding the tool there, {why}"),
-            None if self.valid(node)? => "valid".to_string(),
             None => "no IK branch both holds the tool there and retreats straight".to_string(),
         })
     }

@@ -79,13 +79,12 @@ pub(super) fn search_and_follow(
     }
     if ending_arms.is_empty() {
         let mut why_per_arm = Vec::new();
-        for group in world.groups() {
-            let mut causes = Vec::new();
-            for node in candidates.iter().filter(|n| n.place == Place::Goal) {
-                if world.groups()[node.arm].name() == group.name() {
-                    causes.push(tests.goal_failure(node)?);
-                }
-            }
+        for (arm, group) in world.groups().iter().enumerate() {
+            let causes = candidates
+                .iter()
+                .filter(|n| n.place == Place::Goal && n.arm == arm)
+                .map(|n| tests.goal_failure(n))
+                .collect::<Result<Vec<_>>>()?;
             why_per_arm.push(format!(
                 "{}: {}",
                 group.name(),
