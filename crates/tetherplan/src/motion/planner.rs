@@ -63,6 +63,20 @@ pub fn planner_names() -> Vec<String> {
 pub trait StateValidity: Send + Sync {
     /// `true` if the configuration `q` (one value per joint) is valid.
     fn is_valid(&self, q: &[f64]) -> bool;
+
+    /// Checks a batch of configurations at once: `states` holds `valid.len()` of them, one
+    /// after the other (`states.len() / valid.len()` values each), and `valid[i]` becomes
+    /// [`is_valid`](Self::is_valid) of the `i`-th. A checker that can check several states
+    /// together (SIMD lanes) overrides it; the answers must be those of `is_valid`.
+    fn check_batch(&self, states: &[f64], valid: &mut [bool]) {
+        if valid.is_empty() {
+            return;
+        }
+        let dof = states.len() / valid.len();
+        for (q, v) in states.chunks_exact(dof).zip(valid.iter_mut()) {
+            *v = self.is_valid(q);
+        }
+    }
 }
 
 impl<F: Fn(&[f64]) -> bool + Send + Sync> StateValidity for F {
