@@ -33,6 +33,7 @@ const COLLISION: &[&str] = &[
     "distance",
     "mask",
     "shape",
+    "tree",
     "spheres",
     "capsules",
     "disk_cache",

@@ -42,6 +42,9 @@ pub(super) struct FixedLink {
     /// World box of all its shapes.
     pub(super) aabb: Aabb,
     shapes: Vec<FixedShape>,
+    /// The link's geometry (for its tree and bound, in the link frame) and world pose.
+    geometry: LinkGeometry,
+    pose: Iso3,
 }
 
 impl FixedLink {
@@ -73,6 +76,8 @@ impl FixedLink {
             radius: geometry.radius,
             aabb,
             shapes,
+            geometry: geometry.clone(),
+            pose: *pose,
         }
     }
 
@@ -80,7 +85,7 @@ impl FixedLink {
     /// link. `link_first`: whether the moving link has the lower index (the pair's order
     /// in [`LinkGeometry::intersects`], which the asymmetric tests follow). `axes`: the
     /// remembered separating axes of the shape pairs (shape `i` of `link` and `j` of this
-    /// link at `i * shapes + j`), or empty.
+    /// link at `i * shapes + j`, the bounds' pair last), or empty.
     #[inline]
     pub(super) fn hit_by(
         &self,
@@ -95,17 +100,23 @@ impl FixedLink {
         {
             return false;
         }
-        let mut k = 0;
-        for a in &link.shapes {
-            let ca = link.shape_centre(a, pose, centre);
-            for b in &self.shapes {
-                if b.hit_by(a, pose, &ca, link_first, axes.get_mut(k)) {
-                    return true;
-                }
-                k += 1;
-            }
+        let count = self.shapes.len();
+        let bounds_axis = axes.get_mut(link.shapes.len() * count);
+        let apart = if link_first {
+            link.bounds_apart(pose, &self.geometry, &self.pose, bounds_axis)
+        } else {
+            self.geometry
+                .bounds_apart(&self.pose, link, pose, bounds_axis)
+        };
+        if apart {
+            return false;
         }
-        false
+        link.tree
+            .any_pair(pose, &self.geometry.tree, &self.pose, |i, j| {
+                let a = &link.shapes[i];
+                let ca = link.shape_centre(a, pose, centre);
+                self.shapes[j].hit_by(a, pose, &ca, link_first, axes.get_mut(i * count + j))
+            })
     }
 
     /// Number of shapes.

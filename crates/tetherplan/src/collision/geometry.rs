@@ -11,6 +11,7 @@ use super::distance::{segment_distance_squared, segments_distance_squared};
 use super::hull::{exact_intersection, HullSupport};
 use super::shape::Obstacle;
 use super::spheres::{cover, CoverBall, Primitive, SphereSet, Verdict};
+use super::tree::ShapeTree;
 use crate::math::{Iso3, Point3, Vec3};
 use parry3d_f64::bounding_volume::{Aabb, BoundingSphere, BoundingVolume};
 use parry3d_f64::query;
@@ -241,13 +242,22 @@ fn shape_intersects_capsule(a: &PlacedShape, pa: &Iso3, d2: f64, capsule: &Capsu
     }
 }
 
-/// The collision geometry of one link: its shapes, a sphere bounding all of them and the
-/// conservative sphere model covering them ([`super::spheres`]), in the link frame.
+/// The collision geometry of one link: its shapes, a sphere bounding all of them, a tree
+/// over their bounding spheres and the conservative sphere model covering them
+/// ([`super::spheres`]), in the link frame.
 #[derive(Debug, Clone)]
 pub(super) struct LinkGeometry {
-    pub(super) shapes: Vec<PlacedShape>,
+    /// The shapes (shared: a clone of the geometry, as a motion's check takes, is cheap).
+    pub(super) shapes: Arc<[PlacedShape]>,
     pub(super) centre: Point3,
     pub(super) radius: f64,
+    /// The shapes' bounding spheres as a tree: the tests below visit only the shapes whose
+    /// spheres can reach the other side.
+    pub(super) tree: Arc<ShapeTree>,
+    /// For a link of several convex polyhedra (a concave mesh's pieces), the convex hull of
+    /// all their vertices: it holds every piece, so a pair of links whose bounds are apart is
+    /// apart without a look at the pieces.
+    pub(super) bound: Option<Arc<PlacedShape>>,
     pub(super) spheres: Arc<SphereSet>,
 }
 
@@ -267,12 +277,52 @@ impl LinkGeometry {
             sphere.merge(&BoundingSphere::new(s.centre, s.radius));
         }
         let balls: Vec<CoverBall> = covers.iter().flatten().copied().collect();
+        let bounds: Vec<(Point3, f64)> = shapes.iter().map(|s| (s.centre, s.radius)).collect();
+        let bound = pieces_bound(&shapes).map(Arc::new);
         Some(LinkGeometry {
-            shapes,
+            shapes: shapes.into(),
+            bound,
             centre: sphere.center,
             radius: sphere.radius,
+            tree: Arc::new(ShapeTree::new(&bounds)),
             spheres: Arc::new(SphereSet::new(&balls)),
         })
+    }
+
+    /// How many remembered separating axes a test of this link against `other` uses: one per
+    /// pair of shapes, and one for the pair of bounds.
+    pub(super) fn pair_axes(&self, other_shapes: usize) -> usize {
+        self.shapes.len() * other_shapes + 1
+    }
+
+    /// Whether the bounds of this link at `pose` and of `other` at `other_pose` prove them
+    /// apart (the links' spheres overlap already); `axis`: the bounds' remembered separating
+    /// axis. A link without a bound is its only shape, or else it cannot prove anything.
+    #[inline]
+    pub(super) fn bounds_apart(
+        &self,
+        pose: &Iso3,
+        other: &LinkGeometry,
+        other_pose: &Iso3,
+        axis: Option<&mut Vec3>,
+    ) -> bool {
+        if self.bound.is_none() && other.bound.is_none() {
+            return false;
+        }
+        let (Some(a), Some(b)) = (self.outer(), other.outer()) else {
+            return false;
+        };
+        let (ca, cb) = (pose * a.centre, other_pose * b.centre);
+        !shapes_intersect(a, pose, &ca, b, other_pose, &cb, axis)
+    }
+
+    /// One shape that holds all of this link's: its bound, or its only shape.
+    fn outer(&self) -> Option<&PlacedShape> {
+        match (&self.bound, &*self.shapes) {
+            (Some(bound), _) => Some(bound),
+            (None, [only]) => Some(only),
+            _ => None,
+        }
     }
 
     /// World bounding-sphere centre of shape `s` of this link at `pose`, given the link's
@@ -289,7 +339,8 @@ impl LinkGeometry {
     /// Whether this link at `pose` (world sphere centre `centre`) intersects link `other` at
     /// `other_pose` (centre `other_centre`). The link spheres are assumed to overlap already.
     /// `axes`: the remembered separating axes of the shape pairs (shape `i` of this link and
-    /// `j` of `other` at `i * other.shapes.len() + j`), or empty.
+    /// `j` of `other` at `i * other.shapes.len() + j`, the bounds' pair last: see
+    /// [`LinkGeometry::pair_axes`]), or empty.
     #[inline]
     pub(super) fn intersects(
         &self,
@@ -300,18 +351,25 @@ impl LinkGeometry {
         other_centre: &Point3,
         axes: &mut [Vec3],
     ) -> bool {
-        let mut k = 0;
-        for a in &self.shapes {
-            let ca = self.shape_centre(a, pose, centre);
-            for b in &other.shapes {
-                let cb = other.shape_centre(b, other_pose, other_centre);
-                if shapes_intersect(a, pose, &ca, b, other_pose, &cb, axes.get_mut(k)) {
-                    return true;
-                }
-                k += 1;
-            }
+        let count = other.shapes.len();
+        let bounds_axis = axes.get_mut(self.shapes.len() * count);
+        if self.bounds_apart(pose, other, other_pose, bounds_axis) {
+            return false;
         }
-        false
+        self.tree.any_pair(pose, &other.tree, other_pose, |i, j| {
+            let (a, b) = (&self.shapes[i], &other.shapes[j]);
+            let ca = self.shape_centre(a, pose, centre);
+            let cb = other.shape_centre(b, other_pose, other_centre);
+            shapes_intersect(
+                a,
+                pose,
+                &ca,
+                b,
+                other_pose,
+                &cb,
+                axes.get_mut(i * count + j),
+            )
+        })
     }
 
     /// Whether this link at `pose` (world sphere centre `centre`) intersects `shape` placed
@@ -328,10 +386,15 @@ impl LinkGeometry {
         if !spheres_overlap(centre, self.radius, shape_centre, shape.radius) {
             return false;
         }
-        self.shapes.iter().any(|a| {
-            let ca = self.shape_centre(a, pose, centre);
-            shapes_intersect(a, pose, &ca, shape, shape_pose, shape_centre, None)
-        })
+        self.tree.any_near(
+            pose,
+            |c, r| spheres_overlap(c, r, shape_centre, shape.radius),
+            |i| {
+                let a = &self.shapes[i];
+                let ca = self.shape_centre(a, pose, centre);
+                shapes_intersect(a, pose, &ca, shape, shape_pose, shape_centre, None)
+            },
+        )
     }
 
     /// Whether this link at `pose` (world sphere centre `centre`) intersects the world
@@ -350,15 +413,38 @@ impl LinkGeometry {
             return false;
         }
         let single = self.shapes.len() == 1;
-        self.shapes.iter().any(|s| {
-            let d2 = if single {
-                d2
-            } else {
-                segment_distance_squared(&(pose * s.centre), a, b)
-            };
-            shape_intersects_capsule(s, pose, d2, capsule)
-        })
+        self.tree.any_near(
+            pose,
+            |c, r| {
+                let reach = r + capsule.radius;
+                segment_distance_squared(c, a, b) <= reach * reach
+            },
+            |i| {
+                let s = &self.shapes[i];
+                let d2 = if single {
+                    d2
+                } else {
+                    segment_distance_squared(&(pose * s.centre), a, b)
+                };
+                shape_intersects_capsule(s, pose, d2, capsule)
+            },
+        )
     }
+}
+
+/// The hull of all the vertices of `shapes` (at their origins), when there are several and
+/// all are convex polyhedra.
+fn pieces_bound(shapes: &[PlacedShape]) -> Option<PlacedShape> {
+    if shapes.len() < 2 {
+        return None;
+    }
+    let mut points = Vec::new();
+    for s in shapes {
+        let polyhedron = s.shape.as_convex_polyhedron()?;
+        points.extend(polyhedron.points().iter().map(|p| s.origin * p));
+    }
+    let hull = SharedShape::convex_hull(&points)?;
+    Some(PlacedShape::new(Iso3::identity(), hull))
 }
 
 /// A static obstacle with what its prefilter needs: the local box.
@@ -394,16 +480,21 @@ impl ObstacleGeometry {
         if !sphere_near_box(centre, link.radius, op, &self.aabb) {
             return false;
         }
-        link.shapes.iter().enumerate().any(|(k, s)| {
-            let cs = link.shape_centre(s, pose, centre);
-            let ws = pose * s.origin;
-            (link.shapes.len() == 1 || sphere_near_box(&cs, s.radius, op, &self.aabb))
-                && match s.sphere_verdict(pose, &self.placed, op) {
-                    Verdict::Apart => false,
-                    Verdict::Hit => true,
-                    Verdict::Unknown => s.exact_with(&ws, &self.placed, op, axes.get_mut(k)),
-                }
-        })
+        link.tree.any_near(
+            pose,
+            |c, r| sphere_near_box(c, r, op, &self.aabb),
+            |k| {
+                let s = &link.shapes[k];
+                let cs = link.shape_centre(s, pose, centre);
+                let ws = pose * s.origin;
+                (link.shapes.len() == 1 || sphere_near_box(&cs, s.radius, op, &self.aabb))
+                    && match s.sphere_verdict(pose, &self.placed, op) {
+                        Verdict::Apart => false,
+                        Verdict::Hit => true,
+                        Verdict::Unknown => s.exact_with(&ws, &self.placed, op, axes.get_mut(k)),
+                    }
+            },
+        )
     }
 }
 
@@ -452,6 +543,76 @@ mod tests {
     use crate::math::{UnitQuat, Vec3};
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
+
+    /// A link of many convex pieces (as a concave mesh becomes) against another, through
+    /// the tree and the bounds, gives parry's verdict over all pairs of pieces.
+    #[test]
+    fn links_of_many_pieces_agree_with_parry_over_all_pairs() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let mut piece = |rng: &mut ChaCha8Rng, x: f64| {
+            let points: Vec<Point3> = (0..12)
+                .map(|_| {
+                    Point3::new(
+                        x + rng.random_range(-0.02..0.02),
+                        rng.random_range(-0.02..0.02),
+                        rng.random_range(-0.02..0.02),
+                    )
+                })
+                .collect();
+            (
+                Iso3::identity(),
+                SharedShape::convex_hull(&points).expect("a hull"),
+            )
+        };
+        let link =
+            |rng: &mut ChaCha8Rng,
+             n: usize,
+             piece: &mut dyn FnMut(&mut ChaCha8Rng, f64) -> (Iso3, SharedShape)| {
+                let shapes: Vec<(Iso3, SharedShape)> =
+                    (0..n).map(|k| piece(rng, 0.03 * k as f64)).collect();
+                let covers: Vec<Vec<CoverBall>> =
+                    shapes.iter().map(|(o, s)| cover(&**s, o)).collect();
+                (
+                    LinkGeometry::new(shapes.clone(), &covers).expect("shapes"),
+                    shapes,
+                )
+            };
+        let (a, shapes_a) = link(&mut rng, 12, &mut piece);
+        let (b, shapes_b) = link(&mut rng, 5, &mut piece);
+        assert!(a.bound.is_some() && b.bound.is_some());
+        let (mut hits, mut misses) = (0, 0);
+        for _ in 0..3000 {
+            let axis = Vec3::new(rng.random(), rng.random(), rng.random()) * 6.0;
+            let t = Vec3::new(
+                rng.random_range(-0.1..0.45),
+                rng.random_range(-0.08..0.08),
+                rng.random_range(-0.08..0.08),
+            );
+            let pa = Iso3::identity();
+            let pb = Iso3::from_parts(t.into(), UnitQuat::from_scaled_axis(axis));
+            let (ca, cb) = (pa * a.centre, pb * b.centre);
+            if !spheres_overlap(&ca, a.radius, &cb, b.radius) {
+                continue;
+            }
+            let expected = shapes_a.iter().any(|(oa, sa)| {
+                shapes_b
+                    .iter()
+                    .any(|(ob, sb)| exact(&(pa * oa), &**sa, &(pb * ob), &**sb))
+            });
+            let mut axes = vec![Vec3::zeros(); a.pair_axes(b.shapes.len())];
+            assert_eq!(
+                a.intersects(&pa, &ca, &b, &pb, &cb, &mut axes),
+                expected,
+                "at {pb:?}"
+            );
+            if expected {
+                hits += 1;
+            } else {
+                misses += 1;
+            }
+        }
+        assert!(hits > 200 && misses > 200, "{hits} hits, {misses} misses");
+    }
 
     /// The cheap rejections never change parry's verdict: random placements of cylinders,
     /// round cylinders, capsules, boxes and balls against each other and against a capsule

@@ -15,10 +15,12 @@
 //! - [`spheres`]: the conservative sphere model of each link (balls covering its shapes,
 //!   with inner balls inside them), which proves most pairs apart or touching before any
 //!   exact test; [`hull`]: a hill-climbing support map for convex hulls, for those tests.
+//! - `tree`: a bounding-sphere tree over each link's shapes, so that a link of hundreds of
+//!   convex pieces is tested through the pieces near the other shape only.
 //!
 //! The files form layers, each importing only from those before it (the crate's layer test
 //! holds this order): plain shapes and distances (`hull`, `fit`, `distance`, `mask`,
-//! `shape`); the sphere covers and the allowed-collision matrix (`spheres`, `capsules`,
+//! `shape`, `tree`); the sphere covers and the allowed-collision matrix (`spheres`, `capsules`,
 //! `disk_cache`, `sphere_cache`, `acm`); concave meshes as convex pieces (`pieces`); the
 //! model that assembles them and its checks (`geometry`, `fixed`, `model`, `prepared`,
 //! `sampling`).
@@ -42,6 +44,7 @@ mod sampling;
 mod shape;
 mod sphere_cache;
 pub mod spheres;
+mod tree;
 
 pub use acm::{Acm, AllowReason};
 pub use mask::LinkMask;

@@ -177,7 +177,7 @@ impl PreparedCheck {
                 (true, false) => (b, a, ga),
                 _ => {
                     if let (Some(sa), Some(sb)) = (slot(a, &mut check), slot(b, &mut check)) {
-                        let axes = ga.shapes.len() * gb.shapes.len();
+                        let axes = ga.pair_axes(gb.shapes.len());
                         check.slot_pairs.push((sa, sb, check.axis_count));
                         check.axis_count += axes;
                     }
@@ -203,7 +203,7 @@ impl PreparedCheck {
                     partners: Vec::new(),
                 });
             }
-            let axes = ga.shapes.len() * gb.shapes.len();
+            let axes = ga.pair_axes(gb.shapes.len());
             let group = &mut check.fixed_groups[group_of[mover]];
             group.bound.merge(&check.fixed[f].aabb);
             group.partners.push((f, still, check.axis_count));
@@ -291,7 +291,7 @@ impl PreparedCheck {
             }
             let pose = &poses[link];
             for &(f, other, first) in &group.partners {
-                let count = geometry.shapes.len() * self.fixed[f].shape_count();
+                let count = geometry.pair_axes(self.fixed[f].shape_count());
                 let axes = &mut axes[first..first + count];
                 if self.fixed[f].hit_by(geometry, pose, centre, link < other, axes) {
                     let (a, b) = (link.min(other), link.max(other));
@@ -303,7 +303,7 @@ impl PreparedCheck {
             let (ga, gb) = (&self.slot_geometry[sa], &self.slot_geometry[sb]);
             if spheres_overlap(&centres[sa], ga.radius, &centres[sb], gb.radius) {
                 let (la, lb) = (self.slot_link[sa], self.slot_link[sb]);
-                let axes = &mut axes[first..first + ga.shapes.len() * gb.shapes.len()];
+                let axes = &mut axes[first..first + ga.pair_axes(gb.shapes.len())];
                 if ga.intersects(&poses[la], &centres[sa], gb, &poses[lb], &centres[sb], axes) {
                     return Some(Contact::SelfCollision { a: la, b: lb });
                 }
