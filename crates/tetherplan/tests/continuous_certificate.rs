@@ -47,6 +47,7 @@ fn turn_from_home(world: &World, start: Iso3) -> Segment {
 fn one_step() -> CertifySettings {
     CertifySettings {
         max_joint_step: 60f64.to_radians(),
+        ..CertifySettings::default()
     }
 }
 

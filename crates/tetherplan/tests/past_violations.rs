@@ -11,7 +11,7 @@ use serde::Deserialize;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use tetherplan::math::{Iso3, Vec3};
-use tetherplan::motion::certify::{certify_motion, CertifySettings};
+use tetherplan::motion::certify::{certify_motion, CertifySettings, ProofBounds};
 use tetherplan::motion::description::{Motion, ToolState};
 use tetherplan::plan::{Certificate, CheckKind};
 use tetherplan::scene::Scene;
@@ -143,8 +143,9 @@ fn world_of(past: &PastViolation) -> World {
     world
 }
 
-/// Today's certificate of the fixture's segment, at the bundled scene's joint step.
-fn certify(past: &PastViolation, world: &World) -> Certificate {
+/// Today's certificate of the fixture's segment, at the bundled scene's joint step, with
+/// `bounds`.
+fn certify(past: &PastViolation, world: &World, bounds: ProofBounds) -> Certificate {
     let motion = Motion {
         waypoints: &past.segment.waypoints,
         blends: &[],
@@ -152,12 +153,11 @@ fn certify(past: &PastViolation, world: &World) -> Certificate {
         tool_was_grasped: past.segment.tool_was_grasped,
         gripping: None,
     };
-    certify_motion(
-        world,
-        past.segment.index,
-        &motion,
-        &CertifySettings::default(),
-    )
+    let settings = CertifySettings {
+        bounds,
+        ..CertifySettings::default()
+    };
+    certify_motion(world, past.segment.index, &motion, &settings)
 }
 
 /// Asserts that today's certifier refuses each named fixture for its expected contact.
@@ -173,7 +173,16 @@ fn each_refused(names: &[&str]) {
             "{name}: waypoints {kept:?} of {}",
             past.segment.waypoint_count
         );
-        let certificate = certify(&past, &world);
+        let certificate = certify(&past, &world, ProofBounds::default());
+        // The certifier with its balls alone (before its capsule bounds) decides the same.
+        assert_eq!(
+            certify(&past, &world, ProofBounds::Balls),
+            Certificate {
+                states_checked: certificate.states_checked,
+                ..certificate.clone()
+            },
+            "{name}: the certifiers disagree"
+        );
         let context = format!(
             "{name} ({}, planner seed {}; segment {} `{}`; then {}: {})",
             past.found_at,

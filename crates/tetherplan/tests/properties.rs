@@ -266,6 +266,7 @@ fn certified_plan_stays_certified_with_a_finer_joint_step() {
         .run(&(0.05f64..0.5), |step_deg| {
             let settings = CertifySettings {
                 max_joint_step: step_deg.to_radians(),
+                ..CertifySettings::default()
             };
             let certificates = certify_sequence(&scene.world, &plan.motions(), &settings);
             for (i, c) in certificates.iter().enumerate() {
@@ -285,6 +286,7 @@ fn certifier_fails_every_waypoint_the_planners_checker_rejects() {
     let (scene, plan) = &*PAPER_PLAN;
     let settings = CertifySettings {
         max_joint_step: scene.settings.certify.max_joint_step,
+        ..CertifySettings::default()
     };
     let grasp_index = first_transfer(plan);
     // The planner's checker keeps a margin from the static scene that the certifier does

@@ -194,6 +194,7 @@ fn theta_is_bounded_between_the_checked_states() {
     let grasp_arm = arm_values(&setup.grasp_q, group.chain());
     let one_step = CertifySettings {
         max_joint_step: 300f64.to_radians(),
+        ..CertifySettings::default()
     };
     let long_way = certify_with(
         &setup,

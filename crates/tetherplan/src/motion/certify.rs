@@ -3,10 +3,11 @@
 //!
 //! It shares no code path with the planner's validity checker ([`super::checker`]): link
 //! poses come from a full-tree [`crate::robot::Robot::link_poses`] (not the incremental
-//! update), every shape pair goes to parry's exact test unless parry's own bounding spheres
-//! of the two shapes are apart (a cull computed here that cannot change a verdict: no planner
-//! spheres, no prepared pair lists), and θ is computed here as `atan2(|a×b|, a·b)` from the
-//! raw tether fields.
+//! update), every shape pair goes to parry's exact test unless cheap bounds computed here
+//! from the exact shapes prove the two apart: parry's bounding sphere of each shape, and
+//! where those overlap, a capsule around each ([`ProofBounds`]; bounds that cannot change a
+//! verdict: no planner spheres, no prepared pair lists); and θ is computed here as
+//! `atan2(|a×b|, a·b)` from the raw tether fields.
 //! Only the model data (shapes, tether parameters) is shared; of the allowed-collision
 //! matrix it trusts the robot's own set-up (adjacent links and every pair its SRDF disables,
 //! for any reason, as MoveIt does: [`crate::collision::Acm::is_trusted`]) and checks the
@@ -23,7 +24,7 @@
 //! fails the certificate. So a certified segment is safe in every state along it, not only
 //! in the states checked. Each pair's clearance bound is carried along the walk (conservative
 //! advancement): a pair proven apart by *d* stays proven while it travels less than *d*, so
-//! exact distances are computed only where the known bound and the bounding balls fall short.
+//! exact distances are computed only where the known bound and the cheap bounds fall short.
 //!
 //! **The curve the robot runs.** A motion with blends ([`Motion::blends`]) is run along its
 //! polyline with the corners rounded by circular arcs ([`super::blend::Curve`]), each within
@@ -49,6 +50,7 @@ use crate::collision::AllowReason;
 use crate::math::{Iso3, Point3, Vec3};
 use crate::tether::ReferenceDirection;
 use crate::world::World;
+use parry3d_f64::bounding_volume::BoundingSphere;
 use parry3d_f64::query;
 use parry3d_f64::shape::{Capsule, Shape, SupportMap};
 use std::cell::Cell;
@@ -64,6 +66,23 @@ pub struct CertifySettings {
     /// Largest joint step (rad) between two re-checked states (default: 0.5°); the clearance
     /// proof between them halves it where needed.
     pub max_joint_step: f64,
+    /// The cheap distance bounds tried before an exact distance (default:
+    /// [`ProofBounds::BallsAndCapsules`]).
+    pub bounds: ProofBounds,
+}
+
+/// Which cheap lower bounds on the distance of two shapes the certifier tries before parry's
+/// exact test or distance. Every bound is a true lower bound, so the choice changes how much
+/// exact work a certificate takes, never what it proves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ProofBounds {
+    /// parry's bounding ball of each shape only (the certifier before capsule bounds; kept to
+    /// cross-check the faster one).
+    Balls,
+    /// The balls, and a capsule around each shape (its own axis for a cylinder or a capsule,
+    /// else along the longest side of its box) where the balls do not decide.
+    #[default]
+    BallsAndCapsules,
 }
 
 impl Default for CertifySettings {
@@ -74,6 +93,7 @@ impl Default for CertifySettings {
     fn default() -> Self {
         CertifySettings {
             max_joint_step: 0.5f64.to_radians(),
+            bounds: ProofBounds::default(),
         }
     }
 }
@@ -140,7 +160,7 @@ pub fn certify_motion(
     motion: &Motion,
     settings: &CertifySettings,
 ) -> Certificate {
-    let hulls = Hulls::new(world);
+    let hulls = Hulls::new(world, settings.bounds);
     let mut checker = DenseChecker::new(world, &hulls, motion);
     checker.margins = Margins::new(motion.waypoints, motion.blends);
     let mut tally = Tally::default();
@@ -368,18 +388,70 @@ impl ShapeOf<'_> {
     }
 }
 
-/// The hill-climbing support maps of the model's convex hulls (the exact hulls: a faster
-/// way to the same support points), built once per certified motion.
+/// What the certifier derives once from each of the model's shapes: parry's bounding sphere
+/// of it in its own frame, and for a convex hull its hill-climbing support map (the exact
+/// hull: a faster way to the same support points).
+struct ShapeData {
+    ball: BoundingSphere,
+    /// A capsule holding the shape, in its own frame: `(a, b, radius)`.
+    capsule: Option<(Point3, Point3, f64)>,
+    hull: Option<HullSupport>,
+}
+
+impl ShapeData {
+    fn of(shape: &dyn Shape, bounds: ProofBounds) -> Self {
+        ShapeData {
+            ball: shape.compute_local_bounding_sphere(),
+            capsule: match bounds {
+                ProofBounds::Balls => None,
+                ProofBounds::BallsAndCapsules => Some(capsule_around(shape)),
+            },
+            hull: HullSupport::of(shape),
+        }
+    }
+}
+
+/// A capsule `(a, b, radius)` holding `shape`, in its frame: a capsule itself; a cylinder's
+/// axis with its radius; else the segment through the middle of its box along the box's
+/// longest side, with the half diagonal of the other two sides for radius (every point of the
+/// box is that near the segment).
+fn capsule_around(shape: &dyn Shape) -> (Point3, Point3, f64) {
+    if let Some(capsule) = shape.as_capsule() {
+        return (capsule.segment.a, capsule.segment.b, capsule.radius);
+    }
+    if let Some(cylinder) = shape.as_cylinder() {
+        let h = Vec3::y() * cylinder.half_height;
+        return (Point3::from(-h), Point3::from(h), cylinder.radius);
+    }
+    let aabb = shape.compute_local_aabb();
+    let (centre, half) = (aabb.center(), aabb.half_extents());
+    let long = half.imax();
+    let mut along = Vec3::zeros();
+    along[long] = half[long];
+    let across = (half.norm_squared() - half[long] * half[long])
+        .max(0.0)
+        .sqrt();
+    (centre - along, centre + along, across)
+}
+
+/// The [`ShapeData`] of every shape of the model, built once per certified motion.
 struct Hulls {
     /// Per link, per shape.
-    links: Vec<Vec<Option<HullSupport>>>,
-    tool: Vec<Option<HullSupport>>,
-    obstacles: Vec<Option<HullSupport>>,
+    links: Vec<Vec<ShapeData>>,
+    /// Where each link's shapes begin in [`Placed::links`], and their end (one more entry).
+    link_start: Vec<usize>,
+    tool: Vec<ShapeData>,
+    obstacles: Vec<ShapeData>,
 }
 
 impl Hulls {
-    fn new(world: &World) -> Self {
+    fn new(world: &World, bounds: ProofBounds) -> Self {
+        let mut link_start = vec![0];
+        for link in world.robot().links() {
+            link_start.push(link_start[link_start.len() - 1] + link.collision.len());
+        }
         Hulls {
+            link_start,
             links: world
                 .robot()
                 .links()
@@ -387,7 +459,7 @@ impl Hulls {
                 .map(|l| {
                     l.collision
                         .iter()
-                        .map(|s| HullSupport::of(&*s.shape))
+                        .map(|s| ShapeData::of(&*s.shape, bounds))
                         .collect()
                 })
                 .collect(),
@@ -395,12 +467,12 @@ impl Hulls {
                 .tool()
                 .shapes
                 .iter()
-                .map(|s| HullSupport::of(&*s.shape))
+                .map(|s| ShapeData::of(&*s.shape, bounds))
                 .collect(),
             obstacles: world
                 .obstacles()
                 .iter()
-                .map(|o| HullSupport::of(&*o.shape))
+                .map(|o| ShapeData::of(&*o.shape, bounds))
                 .collect(),
         }
     }
@@ -414,21 +486,23 @@ struct Placement<'a> {
     hull: Option<&'a HullSupport>,
     pose: Iso3,
     bound: Bound,
+    /// A capsule holding the shape, in the world (`a`, `b`, radius): a second bound, for
+    /// where the ball does not decide.
+    capsule: Option<(Point3, Point3, f64)>,
 }
 
 impl<'a> Placement<'a> {
-    /// `shape` (with its hull support map, if a hull) at `pose`, bounded by parry's bounding
-    /// sphere of it.
-    fn of(shape: &'a dyn Shape, hull: &'a Option<HullSupport>, pose: Iso3) -> Self {
-        let local = shape.compute_local_bounding_sphere();
+    /// `shape` (with its [`ShapeData`]) at `pose`, bounded by parry's bounding sphere of it.
+    fn of(shape: &'a dyn Shape, data: &'a ShapeData, pose: Iso3) -> Self {
         Placement {
             shape: ShapeOf::Model(shape),
-            hull: hull.as_ref(),
+            hull: data.hull.as_ref(),
             pose,
             bound: Bound::Ball {
-                centre: pose * local.center,
-                radius: local.radius,
+                centre: pose * data.ball.center,
+                radius: data.ball.radius,
             },
+            capsule: data.capsule.map(|(a, b, r)| (pose * a, pose * b, r)),
         }
     }
 
@@ -439,6 +513,7 @@ impl<'a> Placement<'a> {
             hull: None,
             pose: Iso3::identity(),
             bound: Bound::Capsule { a, b, radius },
+            capsule: Some((a, b, radius)),
         }
     }
 }
@@ -464,8 +539,9 @@ struct Placed<'a> {
     /// Position along the segment, in waypoints.
     at: f64,
     q: Vec<f64>,
-    /// For each link, its shapes in the world.
-    links: Vec<Vec<Placement<'a>>>,
+    /// Every link's shapes in the world, link after link (link `l`'s from
+    /// [`Hulls::link_start`]`[l]`).
+    links: Vec<Placement<'a>>,
     /// The tool's shapes in the world.
     tool: Vec<Placement<'a>>,
     /// The part of the cable that is an obstacle here, if any.
@@ -768,12 +844,11 @@ impl<'a> DenseChecker<'a> {
             .iter()
             .zip(&self.poses)
             .zip(&self.hulls.links)
-            .map(|((link, pose), hulls)| {
+            .flat_map(|((link, pose), data)| {
                 link.collision
                     .iter()
-                    .zip(hulls)
-                    .map(|(s, hull)| Placement::of(&*s.shape, hull, pose * s.origin))
-                    .collect()
+                    .zip(data)
+                    .map(move |(s, data)| Placement::of(&*s.shape, data, pose * s.origin))
             })
             .collect();
         if !self.tool_present {
@@ -840,7 +915,7 @@ impl<'a> DenseChecker<'a> {
     /// The shapes of `body` at `state`.
     fn body<'s>(&'s self, body: Body, state: &'s Placed<'a>) -> &'s [Placement<'a>] {
         match body {
-            Body::Link(l) => &state.links[l],
+            Body::Link(l) => &state.links[self.hulls.link_start[l]..self.hulls.link_start[l + 1]],
             Body::Tool => &state.tool,
             Body::Obstacle(o) => std::slice::from_ref(&self.obstacles[o]),
             Body::Cable => &state.cable,
@@ -1153,9 +1228,66 @@ fn prove_apart(
 /// The smallest lower bound on the distance between the shapes of `x` and those of `y` from
 /// their bounds; +∞ when either has none, NaN when any bound is NaN (which proves nothing).
 fn ball_gap(x: &[Placement], y: &[Placement]) -> f64 {
-    x.iter()
-        .flat_map(|p| y.iter().map(move |q| p.bound.gap(&q.bound)))
-        .fold(f64::INFINITY, nan_min)
+    let mut nearest = f64::INFINITY;
+    for p in x {
+        for q in y {
+            nearest = nan_min(nearest, gap(p, q, nearest));
+        }
+    }
+    nearest
+}
+
+// `!(balls > enough)`: a NaN bound is not enough.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
+/// A lower bound (m, possibly negative; NaN if a bound is) on the distance between `p` and
+/// `q`: their balls' gap, or where that is not above `enough` and both have a capsule, the
+/// larger of it and the capsules' gap. So `min(enough, gap)` is `min(enough, the larger of
+/// the two gaps)` whatever `enough` is.
+fn gap(p: &Placement, q: &Placement, enough: f64) -> f64 {
+    let balls = p.bound.gap(&q.bound);
+    if !(balls > enough) {
+        if let (Some((a, b, r)), Some((c, d, s))) = (p.capsule, q.capsule) {
+            // Less 10 nm against rounding in the closest points.
+            let capsules = segments_distance(&a, &b, &c, &d) - r - s - 1e-8;
+            if balls.is_nan() || capsules.is_nan() {
+                return f64::NAN;
+            }
+            return balls.max(capsules);
+        }
+    }
+    balls
+}
+
+/// The distance between the segments `a`–`b` and `c`–`d` (either may be a point, shorter than
+/// 1 nm), from their closest points: each parameter clamped to its segment, the other's then
+/// recomputed (Ericson, "Real-Time Collision Detection", 5.1.9); −∞ (no bound) for segments
+/// within 1e-4 rad of parallel, where those points are ill-conditioned.
+fn segments_distance(a: &Point3, b: &Point3, c: &Point3, d: &Point3) -> f64 {
+    let (u, v, w) = (b - a, d - c, a - c);
+    let (uu, vv, uv, uw, vw) = (u.dot(&u), v.dot(&v), u.dot(&v), u.dot(&w), v.dot(&w));
+    let tiny = 1e-18;
+    let (s, t) = if uu <= tiny && vv <= tiny {
+        (0.0, 0.0)
+    } else if uu <= tiny {
+        (0.0, (vw / vv).clamp(0.0, 1.0))
+    } else if vv <= tiny {
+        ((-uw / uu).clamp(0.0, 1.0), 0.0)
+    } else {
+        let denominator = uu * vv - uv * uv;
+        if denominator <= 1e-8 * uu * vv {
+            return f64::NEG_INFINITY;
+        }
+        let s = ((uv * vw - vv * uw) / denominator).clamp(0.0, 1.0);
+        let t = (uv * s + vw) / vv;
+        if t < 0.0 {
+            ((-uw / uu).clamp(0.0, 1.0), 0.0)
+        } else if t > 1.0 {
+            (((uv - uw) / uu).clamp(0.0, 1.0), 1.0)
+        } else {
+            (s, t)
+        }
+    };
+    ((a + u * s) - (c + v * t)).norm()
 }
 
 /// The smaller of `a` and `b`, NaN if either is (unlike `f64::min`, which drops a NaN).
@@ -1178,7 +1310,7 @@ fn exact_gap(x: &[Placement], y: &[Placement], axes: &[Cell<Vec3>]) -> f64 {
     let mut nearest = f64::INFINITY;
     for (i, p) in x.iter().enumerate() {
         for (j, q) in y.iter().enumerate() {
-            if !(p.bound.gap(&q.bound) >= nearest) {
+            if !(gap(p, q, nearest) >= nearest) {
                 nearest = nan_min(nearest, distance(p, q, axes.get(i * y.len() + j)));
             }
         }
@@ -1192,9 +1324,9 @@ fn exact_gap(x: &[Placement], y: &[Placement], axes: &[Cell<Vec3>]) -> f64 {
 /// as in [`exact_gap`].
 fn touch(x: &[Placement], y: &[Placement], axes: &[Cell<Vec3>]) -> bool {
     x.iter().enumerate().any(|(i, p)| {
-        y.iter().enumerate().any(|(j, q)| {
-            !(p.bound.gap(&q.bound) > 0.0) && exact_touch(p, q, axes.get(i * y.len() + j))
-        })
+        y.iter()
+            .enumerate()
+            .any(|(j, q)| !(gap(p, q, 0.0) > 0.0) && exact_touch(p, q, axes.get(i * y.len() + j)))
     })
 }
 
@@ -1261,6 +1393,8 @@ fn distance(p: &Placement, q: &Placement, axis: Option<&Cell<Vec3>>) -> f64 {
 mod tests {
     use super::*;
     use parry3d_f64::shape::Ball;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
 
     fn ball_at(shape: &Ball, centre: Point3, radius: f64) -> Placement<'_> {
         Placement {
@@ -1268,7 +1402,109 @@ mod tests {
             hull: None,
             pose: Iso3::translation(centre.x, centre.y, centre.z),
             bound: Bound::Ball { centre, radius },
+            capsule: None,
         }
+    }
+
+    fn random_point(rng: &mut ChaCha8Rng, scale: f64) -> Point3 {
+        Point3::new(
+            rng.random_range(-scale..scale),
+            rng.random_range(-scale..scale),
+            rng.random_range(-scale..scale),
+        )
+    }
+
+    /// The segment distance is never above the distance of any two points of the segments,
+    /// and comes within a sampling step of the nearest sampled pair (or gives no bound).
+    #[test]
+    fn segments_distance_is_a_tight_lower_bound() {
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let mut bounded = 0;
+        for case in 0..2000 {
+            let (a, mut b, c, d) = (
+                random_point(&mut rng, 0.3),
+                random_point(&mut rng, 0.3),
+                random_point(&mut rng, 0.3),
+                random_point(&mut rng, 0.3),
+            );
+            if case % 10 == 0 {
+                b = a; // a point
+            }
+            let got = segments_distance(&a, &b, &c, &d);
+            let n = 200;
+            let mut nearest = f64::INFINITY;
+            for i in 0..=n {
+                let p = a + (b - a) * (i as f64 / n as f64);
+                for j in 0..=n {
+                    let q = c + (d - c) * (j as f64 / n as f64);
+                    nearest = nearest.min((p - q).norm());
+                }
+            }
+            assert!(got <= nearest + 1e-12, "case {case}: {got} > {nearest}");
+            if got.is_finite() {
+                let step = ((b - a).norm() + (d - c).norm()) / n as f64;
+                assert!(got >= nearest - step, "case {case}: {got} ≪ {nearest}");
+                bounded += 1;
+            }
+        }
+        assert!(bounded > 1900, "{bounded} of 2000 bounded");
+    }
+
+    /// Every support point of a shape (its farthest point in a direction) lies in the capsule
+    /// around it, and the gap of two placed shapes never exceeds parry's distance.
+    #[test]
+    fn the_capsules_hold_their_shapes_and_their_gaps_are_lower_bounds() {
+        use crate::math::UnitQuat;
+        use parry3d_f64::shape::SharedShape;
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        let cloud: Vec<Point3> = (0..30).map(|_| random_point(&mut rng, 0.05)).collect();
+        let shapes = [
+            SharedShape::cylinder(0.1, 0.03),
+            SharedShape::capsule_z(0.07, 0.02),
+            SharedShape::cuboid(0.02, 0.09, 0.04),
+            SharedShape::ball(0.05),
+            SharedShape::cone(0.06, 0.03),
+            SharedShape::convex_hull(&cloud).expect("a hull"),
+        ];
+        for shape in &shapes {
+            let (a, b, r) = capsule_around(&**shape);
+            let support = shape.as_support_map().expect("a support map");
+            for _ in 0..500 {
+                let dir = random_point(&mut rng, 1.0).coords;
+                let p = support.local_support_point(&dir);
+                let d = Bound::Capsule { a, b, radius: 0.0 }.gap(&Bound::Ball {
+                    centre: p,
+                    radius: 0.0,
+                });
+                assert!(d <= r + 1e-12, "{:?}: {d} > {r}", shape.shape_type());
+            }
+        }
+        let data: Vec<ShapeData> = shapes
+            .iter()
+            .map(|s| ShapeData::of(&**s, ProofBounds::BallsAndCapsules))
+            .collect();
+        let mut decided = 0;
+        for _ in 0..5000 {
+            let (i, j) = (
+                rng.random_range(0..shapes.len()),
+                rng.random_range(0..shapes.len()),
+            );
+            let pose = |rng: &mut ChaCha8Rng| {
+                Iso3::from_parts(
+                    random_point(rng, 0.15).coords.into(),
+                    UnitQuat::from_scaled_axis(random_point(rng, 3.0).coords),
+                )
+            };
+            let (pa, pb) = (pose(&mut rng), pose(&mut rng));
+            let p = Placement::of(&*shapes[i], &data[i], pa);
+            let q = Placement::of(&*shapes[j], &data[j], pb);
+            let exact = query::distance(&pa, &*shapes[i], &pb, &*shapes[j]).expect("convex");
+            let cheap = gap(&p, &q, f64::INFINITY);
+            assert!(cheap <= exact + 1e-12, "{i} {j}: {cheap} > {exact}");
+            decided += usize::from(cheap > p.bound.gap(&q.bound) && cheap > 0.0);
+        }
+        // The capsules decide pairs that the balls alone do not.
+        assert!(decided > 500, "{decided}");
     }
 
     #[test]

@@ -120,14 +120,20 @@ impl SweepBounds {
     /// is, so only the others count (each on the link it is above). At most
     /// `link_path(a, dq) + link_path(b, dq)`.
     pub fn pair_path(&self, a: usize, b: usize, dq: &[f64]) -> f64 {
-        let own = |link: usize, other: usize| -> f64 {
-            self.levers[link]
+        // A link's levers run from the root down, so the joints above both links are the
+        // levers the two lists begin with.
+        let shared = self.levers[a]
+            .iter()
+            .zip(&self.levers[b])
+            .take_while(|(x, y)| x.joint == y.joint)
+            .count();
+        let own = |link: usize| -> f64 {
+            self.levers[link][shared..]
                 .iter()
-                .filter(|lever| !self.levers[other].iter().any(|o| o.joint == lever.joint))
                 .map(|lever| lever.path(self.reach[link], dq))
                 .sum()
         };
-        own(a, b) + own(b, a)
+        own(a) + own(b)
     }
 
     /// A bound (rad) on the angle by which `link`'s frame turns when the joints move by `dq`

@@ -65,6 +65,7 @@ impl Scene {
             },
             certify: CertifySettings {
                 max_joint_step: config.certify.max_joint_step_rad(),
+                ..CertifySettings::default()
             },
             straight_first: p.straight_first,
             max_blend_deviation: p.max_blend_deviation_deg.to_radians(),
