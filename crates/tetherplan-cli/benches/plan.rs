@@ -7,6 +7,9 @@
 //! q0 = (0, −1.57, 1.57, −1.57, −1.57, 0) to q1 = (1.5, −1, 1, −1, −1.5, 0.5) with RRTConnect,
 //! no obstacles: the query `benches/peers/mplib_ur3.py` times in mplib.
 //!
+//! The per-query set-up cost: a trivial query (a goal 0.01 rad from the start, every state
+//! valid) through a fresh OMPL set-up and through a planner session kept across queries.
+//!
 //! RRTConnect is deterministic for a given seed, so each iteration uses the next of
 //! `SEEDS` seeds: the median is over different (reproducible) planning runs, not one run.
 
@@ -68,6 +71,39 @@ fn bench_motion(
     println!("{name}: {failures} failed plans");
 }
 
+/// The set-up cost of a query: a trivial query in the bounds of `query`, from its start to
+/// a goal 0.01 rad away in every joint, every state valid, with the default planner
+/// settings (RRTConnect), through a fresh set-up (`ompl::plan`) and through a planner
+/// session kept across queries. The states it checks are counted (outside the timed loop),
+/// so that their part of the time can be told apart.
+fn bench_overhead(c: &mut Criterion, query: &MotionQuery) {
+    let goals = vec![query.start.iter().map(|q| q + 0.01).collect::<Vec<f64>>()];
+    let trivial = MotionQuery {
+        goals: &goals,
+        ..*query
+    };
+    let settings = PlannerSettings::default();
+    let count = AtomicUsize::new(0);
+    let counting = |_: &[f64]| {
+        count.fetch_add(1, Ordering::Relaxed);
+        true
+    };
+    let path = ompl::plan(&trivial, &counting, &settings).expect("the trivial query plans");
+    println!(
+        "trivial query: {} states checked, {} waypoints",
+        count.into_inner(),
+        path.len()
+    );
+    let free = |_: &[f64]| true;
+    c.bench_function("trivial query, fresh set-up", |b| {
+        b.iter(|| black_box(ompl::plan(black_box(&trivial), &free, &settings)))
+    });
+    let mut session = ompl::PlannerSession::new();
+    c.bench_function("trivial query, reused session", |b| {
+        b.iter(|| black_box(session.plan(black_box(&trivial), &free, &settings)))
+    });
+}
+
 fn bench_plan(c: &mut Criterion) {
     let scene = support::paper_scene();
     let (world, task) = (&scene.world, &scene.task);
@@ -118,6 +154,7 @@ fn bench_plan(c: &mut Criterion) {
         println!("{name}: {} waypoints", planned.len());
         c.bench_function(name, |b| b.iter(|| black_box(motion.plan())));
     }
+    bench_overhead(c, &transit);
     bench_motion(c, "transit plan, RRTConnect", &transit, tc, &rrt);
     bench_motion(c, "transfer plan, RRTConnect", &transfer, fc, &rrt);
     bench_motion(c, "transit plan, PRM", &transit, tc, &prm);

@@ -48,7 +48,10 @@ BenchOutcome benchmark(const CheckerHandle &checker, const BenchRequest &request
   using namespace detail;
   BenchOutcome outcome{false, 0, 0, false, false};
 
-  auto si = make_space_information(checker, request.lower, request.upper, request.seed, request.resolution);
+  auto slot = std::make_shared<CheckerSlot>();
+  slot->handle = &checker;
+  auto si = make_space_information(slot, request.lower, request.upper, std::make_shared<SamplerSeeds>(request.seed),
+                                   request.resolution);
   og::SimpleSetup setup(si);
   set_problem(*setup.getProblemDefinition(), request.start, request.goals, request.stop_at_first_solution);
 

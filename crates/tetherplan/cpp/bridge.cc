@@ -7,12 +7,15 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <mutex>
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include <ompl/base/DiscreteMotionValidator.h>
+#include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/terminationconditions/IterationTerminationCondition.h>
 #include <ompl/base/ProblemDefinition.h>
@@ -87,20 +90,41 @@ std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t stream) {
   return z ^ (z >> 31);
 }
 
-// The uniform sampler of a joint space, with its RNG reseeded for one query.
+// The uniform sampler of a joint space, with its RNG seeded for one query.
 class SeededSampler : public ob::RealVectorStateSampler {
  public:
-  SeededSampler(const ob::StateSpace *space, std::uint64_t seed) : ob::RealVectorStateSampler(space) {
-    rng_.setLocalSeed(static_cast<std::uint_fast32_t>(seed));
-  }
+  SeededSampler(const ob::StateSpace *space, std::uint64_t seed) : ob::RealVectorStateSampler(space) { reseed(seed); }
+
+  void reseed(std::uint64_t seed) { rng_.setLocalSeed(static_cast<std::uint_fast32_t>(seed)); }
 };
 
-// OMPL's path simplifier, with its RNG (used by shortcutting) reseeded for one query.
+void SamplerSeeds::restart(std::uint64_t seed) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  seed_ = seed;
+  allocated_ = 0;
+  for (const auto &sampler : samplers_)
+    if (sampler.use_count() > 1) sampler->reseed(mix_seed(seed_, 1 + allocated_++));
+}
+
+ob::StateSamplerPtr SamplerSeeds::allocate(const ob::StateSpace *space) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const std::uint64_t stream = 1 + allocated_++;
+  // Only this object holds a free sampler, and only under the lock can it be handed out.
+  for (const auto &sampler : samplers_)
+    if (sampler.use_count() == 1) {
+      sampler->reseed(mix_seed(seed_, stream));
+      return sampler;
+    }
+  samplers_.push_back(std::make_shared<SeededSampler>(space, mix_seed(seed_, stream)));
+  return samplers_.back();
+}
+
+// OMPL's path simplifier, with its RNG (used by shortcutting) seeded for one query.
 class SeededSimplifier : public og::PathSimplifier {
  public:
-  SeededSimplifier(const ob::SpaceInformationPtr &si, std::uint64_t seed) : og::PathSimplifier(si) {
-    rng_.setLocalSeed(static_cast<std::uint_fast32_t>(seed));
-  }
+  SeededSimplifier(const ob::SpaceInformationPtr &si, std::uint64_t seed) : og::PathSimplifier(si) { reseed(seed); }
+
+  void reseed(std::uint64_t seed) { rng_.setLocalSeed(static_cast<std::uint_fast32_t>(seed)); }
 };
 
 og::PathSimplifierPtr make_simplifier(const ob::SpaceInformationPtr &si, std::uint64_t seed) {
@@ -157,20 +181,145 @@ void copy_in(const rust::Slice<const double> &values, std::size_t offset, std::s
 // ---------------------------------------------------------------------------------------
 // Validity checker
 
-// Forwards every check to the Rust checker behind `handle`. Rust catches panics, so the
-// callback never unwinds into OMPL; thread safety is the Rust handle's (it is Sync).
+// Forwards every check to the Rust checker of the query (see CheckerSlot). Rust catches
+// panics, so the callback never unwinds into OMPL; thread safety is the Rust handle's (it is
+// Sync).
 class RustChecker : public ob::StateValidityChecker {
  public:
-  RustChecker(const ob::SpaceInformationPtr &si, const CheckerHandle &handle)
-      : ob::StateValidityChecker(si), handle_(handle), dim_(si->getStateDimension()) {}
+  RustChecker(ob::SpaceInformation *si, std::shared_ptr<const CheckerSlot> slot)
+      : ob::StateValidityChecker(si), slot_(std::move(slot)), dim_(si->getStateDimension()) {}
 
   bool isValid(const ob::State *state) const override {
+    if (slot_->handle == nullptr) return false;
     const double *q = state->as<ob::RealVectorStateSpace::StateType>()->values;
-    return checker_is_valid(handle_, rust::Slice<const double>(q, dim_));
+    return checker_is_valid(*slot_->handle, rust::Slice<const double>(q, dim_));
   }
 
  private:
-  const CheckerHandle &handle_;
+  std::shared_ptr<const CheckerSlot> slot_;
+  std::size_t dim_;
+};
+
+// The states one batch of a motion check holds: the 4 lanes that a SIMD checker (ArmChecker)
+// checks at once. A larger batch checks more states past the first invalid one for no more
+// throughput; a smaller one leaves lanes idle. A batch costs one call across the bridge.
+constexpr std::size_t kBatch = 4;
+
+// OMPL's motion validator with the checks in batches (the Rust checker's check_batch). It
+// checks exactly the states that OMPL's DiscreteMotionValidator checks (the end state, and
+// the interior states at j/n of the way, n = validSegmentCount, by the space's interpolate)
+// and gives the same verdicts, the same last valid fraction and the same counts:
+//   - checkMotion(s1, s2): the end state, then the interior states in DiscreteMotionValidator's
+//     bisection order (coarse to fine), kBatch at a time; it stops after the first batch with
+//     an invalid state;
+//   - checkMotion(s1, s2, lastValid): the interior states in order, then the end state, kBatch
+//     at a time; the first invalid state gives the last valid fraction.
+class BatchMotionValidator : public ob::MotionValidator {
+ public:
+  BatchMotionValidator(ob::SpaceInformation *si, std::shared_ptr<const CheckerSlot> slot)
+      : ob::MotionValidator(si), slot_(std::move(slot)), space_(si->getStateSpace().get()),
+        dim_(si->getStateDimension()) {}
+
+  bool checkMotion(const ob::State *s1, const ob::State *s2) const override {
+    const int nd = static_cast<int>(space_->validSegmentCount(s1, s2));
+    Batch batch(*this);
+    batch.add(s2);
+    // DiscreteMotionValidator's queue of intervals [first, last] of interior states: each
+    // one checks its middle state, then queues its two halves.
+    std::vector<std::pair<int, int>> queue;
+    if (nd >= 2) queue.emplace_back(1, nd - 1);
+    ob::State *test = si_->allocState();
+    bool result = true;
+    std::size_t head = 0;
+    while (result) {
+      while (head < queue.size() && !batch.full()) {
+        const std::pair<int, int> x = queue[head++];
+        const int mid = (x.first + x.second) / 2;
+        space_->interpolate(s1, s2, static_cast<double>(mid) / static_cast<double>(nd), test);
+        batch.add(test);
+        if (x.first < mid) queue.emplace_back(x.first, mid - 1);
+        if (x.second > mid) queue.emplace_back(mid + 1, x.second);
+      }
+      if (batch.empty()) break;
+      result = batch.first_invalid() == batch.size();
+      batch.clear();
+    }
+    si_->freeState(test);
+    count(result);
+    return result;
+  }
+
+  bool checkMotion(const ob::State *s1, const ob::State *s2, std::pair<ob::State *, double> &lastValid) const override {
+    const int nd = static_cast<int>(space_->validSegmentCount(s1, s2));
+    // State j of the motion: interior states j = 1 .. nd - 1, then the end state as j = nd,
+    // whose failure gives DiscreteMotionValidator's last valid fraction (nd - 1) / nd.
+    Batch batch(*this);
+    ob::State *test = si_->allocState();
+    bool result = true;
+    int failed = 0;
+    int first = 1;  // j of the batch's first state
+    for (int j = 1; result && j <= std::max(nd, 1); ++j) {
+      if (j < nd) {
+        space_->interpolate(s1, s2, static_cast<double>(j) / static_cast<double>(nd), test);
+        batch.add(test);
+      } else {
+        batch.add(s2);
+      }
+      if (batch.full() || j >= nd) {
+        const std::size_t k = batch.first_invalid();
+        if (k < batch.size()) {
+          result = false;
+          failed = j >= nd && k + 1 == batch.size() ? nd : first + static_cast<int>(k);
+        }
+        first = j + 1;
+        batch.clear();
+      }
+    }
+    si_->freeState(test);
+    if (!result) {
+      lastValid.second = static_cast<double>(failed - 1) / static_cast<double>(nd);
+      if (lastValid.first != nullptr) space_->interpolate(s1, s2, lastValid.second, lastValid.first);
+    }
+    count(result);
+    return result;
+  }
+
+ private:
+  // States to check together, row by row.
+  class Batch {
+   public:
+    explicit Batch(const BatchMotionValidator &validator) : validator_(validator) {
+      values_.reserve(kBatch * validator.dim_);
+    }
+    void add(const ob::State *state) {
+      const double *q = state->as<ob::RealVectorStateSpace::StateType>()->values;
+      values_.insert(values_.end(), q, q + validator_.dim_);
+    }
+    std::size_t size() const { return values_.size() / validator_.dim_; }
+    bool full() const { return size() >= kBatch; }
+    bool empty() const { return values_.empty(); }
+    void clear() { values_.clear(); }
+    // The index of the first invalid state, or size() when all are valid.
+    std::size_t first_invalid() const {
+      if (validator_.slot_->handle == nullptr) return 0;
+      return checker_first_invalid(*validator_.slot_->handle, rust::Slice<const double>(values_.data(), values_.size()),
+                                   validator_.dim_);
+    }
+
+   private:
+    const BatchMotionValidator &validator_;
+    std::vector<double> values_;
+  };
+
+  void count(bool valid) const {
+    if (valid)
+      valid_++;
+    else
+      invalid_++;
+  }
+
+  std::shared_ptr<const CheckerSlot> slot_;
+  const ob::StateSpace *space_;
   std::size_t dim_;
 };
 
@@ -250,11 +399,43 @@ class JointLazyPRM : public og::LazyPRM {
 // ---------------------------------------------------------------------------------------
 // Planner table (OMPL 1.5 has no factory; MoveIt keeps a similar name -> allocator table)
 
+// A planner whose own generator (OMPL's `rng_` member, for goal bias and the like, drawn
+// from the process-global seed sequence when the planner is made) can be reseeded for one
+// query, so that the query gives the same plan whenever it is planned.
+class Reseedable {
+ public:
+  virtual ~Reseedable() = default;
+  virtual void reseed(std::uint64_t seed) = 0;
+};
+
+// Planner `P` of the table, Reseedable: its `rng_` when it has one it lets subclasses reach
+// (RRT, RRTstar, PRM, EST, ...), nothing otherwise.
+template <class P>
+class Seeded : public P, public Reseedable {
+ public:
+  explicit Seeded(const ob::SpaceInformationPtr &si) : P(si) {}
+
+  void reseed(std::uint64_t seed) override { reseed_rng(this, seed, 0); }
+
+ private:
+  template <class Q>
+  static auto reseed_rng(Q *planner, std::uint64_t seed, int)
+      -> decltype(planner->rng_.setLocalSeed(std::uint_fast32_t{}), void()) {
+    planner->rng_.setLocalSeed(static_cast<std::uint_fast32_t>(seed));
+  }
+  template <class Q>
+  static void reseed_rng(Q *, std::uint64_t, long) {}
+};
+
+// RRTConnect (OMPL 1.5.2) never draws from its `rng_`: seeding it would only cost time.
+template <>
+void Seeded<og::RRTConnect>::reseed(std::uint64_t) {}
+
 using Allocator = ob::PlannerPtr (*)(const ob::SpaceInformationPtr &);
 
 template <class P>
 ob::PlannerPtr allocate(const ob::SpaceInformationPtr &si) {
-  return std::make_shared<P>(si);
+  return std::make_shared<Seeded<P>>(si);
 }
 
 // Every OMPL 1.5 geometric planner that needs nothing but a SpaceInformation and solves a
@@ -328,18 +509,17 @@ std::size_t set_params(ob::Planner &planner, rust::Slice<const Param> params) {
 // ---------------------------------------------------------------------------------------
 // Space information and problem definition
 
-ob::SpaceInformationPtr make_space_information(const CheckerHandle &checker, rust::Slice<const double> lower,
-                                               rust::Slice<const double> upper, std::uint64_t seed,
-                                               double resolution) {
+ob::SpaceInformationPtr make_space_information(const std::shared_ptr<const CheckerSlot> &checker,
+                                               rust::Slice<const double> lower, rust::Slice<const double> upper,
+                                               const std::shared_ptr<SamplerSeeds> &seeds, double resolution) {
   auto space = make_space(lower, upper);
-  auto samplers = std::make_shared<std::atomic<std::uint64_t>>(0);
-  space->setStateSamplerAllocator([seed, samplers](const ob::StateSpace *s) -> ob::StateSamplerPtr {
-    // Each sampler of the query (PRM has two, pRRT one per thread, a benchmark one per run
-    // and planner) gets its own stream.
-    return std::make_shared<SeededSampler>(s, mix_seed(seed, 1 + samplers->fetch_add(1)));
-  });
+  // Each sampler of a query (PRM has two, pRRT one per thread, a benchmark one per run and
+  // planner) gets its own stream.
+  space->setStateSamplerAllocator(
+      [seeds](const ob::StateSpace *s) -> ob::StateSamplerPtr { return seeds->allocate(s); });
   auto si = std::make_shared<ob::SpaceInformation>(space);
-  si->setStateValidityChecker(std::make_shared<RustChecker>(si, checker));
+  si->setStateValidityChecker(std::make_shared<RustChecker>(si.get(), checker));
+  si->setMotionValidator(std::make_shared<BatchMotionValidator>(si.get(), checker));
   si->setStateValidityCheckingResolution(resolution);
   si->setup();
   return si;
@@ -426,61 +606,149 @@ rust::Vec<rust::String> planner_params(rust::Str name) {
   return out;
 }
 
-PlanOutcome plan(const CheckerHandle &checker, const PlanRequest &request) {
+// ---------------------------------------------------------------------------------------
+// Planner sessions
+
+namespace {
+
+// The stream of a query's seed that the planner's own generator draws from (the simplifier
+// draws from stream 0, the samplers from streams 1, 2, ...).
+constexpr std::uint64_t kPlannerStream = std::uint64_t{1} << 63;
+
+}  // namespace
+
+struct Session::Impl {
+  std::shared_ptr<detail::CheckerSlot> slot = std::make_shared<detail::CheckerSlot>();
+  std::shared_ptr<detail::SamplerSeeds> seeds = std::make_shared<detail::SamplerSeeds>(0);
+  ob::SpaceInformationPtr si;
+  ob::ProblemDefinitionPtr pdef;
+  ob::PlannerPtr planner;
+  detail::Reseedable *reseedable = nullptr;
+  std::shared_ptr<detail::SeededSimplifier> simplifier;
+  std::size_t dim = 0;
+  std::size_t rejected = 0;
+  bool stop_at_first_solution = false;
+  // Whether a query set the planner up: the next one clears it first.
+  bool used = false;
+};
+
+Session::Session(const SessionRequest &request) : impl_(std::make_unique<Impl>()) {
   using namespace detail;
-  const std::size_t dim = request.lower.size();
-  PlanOutcome outcome{false, rust::String(), 0.0, rust::Vec<double>(), false, 0};
+  Impl &s = *impl_;
+  s.dim = request.lower.size();
+  s.si = make_space_information(s.slot, request.lower, request.upper, s.seeds, request.resolution);
+  s.pdef = std::make_shared<ob::ProblemDefinition>(s.si);
+  s.planner = allocate_planner(std::string(request.planner), s.si);
+  s.reseedable = dynamic_cast<Reseedable *>(s.planner.get());
+  s.planner->setProblemDefinition(s.pdef);
+  s.rejected = set_params(*s.planner, request.params);
+  s.simplifier = std::make_shared<SeededSimplifier>(s.si, 0);
+  s.stop_at_first_solution = request.stop_at_first_solution;
+}
 
-  const std::uint64_t seed = request.seed;
-  auto si = make_space_information(checker, request.lower, request.upper, seed, request.resolution);
-  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  set_problem(*pdef, request.start, request.goals, request.stop_at_first_solution);
+Session::~Session() = default;
 
-  auto planner = allocate_planner(std::string(request.planner), si);
-  planner->setProblemDefinition(pdef);
-  const std::size_t rejected = set_params(*planner, request.params);
-  if (rejected < request.params.size()) {
-    outcome.rejected_param = true;
-    outcome.rejected_index = rejected;
-    return outcome;
+std::size_t Session::rejected_param() const { return impl_->rejected; }
+
+PlanOutcome Session::plan(const CheckerHandle &checker, const QueryRequest &request) {
+  using namespace detail;
+  Impl &s = *impl_;
+  PlanOutcome outcome{false, rust::String(), 0.0, rust::Vec<double>()};
+
+  // The query's problem: a set-up planner is cleared (its trees, roadmap, samplers and
+  // input states), the problem's start, goals and solutions replaced (its objective kept).
+  if (s.used) {
+    s.planner->clear();
+    s.pdef->clearSolutionPaths();
+    s.pdef->clearStartStates();
+    s.pdef->clearGoal();
   }
-  planner->setup();
+  set_problem(*s.pdef, request.start, request.goals, s.stop_at_first_solution && !s.used);
+  // The query's seed, wherever a generator survives the clearing.
+  s.seeds->restart(request.seed);
+  if (s.reseedable != nullptr) s.reseedable->reseed(mix_seed(request.seed, kPlannerStream));
+  if (request.simplify) s.simplifier->reseed(mix_seed(request.seed, 0));
+  // The checker, for this call only, whatever happens.
+  struct Borrow {
+    CheckerSlot &slot;
+    ~Borrow() { slot.handle = nullptr; }
+  } borrow{*s.slot};
+  s.slot->handle = &checker;
+  if (!s.used) {
+    s.used = true;
+    s.planner->setup();
+  }
 
   // Time limit, cancellation and checker panics, all decided on the Rust side (the same test
   // makes the checker answer "invalid" at once when it holds, see src/motion/ompl.rs): it
   // covers solving and simplifying.
   const ob::PlannerTerminationCondition stop([&checker] { return checker_should_stop(checker); });
   ob::PlannerTerminationCondition ptc = stop;
-  if (request.stop_at_first_solution)
-    ptc = ob::plannerOrTerminationCondition(ptc, ob::exactSolnPlannerTerminationCondition(pdef));
+  if (s.stop_at_first_solution)
+    ptc = ob::plannerOrTerminationCondition(ptc, ob::exactSolnPlannerTerminationCondition(s.pdef));
   // The condition's conversion to a PTC captures `this`: it must outlive the solve.
   ob::IterationTerminationCondition iterations(request.max_iterations);
   if (request.max_iterations > 0)
     ptc = ob::plannerOrTerminationCondition(ptc, iterations);
 
   const auto t0 = std::chrono::steady_clock::now();
-  const ob::PlannerStatus status = planner->solve(ptc);
+  const ob::PlannerStatus status = s.planner->solve(ptc);
   outcome.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   outcome.status = rust::String(status.asString());
   // A panic or a cancellation is reported by the Rust side, whatever this returns.
-  if (!pdef->hasExactSolution()) return outcome;
+  if (!s.pdef->hasExactSolution()) return outcome;
 
-  const og::PathGeometric solution(*pdef->getSolutionPath()->as<og::PathGeometric>());
+  const og::PathGeometric solution(*s.pdef->getSolutionPath()->as<og::PathGeometric>());
   og::PathGeometric path(solution);
   if (request.simplify) {
-    SeededSimplifier simplifier(si, mix_seed(seed, 0));
     // The remaining time only; not even one round once it is over.
-    shorten(simplifier, path, stop);
+    shorten(*s.simplifier, path, stop);
     // Should the shortened path fail OMPL's own check, keep the planner's checked path.
     // After the deadline every check fails, which also keeps the planner's path.
     if (!path.check()) path = solution;
   }
   for (const ob::State *state : path.getStates()) {
     const double *q = state->as<ob::RealVectorStateSpace::StateType>()->values;
-    for (std::size_t i = 0; i < dim; ++i) outcome.states.push_back(q[i]);
+    for (std::size_t i = 0; i < s.dim; ++i) outcome.states.push_back(q[i]);
   }
   outcome.solved = true;
   return outcome;
+}
+
+std::unique_ptr<Session> new_session(const SessionRequest &request) { return std::make_unique<Session>(request); }
+
+PlanOutcome session_plan(Session &session, const CheckerHandle &checker, const QueryRequest &request) {
+  return session.plan(checker, request);
+}
+
+// ---------------------------------------------------------------------------------------
+// One motion check
+
+MotionCheck check_motion(const CheckerHandle &checker, const MotionCheckRequest &request) {
+  using namespace detail;
+  auto slot = std::make_shared<CheckerSlot>();
+  slot->handle = &checker;
+  auto si = make_space_information(slot, request.lower, request.upper, std::make_shared<SamplerSeeds>(0),
+                                   request.resolution);
+  const ob::MotionValidatorPtr validator =
+      request.batched ? si->getMotionValidator() : std::make_shared<ob::DiscreteMotionValidator>(si);
+  const std::size_t dim = request.lower.size();
+  ob::ScopedState<> from(si->getStateSpace());
+  ob::ScopedState<> to(si->getStateSpace());
+  copy_in(request.from, 0, dim, from.get());
+  copy_in(request.to, 0, dim, to.get());
+  MotionCheck out{false, 0.0, 0, 0};
+  if (request.in_order) {
+    ob::ScopedState<> last(si->getStateSpace());
+    std::pair<ob::State *, double> last_valid(last.get(), 0.0);
+    out.valid = validator->checkMotion(from.get(), to.get(), last_valid);
+    out.last_valid = last_valid.second;
+  } else {
+    out.valid = validator->checkMotion(from.get(), to.get());
+  }
+  out.valid_count = validator->getValidMotionCount();
+  out.invalid_count = validator->getInvalidMotionCount();
+  return out;
 }
 
 }  // namespace tetherplan

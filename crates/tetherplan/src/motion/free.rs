@@ -46,10 +46,13 @@ impl FreeMotion<'_> {
         if let Some(direct) = self.straight_first.then(|| self.direct()).flatten() {
             return Ok(direct);
         }
-        let mut path = ompl::plan(&query, &self.checker, &self.planner).map_err(|e| match e {
-            Error::NoPlan { cause, why } => Error::no_plan(cause, format!("{}: {why}", self.what)),
-            other => other,
-        })?;
+        let mut path =
+            ompl::plan_reusing(&query, &self.checker, &self.planner).map_err(|e| match e {
+                Error::NoPlan { cause, why } => {
+                    Error::no_plan(cause, format!("{}: {why}", self.what))
+                }
+                other => other,
+            })?;
         let end = self.goals[closest(&self.goals, path.last())].clone();
         match path.last_mut() {
             Some(last) => *last = end,
