@@ -2,15 +2,21 @@
 //! transit checker (tool resting, whole cable) and the transfer checker (tool held, θ and
 //! the cable after the grasp), on random configurations and on valid ones only; and, when
 //! `scripts/fetch-robots.sh` has fetched it, of the real UR3 with its STL collision meshes
-//! (one convex hull per link), with a transit checker of its own.
+//! (one convex hull per link), with a transit checker of its own. Each valid-states bench is
+//! also run through `check_batch` on batches of [`BATCH`] states (the SIMD sphere screen):
+//! its time is per batch, its throughput per state.
 
 mod support;
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
 use tetherplan::motion::checker::ArmChecker;
+use tetherplan::motion::planner::StateValidity;
+
+/// States per batch of the batched benches.
+const BATCH: usize = 64;
 
 /// Configurations drawn uniformly within the joint limits, seeded: an endless stream.
 fn random_states<'a>(
@@ -49,6 +55,33 @@ fn bench_checker(c: &mut Criterion, name: &str, checker: &ArmChecker, states: &[
     });
 }
 
+/// `states` checked by `check_batch`, [`BATCH`] at a time, cycling through them.
+fn bench_batches(c: &mut Criterion, name: &str, checker: &ArmChecker, states: &[Vec<f64>]) {
+    assert!(!states.is_empty(), "{name}: no states to check");
+    let flat: Vec<f64> = states
+        .iter()
+        .cycle()
+        .take(BATCH * states.len())
+        .flatten()
+        .copied()
+        .collect();
+    let dof = states[0].len();
+    let batches = states.len();
+    let mut valid = vec![false; BATCH];
+    let mut i = 0;
+    let mut group = c.benchmark_group(name);
+    group.throughput(Throughput::Elements(BATCH as u64));
+    group.bench_function(format!("batches of {BATCH}"), |b| {
+        b.iter(|| {
+            i = (i + 1) % batches;
+            let values = &flat[i * BATCH * dof..(i + 1) * BATCH * dof];
+            checker.check_batch(black_box(values), &mut valid);
+            black_box(&valid);
+        })
+    });
+    group.finish();
+}
+
 fn bench_validity(c: &mut Criterion) {
     let scene = support::paper_scene();
     let (world, task) = (&scene.world, &scene.task);
@@ -71,6 +104,12 @@ fn bench_validity(c: &mut Criterion) {
         );
         bench_checker(c, &format!("{label} check, random states"), checker, &mixed);
         bench_checker(c, &format!("{label} check, valid states"), checker, &valid);
+        bench_batches(
+            c,
+            &format!("{label} check_batch, valid states"),
+            checker,
+            &valid,
+        );
     }
     let dir = tempfile::tempdir().expect("a temporary folder");
     let Some(mesh) = support::mesh_ur3_scene(dir.path()) else {
@@ -90,6 +129,12 @@ fn bench_validity(c: &mut Criterion) {
     );
     bench_checker(c, "mesh UR3 transit check, random states", &checker, &mixed);
     bench_checker(c, "mesh UR3 transit check, valid states", &checker, &valid);
+    bench_batches(
+        c,
+        "mesh UR3 transit check_batch, valid states",
+        &checker,
+        &valid,
+    );
 }
 
 criterion_group!(benches, bench_validity);

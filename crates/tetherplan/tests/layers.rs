@@ -45,6 +45,7 @@ const COLLISION: &[&str] = &[
     "model",
     "prepared",
     "sampling",
+    "screen",
 ];
 
 fn src() -> PathBuf {

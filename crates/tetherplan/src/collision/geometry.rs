@@ -150,6 +150,11 @@ impl PlacedShape {
     pub(super) fn shape(&self) -> &SharedShape {
         &self.shape
     }
+
+    /// The shape's parts in closed form (in the frame it is placed in), when they all have one.
+    pub(super) fn primitives(&self) -> Option<&[(Iso3, Primitive)]> {
+        self.primitives.as_deref()
+    }
 }
 
 // `!(d > r)`: a NaN distance touches, never apart.
@@ -456,6 +461,11 @@ pub(super) struct ObstacleGeometry {
 }
 
 impl ObstacleGeometry {
+    /// The obstacle's shape, with its covering balls, in the obstacle frame.
+    pub(super) fn placed(&self) -> &PlacedShape {
+        &self.placed
+    }
+
     pub(super) fn new(obstacle: Obstacle) -> Self {
         let aabb = obstacle.shape.compute_local_aabb();
         let placed = PlacedShape::new(Iso3::identity(), obstacle.shape.clone());

@@ -12,6 +12,8 @@
 //!   that capsule (`capsules`).
 //! - [`convex_pieces`]: concave meshes as the convex pieces of their VHACD decomposition,
 //!   cached on disk.
+//! - [`screen`]: the states of one motion screened several at once (SIMD lanes) by the
+//!   sphere models, so that the exact tests run only where the balls cannot clear a state.
 //! - [`spheres`]: the conservative sphere model of each link (balls covering its shapes,
 //!   with inner balls inside them), which proves most pairs apart or touching before any
 //!   exact test; [`hull`]: a hill-climbing support map for convex hulls, for those tests.
@@ -23,7 +25,7 @@
 //! `shape`, `tree`); the sphere covers and the allowed-collision matrix (`spheres`, `capsules`,
 //! `disk_cache`, `sphere_cache`, `acm`); concave meshes as convex pieces (`pieces`); the
 //! model that assembles them and its checks (`geometry`, `fixed`, `model`, `prepared`,
-//! `sampling`).
+//! `sampling`, `screen`).
 //!
 //! No padding is applied here: inflate shapes before building the model if a margin is
 //! wanted.
@@ -41,6 +43,7 @@ mod model;
 mod pieces;
 mod prepared;
 mod sampling;
+pub mod screen;
 mod shape;
 mod sphere_cache;
 pub mod spheres;

@@ -41,6 +41,11 @@ impl MovingShape {
     pub fn bounding_sphere(&self) -> (Point3, f64) {
         (self.placed.centre, self.placed.radius)
     }
+
+    /// The shape with its covering balls and closed forms.
+    pub(super) fn placed(&self) -> &PlacedShape {
+        &self.placed
+    }
 }
 
 /// Self-collision link pairs `(a, b)` with `a < b` to test for one moving set.

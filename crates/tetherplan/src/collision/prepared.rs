@@ -122,12 +122,16 @@ pub struct PreparedCheck {
     fixed_groups: Vec<FixedGroup>,
     /// Number of shape-pair axes in [`CheckScratch`].
     axis_count: usize,
+    /// Number of tests of moving links against fixed ones.
+    fixed_tests: usize,
 }
 
 /// The fixed links one moving slot is tested against.
 #[derive(Debug, Clone)]
 struct FixedGroup {
     slot: usize,
+    /// Index in [`PreparedCheck::tests`] of the first partner's test.
+    first_test: usize,
     /// World box of all the partners: a slot sphere missing it misses all of them.
     bound: Aabb,
     /// `(index in PreparedCheck::fixed, link index, index of its first shape pair's axis)`
@@ -157,6 +161,7 @@ impl PreparedCheck {
             fixed: Vec::new(),
             fixed_groups: Vec::new(),
             axis_count: 0,
+            fixed_tests: 0,
         };
         let mut slot = |link: usize, check: &mut PreparedCheck| -> Option<usize> {
             if slot_of[link] == usize::MAX {
@@ -199,6 +204,7 @@ impl PreparedCheck {
                 group_of[mover] = check.fixed_groups.len();
                 check.fixed_groups.push(FixedGroup {
                     slot: s,
+                    first_test: 0,
                     bound: check.fixed[f].aabb,
                     partners: Vec::new(),
                 });
@@ -208,6 +214,10 @@ impl PreparedCheck {
             group.bound.merge(&check.fixed[f].aabb);
             group.partners.push((f, still, check.axis_count));
             check.axis_count += axes;
+        }
+        for group in &mut check.fixed_groups {
+            group.first_test = check.fixed_tests;
+            check.fixed_tests += group.partners.len();
         }
         if !check.obstacles.is_empty() {
             for &link in env_links {
@@ -251,6 +261,61 @@ impl PreparedCheck {
     /// If `poses` does not hold a pose for every robot link.
     #[inline]
     pub fn check(&self, poses: &[Iso3], scratch: &mut CheckScratch) -> Option<Contact> {
+        self.check_where(poses, scratch, |_| false)
+    }
+
+    /// The tests [`PreparedCheck::check`] runs, in its order (moving links against obstacles,
+    /// then against fixed links, then the other self-collision pairs), each named by the
+    /// contact it looks for: the indices [`PreparedCheck::check_where`] skips tests by.
+    pub fn tests(&self) -> Vec<Contact> {
+        let mut tests = Vec::with_capacity(self.test_count());
+        for &(s, _) in &self.env_slots {
+            let link = self.slot_link[s];
+            tests.extend(
+                (0..self.obstacles.len()).map(|obstacle| Contact::Obstacle { link, obstacle }),
+            );
+        }
+        for group in &self.fixed_groups {
+            let link = self.slot_link[group.slot];
+            tests.extend(
+                group
+                    .partners
+                    .iter()
+                    .map(|&(_, other, _)| Contact::SelfCollision {
+                        a: link.min(other),
+                        b: link.max(other),
+                    }),
+            );
+        }
+        tests.extend(
+            self.slot_pairs
+                .iter()
+                .map(|&(sa, sb, _)| Contact::SelfCollision {
+                    a: self.slot_link[sa],
+                    b: self.slot_link[sb],
+                }),
+        );
+        tests
+    }
+
+    /// Number of tests ([`PreparedCheck::tests`]).
+    pub fn test_count(&self) -> usize {
+        self.env_slots.len() * self.obstacles.len() + self.fixed_tests + self.slot_pairs.len()
+    }
+
+    /// [`PreparedCheck::check`] without the tests for which `skip` (given the test's index in
+    /// [`PreparedCheck::tests`]) is true: the same verdict whenever every skipped test would
+    /// have found no contact (as a proof by spheres shows).
+    ///
+    /// # Panics
+    /// If `poses` does not hold a pose for every robot link.
+    #[inline]
+    pub fn check_where(
+        &self,
+        poses: &[Iso3],
+        scratch: &mut CheckScratch,
+        skip: impl Fn(usize) -> bool,
+    ) -> Option<Contact> {
         if scratch.centres.len() < self.slot_link.len() {
             scratch
                 .centres
@@ -268,21 +333,24 @@ impl PreparedCheck {
         {
             *centre = poses[link] * geometry.centre;
         }
-        for &(s, first_axis) in &self.env_slots {
+        let obstacles = self.obstacles.len();
+        for (e, &(s, first_axis)) in self.env_slots.iter().enumerate() {
             let (link, geometry) = (self.slot_link[s], &self.slot_geometry[s]);
             let shapes = geometry.shapes.len();
             if let Some(obstacle) = self.obstacles.iter().enumerate().position(|(o, obstacle)| {
                 let first = first_axis + o * shapes;
-                obstacle.hits_link(
-                    geometry,
-                    &poses[link],
-                    &centres[s],
-                    &mut axes[first..first + shapes],
-                )
+                !skip(e * obstacles + o)
+                    && obstacle.hits_link(
+                        geometry,
+                        &poses[link],
+                        &centres[s],
+                        &mut axes[first..first + shapes],
+                    )
             }) {
                 return Some(Contact::Obstacle { link, obstacle });
             }
         }
+        let env_tests = self.env_slots.len() * obstacles;
         for group in &self.fixed_groups {
             let (link, geometry) = (self.slot_link[group.slot], &self.slot_geometry[group.slot]);
             let centre = &centres[group.slot];
@@ -290,7 +358,10 @@ impl PreparedCheck {
                 continue;
             }
             let pose = &poses[link];
-            for &(f, other, first) in &group.partners {
+            for (k, &(f, other, first)) in group.partners.iter().enumerate() {
+                if skip(env_tests + group.first_test + k) {
+                    continue;
+                }
                 let count = geometry.pair_axes(self.fixed[f].shape_count());
                 let axes = &mut axes[first..first + count];
                 if self.fixed[f].hit_by(geometry, pose, centre, link < other, axes) {
@@ -299,9 +370,12 @@ impl PreparedCheck {
                 }
             }
         }
-        for &(sa, sb, first) in &self.slot_pairs {
+        let pair_tests = env_tests + self.fixed_tests;
+        for (k, &(sa, sb, first)) in self.slot_pairs.iter().enumerate() {
             let (ga, gb) = (&self.slot_geometry[sa], &self.slot_geometry[sb]);
-            if spheres_overlap(&centres[sa], ga.radius, &centres[sb], gb.radius) {
+            if !skip(pair_tests + k)
+                && spheres_overlap(&centres[sa], ga.radius, &centres[sb], gb.radius)
+            {
                 let (la, lb) = (self.slot_link[sa], self.slot_link[sb]);
                 let axes = &mut axes[first..first + ga.pair_axes(gb.shapes.len())];
                 if ga.intersects(&poses[la], &centres[sa], gb, &poses[lb], &centres[sb], axes) {

@@ -6,11 +6,25 @@
 //! and the cable are all fixed then, so a state check only updates the moving arm's link
 //! poses and runs the prebuilt tests. Per-thread scratch memory makes it `Send + Sync`
 //! without locks.
+//!
+//! Each state first goes through the motion's sphere [`Screen`] (one state in `f64`, or four
+//! at once in `f64x4` lanes for [`StateValidity::check_batch`]): the covering balls clear
+//! most tests, and decide θ far from its bound. Only the tests the screen did not clear run
+//! exactly, in the exact check's order, on the link poses [`Robot::update_link_poses`] gives;
+//! a state the screen clears entirely needs no exact test. The answers are those of the exact
+//! check alone ([`ArmChecker::explain`] runs it), since a test the screen clears would have
+//! found no contact there (see [`crate::collision::screen`]).
+//!
+//! [`Robot::update_link_poses`]: crate::robot::Robot::update_link_poses
 
 use super::planner::StateValidity;
+use crate::collision::screen::{
+    ConeAxis, Lanes, Pair, Place, Screen, ScreenCable, ScreenCone, ScreenScratch, ScreenSetup,
+};
 use crate::collision::{CheckScratch, Contact, LinkMask, MovingShape, PreparedCheck};
+use crate::config::ReferenceDirection;
 use crate::error::{Error, Result};
-use crate::math::{Iso3, Point3};
+use crate::math::{Iso3, Point3, Vec3};
 use crate::robot::JointKind;
 use crate::world::{set_arm, Group, World};
 use parry3d_f64::query;
@@ -18,6 +32,7 @@ use parry3d_f64::query::PointQuery;
 use parry3d_f64::shape::{Segment, SharedShape};
 use std::cell::RefCell;
 use std::sync::atomic::{AtomicU64, Ordering};
+use wide::f64x4;
 
 /// Where the tool is while the arm moves.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -88,6 +103,14 @@ pub struct ArmChecker<'w> {
     static_contact: Option<String>,
     /// The tool's pose in the TCP frame (the grasp's inverse), when the moving arm holds it.
     tool_in_tcp: Iso3,
+    /// The sphere screen of every test below, in their order.
+    screen: Screen,
+    /// Index of the first test of the tool against `tool_links` (after the robot's tests).
+    tool_tests: usize,
+    /// Index of the first test of the held tool against the obstacles.
+    obstacle_tests: usize,
+    /// Index of the first test of the cable against `cable_links`.
+    cable_tests: usize,
     id: u64,
 }
 
@@ -96,6 +119,11 @@ struct Scratch {
     q: Vec<f64>,
     poses: Vec<Iso3>,
     collision: CheckScratch,
+    /// Per test, the lanes the screen did not clear.
+    unclear: Vec<u8>,
+    one: ScreenScratch<f64>,
+    four: ScreenScratch<f64x4>,
+    lanes: Vec<f64x4>,
 }
 
 thread_local! {
@@ -104,6 +132,10 @@ thread_local! {
         q: Vec::new(),
         poses: Vec::new(),
         collision: CheckScratch::default(),
+        unclear: Vec::new(),
+        one: ScreenScratch::default(),
+        four: ScreenScratch::default(),
+        lanes: Vec::new(),
     });
 }
 
@@ -176,6 +208,30 @@ impl<'w> ArmChecker<'w> {
                 }
             }
         }
+        let tool_in_tcp = match spec.carry {
+            Carry::Held(grasp) => grasp.inverse(),
+            _ => Iso3::identity(),
+        };
+        let held = matches!(spec.carry, Carry::Held(_));
+        let tool_tests = robot_check.test_count();
+        let obstacle_tests = tool_tests + tool_links.len();
+        let cable_tests = obstacle_tests
+            + if held {
+                world.collision().obstacles().len()
+            } else {
+                0
+            };
+        let screen = screen_of(
+            world,
+            group,
+            full_q,
+            &base_poses,
+            &spec,
+            &robot_check,
+            (&tool_shape, &tool_in_tcp),
+            &tool_links,
+            &cable_links,
+        );
         let mut checker = ArmChecker {
             world,
             group,
@@ -187,10 +243,11 @@ impl<'w> ArmChecker<'w> {
             tool_links,
             cable_links,
             static_contact: None,
-            tool_in_tcp: match spec.carry {
-                Carry::Held(grasp) => grasp.inverse(),
-                _ => Iso3::identity(),
-            },
+            tool_in_tcp,
+            screen,
+            tool_tests,
+            obstacle_tests,
+            cable_tests,
             id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
         };
         checker.static_contact = checker.static_contacts(&moving);
@@ -255,9 +312,108 @@ impl<'w> ArmChecker<'w> {
         cable_segment(self.world, self.spec.cable, tool_pose)
     }
 
-    /// Checks the arm configuration `arm_q` (one value per chain joint).
+    /// Checks the arm configuration `arm_q` (one value per chain joint): the sphere screen,
+    /// then the exact tests it did not clear.
     pub fn check(&self, arm_q: &[f64]) -> bool {
-        self.rejection(arm_q).is_none()
+        if self.static_contact.is_some() || arm_q.len() != self.group.chain().dof() {
+            return false;
+        }
+        SCRATCH.with(|cell| {
+            let mut scratch = cell.borrow_mut();
+            let scratch = self.own(&mut scratch);
+            let screened = self
+                .screen
+                .run(arm_q, 1, &mut scratch.one, &mut scratch.unclear);
+            if screened.cone_fails != 0 {
+                return false;
+            }
+            screened.unclear == 0 || self.exact(arm_q, scratch, 0)
+        })
+    }
+
+    /// Checks the `valid.len()` configurations in `states` (`states.len() / valid.len()`
+    /// values each), four at a time in the screen's SIMD lanes: the same answers as
+    /// [`ArmChecker::check`].
+    pub fn check_many(&self, states: &[f64], valid: &mut [bool]) {
+        if valid.is_empty() {
+            return;
+        }
+        let dof = states.len() / valid.len();
+        if self.static_contact.is_some() || dof != self.group.chain().dof() {
+            valid.fill(false);
+            return;
+        }
+        if dof == 0 {
+            valid.fill(self.check(&[]));
+            return;
+        }
+        SCRATCH.with(|cell| {
+            let mut scratch = cell.borrow_mut();
+            let scratch = self.own(&mut scratch);
+            for (start, chunk) in (0..valid.len()).step_by(4).zip(valid.chunks_mut(4)) {
+                let n = chunk.len();
+                let state = |i: usize| &states[(start + i.min(n - 1)) * dof..][..dof];
+                scratch.lanes.clear();
+                scratch
+                    .lanes
+                    .extend((0..dof).map(|k| <f64x4 as Lanes>::from_fn(|i| state(i)[k])));
+                let active = ((1u16 << n) - 1) as u8;
+                let screened = self.screen.run(
+                    &scratch.lanes,
+                    active,
+                    &mut scratch.four,
+                    &mut scratch.unclear,
+                );
+                for (i, v) in chunk.iter_mut().enumerate() {
+                    let bit = 1 << i;
+                    *v = screened.cone_fails & bit == 0
+                        && (screened.unclear & bit == 0 || self.exact(state(i), scratch, i));
+                }
+            }
+        });
+    }
+
+    /// Whether the sphere screen alone decides `arm_q`, no exact test needed: it clears
+    /// every test (and θ), or puts θ out of bounds. For measures of the screen's reach.
+    pub fn screened(&self, arm_q: &[f64]) -> bool {
+        if self.static_contact.is_some() || arm_q.len() != self.group.chain().dof() {
+            return false;
+        }
+        SCRATCH.with(|cell| {
+            let mut scratch = cell.borrow_mut();
+            let scratch = self.own(&mut scratch);
+            let screened = self
+                .screen
+                .run(arm_q, 1, &mut scratch.one, &mut scratch.unclear);
+            screened.cone_fails != 0 || screened.unclear == 0
+        })
+    }
+
+    /// The thread's scratch, set up for this checker.
+    fn own<'s>(&self, scratch: &'s mut Scratch) -> &'s mut Scratch {
+        if scratch.owner != self.id {
+            scratch.q.clone_from(&self.base_q);
+            scratch.poses.clone_from(&self.base_poses);
+            scratch.unclear.clear();
+            scratch.unclear.resize(self.screen.test_count(), 0);
+            scratch.owner = self.id;
+        }
+        scratch
+    }
+
+    /// The exact tests of `arm_q` that the screen left unclear in lane `lane`.
+    fn exact(&self, arm_q: &[f64], scratch: &mut Scratch, lane: usize) -> bool {
+        set_arm(&mut scratch.q, self.group.chain(), arm_q);
+        self.world.robot().update_link_poses(
+            &scratch.q,
+            self.group.moving_joints(),
+            &mut scratch.poses,
+        );
+        let unclear = &scratch.unclear;
+        self.state_rejection(&scratch.poses, &mut scratch.collision, |t| {
+            unclear[t] >> lane & 1 == 0
+        })
+        .is_none()
     }
 
     /// Why `arm_q` is invalid, in words (`None` when it is valid): for failure reports.
@@ -280,6 +436,7 @@ impl<'w> ArmChecker<'w> {
         })
     }
 
+    /// Why `arm_q` is invalid by the exact check alone, every test run (no screen).
     fn rejection(&self, arm_q: &[f64]) -> Option<Rejection> {
         if self.static_contact.is_some() {
             return Some(Rejection::Static);
@@ -289,63 +446,82 @@ impl<'w> ArmChecker<'w> {
         }
         SCRATCH.with(|cell| {
             let mut scratch = cell.borrow_mut();
-            let scratch = &mut *scratch;
-            if scratch.owner != self.id {
-                scratch.q.clone_from(&self.base_q);
-                scratch.poses.clone_from(&self.base_poses);
-                scratch.owner = self.id;
-            }
+            let scratch = self.own(&mut scratch);
             set_arm(&mut scratch.q, self.group.chain(), arm_q);
             self.world.robot().update_link_poses(
                 &scratch.q,
                 self.group.moving_joints(),
                 &mut scratch.poses,
             );
-            self.state_rejection(&scratch.poses, &mut scratch.collision)
+            self.state_rejection(&scratch.poses, &mut scratch.collision, |_| false)
         })
     }
 
-    fn state_rejection(&self, poses: &[Iso3], scratch: &mut CheckScratch) -> Option<Rejection> {
+    /// The first rejection of the exact check at link poses `poses`, without the tests for
+    /// which `skip` (given the test's index in the screen's order) is true. θ is always
+    /// tested.
+    fn state_rejection(
+        &self,
+        poses: &[Iso3],
+        scratch: &mut CheckScratch,
+        skip: impl Fn(usize) -> bool,
+    ) -> Option<Rejection> {
         let world = self.world;
         let held = matches!(self.spec.carry, Carry::Held(_));
         let tool_pose = match self.spec.carry {
             Carry::Held(_) => poses[self.group.chain().tip_link()] * self.tool_in_tcp,
             Carry::Resting(pose) | Carry::HeldByOther { pose, .. } => pose,
-            Carry::Absent => return self.robot_check.check(poses, scratch).map(Rejection::Robot),
+            Carry::Absent => {
+                return self
+                    .robot_check
+                    .check_where(poses, scratch, skip)
+                    .map(Rejection::Robot)
+            }
         };
         if self.spec.check_theta && held && !world.tether().within_threshold(&tool_pose) {
             return Some(Rejection::Theta);
         }
-        if let Some(contact) = self.robot_check.check(poses, scratch) {
+        if let Some(contact) = self.robot_check.check_where(poses, scratch, &skip) {
             return Some(Rejection::Robot(contact));
         }
-        if let Some(l) =
-            world
-                .collision()
-                .shape_collision(poses, &self.tool_links, &self.tool_shape, &tool_pose)
-        {
-            return Some(Rejection::Tool(l));
+        let collision = world.collision();
+        for (k, &l) in self.tool_links.iter().enumerate() {
+            if !skip(self.tool_tests + k)
+                && collision
+                    .shape_collision(poses, &[l], &self.tool_shape, &tool_pose)
+                    .is_some()
+            {
+                return Some(Rejection::Tool(l));
+            }
         }
         if held {
             let shape = self.tool_shape.shape();
-            let hit = world.collision().obstacles().find(|o| {
-                query::intersection_test(&tool_pose, &**shape, &o.pose, &*o.shape).unwrap_or(true)
+            let hit = collision.obstacles().enumerate().find(|(o, obstacle)| {
+                !skip(self.obstacle_tests + o)
+                    && query::intersection_test(
+                        &tool_pose,
+                        &**shape,
+                        &obstacle.pose,
+                        &*obstacle.shape,
+                    )
+                    .unwrap_or(true)
             });
-            if let Some(obstacle) = hit {
+            if let Some((_, obstacle)) = hit {
                 return Some(Rejection::ToolObstacle(obstacle.name.clone()));
             }
         }
         let (a, b) = self.cable_segment(&tool_pose)?;
-        world
-            .collision()
-            .capsule_collision(
-                poses,
-                &self.cable_links,
-                a,
-                b,
-                world.planning_cable_radius(),
-            )
-            .map(Rejection::Cable)
+        let radius = world.planning_cable_radius();
+        self.cable_links
+            .iter()
+            .enumerate()
+            .find(|&(k, &l)| {
+                !skip(self.cable_tests + k)
+                    && collision
+                        .capsule_collision(poses, &[l], a, b, radius)
+                        .is_some()
+            })
+            .map(|(_, &l)| Rejection::Cable(l))
     }
 }
 
@@ -408,6 +584,89 @@ impl StateValidity for ArmChecker<'_> {
     fn is_valid(&self, q: &[f64]) -> bool {
         self.check(q)
     }
+
+    fn check_batch(&self, states: &[f64], valid: &mut [bool]) {
+        self.check_many(states, valid);
+    }
+}
+
+/// The sphere screen of a checker's tests, in the order [`ArmChecker::state_rejection`] runs
+/// them: the robot's ([`PreparedCheck::tests`]), the tool against `tool_links`, the held
+/// tool against each obstacle, the cable against `cable_links`; with the cone of θ when the
+/// moving arm holds the tool and θ is checked.
+#[allow(clippy::too_many_arguments)]
+fn screen_of(
+    world: &World,
+    group: &Group,
+    full_q: &[f64],
+    base_poses: &[Iso3],
+    spec: &MotionSpec,
+    robot_check: &PreparedCheck,
+    (tool_shape, tool_in_tcp): (&MovingShape, &Iso3),
+    tool_links: &[usize],
+    cable_links: &[usize],
+) -> Screen {
+    let tip = group.chain().tip_link();
+    let tether = world.tether();
+    let radius = world.planning_cable_radius();
+    let held = matches!(spec.carry, Carry::Held(_));
+    let tool = match spec.carry {
+        Carry::Resting(pose) | Carry::HeldByOther { pose, .. } => {
+            Some((tool_shape, Place::World(pose)))
+        }
+        Carry::Held(_) => Some((tool_shape, Place::Link(tip, *tool_in_tcp))),
+        Carry::Absent => None,
+    };
+    let connection = tool_in_tcp * Point3::from(tether.connection_point);
+    let cable = match (spec.carry, spec.cable) {
+        (Carry::Absent, _) | (_, CableRule::Ignore) => None,
+        (Carry::Held(_), rule) => Some(ScreenCable::Moving {
+            link: tip,
+            anchor: Point3::from(tether.anchor),
+            end: connection,
+            clearance: (rule == CableRule::AfterGrasp).then_some(tether.grasp_clearance),
+            radius,
+        }),
+        (Carry::Resting(pose) | Carry::HeldByOther { pose, .. }, rule) => {
+            cable_segment(world, rule, &pose).map(|(a, b)| ScreenCable::Still { a, b, radius })
+        }
+    };
+    let cone = (held && spec.check_theta).then(|| ScreenCone {
+        link: tip,
+        vector: tool_in_tcp.rotation * tether.connection_point,
+        axis: match tether.reference {
+            ReferenceDirection::WorldZ => ConeAxis::World(Vec3::z()),
+            ReferenceDirection::Cable => ConeAxis::Towards {
+                target: Point3::from(tether.anchor),
+                from: connection,
+            },
+        },
+        cos: tether.threshold.cos(),
+    });
+    let mut pairs: Vec<Pair> = robot_check
+        .tests()
+        .into_iter()
+        .map(|contact| match contact {
+            Contact::Obstacle { link, obstacle } => Pair::LinkObstacle { link, obstacle },
+            Contact::SelfCollision { a, b } => Pair::Links(a, b),
+        })
+        .collect();
+    pairs.extend(tool_links.iter().map(|&l| Pair::LinkTool(l)));
+    if held {
+        pairs.extend((0..world.collision().obstacles().len()).map(Pair::ToolObstacle));
+    }
+    pairs.extend(cable_links.iter().map(|&l| Pair::LinkCable(l)));
+    let setup = ScreenSetup {
+        robot: world.robot(),
+        moving_joints: group.moving_joints(),
+        inputs: group.chain().dof_indices(),
+        full_q,
+        poses: base_poses,
+        tool,
+        cable,
+        cone,
+    };
+    Screen::new(world.collision(), &setup, &pairs)
 }
 
 #[cfg(test)]
