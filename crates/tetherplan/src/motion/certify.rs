@@ -163,6 +163,7 @@ pub fn certify_motion(
     let hulls = Hulls::new(world, settings.bounds);
     let mut checker = DenseChecker::new(world, &hulls, motion);
     checker.margins = Margins::new(motion.waypoints, motion.blends);
+    checker.still = checker.still_pairs();
     let mut tally = Tally::default();
     let outcome = checker.walk(motion.waypoints, settings.max_joint_step, &mut tally);
     Certificate {
@@ -604,6 +605,11 @@ struct DenseChecker<'a> {
     obstacles: Vec<Placement<'a>>,
     /// Every pair that must not touch.
     pairs: Vec<Pair>,
+    /// For each pair, whether neither body moves along the motion: the pair is the same at
+    /// every state (bitwise: its joints keep their values), so checking it once is enough.
+    still: Vec<bool>,
+    /// Whether a state has been checked: the still pairs are then known apart.
+    checked_once: bool,
     /// For each pair, a lower bound (m) on its clearance at the last state proven safe (the
     /// end of the last step proven); −∞ where not known.
     clearance: Vec<f64>,
@@ -681,6 +687,8 @@ impl<'a> DenseChecker<'a> {
                     vec![Cell::new(Vec3::zeros()); count]
                 })
                 .collect(),
+            still: vec![false; pairs.len()],
+            checked_once: false,
             pairs,
             poses: vec![Iso3::identity(); world.robot().links().len()],
             margins: Margins::default(),
@@ -766,6 +774,7 @@ impl<'a> DenseChecker<'a> {
             .map_err(|(check, detail)| Failed { check, at, detail })?;
         self.check(&state)
             .map_err(|(check, detail)| Failed { check, at, detail })?;
+        self.checked_once = true;
         tally.max_theta = tally.max_theta.max(state.theta);
         Ok(state)
     }
@@ -968,9 +977,31 @@ impl<'a> DenseChecker<'a> {
         }
     }
 
-    /// The checks of one placed state: collisions, the cable and θ.
+    /// Which pairs do not move along the motion ([`DenseChecker::still`]), from
+    /// [`Margins::moving`].
+    fn still_pairs(&self) -> Vec<bool> {
+        let moving = &self.margins.moving;
+        let tool_still = self
+            .holder
+            .is_none_or(|(tip, _)| !self.bounds.moved_by(tip, moving));
+        let still = |body: Body| match body {
+            Body::Link(l) => !self.bounds.moved_by(l, moving),
+            Body::Tool | Body::Cable => tool_still,
+            Body::Obstacle(_) => true,
+        };
+        self.pairs
+            .iter()
+            .map(|pair| still(pair.x) && still(pair.y))
+            .collect()
+    }
+
+    /// The checks of one placed state: collisions, the cable and θ; the pairs that do not
+    /// move only at the first state checked.
     fn check(&self, state: &Placed<'a>) -> Result<(), (CheckKind, String)> {
-        for (pair, axes) in self.pairs.iter().zip(&self.axes) {
+        for ((pair, axes), &still) in self.pairs.iter().zip(&self.axes).zip(&self.still) {
+            if still && self.checked_once {
+                continue;
+            }
             if touch(self.body(pair.x, state), self.body(pair.y, state), axes) {
                 let what = match pair.x {
                     Body::Cable => format!("{} touches the cable", self.name(pair.y)),

@@ -136,6 +136,14 @@ impl SweepBounds {
         own(a) + own(b)
     }
 
+    /// Whether `link` moves when the joints flagged in `moving` (one flag per configuration
+    /// value; a missing one counts as moving) do: whether any of them is above it.
+    pub fn moved_by(&self, link: usize, moving: &[bool]) -> bool {
+        self.levers[link]
+            .iter()
+            .any(|lever| moving.get(lever.dof).copied().unwrap_or(true))
+    }
+
     /// A bound (rad) on the angle by which `link`'s frame turns when the joints move by `dq`
     /// along a straight segment.
     pub fn rotation(&self, link: usize, dq: &[f64]) -> f64 {
