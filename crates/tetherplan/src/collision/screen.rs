@@ -756,7 +756,8 @@ enum ConeAxisData {
     Towards(V3, V3),
 }
 
-/// Working memory of [`Screen::run`], for one lane type; grows once, then never allocates.
+/// Working memory of [`Screen::run`], for one lane type (start from `Default`): the run sizes
+/// it, and once grown to a screen it does not allocate.
 #[derive(Debug, Clone, Default)]
 pub struct ScreenScratch<L> {
     /// Sine and cosine of each value.
@@ -1151,29 +1152,7 @@ impl Screen {
         self.tests.len()
     }
 
-    /// Number of values of a state.
-    pub fn inputs(&self) -> usize {
-        self.inputs
-    }
-
-    /// A scratch sized for this screen.
-    pub fn scratch<L: Lanes>(&self) -> ScreenScratch<L> {
-        let mut scratch = ScreenScratch {
-            trig: Vec::new(),
-            frames: Vec::new(),
-            centres: Vec::new(),
-            group_centres: Vec::new(),
-            cluster_centres: Vec::new(),
-            bounds: Vec::new(),
-            set_run: Vec::new(),
-            cluster_run: Vec::new(),
-            group_run: Vec::new(),
-            run: 0,
-        };
-        self.fit(&mut scratch);
-        scratch
-    }
-
+    /// Sizes `scratch` for this screen and starts a new run number.
     fn fit<L: Lanes>(&self, scratch: &mut ScreenScratch<L>) {
         let zero = Frame::splat(&[0.0; 9], &[0.0; 3]);
         scratch
@@ -1208,7 +1187,7 @@ impl Screen {
     /// does not clear (lanes outside the cone are left out: they are invalid already).
     ///
     /// # Panics
-    /// If `q` has fewer values than [`Screen::inputs`] or `unclear` fewer than
+    /// If `q` has fewer values than the setup had `inputs`, or `unclear` fewer than
     /// [`Screen::test_count`].
     pub fn run<L: Lanes>(
         &self,
