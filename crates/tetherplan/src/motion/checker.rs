@@ -7,13 +7,16 @@
 //! poses and runs the prebuilt tests. Per-thread scratch memory makes it `Send + Sync`
 //! without locks.
 //!
-//! Each state first goes through the motion's sphere [`Screen`] (one state in `f64`, or four
-//! at once in `f64x4` lanes for [`StateValidity::check_batch`]): the covering balls clear
-//! most tests, and decide θ far from its bound. Only the tests the screen did not clear run
-//! exactly, in the exact check's order, on the link poses [`Robot::update_link_poses`] gives;
-//! a state the screen clears entirely needs no exact test. The answers are those of the exact
-//! check alone ([`ArmChecker::explain`] runs it), since a test the screen clears would have
-//! found no contact there (see [`crate::collision::screen`]).
+//! A batch of states ([`StateValidity::check_batch`]) first goes through the motion's
+//! sphere [`Screen`], four states at once in `f64x4` lanes, built on the first batch: the
+//! covering balls clear most tests, and decide θ far from its bound. Only the tests the
+//! screen did not clear run exactly, in the exact check's order, on the link poses
+//! [`Robot::update_link_poses`] gives; a state the screen clears entirely needs no exact
+//! test. The answers are those of the exact check alone, since a test the screen clears
+//! would have found no contact there (see [`crate::collision::screen`]). One state at a time
+//! ([`ArmChecker::check`]) runs the exact check alone: on the bundled scene it was faster than
+//! the screen for one state (the validity bench, 2026-12-24), and a checker that never sees a
+//! batch never builds a screen.
 //!
 //! [`Robot::update_link_poses`]: crate::robot::Robot::update_link_poses
 
@@ -32,6 +35,7 @@ use parry3d_f64::query::PointQuery;
 use parry3d_f64::shape::{Segment, SharedShape};
 use std::cell::RefCell;
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::OnceLock;
 use wide::f64x4;
 
 /// Where the tool is while the arm moves.
@@ -103,8 +107,8 @@ pub struct ArmChecker<'w> {
     static_contact: Option<String>,
     /// The tool's pose in the TCP frame (the grasp's inverse), when the moving arm holds it.
     tool_in_tcp: Iso3,
-    /// The sphere screen of every test below, in their order.
-    screen: Screen,
+    /// The sphere screen of every test below, in their order, built on the first batch.
+    screen: OnceLock<Screen>,
     /// Index of the first test of the tool against `tool_links` (after the robot's tests).
     tool_tests: usize,
     /// Index of the first test of the held tool against the obstacles.
@@ -221,17 +225,6 @@ impl<'w> ArmChecker<'w> {
             } else {
                 0
             };
-        let screen = screen_of(
-            world,
-            group,
-            full_q,
-            &base_poses,
-            &spec,
-            &robot_check,
-            (&tool_shape, &tool_in_tcp),
-            &tool_links,
-            &cable_links,
-        );
         let mut checker = ArmChecker {
             world,
             group,
@@ -244,7 +237,7 @@ impl<'w> ArmChecker<'w> {
             cable_links,
             static_contact: None,
             tool_in_tcp,
-            screen,
+            screen: OnceLock::new(),
             tool_tests,
             obstacle_tests,
             cable_tests,
@@ -312,22 +305,25 @@ impl<'w> ArmChecker<'w> {
         cable_segment(self.world, self.spec.cable, tool_pose)
     }
 
-    /// Checks the arm configuration `arm_q` (one value per chain joint): the sphere screen,
-    /// then the exact tests it did not clear.
+    /// Checks the arm configuration `arm_q` (one value per chain joint) by the exact tests.
     pub fn check(&self, arm_q: &[f64]) -> bool {
-        if self.static_contact.is_some() || arm_q.len() != self.group.chain().dof() {
-            return false;
-        }
-        SCRATCH.with(|cell| {
-            let mut scratch = cell.borrow_mut();
-            let scratch = self.own(&mut scratch);
-            let screened = self
-                .screen
-                .run(arm_q, 1, &mut scratch.one, &mut scratch.unclear);
-            if screened.cone_fails != 0 {
-                return false;
-            }
-            screened.unclear == 0 || self.exact(arm_q, scratch, 0)
+        self.rejection(arm_q).is_none()
+    }
+
+    /// The motion's sphere screen, built on first use.
+    fn screen(&self) -> &Screen {
+        self.screen.get_or_init(|| {
+            screen_of(
+                self.world,
+                self.group,
+                &self.base_q,
+                &self.base_poses,
+                &self.spec,
+                &self.robot_check,
+                (&self.tool_shape, &self.tool_in_tcp),
+                &self.tool_links,
+                &self.cable_links,
+            )
         })
     }
 
@@ -347,9 +343,11 @@ impl<'w> ArmChecker<'w> {
             valid.fill(self.check(&[]));
             return;
         }
+        let screen = self.screen();
         SCRATCH.with(|cell| {
             let mut scratch = cell.borrow_mut();
             let scratch = self.own(&mut scratch);
+            scratch.unclear.resize(screen.test_count(), 0);
             for (start, chunk) in (0..valid.len()).step_by(4).zip(valid.chunks_mut(4)) {
                 let n = chunk.len();
                 let state = |i: usize| &states[(start + i.min(n - 1)) * dof..][..dof];
@@ -358,7 +356,7 @@ impl<'w> ArmChecker<'w> {
                     .lanes
                     .extend((0..dof).map(|k| <f64x4 as Lanes>::from_fn(|i| state(i)[k])));
                 let active = ((1u16 << n) - 1) as u8;
-                let screened = self.screen.run(
+                let screened = screen.run(
                     &scratch.lanes,
                     active,
                     &mut scratch.four,
@@ -379,12 +377,12 @@ impl<'w> ArmChecker<'w> {
         if self.static_contact.is_some() || arm_q.len() != self.group.chain().dof() {
             return false;
         }
+        let screen = self.screen();
         SCRATCH.with(|cell| {
             let mut scratch = cell.borrow_mut();
             let scratch = self.own(&mut scratch);
-            let screened = self
-                .screen
-                .run(arm_q, 1, &mut scratch.one, &mut scratch.unclear);
+            scratch.unclear.resize(screen.test_count(), 0);
+            let screened = screen.run(arm_q, 1, &mut scratch.one, &mut scratch.unclear);
             screened.cone_fails != 0 || screened.unclear == 0
         })
     }
@@ -395,7 +393,6 @@ impl<'w> ArmChecker<'w> {
             scratch.q.clone_from(&self.base_q);
             scratch.poses.clone_from(&self.base_poses);
             scratch.unclear.clear();
-            scratch.unclear.resize(self.screen.test_count(), 0);
             scratch.owner = self.id;
         }
         scratch
