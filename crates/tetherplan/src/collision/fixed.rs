@@ -17,14 +17,11 @@ use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 /// stricter than the tests they guard.
 const BOX_SLACK: f64 = 1e-9;
 
-/// One shape of a fixed link, placed in the world.
+/// The world values of one shape of a fixed link (the shape itself is the link geometry's).
 #[derive(Debug, Clone)]
 struct FixedShape {
-    shape: PlacedShape,
     /// World pose of the shape (the link's pose times the shape's origin).
     pose: Iso3,
-    /// World pose of the link.
-    link_pose: Iso3,
     /// World centre of the shape's bounding sphere.
     centre: Point3,
     /// World end points of the axis, for a capsule.
@@ -57,9 +54,7 @@ impl FixedLink {
             .map(|s| {
                 let world = pose * s.origin;
                 FixedShape {
-                    shape: s.clone(),
                     pose: world,
-                    link_pose: *pose,
                     centre: geometry.shape_centre(s, pose, &centre),
                     segment: s.capsule.as_ref().map(|c| (pose * c.a, pose * c.b)),
                     aabb: s.aabb.transform_by(&world).loosened(BOX_SLACK),
@@ -115,7 +110,8 @@ impl FixedLink {
             .any_pair(pose, &self.geometry.tree, &self.pose, |i, j| {
                 let a = &link.shapes[i];
                 let ca = link.shape_centre(a, pose, centre);
-                self.shapes[j].hit_by(a, pose, &ca, link_first, axes.get_mut(i * count + j))
+                let b = (&self.geometry.shapes[j], &self.pose);
+                self.shapes[j].hit_by(b, a, pose, &ca, link_first, axes.get_mut(i * count + j))
             })
     }
 
@@ -127,17 +123,18 @@ impl FixedLink {
 
 impl FixedShape {
     /// Whether the moving shape `a` of a link at `pa` (world sphere centre `ca`) intersects
-    /// this shape: `shapes_intersect` with this shape's world values precomputed.
+    /// this shape, `b` of its link at `link_pose`: `shapes_intersect` with this shape's world
+    /// values precomputed.
     #[inline]
     fn hit_by(
         &self,
+        (b, link_pose): (&PlacedShape, &Iso3),
         a: &PlacedShape,
         pa: &Iso3,
         ca: &Point3,
         a_first: bool,
         axis: Option<&mut Vec3>,
     ) -> bool {
-        let b = &self.shape;
         if !spheres_overlap(ca, a.radius, &self.centre, b.radius)
             || !sphere_touches_box(ca, a.radius, &self.aabb)
         {
@@ -162,13 +159,13 @@ impl FixedShape {
         sphere_near_box(&self.centre, b.radius, &wa, &a.aabb)
             && sphere_near_box(ca, a.radius, &self.pose, &b.aabb)
             && if a_first {
-                match a.sphere_verdict(pa, b, &self.link_pose) {
+                match a.sphere_verdict(pa, b, link_pose) {
                     Verdict::Apart => false,
                     Verdict::Hit => true,
                     Verdict::Unknown => a.exact_with(&wa, b, &self.pose, axis),
                 }
             } else {
-                match b.sphere_verdict(&self.link_pose, a, pa) {
+                match b.sphere_verdict(link_pose, a, pa) {
                     Verdict::Apart => false,
                     Verdict::Hit => true,
                     Verdict::Unknown => b.exact_with(&self.pose, a, &wa, axis),
