@@ -2,7 +2,8 @@
 //! transit checker (tool resting, whole cable) and the transfer checker (tool held, θ and
 //! the cable after the grasp), on random configurations and on valid ones only; and, when
 //! `scripts/fetch-robots.sh` has fetched it, of the real UR3 with its STL collision meshes
-//! (one convex hull per link), with a transit checker of its own. Each valid-states bench is
+//! (a convex hull, or a concave mesh's 22 to 420 convex pieces, per link), with a transit
+//! checker of its own. Each valid-states bench is
 //! also run through `check_batch` on batches of [`BATCH`] states (the SIMD sphere screen):
 //! its time is per batch, its throughput per state.
 

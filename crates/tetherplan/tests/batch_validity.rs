@@ -3,7 +3,8 @@
 //! (`ArmChecker::explain`, which runs every test): the same answer on every state, for every
 //! kind of carry and cable rule, in batches of 1, 3, 4, 8 and 17, on random states and on
 //! states next to a contact found by bisection; and the screen alone decides most valid
-//! states in free space.
+//! states in free space, also for a robot whose links are many convex pieces (the fetched
+//! mesh UR3).
 
 mod support;
 
@@ -179,6 +180,115 @@ fn batches_agree_with_the_exact_check_on_the_dual_panda() {
         return;
     }
     agree_on(&support::bundled_scene("dual_panda.toml"), 600, 25, 2);
+}
+
+/// A scene of the fetched UR3 with its STL collision meshes (concave ones cut into 22 to
+/// 420 convex pieces a link), written to `dir`: with `near`, a box beside it and the tool
+/// resting within its reach; without, nothing but the tool 3 m away. `None` when the robot
+/// is not fetched.
+fn mesh_ur3(dir: &std::path::Path, near: bool) -> Option<Scene> {
+    let urdf = support::fetched("example-robot-data/robots/ur_description/urdf/ur3_robot.urdf")?;
+    let (x, block) = if near {
+        (
+            0.3,
+            "[[environment]]\nname = \"block\"\ntype = \"box\"\nsize = [0.1, 0.3, 0.2]\n\
+             pose = { xyz = [-0.3, 0.0, 0.1] }\n",
+        )
+    } else {
+        (3.0, "")
+    };
+    let toml = format!(
+        r#"
+[robot]
+urdf = "{urdf}"
+
+[[robot.groups]]
+name = "arm"
+base_link = "base_link"
+tip_link = "tool0"
+ik = "ur"
+home_deg = [0.0, -90.0, 90.0, -90.0, -90.0, 0.0]
+
+[tool]
+name = "screwdriver"
+mass_kg = 0.3
+center_of_mass = [0.0, 0.0, -0.03]
+connection_point = [0.0, 0.0, 0.075]
+
+[[tool.shapes]]
+type = "cylinder"
+radius = 0.016
+length = 0.15
+pose = {{ xyz = [0.0, 0.0, 0.0] }}
+
+[tool.start]
+xyz = [{x}, 0.1, 0.2]
+
+[balancer]
+anchor = [{x}, 0.1, 0.9]
+reference = "world_z"
+threshold_deg = 95.0
+tension_n = 3.0
+cable_radius = 0.004
+grasp_clearance = 0.04
+
+{block}
+[task]
+arm = "arm"
+mode = "constrained"
+approach_distance = 0.08
+
+[task.goal]
+xyz = [{x}, -0.1, 0.2]
+
+[[task.grasps]]
+name = "front"
+pose = {{ xyz = [0.0, 0.0, 0.0], rpy_deg = [90.0, 0.0, 90.0] }}
+"#,
+        urdf = urdf.display()
+    );
+    let file = dir.join(format!("ur3_mesh_{near}.toml"));
+    std::fs::write(&file, toml).expect("write the mesh UR3 scene");
+    Some(Scene::load(&file).expect("the mesh UR3 scene loads"))
+}
+
+/// A robot of many-piece links: the screen tests two such links by the balls of the hulls
+/// of all their pieces (and leaves them to the exact tests against the box, the tool and
+/// the cable), with the same answers; and, with nothing else near, it decides most valid
+/// states alone (59 % when measured).
+#[test]
+fn batches_agree_with_the_exact_check_on_the_mesh_ur3() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let Some(scene) = mesh_ur3(dir.path(), true) else {
+        return;
+    };
+    agree_on(&scene, 120, 8, 5);
+    let Some(scene) = mesh_ur3(dir.path(), false) else {
+        return;
+    };
+    agree_on(&scene, 120, 8, 6);
+    let world = &scene.world;
+    let group = &world.groups()[0];
+    let spec = MotionSpec {
+        carry: Carry::Resting(scene.task.start),
+        cable: CableRule::Whole,
+        check_theta: false,
+    };
+    let checker =
+        ArmChecker::new(world, group, &world.home_configuration(), spec).expect("a checker");
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let valid: Vec<Vec<f64>> = std::iter::repeat_with(|| random_q(&mut rng, group))
+        .take(5_000)
+        .filter(|q| checker.explain(q).is_none())
+        .take(300)
+        .collect();
+    assert!(valid.len() > 100, "{} valid states", valid.len());
+    let decided = valid.iter().filter(|q| checker.screened(q)).count();
+    assert!(
+        decided * 2 >= valid.len(),
+        "the screen decides {decided} of {} valid states",
+        valid.len()
+    );
 }
 
 /// States the screen cannot take (not finite, far beyond any limit) and batches whose

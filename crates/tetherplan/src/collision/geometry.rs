@@ -8,14 +8,14 @@
 //! in the shape's frame against the shape's box, before parry.
 
 use super::distance::{segment_distance_squared, segments_distance_squared};
-use super::hull::{exact_intersection, HullSupport};
+use super::hull::{axis_separates, exact_intersection, HullSupport};
 use super::shape::Obstacle;
 use super::spheres::{cover, CoverBall, Primitive, SphereSet, Verdict};
 use super::tree::ShapeTree;
 use crate::math::{Iso3, Point3, Vec3};
 use parry3d_f64::bounding_volume::{Aabb, BoundingSphere, BoundingVolume};
 use parry3d_f64::query;
-use parry3d_f64::shape::{Capsule, Shape, SharedShape};
+use parry3d_f64::shape::{Capsule, Shape, SharedShape, TypedShape};
 use std::sync::Arc;
 
 /// The axis segment and radius of a capsule, in the frame it is placed in.
@@ -145,6 +145,23 @@ impl PlacedShape {
             }
         }
         exact(pa, &*self.shape, pb, &*b.shape)
+    }
+
+    /// Whether the pair's remembered separating `axis` (zero for none) still separates this
+    /// shape at world pose `pa` from `b` at `pb` (world poses of the shapes themselves): the
+    /// first step of [`PlacedShape::exact_with`] for a hull, alone.
+    #[inline]
+    fn axis_separates(&self, pa: &Iso3, b: &PlacedShape, pb: &Iso3, axis: &Vec3) -> bool {
+        (self.hull.is_some() || b.hull.is_some())
+            && axis_separates(
+                pa,
+                &*self.shape,
+                self.hull.as_deref(),
+                pb,
+                &*b.shape,
+                b.hull.as_deref(),
+                axis,
+            )
     }
 
     pub(super) fn shape(&self) -> &SharedShape {
@@ -317,12 +334,23 @@ impl LinkGeometry {
         let (Some(a), Some(b)) = (self.outer(), other.outer()) else {
             return false;
         };
+        // Their boxes, then the remembered axis first: either proves the bounds apart in a
+        // few dozen products or two support points, where their balls (two dozen each)
+        // cost hundreds of distances.
+        let (wa, wb) = (pose * a.origin, other_pose * b.origin);
+        if boxes_apart(&wa, &a.aabb, &wb, &b.aabb)
+            || axis
+                .as_ref()
+                .is_some_and(|axis| a.axis_separates(&wa, b, &wb, axis))
+        {
+            return true;
+        }
         let (ca, cb) = (pose * a.centre, other_pose * b.centre);
         !shapes_intersect(a, pose, &ca, b, other_pose, &cb, axis)
     }
 
     /// One shape that holds all of this link's: its bound, or its only shape.
-    fn outer(&self) -> Option<&PlacedShape> {
+    pub(super) fn outer(&self) -> Option<&PlacedShape> {
         match (&self.bound, &*self.shapes) {
             (Some(bound), _) => Some(bound),
             (None, [only]) => Some(only),
@@ -438,17 +466,29 @@ impl LinkGeometry {
 }
 
 /// The hull of all the vertices of `shapes` (at their origins), when there are several and
-/// all are convex polyhedra.
+/// all are convex polyhedra, plain or round (a static link's pieces grown by the planning
+/// margin): grown by the largest border, it holds every piece (a piece is its own hull grown
+/// by its border, and its hull lies in the hull of all the vertices).
 fn pieces_bound(shapes: &[PlacedShape]) -> Option<PlacedShape> {
     if shapes.len() < 2 {
         return None;
     }
     let mut points = Vec::new();
+    let mut border: f64 = 0.0;
     for s in shapes {
-        let polyhedron = s.shape.as_convex_polyhedron()?;
+        let (polyhedron, b) = match s.shape.as_typed_shape() {
+            TypedShape::ConvexPolyhedron(p) => (p, 0.0),
+            TypedShape::RoundConvexPolyhedron(round) => (&round.inner_shape, round.border_radius),
+            _ => return None,
+        };
+        border = border.max(b);
         points.extend(polyhedron.points().iter().map(|p| s.origin * p));
     }
-    let hull = SharedShape::convex_hull(&points)?;
+    let hull = if border > 0.0 {
+        SharedShape::round_convex_hull(&points, border)?
+    } else {
+        SharedShape::convex_hull(&points)?
+    };
     Some(PlacedShape::new(Iso3::identity(), hull))
 }
 
@@ -526,6 +566,46 @@ pub(super) fn sphere_near_box(centre: &Point3, radius: f64, box_pose: &Iso3, aab
     d2 <= radius * radius
 }
 
+/// How much farther apart (m) than their extents two boxes must be along an axis for
+/// [`boxes_apart`], against rounding.
+const BOX_GAP: f64 = 1e-9;
+
+/// Whether the boxes `a` placed at `pa` and `b` at `pb` are apart: the separating-axis
+/// test of two oriented boxes (their 3 + 3 face normals and 9 edge cross products), each
+/// axis proving them apart only by more than [`BOX_GAP`]; the products' absolute values
+/// are grown by 1e-12 so that a cross product of nearly parallel edges proves nothing.
+#[inline]
+pub(super) fn boxes_apart(pa: &Iso3, a: &Aabb, pb: &Iso3, b: &Aabb) -> bool {
+    let ra = pa.rotation.to_rotation_matrix();
+    let rb = pb.rotation.to_rotation_matrix();
+    let r = ra.matrix().transpose() * rb.matrix();
+    let abs = r.abs().add_scalar(1e-12);
+    let t = ra.inverse_transform_vector(&(pb * b.center() - pa * a.center()));
+    let (ea, eb) = (a.half_extents(), b.half_extents());
+    for i in 0..3 {
+        if t[i].abs() > ea[i] + eb.dot(&abs.row(i).transpose()) + BOX_GAP {
+            return true;
+        }
+    }
+    for j in 0..3 {
+        if t.dot(&r.column(j)).abs() > ea.dot(&abs.column(j)) + eb[j] + BOX_GAP {
+            return true;
+        }
+    }
+    for i in 0..3 {
+        let (i1, i2) = ((i + 1) % 3, (i + 2) % 3);
+        for j in 0..3 {
+            let (j1, j2) = ((j + 1) % 3, (j + 2) % 3);
+            let reach_a = ea[i1] * abs[(i2, j)] + ea[i2] * abs[(i1, j)];
+            let reach_b = eb[j1] * abs[(i, j2)] + eb[j2] * abs[(i, j1)];
+            if (t[i2] * r[(i1, j)] - t[i1] * r[(i2, j)]).abs() > reach_a + reach_b + BOX_GAP {
+                return true;
+            }
+        }
+    }
+    false
+}
+
 /// Whether the capsule of `radius` around the world segment `[a, b]` may reach the box `aabb`
 /// placed at `box_pose`: the segment's box in the box frame, grown by `radius`, overlaps
 /// `aabb`. Conservative: it holds whenever the capsule intersects the box.
@@ -555,11 +635,12 @@ mod tests {
     use rand_chacha::ChaCha8Rng;
 
     /// A link of many convex pieces (as a concave mesh becomes) against another, through
-    /// the tree and the bounds, gives parry's verdict over all pairs of pieces.
+    /// the tree and the bounds, gives parry's verdict over all pairs of pieces; the other's
+    /// pieces are round (a static link's, grown by the planning margin), and so is its bound.
     #[test]
     fn links_of_many_pieces_agree_with_parry_over_all_pairs() {
         let mut rng = ChaCha8Rng::seed_from_u64(11);
-        let mut piece = |rng: &mut ChaCha8Rng, x: f64| {
+        let piece = |rng: &mut ChaCha8Rng, x: f64, border: f64| {
             let points: Vec<Point3> = (0..12)
                 .map(|_| {
                     Point3::new(
@@ -569,27 +650,35 @@ mod tests {
                     )
                 })
                 .collect();
+            let shape = if border > 0.0 {
+                SharedShape::round_convex_hull(&points, border)
+            } else {
+                SharedShape::convex_hull(&points)
+            };
+            (Iso3::identity(), shape.expect("a hull"))
+        };
+        let link = |rng: &mut ChaCha8Rng, n: usize, border: f64| {
+            let shapes: Vec<(Iso3, SharedShape)> = (0..n)
+                .map(|k| piece(rng, 0.03 * k as f64, border))
+                .collect();
+            let covers: Vec<Vec<CoverBall>> = shapes.iter().map(|(o, s)| cover(&**s, o)).collect();
             (
-                Iso3::identity(),
-                SharedShape::convex_hull(&points).expect("a hull"),
+                LinkGeometry::new(shapes.clone(), &covers).expect("shapes"),
+                shapes,
             )
         };
-        let link =
-            |rng: &mut ChaCha8Rng,
-             n: usize,
-             piece: &mut dyn FnMut(&mut ChaCha8Rng, f64) -> (Iso3, SharedShape)| {
-                let shapes: Vec<(Iso3, SharedShape)> =
-                    (0..n).map(|k| piece(rng, 0.03 * k as f64)).collect();
-                let covers: Vec<Vec<CoverBall>> =
-                    shapes.iter().map(|(o, s)| cover(&**s, o)).collect();
-                (
-                    LinkGeometry::new(shapes.clone(), &covers).expect("shapes"),
-                    shapes,
-                )
-            };
-        let (a, shapes_a) = link(&mut rng, 12, &mut piece);
-        let (b, shapes_b) = link(&mut rng, 5, &mut piece);
-        assert!(a.bound.is_some() && b.bound.is_some());
+        let (a, shapes_a) = link(&mut rng, 12, 0.0);
+        let (b, shapes_b) = link(&mut rng, 5, 0.004);
+        let round = |g: &LinkGeometry| {
+            g.bound
+                .as_ref()
+                .and_then(|bound| bound.shape.as_round_convex_polyhedron())
+                .map(|hull| hull.border_radius)
+        };
+        assert!(a.bound.is_some() && round(&a).is_none());
+        assert_eq!(round(&b), Some(0.004));
+        // The separating axes each test leaves, tried first by the next (as in a check).
+        let mut axes = vec![Vec3::zeros(); a.pair_axes(b.shapes.len())];
         let (mut hits, mut misses) = (0, 0);
         for _ in 0..3000 {
             let axis = Vec3::new(rng.random(), rng.random(), rng.random()) * 6.0;
@@ -609,7 +698,6 @@ mod tests {
                     .iter()
                     .any(|(ob, sb)| exact(&(pa * oa), &**sa, &(pb * ob), &**sb))
             });
-            let mut axes = vec![Vec3::zeros(); a.pair_axes(b.shapes.len())];
             assert_eq!(
                 a.intersects(&pa, &ca, &b, &pb, &cb, &mut axes),
                 expected,
@@ -622,6 +710,56 @@ mod tests {
             }
         }
         assert!(hits > 200 && misses > 200, "{hits} hits, {misses} misses");
+    }
+
+    /// Two boxes proven apart never touch (parry), and most boxes apart are proven so.
+    #[test]
+    fn boxes_apart_only_when_parry_finds_them_apart() {
+        let mut rng = ChaCha8Rng::seed_from_u64(12);
+        let (mut proven, mut apart) = (0, 0);
+        for _ in 0..20_000 {
+            let mut placed = || {
+                let h = Vec3::new(
+                    rng.random_range(0.001..0.1),
+                    rng.random_range(0.001..0.1),
+                    rng.random_range(0.001..0.3),
+                );
+                let centre = Point3::new(
+                    rng.random_range(-0.05..0.05),
+                    rng.random_range(-0.05..0.05),
+                    rng.random_range(-0.05..0.05),
+                );
+                let pose = Iso3::from_parts(
+                    Vec3::new(
+                        rng.random_range(-0.3..0.3),
+                        rng.random_range(-0.3..0.3),
+                        rng.random_range(-0.3..0.3),
+                    )
+                    .into(),
+                    UnitQuat::from_scaled_axis(
+                        Vec3::new(rng.random(), rng.random(), rng.random()) * 6.0,
+                    ),
+                );
+                (
+                    pose,
+                    Aabb::new(centre - h, centre + h),
+                    SharedShape::cuboid(h.x, h.y, h.z),
+                )
+            };
+            let ((pa, a, sa), (pb, b, sb)) = (placed(), placed());
+            let at = |pose: &Iso3, aabb: &Aabb| {
+                pose * Iso3::translation(aabb.center().x, aabb.center().y, aabb.center().z)
+            };
+            let touching = exact(&at(&pa, &a), &*sa, &at(&pb, &b), &*sb);
+            let got = boxes_apart(&pa, &a, &pb, &b);
+            assert!(!(got && touching), "{a:?} at {pa:?}, {b:?} at {pb:?}");
+            proven += usize::from(got);
+            apart += usize::from(!touching);
+        }
+        assert!(
+            apart > 2_000 && proven * 10 >= apart * 9,
+            "{proven} of {apart} proven apart"
+        );
     }
 
     /// The cheap rejections never change parry's verdict: random placements of cylinders,

@@ -206,22 +206,10 @@ pub fn exact_intersection(
     hull_b: Option<&HullSupport>,
     axis: &mut Vec3,
 ) -> Option<bool> {
-    let ga: &dyn SupportMap = match hull_a {
-        Some(h) => h,
-        None => a.as_support_map()?,
-    };
-    let gb: &dyn SupportMap = match hull_b {
-        Some(h) => h,
-        None => b.as_support_map()?,
-    };
+    let (ga, gb) = support_maps(a, hull_a, b, hull_b)?;
     let pos12 = pa.inv_mul(pb);
-    if let Some(remembered) = nalgebra::Unit::try_new(*axis, 0.0) {
-        if separates(
-            &remembered,
-            &CSOPoint::from_shapes(&pos12, ga, gb, &remembered),
-        ) {
-            return Some(false);
-        }
+    if still_separates(&pos12, ga, gb, axis) {
+        return Some(false);
     }
     let start = nalgebra::Unit::try_new(pos12.translation.vector, 1e-12).unwrap_or(Vec3::x_axis());
     let mut simplex = VoronoiSimplex::new();
@@ -235,6 +223,56 @@ pub fn exact_intersection(
         }
         _ => Some(true),
     }
+}
+
+/// Whether `axis` (in `a`'s frame; zero for none), a separating axis of `a` at `pa` and `b`
+/// at `pb` from an earlier test, still separates them: the first step of
+/// [`exact_intersection`] alone, two support points and no GJK run. `false` when a shape has
+/// no support map (or the axis no longer separates).
+#[inline]
+pub fn axis_separates(
+    pa: &Iso3,
+    a: &dyn Shape,
+    hull_a: Option<&HullSupport>,
+    pb: &Iso3,
+    b: &dyn Shape,
+    hull_b: Option<&HullSupport>,
+    axis: &Vec3,
+) -> bool {
+    support_maps(a, hull_a, b, hull_b)
+        .is_some_and(|(ga, gb)| still_separates(&pa.inv_mul(pb), ga, gb, axis))
+}
+
+/// The support maps GJK runs on: the hulls' hill climbing where given, the shapes' own
+/// otherwise; `None` when a shape has no support map.
+#[inline]
+fn support_maps<'s>(
+    a: &'s dyn Shape,
+    hull_a: Option<&'s HullSupport>,
+    b: &'s dyn Shape,
+    hull_b: Option<&'s HullSupport>,
+) -> Option<(&'s dyn SupportMap, &'s dyn SupportMap)> {
+    let ga: &dyn SupportMap = match hull_a {
+        Some(h) => h,
+        None => a.as_support_map()?,
+    };
+    let gb: &dyn SupportMap = match hull_b {
+        Some(h) => h,
+        None => b.as_support_map()?,
+    };
+    Some((ga, gb))
+}
+
+/// Whether the remembered `axis` (in `g1`'s frame; zero for none) separates `g1` and `g2` at
+/// `pos12` (`g2`'s pose in `g1`'s frame).
+#[inline]
+fn still_separates(pos12: &Iso3, g1: &dyn SupportMap, g2: &dyn SupportMap, axis: &Vec3) -> bool {
+    nalgebra::Unit::try_new(*axis, 0.0).is_some_and(|remembered| {
+        separates(
+            &remembered,
+            &CSOPoint::from_shapes(pos12, g1, g2, &remembered),
+        )
+    })
 }
 
 /// The distance between `g1` and `g2` at `pos12` (`g2`'s pose in `g1`'s frame), by GJK

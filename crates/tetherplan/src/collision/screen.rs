@@ -20,6 +20,12 @@
 //!   apart by the margin are apart there too (the lanes' transforms and theirs differ by
 //!   rounding, ~1e-15 m, far below the margin), and the closed forms lie inside their own
 //!   body's balls, so a ball apart from those balls by the margin is apart from them;
+//! - a link of more than 16 shapes (a concave mesh's convex pieces) is tested against
+//!   another link with an outer shape (the hull of all a link's pieces, or its only shape)
+//!   by the two outer shapes' balls, grouped a few at a time (the groups only cull): the
+//!   exact test of two such links compares those same balls first (its bounds' test) and
+//!   calls the pair apart when they are, the outer shapes holding every shape of their
+//!   links. Against anything else such a link is left to the exact tests;
 //! - what the exact check tests without balls (two capsules' segments, the held tool
 //!   against an obstacle by parry) is then apart by at least the margin, which those exact
 //!   computations resolve; pairs parry cannot test are never cleared.
@@ -29,9 +35,9 @@
 //! clear of the bound by a relative 1e-9. Values that are not finite or beyond ±1e4 are
 //! never screened.
 
-use super::geometry::PlacedShape;
+use super::geometry::{LinkGeometry, PlacedShape};
 use super::model::{CollisionModel, MovingShape};
-use super::spheres::{Primitive, SphereSet};
+use super::spheres::{CoverBall, Primitive, SphereSet};
 use crate::math::{Iso3, Point3, Vec3};
 use crate::robot::{JointKind, Robot};
 use parry3d_f64::query;
@@ -416,20 +422,21 @@ struct BallGroup {
 /// Most groups in a cluster.
 const CLUSTER: usize = 8;
 
-/// Most groups (shapes) of a body the screen tests.
+/// Most groups (shapes) of a body the screen tests by its shapes' balls. A link of more is
+/// tested by its outer shape's balls against a link that has one too (as the exact test's
+/// bounds test compares them), and left to the exact tests otherwise.
 const MAX_GROUPS: usize = 16;
 
 impl BallSet {
     /// The balls of each of `sets` (one group each) placed by `pose` (in the frame of
     /// `step`, or the world).
-    fn new(sets: &[&SphereSet], pose: &Iso3, step: Option<usize>) -> Self {
+    fn new(sets: &[Vec<CoverBall>], pose: &Iso3, step: Option<usize>) -> Self {
         let mut centres = Vec::new();
         let mut radii = Vec::new();
         let mut groups = Vec::with_capacity(sets.len());
         for set in sets {
             let start = centres.len();
-            for i in 0..set.len() {
-                let ball = set.ball(i);
+            for ball in set {
                 centres.push(v3(&(pose * ball.centre)));
                 radii.push(ball.radius);
             }
@@ -475,6 +482,39 @@ impl BallSet {
             cluster_offset: 0,
         }
     }
+}
+
+/// The balls of `set`.
+fn balls_of(set: &SphereSet) -> Vec<CoverBall> {
+    (0..set.len()).map(|i| set.ball(i)).collect()
+}
+
+/// Most balls in one group of an outer shape's balls.
+const OUTER_GROUP: usize = 4;
+
+/// `balls` cut into groups of at most [`OUTER_GROUP`] near one another (median splits along
+/// the widest spread of their centres), so that the groups' balls cull the pairs of two
+/// outer shapes' two dozen balls each.
+fn split_balls(mut balls: Vec<CoverBall>) -> Vec<Vec<CoverBall>> {
+    if balls.len() <= OUTER_GROUP {
+        return vec![balls];
+    }
+    let spread = |axis: usize| {
+        let (lo, hi) = balls
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), b| {
+                (lo.min(b.centre[axis]), hi.max(b.centre[axis]))
+            });
+        hi - lo
+    };
+    let axis = (0..3)
+        .max_by(|&a, &b| spread(a).total_cmp(&spread(b)))
+        .unwrap_or(0);
+    balls.sort_by(|a, b| a.centre[axis].total_cmp(&b.centre[axis]));
+    let right = balls.split_off(balls.len() / 2);
+    let mut groups = split_balls(balls);
+    groups.extend(split_balls(right));
+    groups
 }
 
 /// Orders `items` (indices in `groups`) so that groups near one another come together:
@@ -915,6 +955,7 @@ impl Screen {
         });
         // Each body's balls (or parts) once, made when a test first needs them.
         let mut link_set = vec![None; robot.links().len()];
+        let mut link_outer = vec![None; robot.links().len()];
         let mut link_parts = vec![None; robot.links().len()];
         let mut obstacle_body: Vec<Option<Body>> = vec![None; model.obstacle_geometry().len()];
         let mut tool_body: Option<Body> = None;
@@ -943,12 +984,15 @@ impl Screen {
                             Some(balls) => Test::Parts(balls, p),
                             None => Test::Clear,
                         },
-                        None => match (
-                            screen.link_balls(model, a, &attach, &mut link_set),
-                            screen.link_balls(model, b, &attach, &mut link_set),
+                        None => match screen.link_pair(
+                            model,
+                            (a, b),
+                            &attach,
+                            &mut link_set,
+                            &mut link_outer,
                         ) {
-                            (Some(a), Some(b)) => Test::Balls(a, b),
-                            _ => Test::Clear,
+                            Some(test) => test,
+                            None => Test::Clear,
                         },
                     }
                 }
@@ -1022,8 +1066,9 @@ impl Screen {
             screen.tests.push(test);
         }
         // A body of very many shapes (a concave mesh's convex pieces) is left to the exact
-        // tests, whose bounding-sphere tree and hull of all the pieces reject it sooner
-        // than its hundreds of balls could.
+        // tests where its outer shape could not stand in for it (against obstacles, the
+        // tool, the cable, a link without an outer shape): their bounding-sphere tree
+        // rejects it sooner than its hundreds of balls could.
         let many = |set: usize| screen.sets[set].groups.len() > MAX_GROUPS;
         for test in &mut screen.tests {
             let exact = match *test {
@@ -1040,7 +1085,7 @@ impl Screen {
 
     /// The balls of `sets` (a group each) placed by `pose` in the frame of `attach` (a
     /// step, or the world when `None`), added to the screen.
-    fn ball_set(&mut self, sets: &[&SphereSet], pose: &Iso3, attach: Option<Attach>) -> usize {
+    fn ball_set(&mut self, sets: &[Vec<CoverBall>], pose: &Iso3, attach: Option<Attach>) -> usize {
         let step = match attach {
             Some(Attach::Step(s)) => Some(s),
             // A pose already in the world.
@@ -1071,10 +1116,65 @@ impl Screen {
             return Some(set);
         }
         let geometry = model.geometry(link)?;
-        let shapes: Vec<&SphereSet> = geometry.shapes.iter().map(|s| &s.spheres).collect();
+        let shapes: Vec<Vec<CoverBall>> = geometry
+            .shapes
+            .iter()
+            .map(|s| balls_of(&s.spheres))
+            .collect();
         let (at, pose) = attach(link, &Iso3::identity());
         let set = self.ball_set(&shapes, &pose, Some(at));
         link_set[link] = Some(set);
+        Some(set)
+    }
+
+    /// The test of links `a` and `b` by their balls, made on first use; `None` when either
+    /// has no geometry. Each link's shapes' balls, unless either link has more than
+    /// [`MAX_GROUPS`] shapes and both have an outer shape (the hull of all their pieces, or
+    /// their only shape: [`LinkGeometry::outer`]): then the outer shapes' balls, which the
+    /// exact test compares first (its bounds' test, [`LinkGeometry::bounds_apart`]). (Their
+    /// shapes' balls as well, for the states the outer ones do not clear, cost a batch of
+    /// the mesh UR3 more than the exact tests they save.)
+    fn link_pair(
+        &mut self,
+        model: &CollisionModel,
+        (a, b): (usize, usize),
+        attach: &impl Fn(usize, &Iso3) -> (Attach, Iso3),
+        link_set: &mut [Option<usize>],
+        link_outer: &mut [Option<usize>],
+    ) -> Option<Test> {
+        let (ga, gb) = (model.geometry(a)?, model.geometry(b)?);
+        let many = |g: &LinkGeometry| g.shapes.len() > MAX_GROUPS;
+        if (many(ga) || many(gb)) && ga.outer().is_some() && gb.outer().is_some() {
+            return Some(Test::Balls(
+                self.outer_balls(model, a, attach, link_set, link_outer)?,
+                self.outer_balls(model, b, attach, link_set, link_outer)?,
+            ));
+        }
+        Some(Test::Balls(
+            self.link_balls(model, a, attach, link_set)?,
+            self.link_balls(model, b, attach, link_set)?,
+        ))
+    }
+
+    /// The balls of link `link`'s outer shape: its bound's, made on first use, or, for a
+    /// link of one shape, that shape's ([`Screen::link_balls`]).
+    fn outer_balls(
+        &mut self,
+        model: &CollisionModel,
+        link: usize,
+        attach: &impl Fn(usize, &Iso3) -> (Attach, Iso3),
+        link_set: &mut [Option<usize>],
+        link_outer: &mut [Option<usize>],
+    ) -> Option<usize> {
+        let Some(bound) = &model.geometry(link)?.bound else {
+            return self.link_balls(model, link, attach, link_set);
+        };
+        if let Some(set) = link_outer[link] {
+            return Some(set);
+        }
+        let (at, pose) = attach(link, &Iso3::identity());
+        let set = self.ball_set(&split_balls(balls_of(&bound.spheres)), &pose, Some(at));
+        link_outer[link] = Some(set);
         Some(set)
     }
 
@@ -1120,7 +1220,7 @@ impl Screen {
                 self.part_sets.push(PartSet::new(parts, pose));
                 Body::Parts(self.part_sets.len() - 1)
             }
-            None => Body::Balls(self.ball_set(&[&placed.spheres], pose, None)),
+            None => Body::Balls(self.ball_set(&[balls_of(&placed.spheres)], pose, None)),
         }
     }
 
@@ -1137,10 +1237,10 @@ impl Screen {
             return set;
         }
         let set = match *place {
-            Place::World(pose) => self.ball_set(&[&placed.spheres], &pose, None),
+            Place::World(pose) => self.ball_set(&[balls_of(&placed.spheres)], &pose, None),
             Place::Link(link, offset) => {
                 let (at, pose) = attach(link, &offset);
-                self.ball_set(&[&placed.spheres], &pose, Some(at))
+                self.ball_set(&[balls_of(&placed.spheres)], &pose, Some(at))
             }
         };
         *cache = Some(set);
