@@ -12,9 +12,10 @@
 //! A backward pass computes each gridpoint's *controllable set*: the `x` from which the end
 //! can still be reached at rest. It is an interval `[0, hi]` (0, standing still, is always
 //! controllable), and `hi` is the largest `x` at which the `u`-interval left by the strips and
-//! by the next set is not empty: a concave piecewise-linear condition, solved in closed form
-//! per strip and by bisection over their envelope. A greedy forward pass then takes the
-//! largest feasible `u` at every gridpoint.
+//! by the next set is not empty. That interval's width is a concave piecewise-linear function
+//! of `x`, so Newton's method from the top, stepping to the root of the two lines that bound
+//! `u` there, reaches its root in a few steps and never passes it. A greedy forward pass then
+//! takes the largest feasible `u` at every gridpoint.
 
 use super::blend::Curve;
 use crate::robot::JointLimits;
@@ -30,6 +31,10 @@ const MAX_TURN_PER_INTERVAL: f64 = 0.02;
 /// Squared speeds above this are "no limit" (a joint without a velocity limit).
 const NO_LIMIT: f64 = 1e12;
 
+/// Newton steps toward a controllable set's end before giving up on it (standing still,
+/// always controllable, is then taken): one step per line of the envelope it crosses.
+const MAX_NEWTON_STEPS: usize = 64;
+
 /// A speed profile along a curve: at each gridpoint, its arc length, the path speed `ṡ` and
 /// the time from the start.
 #[derive(Debug, Clone, PartialEq)]
@@ -41,6 +46,9 @@ pub struct Profile {
     /// Time (s) from the start of the curve at each gridpoint.
     pub time: Vec<f64>,
 }
+
+/// The first and second derivatives of a curve's configuration by its arc length.
+type Derivatives = (Vec<f64>, Vec<f64>);
 
 /// A limit `|c u + b x| ≤ a`.
 #[derive(Debug, Clone, Copy)]
@@ -121,46 +129,50 @@ impl Interval {
 
     /// The `u` range at `x`, with the next gridpoint's `x` at most `next_hi`.
     fn range(&self, x: f64, next_hi: f64) -> (f64, f64) {
-        let to_next = (next_hi - x) / (2.0 * self.length);
-        let hi = self.upper.iter().map(|l| l.at(x)).fold(to_next, f64::min);
-        let lo = self
-            .lower
-            .iter()
-            .map(|l| l.at(x))
-            .fold(f64::NEG_INFINITY, f64::max);
+        let (lo, hi) = self.bounding_lines(x, next_hi);
+        (lo.at(x), hi.at(x))
+    }
+
+    /// The lines that bound `u` at `x` from below and from above (the landing within
+    /// `[0, next_hi]` included).
+    fn bounding_lines(&self, x: f64, next_hi: f64) -> (Line, Line) {
+        let lowest = |best: Line, line: &Line| if line.at(x) < best.at(x) { *line } else { best };
+        let highest = |best: Line, line: &Line| if line.at(x) > best.at(x) { *line } else { best };
+        let to_next = Line {
+            k0: next_hi / (2.0 * self.length),
+            k1: -1.0 / (2.0 * self.length),
+        };
+        let hi = self.upper.iter().fold(to_next, lowest);
+        let below = Line {
+            k0: f64::NEG_INFINITY,
+            k1: 0.0,
+        };
+        let lo = self.lower.iter().fold(below, highest);
         (lo, hi)
     }
 
     /// The largest `x` in `[0, x_max]` from which some `u` keeps within the limits and lands
     /// within `[0, next_hi]`: the controllable set's upper end.
     fn controllable(&self, next_hi: f64) -> f64 {
-        // Up to rounding: landing on a next set of one point (a stop) makes the range a
-        // single u, computed two ways.
-        let feasible = |x: f64| {
-            let (lo, hi) = self.range(x, next_hi);
-            hi >= lo - 1e-9 * (1.0 + lo.abs().max(hi.abs()))
-        };
-        let top = self.x_max.min(NO_LIMIT);
-        if feasible(top) {
-            return top;
-        }
-        // The gap hi − lo is concave in x and not negative at x = 0.
-        let (mut good, mut bad) = (0.0, top);
-        for _ in 0..200 {
-            let middle = 0.5 * (good + bad);
-            if middle <= good || middle >= bad {
+        let mut x = self.x_max.min(NO_LIMIT);
+        // The width hi − lo of the u-range is concave in x and not negative at x = 0: the
+        // root of the two bounding lines at x lies between the width's root and x.
+        for _ in 0..MAX_NEWTON_STEPS {
+            let (lo, hi) = self.bounding_lines(x, next_hi);
+            let (lo_x, hi_x) = (lo.at(x), hi.at(x));
+            // Up to rounding: landing on a next set of one point (a stop) makes the range a
+            // single u, computed two ways.
+            if hi_x >= lo_x - 1e-9 * (1.0 + lo_x.abs().max(hi_x.abs())) {
+                return x;
+            }
+            let narrowing = lo.k1 - hi.k1;
+            let root = (hi.k0 - lo.k0) / narrowing;
+            if !(narrowing > 0.0 && root < x) {
                 break;
             }
-            if feasible(middle) {
-                good = middle;
-            } else {
-                bad = middle;
-            }
-            if bad - good <= 1e-13 * bad.max(1e-300) {
-                break;
-            }
+            x = root.max(0.0);
         }
-        good
+        0.0
     }
 }
 
@@ -181,18 +193,24 @@ pub fn parameterize(curve: &Curve, limits: &JointLimits) -> Profile {
             .iter()
             .any(|&p| (p - x).abs() <= 1e-12 * (1.0 + p.abs()))
     };
+    // The derivatives at each gridpoint on the piece that ends there and on the one that
+    // starts there (the same piece inside it).
+    let sides: Vec<[Derivatives; 2]> = s
+        .iter()
+        .map(|&si| [curve.derivatives(si, false), curve.derivatives(si, true)])
+        .collect();
     // Velocity limits at each gridpoint, from both sides of it.
     let x_cap: Vec<f64> = s
         .iter()
+        .zip(&sides)
         .enumerate()
-        .map(|(i, &si)| {
+        .map(|(i, (&si, sides))| {
             if i == 0 || i == n - 1 || is_stop(si) {
                 return 0.0;
             }
-            [false, true]
+            sides
                 .iter()
-                .map(|&after| {
-                    let (d1, _) = curve.derivatives(si, after);
+                .map(|(d1, _)| {
                     d1.iter()
                         .zip(limits.velocity())
                         .filter(|(d, _)| d.abs() > 0.0)
@@ -202,25 +220,20 @@ pub fn parameterize(curve: &Curve, limits: &JointLimits) -> Profile {
                 .fold(NO_LIMIT, f64::min)
         })
         .collect();
+    let mut strips = Vec::with_capacity(2 * limits.acceleration().len());
     let intervals: Vec<Interval> = (0..n - 1)
         .map(|i| {
             let length = s[i + 1] - s[i];
-            let middle = 0.5 * (s[i] + s[i + 1]);
-            let mut strips = Vec::with_capacity(4 * limits.acceleration().len());
-            // The interval's piece: the one holding its middle.
-            let (start, end) = (
-                derivatives_on(curve, s[i], middle),
-                derivatives_on(curve, s[i + 1], middle),
-            );
+            // The interval's piece: the one that starts at its start and ends at its end.
+            let ((d1, d2), (e1, e2)) = (&sides[i][1], &sides[i + 1][0]);
+            strips.clear();
             for (j, &a) in limits.acceleration().iter().enumerate() {
-                let (d1, d2) = (&start.0, &start.1);
                 strips.push(Strip {
                     c: d1[j],
                     b: d2[j],
                     a,
                 });
                 // At the end: q' u + q'' (x + 2 Δ u).
-                let (e1, e2) = (&end.0, &end.1);
                 strips.push(Strip {
                     c: e1[j] + 2.0 * length * e2[j],
                     b: e2[j],
@@ -256,11 +269,6 @@ pub fn parameterize(curve: &Curve, limits: &JointLimits) -> Profile {
         time[i + 1] = time[i] + dt;
     }
     Profile { s, speed, time }
-}
-
-/// The derivatives at `at` on the piece that holds `inside` (a point of the same interval).
-fn derivatives_on(curve: &Curve, at: f64, inside: f64) -> (Vec<f64>, Vec<f64>) {
-    curve.derivatives(at, at <= inside)
 }
 
 /// The gridpoints along `curve`: every break between pieces, and each piece cut into
@@ -302,6 +310,32 @@ mod tests {
 
     fn duration(p: &Profile) -> f64 {
         p.time.last().copied().unwrap_or(0.0)
+    }
+
+    proptest::proptest! {
+        /// The controllable set's end is feasible, and a little above it is not (below the
+        /// velocity cap).
+        #[test]
+        fn the_controllable_end_is_the_last_feasible_x(
+            joints in proptest::collection::vec((-3.0..3.0f64, -3.0..3.0f64, 0.1..5.0f64), 1..8),
+            cap in 0.01..100.0f64,
+            length in 1e-4..0.1f64,
+            next_hi in 0.0..50.0f64,
+        ) {
+            let strips: Vec<Strip> = joints.iter().map(|&(c, b, a)| Strip { c, b, a }).collect();
+            let interval = Interval::new(&strips, cap, length);
+            let end = interval.controllable(next_hi);
+            let feasible = |x: f64| {
+                let (lo, hi) = interval.range(x, next_hi);
+                hi >= lo - 1e-9 * (1.0 + lo.abs().max(hi.abs()))
+            };
+            proptest::prop_assert!(end >= 0.0 && end <= interval.x_max);
+            proptest::prop_assert!(feasible(end), "{end}");
+            let above = end * (1.0 + 1e-6) + 1e-9;
+            if above < interval.x_max {
+                proptest::prop_assert!(!feasible(above), "{end}, {above}");
+            }
+        }
     }
 
     #[test]
@@ -358,7 +392,7 @@ mod tests {
             duration(&blended)
         );
         // On the arc (radius 0.5), q'' = 1/r: each joint's acceleration q'u + q''x within 1
-        // (up to the rounding of the controllable sets' bisection).
+        // (up to the tolerance of the controllable sets).
         for (k, &s) in blended.s.iter().enumerate() {
             let (d1, d2) = curve.derivatives(s, true);
             let x = blended.speed[k].powi(2);
