@@ -219,7 +219,9 @@ pub fn default_positions(world: &World) -> Result<Vec<[f64; 3]>> {
                 return Ok(0);
             }
             let target = base_pose.inverse() * Iso3::from_parts(Translation3::from(*p), *rotation);
-            if !g.ik().solve_all(&target, g.home())?.is_empty() {
+            // One solution answers the question: a numeric IK then stops at the first
+            // (the same first solution, so the same answer, as `solve_all`'s).
+            if g.ik().solve_nearest(&target, g.home())?.is_some() {
                 count += 1;
             }
         }
