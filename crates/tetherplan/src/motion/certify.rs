@@ -53,7 +53,7 @@ use crate::world::World;
 use parry3d_f64::bounding_volume::BoundingSphere;
 use parry3d_f64::query;
 use parry3d_f64::shape::{Capsule, Shape, SupportMap};
-use std::cell::Cell;
+use std::cell::{Cell, OnceCell};
 
 /// The smallest joint step (rad) down to which the certifier halves a segment to prove a pair
 /// apart or θ below the threshold between two checked states; what is still unproven at this
@@ -391,12 +391,13 @@ impl ShapeOf<'_> {
 
 /// What the certifier derives once from each of the model's shapes: parry's bounding sphere
 /// of it in its own frame, and for a convex hull its hill-climbing support map (the exact
-/// hull: a faster way to the same support points).
+/// hull: a faster way to the same support points), built when an exact test first needs it
+/// (the bounds decide most pairs, and a mesh robot has hundreds of pieces).
 struct ShapeData {
     ball: BoundingSphere,
     /// A capsule holding the shape, in its own frame: `(a, b, radius)`.
     capsule: Option<(Point3, Point3, f64)>,
-    hull: Option<HullSupport>,
+    hull: OnceCell<Option<HullSupport>>,
 }
 
 impl ShapeData {
@@ -407,8 +408,13 @@ impl ShapeData {
                 ProofBounds::Balls => None,
                 ProofBounds::BallsAndCapsules => Some(capsule_around(shape)),
             },
-            hull: HullSupport::of(shape),
+            hull: OnceCell::new(),
         }
+    }
+
+    /// The support map of `shape` (the shape this data was derived from), for a hull.
+    fn hull(&self, shape: &dyn Shape) -> Option<&HullSupport> {
+        self.hull.get_or_init(|| HullSupport::of(shape)).as_ref()
     }
 }
 
@@ -483,8 +489,8 @@ impl Hulls {
 #[derive(Clone, Copy)]
 struct Placement<'a> {
     shape: ShapeOf<'a>,
-    /// The shape's hill-climbing support map, for a convex hull.
-    hull: Option<&'a HullSupport>,
+    /// What the certifier derived from the shape (none for the cable).
+    data: Option<&'a ShapeData>,
     pose: Iso3,
     bound: Bound,
     /// A capsule holding the shape, in the world (`a`, `b`, radius): a second bound, for
@@ -497,7 +503,7 @@ impl<'a> Placement<'a> {
     fn of(shape: &'a dyn Shape, data: &'a ShapeData, pose: Iso3) -> Self {
         Placement {
             shape: ShapeOf::Model(shape),
-            hull: data.hull.as_ref(),
+            data: Some(data),
             pose,
             bound: Bound::Ball {
                 centre: pose * data.ball.center,
@@ -511,11 +517,16 @@ impl<'a> Placement<'a> {
     fn cable(a: Point3, b: Point3, radius: f64) -> Self {
         Placement {
             shape: ShapeOf::Cable(Capsule::new(a, b, radius)),
-            hull: None,
+            data: None,
             pose: Iso3::identity(),
             bound: Bound::Capsule { a, b, radius },
             capsule: Some((a, b, radius)),
         }
+    }
+
+    /// The shape's hill-climbing support map, for a convex hull.
+    fn hull(&self) -> Option<&'a HullSupport> {
+        self.data.and_then(|data| data.hull(self.shape.get()))
     }
 }
 
@@ -1375,15 +1386,16 @@ fn shape_count(world: &World, body: Body) -> usize {
 /// counts as touching). An unsupported shape pair is treated as touching: the certifier
 /// never passes what it cannot check.
 fn exact_touch(p: &Placement, q: &Placement, axis: Option<&Cell<Vec3>>) -> bool {
-    if p.hull.is_some() || q.hull.is_some() {
+    let (p_hull, q_hull) = (p.hull(), q.hull());
+    if p_hull.is_some() || q_hull.is_some() {
         let mut start = axis.map_or(Vec3::zeros(), Cell::get);
         if let Some(hit) = exact_intersection(
             &p.pose,
             p.shape.get(),
-            p.hull,
+            p_hull,
             &q.pose,
             q.shape.get(),
-            q.hull,
+            q_hull,
             &mut start,
         ) {
             if let Some(axis) = axis {
@@ -1399,12 +1411,13 @@ fn exact_touch(p: &Placement, q: &Placement, axis: Option<&Cell<Vec3>>) -> bool 
 /// one is a hull, from the pair's remembered separating `axis`); 0 for an unsupported pair,
 /// which is then never proven apart.
 fn distance(p: &Placement, q: &Placement, axis: Option<&Cell<Vec3>>) -> f64 {
-    if p.hull.is_some() || q.hull.is_some() {
-        let gp: Option<&dyn SupportMap> = match p.hull {
+    let (p_hull, q_hull) = (p.hull(), q.hull());
+    if p_hull.is_some() || q_hull.is_some() {
+        let gp: Option<&dyn SupportMap> = match p_hull {
             Some(h) => Some(h),
             None => p.shape.get().as_support_map(),
         };
-        let gq: Option<&dyn SupportMap> = match q.hull {
+        let gq: Option<&dyn SupportMap> = match q_hull {
             Some(h) => Some(h),
             None => q.shape.get().as_support_map(),
         };
@@ -1430,7 +1443,7 @@ mod tests {
     fn ball_at(shape: &Ball, centre: Point3, radius: f64) -> Placement<'_> {
         Placement {
             shape: ShapeOf::Model(shape),
-            hull: None,
+            data: None,
             pose: Iso3::translation(centre.x, centre.y, centre.z),
             bound: Bound::Ball { centre, radius },
             capsule: None,
