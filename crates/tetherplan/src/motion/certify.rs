@@ -1138,6 +1138,15 @@ impl<'a> DenseChecker<'a> {
         }
         for (i, pair) in self.pairs.iter().enumerate() {
             let mut reach = travel.of(pair.x) + travel.of(pair.y);
+            let known = self.clearance[i];
+            if known > reach {
+                // Proven by the clearance known at the start, with the two bodies' own travel.
+                // A tighter reach would only tighten the clearance carried on; the verdicts
+                // of later steps do not depend on it (prove_apart's last test is exact at
+                // both ends).
+                self.next_clearance[i] = known - reach;
+                continue;
+            }
             // Two links' distance changes on the tube's detour only by the joints that are
             // not above both (the step's own travel counted as before).
             if let (Some((step, out_and_back)), Body::Link(x), Body::Link(y)) =
@@ -1145,7 +1154,6 @@ impl<'a> DenseChecker<'a> {
             {
                 reach = reach.min(step[x] + step[y] + self.bounds.pair_path(x, y, out_and_back));
             }
-            let known = self.clearance[i];
             self.next_clearance[i] = if reach == 0.0 {
                 // Neither moves: the checks of the two states decide.
                 known
