@@ -767,7 +767,7 @@ impl<'a> DenseChecker<'a> {
                 } else {
                     lerp(&waypoints[k], &waypoints[k + 1], t)
                 };
-                let state = self.visit(q, k as f64 + t, tally)?;
+                let state = self.visit(q, k as f64 + t, previous.as_ref(), tally)?;
                 if let Some(before) = &previous {
                     self.sweep(before, &state, tally)?;
                 }
@@ -777,13 +777,21 @@ impl<'a> DenseChecker<'a> {
         Ok(())
     }
 
-    /// Places and checks one state.
-    fn visit(&mut self, q: Vec<f64>, at: f64, tally: &mut Tally) -> Result<Placed<'a>, Failed> {
+    /// Places and checks one state, reached by a straight step from `from` (the last state
+    /// proven, whose clearances [`DenseChecker::clearance`] holds) if given.
+    fn visit(
+        &mut self,
+        q: Vec<f64>,
+        at: f64,
+        from: Option<&Placed<'a>>,
+        tally: &mut Tally,
+    ) -> Result<Placed<'a>, Failed> {
         tally.states += 1;
         let state = self
             .place(q, at)
             .map_err(|(check, detail)| Failed { check, at, detail })?;
-        self.check(&state)
+        let travel = from.and_then(|from| self.travel(from, &state).ok());
+        self.check(&state, travel.as_ref())
             .map_err(|(check, detail)| Failed { check, at, detail })?;
         self.checked_once = true;
         tally.max_theta = tally.max_theta.max(state.theta);
@@ -818,7 +826,7 @@ impl<'a> DenseChecker<'a> {
                 ),
             });
         }
-        let middle = self.visit(lerp(&a.q, &b.q, 0.5), (a.at + b.at) / 2.0, tally)?;
+        let middle = self.visit(lerp(&a.q, &b.q, 0.5), (a.at + b.at) / 2.0, Some(a), tally)?;
         self.sweep(a, &middle, tally)?;
         self.sweep(&middle, b, tally)
     }
@@ -1007,10 +1015,20 @@ impl<'a> DenseChecker<'a> {
     }
 
     /// The checks of one placed state: collisions, the cable and θ; the pairs that do not
-    /// move only at the first state checked.
-    fn check(&self, state: &Placed<'a>) -> Result<(), (CheckKind, String)> {
-        for ((pair, axes), &still) in self.pairs.iter().zip(&self.axes).zip(&self.still) {
+    /// move only at the first state checked. With `travel`, the bounds on how far the bodies
+    /// moved from the last state proven: a pair whose clearance there exceeds its two bodies'
+    /// travel cannot touch here, and is not tested again.
+    fn check(
+        &self,
+        state: &Placed<'a>,
+        travel: Option<&Travel>,
+    ) -> Result<(), (CheckKind, String)> {
+        let pairs = self.pairs.iter().zip(&self.axes).zip(&self.still);
+        for (((pair, axes), &still), &known) in pairs.zip(&self.clearance) {
             if still && self.checked_once {
+                continue;
+            }
+            if travel.is_some_and(|travel| known > travel.of(pair.x) + travel.of(pair.y)) {
                 continue;
             }
             if touch(self.body(pair.x, state), self.body(pair.y, state), axes) {
