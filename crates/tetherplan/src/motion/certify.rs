@@ -24,7 +24,9 @@
 //! fails the certificate. So a certified segment is safe in every state along it, not only
 //! in the states checked. Each pair's clearance bound is carried along the walk (conservative
 //! advancement): a pair proven apart by *d* stays proven while it travels less than *d*, so
-//! exact distances are computed only where the known bound and the cheap bounds fall short.
+//! exact distances are computed only where the known bound and the cheap bounds fall short,
+//! and at a new state the pair is not tested again while its travel since the last proven
+//! state is less than *d*.
 //!
 //! **The curve the robot runs.** A motion with blends ([`Motion::blends`]) is run along its
 //! polyline with the corners rounded by circular arcs ([`super::blend::Curve`]), each within
