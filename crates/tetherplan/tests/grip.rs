@@ -12,7 +12,7 @@
 
 mod support;
 
-use support::{ball_in_the_fingers_way, bundled_scene, fetched, BALL};
+use support::{ball_in_the_fingers_way, bundled_scene, fetched};
 use tetherplan::motion::certify::{certify_motion, certify_sequence};
 use tetherplan::plan::{CheckKind, GripKind, Plan, SegmentKind, ToolState};
 use tetherplan::regrasp::Planner;
