@@ -1,9 +1,11 @@
 //! The certifier's capsule bounds ([`ProofBounds::BallsAndCapsules`], the default) decide the
 //! same as its balls alone ([`ProofBounds::Balls`], the certifier before them): on the plans
 //! of random tasks of the bundled scene (their own certificates re-made with balls only), and
-//! on those plans with waypoints pushed into collision or past θ. The verdict, the failing
-//! check, segment, waypoint and detail, and the largest θ must all agree. (The past soak
-//! violations are cross-checked in `past_violations.rs`.)
+//! on those plans with waypoints pushed into collision or past θ; and on Baxter as shipped,
+//! whose torso and pedestal (hundreds of convex pieces) the default certifier tests through
+//! groups of pieces. The verdict, the failing check, segment, waypoint and detail, and the
+//! largest θ must all agree. (The past soak violations are cross-checked in
+//! `past_violations.rs`.)
 //!
 //! `TETHERPLAN_CERTIFIER_TASKS=N` plans N tasks instead of 12 (the closing figures ran 200,
 //! in a release build).
@@ -86,6 +88,37 @@ fn task_world(
     (world, task, settings)
 }
 
+/// Pushes a random inner waypoint of a random segment of `plan` off its path, by up to 0.05–0.6
+/// rad on every joint; `None` when the segment drawn has no inner waypoint.
+fn perturbed(plan: &Plan, rng: &mut ChaCha8Rng) -> Option<(Plan, String)> {
+    let mut bent = plan.clone();
+    let s = rng.random_range(0..bent.segments.len());
+    let path = &mut bent.segments[s].path;
+    if path.len() < 3 {
+        return None;
+    }
+    let k = rng.random_range(1..path.len() - 1);
+    let push = rng.random_range(0.05..0.6);
+    for q in path[k].iter_mut() {
+        *q += rng.random_range(-push..push);
+    }
+    Some((bent, format!("waypoint {k} of segment {s} pushed")))
+}
+
+/// Certifies `plan` with balls only and with the default bounds, asserts that they decide
+/// the same (naming `what`), and returns how many segments were refused.
+fn assert_bounds_agree(world: &World, plan: &Plan, scene: &Scene, what: &str) -> usize {
+    let (old, new) = (
+        certify_with(world, plan, scene, ProofBounds::Balls),
+        certify_with(world, plan, scene, ProofBounds::BallsAndCapsules),
+    );
+    assert_eq!(old.len(), new.len(), "{what}");
+    for (i, (old, new)) in old.iter().zip(&new).enumerate() {
+        assert_same_verdict(old, new, &format!("{what}; segment {i}"));
+    }
+    new.iter().filter(|c| !c.certified).count()
+}
+
 #[test]
 fn capsule_bounds_decide_as_the_balls_alone() {
     let scene = support::paper();
@@ -94,7 +127,7 @@ fn capsule_bounds_decide_as_the_balls_alone() {
         .and_then(|n| n.parse().ok())
         .unwrap_or(12);
     let regrasp = RegraspSettings::default();
-    let (mut plans, mut perturbed, mut refused) = (0, 0, 0);
+    let (mut plans, mut perturbed_plans, mut refused) = (0, 0, 0);
     let (mut states_balls, mut states_capsules) = (0usize, 0usize);
     let mut rng = ChaCha8Rng::seed_from_u64(99);
     for seed in 0..tasks {
@@ -116,34 +149,15 @@ fn capsule_bounds_decide_as_the_balls_alone() {
         }
         // Waypoints pushed off the path: into the other arm, the tool, the cable, or past θ.
         for _ in 0..4 {
-            let mut bent = plan.clone();
-            let s = rng.random_range(0..bent.segments.len());
-            let path = &mut bent.segments[s].path;
-            if path.len() < 3 {
+            let Some((bent, what)) = perturbed(&plan, &mut rng) else {
                 continue;
-            }
-            let k = rng.random_range(1..path.len() - 1);
-            let push = rng.random_range(0.05..0.6);
-            for q in path[k].iter_mut() {
-                *q += rng.random_range(-push..push);
-            }
-            let (old, new) = (
-                certify_with(&world, &bent, &scene, ProofBounds::Balls),
-                certify_with(&world, &bent, &scene, ProofBounds::BallsAndCapsules),
-            );
-            for (i, (old, new)) in old.iter().zip(&new).enumerate() {
-                assert_same_verdict(
-                    old,
-                    new,
-                    &format!("task {seed}, waypoint {k} of segment {s} pushed; segment {i}"),
-                );
-                refused += usize::from(!new.certified);
-            }
-            perturbed += 1;
+            };
+            refused += assert_bounds_agree(&world, &bent, &scene, &format!("task {seed}, {what}"));
+            perturbed_plans += 1;
         }
     }
     println!(
-        "{plans} plans of {tasks} tasks, {perturbed} perturbed plans ({refused} segments refused); \
+        "{plans} plans of {tasks} tasks, {perturbed_plans} perturbed plans ({refused} segments refused); \
          states checked: {states_balls} with balls only, {states_capsules} with capsules"
     );
     assert!(
@@ -151,7 +165,37 @@ fn capsule_bounds_decide_as_the_balls_alone() {
         "{plans} of {tasks} tasks planned"
     );
     assert!(
-        refused >= perturbed / 4,
-        "{refused} refusals in {perturbed} perturbed plans"
+        refused >= perturbed_plans / 4,
+        "{refused} refusals in {perturbed_plans} perturbed plans"
+    );
+}
+
+#[test]
+fn groups_of_pieces_decide_as_every_pair_on_baxter() {
+    if support::fetched("baxter/baxter.urdf").is_none() {
+        return;
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let (mut perturbed_plans, mut refused) = (0, 0);
+    for name in ["baxter.toml", "baxter_handover.toml"] {
+        let scene = support::bundled_scene(name);
+        let regrasp = scene
+            .regrasp_settings()
+            .expect("the scene's regrasp settings");
+        let plan = regrasp::plan(&scene.world, &scene.task, &scene.settings, &regrasp)
+            .unwrap_or_else(|e| panic!("{name} plans: {e}"));
+        assert_eq!(assert_bounds_agree(&scene.world, &plan, &scene, name), 0);
+        for _ in 0..8 {
+            let Some((bent, what)) = perturbed(&plan, &mut rng) else {
+                continue;
+            };
+            refused += assert_bounds_agree(&scene.world, &bent, &scene, &format!("{name}, {what}"));
+            perturbed_plans += 1;
+        }
+    }
+    println!("Baxter: {perturbed_plans} perturbed plans, {refused} segments refused");
+    assert!(
+        refused >= perturbed_plans / 4,
+        "{refused} refusals in {perturbed_plans} perturbed plans"
     );
 }

@@ -5,9 +5,11 @@
 //! poses come from a full-tree [`crate::robot::Robot::link_poses`] (not the incremental
 //! update), every shape pair goes to parry's exact test unless cheap bounds computed here
 //! from the exact shapes prove the two apart: parry's bounding sphere of each shape, and
-//! where those overlap, a capsule around each ([`ProofBounds`]; bounds that cannot change a
-//! verdict: no planner spheres, no prepared pair lists); and θ is computed here as
-//! `atan2(|a×b|, a·b)` from the raw tether fields.
+//! where those overlap, a capsule around each; for a link of many shapes (a concave mesh's
+//! convex pieces), a ball around each group of nearby shapes first, so that the groups far
+//! from the other body are skipped whole ([`ProofBounds`], [`super::shape_groups`]; bounds
+//! that cannot change a verdict: no planner spheres, no prepared pair lists); and θ is
+//! computed here as `atan2(|a×b|, a·b)` from the raw tether fields.
 //! Only the model data (shapes, tether parameters) is shared; of the allowed-collision
 //! matrix it trusts the robot's own set-up (adjacent links and every pair its SRDF disables,
 //! for any reason, as MoveIt does: [`crate::collision::Acm::is_trusted`]) and checks the
@@ -46,6 +48,7 @@
 use super::blend::{straight_drift, Curve};
 use super::certificate::{Certificate, CheckKind, TrustedPair, Violation};
 use super::description::{Motion, ToolState};
+use super::shape_groups::{self, ShapeGroup};
 use super::sweep::{self, SweepBounds};
 use crate::collision::hull::{distance_from, exact_intersection, HullSupport};
 use crate::collision::AllowReason;
@@ -56,11 +59,17 @@ use parry3d_f64::bounding_volume::BoundingSphere;
 use parry3d_f64::query;
 use parry3d_f64::shape::{Capsule, Shape, SupportMap};
 use std::cell::{Cell, OnceCell};
+use std::ops::ControlFlow;
 
 /// The smallest joint step (rad) down to which the certifier halves a segment to prove a pair
 /// apart or θ below the threshold between two checked states; what is still unproven at this
 /// step fails the certificate.
 pub const MIN_SWEEP_STEP: f64 = 1e-6;
+
+/// A link of more shapes than this (a concave mesh's convex pieces) is tested through groups
+/// of its shapes ([`shape_groups`]), with [`ProofBounds::BallsAndCapsules`]; fewer shapes
+/// are tested pair by pair.
+const GROUPED_ABOVE: usize = 16;
 
 /// Settings of the dense re-check.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -82,7 +91,9 @@ pub enum ProofBounds {
     /// cross-check the faster one).
     Balls,
     /// The balls, and a capsule around each shape (its own axis for a cylinder or a capsule,
-    /// else along the longest side of its box) where the balls do not decide.
+    /// else along the longest side of its box) where the balls do not decide; and a link of
+    /// many shapes tested through groups of nearby shapes, a group skipped whole where its
+    /// ball is far enough ([`shape_groups`]).
     #[default]
     BallsAndCapsules,
 }
@@ -164,8 +175,6 @@ pub fn certify_motion(
 ) -> Certificate {
     let hulls = Hulls::new(world, settings.bounds);
     let mut checker = DenseChecker::new(world, &hulls, motion);
-    checker.margins = Margins::new(motion.waypoints, motion.blends);
-    checker.still = checker.still_pairs();
     let mut tally = Tally::default();
     let outcome = checker.walk(motion.waypoints, settings.max_joint_step, &mut tally);
     Certificate {
@@ -449,6 +458,11 @@ struct Hulls {
     links: Vec<Vec<ShapeData>>,
     /// Where each link's shapes begin in [`Placed::links`], and their end (one more entry).
     link_start: Vec<usize>,
+    /// Per link, the groups of its shapes (none for a link of few shapes, or with
+    /// [`ProofBounds::Balls`]), their balls in the link frame.
+    groups: Vec<Vec<ShapeGroup>>,
+    /// Where each link's groups begin in [`Placed::group_centres`], and their end.
+    group_start: Vec<usize>,
     tool: Vec<ShapeData>,
     obstacles: Vec<ShapeData>,
 }
@@ -459,19 +473,45 @@ impl Hulls {
         for link in world.robot().links() {
             link_start.push(link_start[link_start.len() - 1] + link.collision.len());
         }
+        let links: Vec<Vec<ShapeData>> = world
+            .robot()
+            .links()
+            .iter()
+            .map(|l| {
+                l.collision
+                    .iter()
+                    .map(|s| ShapeData::of(&*s.shape, bounds))
+                    .collect()
+            })
+            .collect();
+        let groups: Vec<Vec<ShapeGroup>> = world
+            .robot()
+            .links()
+            .iter()
+            .zip(&links)
+            .map(|(link, data)| {
+                if bounds == ProofBounds::Balls || data.len() <= GROUPED_ABOVE {
+                    return Vec::new();
+                }
+                let balls: Vec<(Point3, f64)> = link
+                    .collision
+                    .iter()
+                    .zip(data)
+                    .map(|(s, d)| (s.origin * d.ball.center, d.ball.radius))
+                    .collect();
+                // √n shapes a group: about as many groups as shapes in each.
+                shape_groups::pack(&balls, (data.len() as f64).sqrt().ceil() as usize)
+            })
+            .collect();
+        let mut group_start = vec![0];
+        for link_groups in &groups {
+            group_start.push(group_start[group_start.len() - 1] + link_groups.len());
+        }
         Hulls {
             link_start,
-            links: world
-                .robot()
-                .links()
-                .iter()
-                .map(|l| {
-                    l.collision
-                        .iter()
-                        .map(|s| ShapeData::of(&*s.shape, bounds))
-                        .collect()
-                })
-                .collect(),
+            links,
+            groups,
+            group_start,
             tool: world
                 .tool()
                 .shapes
@@ -553,9 +593,13 @@ struct Placed<'a> {
     /// Position along the segment, in waypoints.
     at: f64,
     q: Vec<f64>,
-    /// Every link's shapes in the world, link after link (link `l`'s from
-    /// [`Hulls::link_start`]`[l]`).
+    /// The moving links' shapes in the world, link after link (link `l`'s from
+    /// [`DenseChecker::moving_start`]`[l]`; the still links' are in
+    /// [`DenseChecker::still_links`]).
     links: Vec<Placement<'a>>,
+    /// The centres of the moving grouped links' group balls in the world, link after link
+    /// (link `l`'s from [`DenseChecker::moving_group_start`]`[l]`).
+    group_centres: Vec<Point3>,
     /// The tool's shapes in the world.
     tool: Vec<Placement<'a>>,
     /// The part of the cable that is an obstacle here, if any.
@@ -623,6 +667,18 @@ struct DenseChecker<'a> {
     still: Vec<bool>,
     /// Whether a state has been checked: the still pairs are then known apart.
     checked_once: bool,
+    /// Per link, whether no joint above it moves along the motion: its shapes are the same at
+    /// every state, and placed once, in [`DenseChecker::still_links`].
+    link_still: Vec<bool>,
+    /// Where each link's shapes begin in [`Placed::links`] (only the moving links' are there),
+    /// and their end; likewise its groups in [`Placed::group_centres`].
+    moving_start: Vec<usize>,
+    moving_group_start: Vec<usize>,
+    /// The shapes of every link at the first state placed (link `l`'s from
+    /// [`Hulls::link_start`]`[l]`), and their groups' centres: those of the still links are
+    /// read from here.
+    still_links: Vec<Placement<'a>>,
+    still_centres: Vec<Point3>,
     /// For each pair, a lower bound (m) on its clearance at the last state proven safe (the
     /// end of the last step proven); −∞ where not known.
     clearance: Vec<f64>,
@@ -671,7 +727,7 @@ impl<'a> DenseChecker<'a> {
         let tool_present = *motion.tool != ToolState::Absent;
         let tool_in_holder = holder.map_or(Iso3::identity(), |(_, pose)| pose);
         let pairs = pairs(world, &touching, tool_present);
-        DenseChecker {
+        let mut checker = DenseChecker {
             world,
             hulls,
             tool_was_grasped: motion.tool_was_grasped,
@@ -702,10 +758,18 @@ impl<'a> DenseChecker<'a> {
                 .collect(),
             still: vec![false; pairs.len()],
             checked_once: false,
+            link_still: Vec::new(),
+            moving_start: Vec::new(),
+            moving_group_start: Vec::new(),
+            still_links: Vec::new(),
+            still_centres: Vec::new(),
             pairs,
             poses: vec![Iso3::identity(); world.robot().links().len()],
-            margins: Margins::default(),
-        }
+            margins: Margins::new(motion.waypoints, motion.blends),
+        };
+        checker.still = checker.still_pairs();
+        checker.find_still_links();
+        checker
     }
 
     /// The deviation margin (rad) of the step from `a` to `b`.
@@ -869,18 +933,11 @@ impl<'a> DenseChecker<'a> {
             }
         }
         robot.link_poses(&q, &world.root_pose(), &mut self.poses);
-        let links = robot
-            .links()
-            .iter()
-            .zip(&self.poses)
-            .zip(&self.hulls.links)
-            .flat_map(|((link, pose), data)| {
-                link.collision
-                    .iter()
-                    .zip(data)
-                    .map(move |(s, data)| Placement::of(&*s.shape, data, pose * s.origin))
-            })
-            .collect();
+        if self.still_links.is_empty() {
+            (self.still_links, self.still_centres) = self.placed_links(|_| true);
+        }
+        let link_still = &self.link_still;
+        let (links, group_centres) = self.placed_links(|l| !link_still[l]);
         if !self.tool_present {
             // No tool, no cable, no θ: a cable of length 0 never passes the grasp
             // clearance, so [`DenseChecker::travel`] gives it no travel.
@@ -888,6 +945,7 @@ impl<'a> DenseChecker<'a> {
                 at,
                 q,
                 links,
+                group_centres,
                 tool: Vec::new(),
                 cable: Vec::new(),
                 cable_length: 0.0,
@@ -935,6 +993,7 @@ impl<'a> DenseChecker<'a> {
             at,
             q,
             links,
+            group_centres,
             tool,
             cable,
             cable_length,
@@ -942,13 +1001,55 @@ impl<'a> DenseChecker<'a> {
         })
     }
 
+    /// The shapes of the links that `wanted` picks, and their groups' centres, at the scratch
+    /// link poses, link after link.
+    fn placed_links(&self, wanted: impl Fn(usize) -> bool) -> (Vec<Placement<'a>>, Vec<Point3>) {
+        let hulls = self.hulls;
+        let chosen = || {
+            let links = self.world.robot().links().iter().zip(&self.poses);
+            links.enumerate().filter(|(l, _)| wanted(*l))
+        };
+        let shapes = chosen()
+            .flat_map(|(l, (link, pose))| {
+                link.collision
+                    .iter()
+                    .zip(&hulls.links[l])
+                    .map(move |(s, data)| Placement::of(&*s.shape, data, pose * s.origin))
+            })
+            .collect();
+        let centres = chosen()
+            .filter(|(l, _)| !hulls.groups[*l].is_empty())
+            .flat_map(|(l, (_, pose))| hulls.groups[l].iter().map(move |g| pose * g.centre))
+            .collect();
+        (shapes, centres)
+    }
+
     /// The shapes of `body` at `state`.
-    fn body<'s>(&'s self, body: Body, state: &'s Placed<'a>) -> &'s [Placement<'a>] {
+    fn body<'s>(&'s self, body: Body, state: &'s Placed<'a>) -> Shapes<'s, 'a> {
         match body {
-            Body::Link(l) => &state.links[self.hulls.link_start[l]..self.hulls.link_start[l + 1]],
-            Body::Tool => &state.tool,
-            Body::Obstacle(o) => std::slice::from_ref(&self.obstacles[o]),
-            Body::Cable => &state.cable,
+            Body::Link(l) => {
+                let (hulls, still) = (self.hulls, self.link_still[l]);
+                let (shapes, shape_start, centres, group_start) = if still {
+                    let placed = (&self.still_links, &self.still_centres);
+                    (placed.0, &hulls.link_start, placed.1, &hulls.group_start)
+                } else {
+                    let placed = (&state.links, &state.group_centres);
+                    (
+                        placed.0,
+                        &self.moving_start,
+                        placed.1,
+                        &self.moving_group_start,
+                    )
+                };
+                Shapes {
+                    pieces: &shapes[shape_start[l]..shape_start[l + 1]],
+                    groups: &hulls.groups[l],
+                    centres: &centres[group_start[l]..group_start[l + 1]],
+                }
+            }
+            Body::Tool => Shapes::plain(&state.tool),
+            Body::Obstacle(o) => Shapes::plain(std::slice::from_ref(&self.obstacles[o])),
+            Body::Cable => Shapes::plain(&state.cable),
         }
     }
 
@@ -996,6 +1097,24 @@ impl<'a> DenseChecker<'a> {
         } else {
             CheckKind::CableBeforeGrasp
         }
+    }
+
+    /// Which links do not move along the motion ([`DenseChecker::link_still`], from
+    /// [`Margins::moving`]), and where the moving links' shapes and groups go in a placed
+    /// state.
+    fn find_still_links(&mut self) {
+        let links = self.world.robot().links().len();
+        self.link_still = (0..links)
+            .map(|l| !self.bounds.moved_by(l, &self.margins.moving))
+            .collect();
+        let (mut shapes, mut groups) = (vec![0], vec![0]);
+        for l in 0..links {
+            let moving = !self.link_still[l];
+            let count = |start: &[usize]| usize::from(moving) * (start[l + 1] - start[l]);
+            shapes.push(shapes[l] + count(&self.hulls.link_start));
+            groups.push(groups[l] + count(&self.hulls.group_start));
+        }
+        (self.moving_start, self.moving_group_start) = (shapes, groups);
     }
 
     /// Which pairs do not move along the motion ([`DenseChecker::still`]), from
@@ -1264,13 +1383,16 @@ fn pairs(world: &World, gripper_links: &[usize], tool_present: bool) -> Vec<Pair
 /// bounds (the known clearance, the bounding balls) do not prove it; `axes` as in
 /// [`exact_gap`].
 fn prove_apart(
-    ends: [(&[Placement], &[Placement]); 2],
+    ends: [(Shapes, Shapes); 2],
     known: f64,
     reach: f64,
     axes: &[Cell<Vec3>],
 ) -> Option<f64> {
     let [(xa, ya), (xb, yb)] = ends;
-    if [xa, ya, xb, yb].iter().any(|shapes| shapes.is_empty()) {
+    if [xa, ya, xb, yb]
+        .iter()
+        .any(|shapes| shapes.pieces.is_empty())
+    {
         // Only the cable can be missing, and [`DenseChecker::travel`] proves it missing all
         // along the step (or refuses the step): nothing to prove, nothing known after it.
         return Some(f64::NEG_INFINITY);
@@ -1295,15 +1417,125 @@ fn prove_apart(
     (exact_gap(xa, ya, axes) + end > reach).then_some(end)
 }
 
-/// The smallest lower bound on the distance between the shapes of `x` and those of `y` from
-/// their bounds; +∞ when either has none, NaN when any bound is NaN (which proves nothing).
-fn ball_gap(x: &[Placement], y: &[Placement]) -> f64 {
-    let mut nearest = f64::INFINITY;
-    for p in x {
-        for q in y {
-            nearest = nan_min(nearest, gap(p, q, nearest));
+/// A body's shapes at one state, with the groups of a link of many shapes.
+#[derive(Clone, Copy)]
+struct Shapes<'s, 'a> {
+    pieces: &'s [Placement<'a>],
+    /// The groups of `pieces` (none: tested pair by pair), and their balls' centres here.
+    groups: &'s [ShapeGroup],
+    centres: &'s [Point3],
+}
+
+impl<'s, 'a> Shapes<'s, 'a> {
+    /// `pieces`, not grouped.
+    fn plain(pieces: &'s [Placement<'a>]) -> Self {
+        Shapes {
+            pieces,
+            groups: &[],
+            centres: &[],
         }
     }
+
+    /// The ball of group `g`.
+    fn group_ball(&self, g: usize) -> Bound {
+        Bound::Ball {
+            centre: self.centres[g],
+            radius: self.groups[g].radius,
+        }
+    }
+}
+
+// `lower > cutoff`: a NaN bound is never skipped.
+/// Calls `visit(i, j)` for shape pairs `i` of `x` and `j` of `y`, skipping those that are
+/// surely more than `cutoff` (m) apart by their groups' balls; `visit` gives the cutoff from
+/// then on, or `Break` to stop. With neither body grouped, every pair is visited in order.
+/// Else the pairs of groups (or of a group and a shape of the other body) are visited
+/// nearest first by their balls, until the rest are all beyond the cutoff: a pair skipped
+/// has a lower bound above the cutoff, since each shape's ball lies in its group's.
+fn for_near_pairs(
+    x: Shapes,
+    y: Shapes,
+    mut cutoff: f64,
+    mut visit: impl FnMut(usize, usize) -> ControlFlow<(), f64>,
+) {
+    if x.groups.is_empty() && y.groups.is_empty() {
+        for i in 0..x.pieces.len() {
+            for j in 0..y.pieces.len() {
+                if visit(i, j).is_break() {
+                    return;
+                }
+            }
+        }
+        return;
+    }
+    // Groups or single shapes of each side: (lower bound, index on x, on y).
+    let (x_single, y_single) = (x.groups.is_empty(), y.groups.is_empty());
+    let bound = |shapes: &Shapes, single: bool, i: usize| {
+        if single {
+            shapes.pieces[i].bound
+        } else {
+            shapes.group_ball(i)
+        }
+    };
+    let count = |shapes: &Shapes, single: bool| {
+        if single {
+            shapes.pieces.len()
+        } else {
+            shapes.groups.len()
+        }
+    };
+    let mut blocks = Vec::with_capacity(count(&x, x_single) * count(&y, y_single));
+    for i in 0..count(&x, x_single) {
+        let bx = bound(&x, x_single, i);
+        for j in 0..count(&y, y_single) {
+            let lower = bx.gap(&bound(&y, y_single, j));
+            // NaN first: never skipped.
+            blocks.push((
+                if lower.is_nan() {
+                    f64::NEG_INFINITY
+                } else {
+                    lower
+                },
+                i,
+                j,
+            ));
+        }
+    }
+    blocks.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+    for (lower, bi, bj) in blocks {
+        if lower > cutoff {
+            return;
+        }
+        let (one_x, one_y) = ([bi], [bj]);
+        let xs = if x_single {
+            &one_x[..]
+        } else {
+            &x.groups[bi].members
+        };
+        let ys = if y_single {
+            &one_y[..]
+        } else {
+            &y.groups[bj].members
+        };
+        for &i in xs {
+            for &j in ys {
+                match visit(i, j) {
+                    ControlFlow::Continue(next) => cutoff = next,
+                    ControlFlow::Break(()) => return,
+                }
+            }
+        }
+    }
+}
+
+/// The smallest lower bound on the distance between the shapes of `x` and those of `y` from
+/// their bounds; +∞ when either has none, NaN when any bound is NaN (which proves nothing).
+fn ball_gap(x: Shapes, y: Shapes) -> f64 {
+    let mut nearest = f64::INFINITY;
+    for_near_pairs(x, y, nearest, |i, j| {
+        nearest = nan_min(nearest, gap(&x.pieces[i], &y.pieces[j], nearest));
+        ControlFlow::Continue(nearest)
+    });
     nearest
 }
 
@@ -1376,15 +1608,15 @@ fn nan_min(a: f64, b: f64) -> f64 {
 /// be: it is measured); NaN if any measured distance is. `axes`: the shape pairs'
 /// remembered separating axes (`p` of `x` and `q` of `y` at `p * y.len() + q`; a missing
 /// one is none), which GJK starts from and updates.
-fn exact_gap(x: &[Placement], y: &[Placement], axes: &[Cell<Vec3>]) -> f64 {
+fn exact_gap(x: Shapes, y: Shapes, axes: &[Cell<Vec3>]) -> f64 {
     let mut nearest = f64::INFINITY;
-    for (i, p) in x.iter().enumerate() {
-        for (j, q) in y.iter().enumerate() {
-            if !(gap(p, q, nearest) >= nearest) {
-                nearest = nan_min(nearest, distance(p, q, axes.get(i * y.len() + j)));
-            }
+    for_near_pairs(x, y, nearest, |i, j| {
+        let (p, q) = (&x.pieces[i], &y.pieces[j]);
+        if !(gap(p, q, nearest) >= nearest) {
+            nearest = nan_min(nearest, distance(p, q, axes.get(i * y.pieces.len() + j)));
         }
-    }
+        ControlFlow::Continue(nearest)
+    });
     nearest
 }
 
@@ -1392,12 +1624,18 @@ fn exact_gap(x: &[Placement], y: &[Placement], axes: &[Cell<Vec3>]) -> f64 {
 #[allow(clippy::neg_cmp_op_on_partial_ord)]
 /// Whether any shape of `x` touches any of `y`. A NaN bound never counts as apart. `axes`
 /// as in [`exact_gap`].
-fn touch(x: &[Placement], y: &[Placement], axes: &[Cell<Vec3>]) -> bool {
-    x.iter().enumerate().any(|(i, p)| {
-        y.iter()
-            .enumerate()
-            .any(|(j, q)| !(gap(p, q, 0.0) > 0.0) && exact_touch(p, q, axes.get(i * y.len() + j)))
-    })
+fn touch(x: Shapes, y: Shapes, axes: &[Cell<Vec3>]) -> bool {
+    let mut hit = false;
+    for_near_pairs(x, y, 0.0, |i, j| {
+        let (p, q) = (&x.pieces[i], &y.pieces[j]);
+        hit = !(gap(p, q, 0.0) > 0.0) && exact_touch(p, q, axes.get(i * y.pieces.len() + j));
+        if hit {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(0.0)
+        }
+    });
+    hit
 }
 
 /// Number of shapes of `body` ([`DenseChecker::body`]; the cable is one capsule).
@@ -1476,6 +1714,10 @@ mod tests {
             bound: Bound::Ball { centre, radius },
             capsule: None,
         }
+    }
+
+    fn plain<'s, 'a>(pieces: &'s [Placement<'a>]) -> Shapes<'s, 'a> {
+        Shapes::plain(pieces)
     }
 
     fn random_point(rng: &mut ChaCha8Rng, scale: f64) -> Point3 {
@@ -1592,18 +1834,22 @@ mod tests {
             },
             ..ball_at(&shape, Point3::new(0.05, 0.0, 0.0), 0.1)
         };
-        assert!(ball_gap(&[near], &[far]) > 4.0);
-        assert!(ball_gap(&[near], &[lost, far]).is_nan());
-        assert!(ball_gap(&[near], &[far, lost]).is_nan());
+        assert!(ball_gap(plain(&[near]), plain(&[far])) > 4.0);
+        assert!(ball_gap(plain(&[near]), plain(&[lost, far])).is_nan());
+        assert!(ball_gap(plain(&[near]), plain(&[far, lost])).is_nan());
         // A NaN bound is not "apart": the exact test runs, and finds the overlap.
-        assert!(touch(&[lost], &[near], &[]));
-        assert!(!touch(&[far], &[near], &[]));
+        assert!(touch(plain(&[lost]), plain(&[near]), &[]));
+        assert!(!touch(plain(&[far]), plain(&[near]), &[]));
         assert!(
-            exact_gap(&[near], &[lost], &[]).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+            exact_gap(plain(&[near]), plain(&[lost]), &[]).partial_cmp(&0.0)
+                != Some(std::cmp::Ordering::Greater)
         );
         assert_eq!(
             prove_apart(
-                [(&[near], &[lost]), (&[near], &[lost])],
+                [
+                    (plain(&[near]), plain(&[lost])),
+                    (plain(&[near]), plain(&[lost]))
+                ],
                 f64::NEG_INFINITY,
                 0.01,
                 &[]
@@ -1611,11 +1857,64 @@ mod tests {
             None
         );
         assert!(prove_apart(
-            [(&[near], &[far]), (&[near], &[far])],
+            [
+                (plain(&[near]), plain(&[far])),
+                (plain(&[near]), plain(&[far]))
+            ],
             f64::NEG_INFINITY,
             0.01,
             &[]
         )
         .is_some());
+    }
+
+    #[test]
+    fn groups_give_the_answers_of_every_pair() {
+        let shape = Ball::new(1.0);
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        for round in 0..200 {
+            // A body of many balls, and another of a few, near it or not.
+            let many: Vec<Placement> = (0..rng.random_range(17..60))
+                .map(|_| ball_at(&shape, random_point(&mut rng, 1.0), 1.0))
+                .collect();
+            let offset = random_point(&mut rng, 4.0).coords;
+            let few: Vec<Placement> = (0..rng.random_range(1..5))
+                .map(|_| ball_at(&shape, random_point(&mut rng, 0.5) + offset, 1.0))
+                .collect();
+            let mut pack = |body: &[Placement]| {
+                let balls: Vec<_> = body
+                    .iter()
+                    .map(|p| match p.bound {
+                        Bound::Ball { centre, radius } => (centre, radius),
+                        Bound::Capsule { .. } => unreachable!("balls only"),
+                    })
+                    .collect();
+                let size = rng.random_range(1..10);
+                let groups = shape_groups::pack(&balls, size);
+                let centres: Vec<Point3> = groups.iter().map(|g| g.centre).collect();
+                (groups, centres)
+            };
+            let (many_groups, many_centres) = pack(&many);
+            let (few_groups, few_centres) = pack(&few);
+            let grouped = |pieces, groups, centres| Shapes {
+                pieces,
+                groups,
+                centres,
+            };
+            let x = grouped(&many[..], &many_groups[..], &many_centres[..]);
+            let y_grouped = grouped(&few[..], &few_groups[..], &few_centres[..]);
+            for y in [plain(&few), y_grouped] {
+                for (a, b) in [(x, y), (y, x)] {
+                    let (pa, pb) = (plain(a.pieces), plain(b.pieces));
+                    assert_eq!(ball_gap(a, b), ball_gap(pa, pb), "round {round}");
+                    let exact = exact_gap(a, b, &[]);
+                    assert!(
+                        (exact - exact_gap(pa, pb, &[])).abs() < 1e-9,
+                        "round {round}"
+                    );
+                    assert_eq!(touch(a, b, &[]), touch(pa, pb, &[]), "round {round}");
+                }
+            }
+        }
     }
 }

@@ -17,6 +17,7 @@ pub mod linear;
 #[cfg(feature = "ompl")]
 pub mod ompl;
 pub mod planner;
+pub mod shape_groups;
 pub mod sweep;
 pub mod timing;
 pub mod toppra;
