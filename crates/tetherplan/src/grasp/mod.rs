@@ -236,11 +236,12 @@ pub fn sample_grasps(
 /// `grasps` reordered so that every prefix spreads over the tool: the first stays first,
 /// each next is the one whose nearest earlier grasp is farthest, in centre distance relative
 /// to `radius` plus orientation difference relative to π (ties: the earlier in `grasps`).
+// `!(apart >= d)`: a NaN is measured, as before the position term's shortcut.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
 fn spread(grasps: Vec<Iso3>, radius: f64) -> Vec<Iso3> {
-    let distance = |a: &Iso3, b: &Iso3| {
-        (a.translation.vector - b.translation.vector).norm() / radius
-            + a.rotation.angle_to(&b.rotation) / std::f64::consts::PI
-    };
+    let apart = |a: &Iso3, b: &Iso3| (a.translation.vector - b.translation.vector).norm() / radius;
+    let distance =
+        |a: &Iso3, b: &Iso3| apart(a, b) + a.rotation.angle_to(&b.rotation) / std::f64::consts::PI;
     let mut left = grasps;
     let mut ordered = Vec::with_capacity(left.len());
     if left.is_empty() {
@@ -259,7 +260,11 @@ fn spread(grasps: Vec<Iso3>, radius: f64) -> Vec<Iso3> {
         let next = left.remove(best);
         nearest.remove(best);
         for (g, d) in left.iter().zip(nearest.iter_mut()) {
-            *d = d.min(distance(g, &next));
+            // The distance is at least the position term (the angle's is not negative): where
+            // that is no nearer, the angle (an atan2) is not needed. (A NaN is measured.)
+            if !(apart(g, &next) >= *d) {
+                *d = d.min(distance(g, &next));
+            }
         }
         ordered.push(next);
     }
