@@ -6,7 +6,7 @@
 pub use crate::config::CostModel;
 use crate::math::Iso3;
 use std::cmp::Ordering;
-use std::collections::{BinaryHeap, HashMap, HashSet};
+use std::collections::{BinaryHeap, HashSet};
 
 /// Where the tool is at a node.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -275,21 +275,25 @@ pub struct Graph {
 }
 
 /// The nodes of a graph (sorted, no duplicates) indexed for [`out_edges`]: the nodes of one
-/// hold (arm and grasp) are contiguous, and `by_place` lists the nodes at each handover place.
+/// hold (arm and grasp) are contiguous, and `by_handover[k]` lists the nodes at handover
+/// pose `k`.
 struct Neighbours<'a> {
     nodes: &'a [Node],
-    by_place: HashMap<Place, Vec<usize>>,
+    by_handover: Vec<Vec<usize>>,
 }
 
 impl<'a> Neighbours<'a> {
     fn new(nodes: &'a [Node]) -> Self {
-        let mut by_place: HashMap<Place, Vec<usize>> = HashMap::new();
+        let mut by_handover: Vec<Vec<usize>> = Vec::new();
         for (i, n) in nodes.iter().enumerate() {
-            if matches!(n.place, Place::Handover(_)) {
-                by_place.entry(n.place).or_default().push(i);
+            if let Place::Handover(k) = n.place {
+                if by_handover.len() <= k {
+                    by_handover.resize_with(k + 1, Vec::new);
+                }
+                by_handover[k].push(i);
             }
         }
-        Neighbours { nodes, by_place }
+        Neighbours { nodes, by_handover }
     }
 
     /// The nodes with `n`'s arm and grasp.
@@ -300,13 +304,13 @@ impl<'a> Neighbours<'a> {
         &self.nodes[from..to]
     }
 
-    /// The nodes at handover place `place`.
+    /// The nodes at handover place `place` (none at the start or the goal).
     fn at(&self, place: Place) -> impl Iterator<Item = &'a Node> + '_ {
-        self.by_place
-            .get(&place)
-            .into_iter()
-            .flatten()
-            .map(|&i| &self.nodes[i])
+        let at = match place {
+            Place::Handover(k) => self.by_handover.get(k),
+            Place::Start | Place::Goal => None,
+        };
+        at.into_iter().flatten().map(|&i| &self.nodes[i])
     }
 }
 
