@@ -456,12 +456,13 @@ fn capsule_around(shape: &dyn Shape) -> (Point3, Point3, f64) {
 struct Hulls {
     /// Per link, per shape.
     links: Vec<Vec<ShapeData>>,
-    /// Where each link's shapes begin in [`Placed::links`], and their end (one more entry).
+    /// Where each link's shapes begin in [`DenseChecker::still_links`] (every link's, placed
+    /// once), and their end (one more entry).
     link_start: Vec<usize>,
     /// Per link, the groups of its shapes (none for a link of few shapes, or with
     /// [`ProofBounds::Balls`]), their balls in the link frame.
     groups: Vec<Vec<ShapeGroup>>,
-    /// Where each link's groups begin in [`Placed::group_centres`], and their end.
+    /// Where each link's groups begin in [`DenseChecker::still_centres`], and their end.
     group_start: Vec<usize>,
     tool: Vec<ShapeData>,
     obstacles: Vec<ShapeData>,
@@ -1445,13 +1446,13 @@ impl<'s, 'a> Shapes<'s, 'a> {
     }
 }
 
-// `lower > cutoff`: a NaN bound is never skipped.
 /// Calls `visit(i, j)` for shape pairs `i` of `x` and `j` of `y`, skipping those that are
 /// surely more than `cutoff` (m) apart by their groups' balls; `visit` gives the cutoff from
 /// then on, or `Break` to stop. With neither body grouped, every pair is visited in order.
 /// Else the pairs of groups (or of a group and a shape of the other body) are visited
 /// nearest first by their balls, until the rest are all beyond the cutoff: a pair skipped
-/// has a lower bound above the cutoff, since each shape's ball lies in its group's.
+/// has a lower bound above the cutoff, since each shape's ball lies in its group's. A NaN
+/// bound (of a group, or as the cutoff) never skips a pair.
 fn for_near_pairs(
     x: Shapes,
     y: Shapes,
@@ -1529,7 +1530,8 @@ fn for_near_pairs(
 }
 
 /// The smallest lower bound on the distance between the shapes of `x` and those of `y` from
-/// their bounds; +∞ when either has none, NaN when any bound is NaN (which proves nothing).
+/// their bounds; +∞ when either has none, NaN when a bound it reaches is NaN (which proves
+/// nothing; a group whose ball is NaN is always reached).
 fn ball_gap(x: Shapes, y: Shapes) -> f64 {
     let mut nearest = f64::INFINITY;
     for_near_pairs(x, y, nearest, |i, j| {
@@ -1606,7 +1608,7 @@ fn nan_min(a: f64, b: f64) -> f64 {
 /// The distance (m) between the shapes of `x` and those of `y`: the exact distance of each
 /// shape pair whose bounds could be nearer than the nearest pair so far (a NaN bound could
 /// be: it is measured); NaN if any measured distance is. `axes`: the shape pairs'
-/// remembered separating axes (`p` of `x` and `q` of `y` at `p * y.len() + q`; a missing
+/// remembered separating axes (`p` of `x` and `q` of `y` at `p * y.pieces.len() + q`; a missing
 /// one is none), which GJK starts from and updates.
 fn exact_gap(x: Shapes, y: Shapes, axes: &[Cell<Vec3>]) -> f64 {
     let mut nearest = f64::INFINITY;
@@ -1866,6 +1868,42 @@ mod tests {
             &[]
         )
         .is_some());
+    }
+
+    #[test]
+    fn a_nan_bound_in_a_group_is_never_skipped() {
+        let shape = Ball::new(0.1);
+        let mut many: Vec<Placement> = (0..20)
+            .map(|i| ball_at(&shape, Point3::new(10.0 + f64::from(i), 0.0, 0.0), 0.1))
+            .collect();
+        // Overlapping `near`, with a bound that went NaN, among far ones.
+        many[7] = Placement {
+            bound: Bound::Ball {
+                centre: Point3::new(f64::NAN, 0.0, 0.0),
+                radius: 0.1,
+            },
+            ..ball_at(&shape, Point3::new(0.05, 0.0, 0.0), 0.1)
+        };
+        let balls: Vec<_> = many
+            .iter()
+            .map(|p| match p.bound {
+                Bound::Ball { centre, radius } => (centre, radius),
+                Bound::Capsule { .. } => unreachable!("balls only"),
+            })
+            .collect();
+        let groups = shape_groups::pack(&balls, 4);
+        let centres: Vec<Point3> = groups.iter().map(|g| g.centre).collect();
+        let x = Shapes {
+            pieces: &many,
+            groups: &groups,
+            centres: &centres,
+        };
+        let near = [ball_at(&shape, Point3::origin(), 0.1)];
+        assert!(ball_gap(x, plain(&near)).is_nan());
+        assert!(touch(x, plain(&near), &[]));
+        assert!(
+            exact_gap(x, plain(&near), &[]).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+        );
     }
 
     #[test]
