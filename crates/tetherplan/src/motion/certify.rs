@@ -1870,6 +1870,21 @@ mod tests {
         .is_some());
     }
 
+    /// The groups of `body` (balls placed at the identity), about `size` shapes each, and
+    /// their centres.
+    fn grouped(body: &[Placement], size: usize) -> (Vec<ShapeGroup>, Vec<Point3>) {
+        let balls: Vec<_> = body
+            .iter()
+            .map(|p| match p.bound {
+                Bound::Ball { centre, radius } => (centre, radius),
+                Bound::Capsule { .. } => unreachable!("balls only"),
+            })
+            .collect();
+        let groups = shape_groups::pack(&balls, size);
+        let centres = groups.iter().map(|g| g.centre).collect();
+        (groups, centres)
+    }
+
     #[test]
     fn a_nan_bound_in_a_group_is_never_skipped() {
         let shape = Ball::new(0.1);
@@ -1884,15 +1899,7 @@ mod tests {
             },
             ..ball_at(&shape, Point3::new(0.05, 0.0, 0.0), 0.1)
         };
-        let balls: Vec<_> = many
-            .iter()
-            .map(|p| match p.bound {
-                Bound::Ball { centre, radius } => (centre, radius),
-                Bound::Capsule { .. } => unreachable!("balls only"),
-            })
-            .collect();
-        let groups = shape_groups::pack(&balls, 4);
-        let centres: Vec<Point3> = groups.iter().map(|g| g.centre).collect();
+        let (groups, centres) = grouped(&many, 4);
         let x = Shapes {
             pieces: &many,
             groups: &groups,
@@ -1919,21 +1926,8 @@ mod tests {
             let few: Vec<Placement> = (0..rng.random_range(1..5))
                 .map(|_| ball_at(&shape, random_point(&mut rng, 0.5) + offset, 1.0))
                 .collect();
-            let mut pack = |body: &[Placement]| {
-                let balls: Vec<_> = body
-                    .iter()
-                    .map(|p| match p.bound {
-                        Bound::Ball { centre, radius } => (centre, radius),
-                        Bound::Capsule { .. } => unreachable!("balls only"),
-                    })
-                    .collect();
-                let size = rng.random_range(1..10);
-                let groups = shape_groups::pack(&balls, size);
-                let centres: Vec<Point3> = groups.iter().map(|g| g.centre).collect();
-                (groups, centres)
-            };
-            let (many_groups, many_centres) = pack(&many);
-            let (few_groups, few_centres) = pack(&few);
+            let (many_groups, many_centres) = grouped(&many, rng.random_range(1..10));
+            let (few_groups, few_centres) = grouped(&few, rng.random_range(1..10));
             let grouped = |pieces, groups, centres| Shapes {
                 pieces,
                 groups,
