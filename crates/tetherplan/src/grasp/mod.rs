@@ -240,8 +240,10 @@ pub fn sample_grasps(
 #[allow(clippy::neg_cmp_op_on_partial_ord)]
 fn spread(grasps: Vec<Iso3>, radius: f64) -> Vec<Iso3> {
     let apart = |a: &Iso3, b: &Iso3| (a.translation.vector - b.translation.vector).norm() / radius;
-    let distance =
-        |a: &Iso3, b: &Iso3| apart(a, b) + a.rotation.angle_to(&b.rotation) / std::f64::consts::PI;
+    // The distance, from its position term `apart(a, b)`.
+    let distance = |apart: f64, a: &Iso3, b: &Iso3| {
+        apart + a.rotation.angle_to(&b.rotation) / std::f64::consts::PI
+    };
     let mut left = grasps;
     let mut ordered = Vec::with_capacity(left.len());
     if left.is_empty() {
@@ -249,7 +251,10 @@ fn spread(grasps: Vec<Iso3>, radius: f64) -> Vec<Iso3> {
     }
     ordered.push(left.remove(0));
     // Distance from each grasp left to the nearest ordered one.
-    let mut nearest: Vec<f64> = left.iter().map(|g| distance(g, &ordered[0])).collect();
+    let mut nearest: Vec<f64> = left
+        .iter()
+        .map(|g| distance(apart(g, &ordered[0]), g, &ordered[0]))
+        .collect();
     while !left.is_empty() {
         let mut best = 0;
         for (i, d) in nearest.iter().enumerate() {
@@ -262,8 +267,9 @@ fn spread(grasps: Vec<Iso3>, radius: f64) -> Vec<Iso3> {
         for (g, d) in left.iter().zip(nearest.iter_mut()) {
             // The distance is at least the position term (the angle's is not negative): where
             // that is no nearer, the angle (an atan2) is not needed. (A NaN is measured.)
-            if !(apart(g, &next) >= *d) {
-                *d = d.min(distance(g, &next));
+            let position = apart(g, &next);
+            if !(position >= *d) {
+                *d = d.min(distance(position, g, &next));
             }
         }
         ordered.push(next);
