@@ -58,7 +58,9 @@ def quat_mul(a, b):
 
 
 def quat_normalized(q):
-    """q scaled to unit length (w >= 0, as VAMP's transformations give it)."""
+    """q scaled to unit length, with w >= 0 (one of the two quaternions of the rotation;
+    VAMP's own converter sometimes gives the other, and builds its obstacles from the Euler
+    angles, which are the same either way)."""
     n = math.sqrt(sum(c * c for c in q))
     if n == 0.0:
         raise ValueError("a zero quaternion")

@@ -60,8 +60,13 @@ json.dump({"range": settings.range, "runs": runs}, open(out, "w"))
 print(f"VAMP: {len(runs)} problems, {sum(r['solved'] for r in runs)} solved", file=sys.stderr)
 EOF
 
+# The paths given are the caller's; tetherplan runs in the project's root, where its default
+# robot files are.
+problems=$(realpath "$problems")
+out=$(realpath "$out")
 (cd "$root" && nice -n 10 cargo build --release --locked -q -p tetherplan-cli)
-"$root/target/release/tetherplan" bench mbm "$problems" --json "$out/tetherplan.json" >/dev/null 2>&1
+# Its table goes to $out/tetherplan.json; its errors stay on stderr.
+(cd "$root" && target/release/tetherplan bench mbm "$problems" --json "$out/tetherplan.json" >/dev/null)
 
 echo "load after: $(uptime)"
 python3 - "$out/vamp.json" "$out/tetherplan.json" <<'EOF'
