@@ -11,8 +11,8 @@ use crate::task::held_load;
 use crate::task::steps::{Branches, Stepper, ThenCarry};
 use crate::task::{PlanSettings, Task};
 use crate::world::{Group, World};
+use foldhash::HashMap;
 use std::cell::{OnceCell, RefCell};
-use std::collections::HashMap;
 
 pub(super) fn place_pose(task: &Task, handovers: &[Iso3], place: Place) -> Iso3 {
     match place {
@@ -133,13 +133,13 @@ impl<'w> NodeTests<'w> {
             after: stepper().after_grasp(),
             arms,
             grippers,
-            valid: RefCell::new(HashMap::new()),
-            receiver: RefCell::new(HashMap::new()),
-            reaches: RefCell::new(HashMap::new()),
-            lets_go: RefCell::new(HashMap::new()),
-            reaches_goal: RefCell::new(HashMap::new()),
-            peak_torques: RefCell::new(HashMap::new()),
-            shareable: RefCell::new(HashMap::new()),
+            valid: RefCell::new(HashMap::default()),
+            receiver: RefCell::new(HashMap::default()),
+            reaches: RefCell::new(HashMap::default()),
+            lets_go: RefCell::new(HashMap::default()),
+            reaches_goal: RefCell::new(HashMap::default()),
+            peak_torques: RefCell::new(HashMap::default()),
+            shareable: RefCell::new(HashMap::default()),
         })
     }
 
@@ -312,13 +312,30 @@ impl<'w> NodeTests<'w> {
         Self::cached(&self.reaches_goal, from, || {
             let arm = self.arm(from)?;
             let (group, grasp) = (arm.group, self.grasp(from)?);
-            let approaches = match from.place {
+            let to_goal = ThenCarry {
+                to: &self.task.goal,
+                then_release: true,
+                home_first: None,
+            };
+            // Branch by branch: the approaches after the first that carries on to the goal
+            // are not tested.
+            let carries_on = |path: std::result::Result<Vec<Vec<f64>>, String>| {
+                path.ok()
+                    .and_then(|path| path.last().cloned())
+                    .is_some_and(|holding| {
+                        self.after
+                            .carry_from(group, grasp, &holding, to_goal)
+                            .is_ok()
+                    })
+            };
+            let found = match from.place {
                 Place::Start => {
                     let start = &self.task.start;
                     let at_start =
                         built(&arm.at_start, || self.before.resting_checker(group, start))?;
                     self.before
-                        .approaches(group, start, grasp, at_start, Branches::All)
+                        .approach_per_branch(group, start, grasp, at_start)
+                        .map(|mut paths| paths.any(carries_on))
                 }
                 Place::Handover(k) => {
                     let pose = &self.handovers[k];
@@ -326,26 +343,12 @@ impl<'w> NodeTests<'w> {
                         self.after.resting_checker(group, pose)
                     })?;
                     self.after
-                        .approaches(group, pose, grasp, at_handover, Branches::All)
+                        .approach_per_branch(group, pose, grasp, at_handover)
+                        .map(|mut paths| paths.any(carries_on))
                 }
                 Place::Goal => return Ok(true),
             };
-            let Ok(approaches) = approaches else {
-                return Ok(false);
-            };
-            let to_goal = ThenCarry {
-                to: &self.task.goal,
-                then_release: true,
-                home_first: None,
-            };
-            Ok(approaches
-                .iter()
-                .filter_map(|path| path.last())
-                .any(|holding| {
-                    self.after
-                        .carry_from(group, grasp, holding, to_goal)
-                        .is_ok()
-                }))
+            Ok(found.unwrap_or(false))
         })
     }
 

@@ -296,25 +296,27 @@ impl<'a> Neighbours<'a> {
         Neighbours { nodes, by_handover }
     }
 
-    /// The nodes with `n`'s arm and grasp.
-    fn same_hold(&self, n: &Node) -> &'a [Node] {
+    /// The nodes with `n`'s arm and grasp, and the index of the first of them.
+    fn same_hold(&self, n: &Node) -> (usize, &'a [Node]) {
         let key = |m: &Node| (m.arm, m.grasp);
         let from = self.nodes.partition_point(|m| key(m) < key(n));
         let to = self.nodes.partition_point(|m| key(m) <= key(n));
-        &self.nodes[from..to]
+        (from, &self.nodes[from..to])
     }
 
-    /// The nodes at handover place `place` (none at the start or the goal).
-    fn at(&self, place: Place) -> impl Iterator<Item = &'a Node> + '_ {
+    /// The nodes at handover place `place` (none at the start or the goal), with their
+    /// indices.
+    fn at(&self, place: Place) -> impl Iterator<Item = (usize, &'a Node)> + '_ {
         let at = match place {
             Place::Handover(k) => self.by_handover.get(k),
             Place::Start | Place::Goal => None,
         };
-        at.into_iter().flatten().map(|&i| &self.nodes[i])
+        at.into_iter().flatten().map(|&i| (i, &self.nodes[i]))
     }
 }
 
-/// The edges out of node `n` to the nodes of `neighbours`, with their costs, in the graph's
+/// The edges out of node `n` to the nodes of `neighbours`, with their costs and the index of
+/// their target among the neighbours' nodes (`None` for [`Edge::Place`]), in the graph's
 /// order: [`Edge::Place`] first (at the goal), then a transfer to each other node of the
 /// same arm and grasp (none from one handover pose to another: the arm could have carried
 /// the tool to the second one directly, and those edges would grow with the square of the
@@ -325,27 +327,30 @@ fn out_edges<'a>(
     neighbours: &'a Neighbours<'a>,
     pose: &'a impl Fn(Place) -> Iso3,
     costs: &'a Costs,
-) -> impl Iterator<Item = (Edge, f64)> + 'a {
-    let place = (n.place == Place::Goal).then_some((Edge::Place(n), 0.0));
-    let transfers = neighbours
-        .same_hold(&n)
+) -> impl Iterator<Item = (Edge, f64, Option<usize>)> + 'a {
+    let place = (n.place == Place::Goal).then_some((Edge::Place(n), 0.0, None));
+    let (first, same_hold) = neighbours.same_hold(&n);
+    let rotation = pose(n.place).rotation;
+    let transfers = same_hold
         .iter()
-        .filter(move |m| {
+        .enumerate()
+        .filter(move |(_, m)| {
             let between_handovers =
                 matches!(n.place, Place::Handover(_)) && matches!(m.place, Place::Handover(_));
             **m != n && m.place != Place::Start && n.place != Place::Goal && !between_handovers
         })
-        .map(move |&m| {
-            let turn = pose(n.place).rotation.angle_to(&pose(m.place).rotation);
+        .map(move |(i, &m)| {
+            let turn = rotation.angle_to(&pose(m.place).rotation);
             (
                 Edge::Transfer(n, m),
                 costs.transfer + costs.per_radian * turn,
+                Some(first + i),
             )
         });
     let handovers = neighbours
         .at(n.place)
-        .filter(move |m| m.arm != n.arm)
-        .map(move |&m| (Edge::Handover(n, m), costs.handover));
+        .filter(move |(_, m)| m.arm != n.arm)
+        .map(move |(i, &m)| (Edge::Handover(n, m), costs.handover, Some(i)));
     place.into_iter().chain(transfers).chain(handovers)
 }
 
@@ -368,10 +373,12 @@ impl Graph {
                 edges.push((Edge::Pick(n), costs.pick));
             }
             edges.extend(
-                out_edges(n, &neighbours, &pose, costs).filter(|(edge, _)| match edge {
-                    Edge::Handover(a, b) => can_hand_over(a, b),
-                    _ => true,
-                }),
+                out_edges(n, &neighbours, &pose, costs)
+                    .filter(|(edge, _, _)| match edge {
+                        Edge::Handover(a, b) => can_hand_over(a, b),
+                        _ => true,
+                    })
+                    .map(|(edge, cost, _)| (edge, cost)),
             );
         }
         let turns_to_goal = nodes.iter().map(|n| turn_to_goal(&pose, n.place)).collect();
@@ -458,29 +465,43 @@ pub fn lazy_shortest_path(
     cost: impl Fn(&Edge, f64) -> Option<f64>,
     exists: impl FnMut(&Edge) -> bool,
 ) -> Option<Vec<Edge>> {
-    let vertex = |n: &Node| candidates.binary_search(n).ok().map(|i| i + 2);
+    // Vertex 0 is the virtual start, 1 the virtual goal, 2 + i candidate i.
     let neighbours = Neighbours::new(candidates);
     let out = |v: usize, edges: &mut Vec<(usize, f64, Edge)>| {
-        let candidate_edges: Box<dyn Iterator<Item = (Edge, f64)>> = match v {
-            0 => Box::new(
-                candidates
-                    .iter()
-                    .filter(|n| n.place == Place::Start)
-                    .map(|&n| (Edge::Pick(n), costs.pick)),
-            ),
-            1 => Box::new(std::iter::empty()),
-            _ => Box::new(out_edges(candidates[v - 2], &neighbours, &pose, costs)),
+        let mut add = |edge: Edge, base: f64, target: Option<usize>| {
+            if let Some(c) = cost(&edge, base) {
+                edges.push((target.map_or(1, |i| i + 2), c, edge));
+            }
         };
-        for (edge, base) in candidate_edges {
-            let to = match edge {
-                Edge::Place(_) => Some(1),
-                Edge::Pick(n) | Edge::Transfer(_, n) | Edge::Handover(_, n) => vertex(&n),
-            };
-            if let (Some(to), Some(c)) = (to, cost(&edge, base)) {
-                edges.push((to, c, edge));
+        match v {
+            0 => {
+                for (i, &n) in candidates.iter().enumerate() {
+                    if n.place == Place::Start {
+                        add(Edge::Pick(n), costs.pick, Some(i));
+                    }
+                }
+            }
+            1 => {}
+            _ => {
+                for (edge, base, target) in out_edges(candidates[v - 2], &neighbours, &pose, costs)
+                {
+                    add(edge, base, target);
+                }
             }
         }
     };
+    // The bound's terms that depend on a node's place or arm alone, computed once.
+    let turns_to_goal: Vec<f64> = std::iter::once(Place::Start)
+        .chain((0..neighbours.by_handover.len()).map(Place::Handover))
+        .map(|place| turn_to_goal(&pose, place))
+        .collect();
+    let turn_of = |n: &Node| match n.place {
+        Place::Start => turns_to_goal[0],
+        Place::Handover(k) => turns_to_goal[k + 1],
+        Place::Goal => 0.0,
+    };
+    let arms = candidates.iter().map(|n| n.arm + 1).max().unwrap_or(0);
+    let can_end: Vec<bool> = (0..arms).map(|arm| ending_arms.contains(&arm)).collect();
     let mut exists = exists;
     dijkstra(
         candidates.len() + 2,
@@ -491,8 +512,8 @@ pub fn lazy_shortest_path(
             costs.remaining(
                 v,
                 v.checked_sub(2).map(|i| &candidates[i]),
-                |n| turn_to_goal(&pose, n.place),
-                |arm| !ending_arms.contains(&arm),
+                turn_of,
+                |arm| !can_end[arm],
             )
         },
     )

@@ -11,7 +11,7 @@ use crate::task::arm::invalidity;
 use crate::task::steps::{Stepper, ToolAt};
 use crate::task::{PlanSettings, Task};
 use crate::world::World;
-use std::collections::{HashMap, HashSet};
+use foldhash::{HashMap, HashMapExt, HashSet, HashSetExt};
 use std::time::Instant;
 
 /// Searches the graph and plans the route's motions from full configuration `start`,
@@ -71,7 +71,7 @@ pub(super) fn search_and_follow(
         )));
     }
     // The arms that can end a route: they hold the tool at the goal with some grasp.
-    let mut ending_arms = HashSet::new();
+    let mut ending_arms = std::collections::HashSet::new();
     for node in candidates.iter().filter(|n| n.place == Place::Goal) {
         if !ending_arms.contains(&node.arm) && tests.valid(node)? {
             ending_arms.insert(node.arm);

@@ -34,6 +34,7 @@ use crate::motion::timing::time_curve;
 use crate::plan::{Certificate, GripEvent, GripKind, Plan, Segment, SegmentKind, ToolState};
 use crate::world::{arm_values, set_arm, Group, World};
 use nalgebra::Translation3;
+use std::cell::OnceCell;
 use std::time::Instant;
 
 /// Where the tool is when a step starts.
@@ -264,28 +265,41 @@ impl<'w> Stepper<'w> {
         paths: Vec<Vec<Vec<f64>>>,
         what: &str,
     ) -> Result<Vec<Vec<Vec<f64>>>> {
+        let collisions = self.walls_checker(group, carry)?;
+        let start = arm_values(&self.q, group.chain());
+        let walls = self.walls(group, &collisions, &start);
+        let count = paths.len();
+        let reached = turns::into_reach(&walls, paths);
+        if reached.is_empty() {
+            return Err(walled_off(group, what, count));
+        }
+        Ok(reached)
+    }
+
+    /// The checker by which [`turns::Walls`] finds the joint walls of a motion of `group`
+    /// with the tool `carry`: collisions only.
+    fn walls_checker(&self, group: &'w Group, carry: Carry) -> Result<ArmChecker<'w>> {
         let spec = MotionSpec {
             carry,
             cable: CableRule::Ignore,
             check_theta: false,
         };
-        let collisions = ArmChecker::new(self.world, group, &self.q, spec)?;
-        let start = arm_values(&self.q, group.chain());
-        let walls = turns::Walls::new(
-            &collisions,
-            &start,
+        ArmChecker::new(self.world, group, &self.q, spec)
+    }
+
+    /// The joint walls of a motion of `group` from `start`, found by `collisions`.
+    fn walls<'c>(
+        &self,
+        group: &'c Group,
+        collisions: &'c ArmChecker<'c>,
+        start: &'c [f64],
+    ) -> turns::Walls<'c> {
+        turns::Walls::new(
+            collisions,
+            start,
             group.chain().lower(),
             group.chain().upper(),
-        );
-        let count = paths.len();
-        let reached = turns::into_reach(&walls, paths);
-        if reached.is_empty() {
-            return Err(Error::no_plan(NoPlanCause::JointWall, format!(
-                "{} {what}: a joint wall (a turn no state can pass) separates all {count} goal branches from the start",
-                group.name()
-            )));
-        }
-        Ok(reached)
+        )
     }
 
     fn group(&self, index: usize) -> Result<&'w Group> {
@@ -453,6 +467,31 @@ impl<'w> Stepper<'w> {
         checker: &ArmChecker,
         wanted: Branches,
     ) -> Result<Vec<Vec<Vec<f64>>>> {
+        usable(
+            self.approach_per_branch(group, pose, grasp, checker)?,
+            wanted,
+        )
+        .map_err(|why| {
+            Error::no_plan(
+                NoPlanCause::NoIkAtStart,
+                format!(
+                    "no pre-grasp IK branch of {} has a valid straight approach ({why})",
+                    group.name()
+                ),
+            )
+        })
+    }
+
+    /// As [`Stepper::approaches`], one pre-grasp IK branch at a time: each branch's straight
+    /// approach (pre-grasp first), or why it is invalid, tested only when the iterator
+    /// reaches it. Fails when the pre-grasp has no IK branch at all.
+    pub(crate) fn approach_per_branch<'a>(
+        &'a self,
+        group: &'a Group,
+        pose: &Iso3,
+        grasp: &Grasp,
+        checker: &'a ArmChecker,
+    ) -> Result<impl Iterator<Item = std::result::Result<Vec<Vec<f64>>, String>> + 'a> {
         let d = self.approach_distance;
         let pregrasp =
             self.in_arm_base(group, &(pose * grasp.pose)) * Translation3::new(0.0, 0.0, -d);
@@ -469,21 +508,9 @@ impl<'w> Stepper<'w> {
                 ),
             ));
         }
-        usable(
-            branches
-                .iter()
-                .map(|q| self.straight(group, &pregrasp, q, d, checker)),
-            wanted,
-        )
-        .map_err(|why| {
-            Error::no_plan(
-                NoPlanCause::NoIkAtStart,
-                format!(
-                    "no pre-grasp IK branch of {} has a valid straight approach ({why})",
-                    group.name()
-                ),
-            )
-        })
+        Ok(branches
+            .into_iter()
+            .map(move |q| self.straight(group, &pregrasp, &q, d, checker)))
     }
 
     /// Whether `group`, holding the tool with `grasp` at arm configuration `holding` (the
@@ -498,13 +525,27 @@ impl<'w> Stepper<'w> {
         holding: &[f64],
         then: ThenCarry,
     ) -> Result<()> {
+        self.holding_at(group, grasp, holding, then.home_first)?
+            .carry_possible(group, grasp, then.to, then.then_release)
+    }
+
+    /// This stepper as it would be once `group` holds the tool with `grasp` at arm
+    /// configuration `holding`, the other arms where they are now but `home_first` at home:
+    /// where [`Stepper::carry_from`] asks its question.
+    pub fn holding_at(
+        &self,
+        group: &'w Group,
+        grasp: &Grasp,
+        holding: &[f64],
+        home_first: Option<&'w Group>,
+    ) -> Result<Stepper<'w>> {
         let mut q = self.with_fingers(&self.q, group, Some(grasp))?;
         set_arm(&mut q, group.chain(), holding);
-        if let Some(home_first) = then.home_first {
+        if let Some(home_first) = home_first {
             set_arm(&mut q, home_first.chain(), home_first.home());
             q = self.with_fingers(&q, home_first, None)?;
         }
-        let held = Stepper {
+        Ok(Stepper {
             world: self.world,
             settings: self.settings,
             constrained: self.constrained,
@@ -513,9 +554,7 @@ impl<'w> Stepper<'w> {
             grasped: true,
             drafts: Vec::new(),
             events: Vec::new(),
-        };
-        held.carry_motion(group, grasp, then.to, then.then_release)
-            .map(|_| ())
+        })
     }
 
     /// Transit and straight approach of `group` to `grasp` on the tool at `tool`; the
@@ -585,6 +624,24 @@ impl<'w> Stepper<'w> {
         leave: Option<&ArmChecker>,
         wanted: Branches,
     ) -> Result<Vec<Vec<Vec<f64>>>> {
+        usable(
+            self.target_per_branch(group, grasp, to, hold, leave)?,
+            wanted,
+        )
+        .map_err(|why| no_usable_target(group, &why))
+    }
+
+    /// As [`Stepper::target_branches_with`], one IK branch at a time: each branch's path
+    /// (its retreat, or the branch alone), or why it is not usable, tested only when the
+    /// iterator reaches it. Fails when the target has no IK branch at all.
+    fn target_per_branch<'a>(
+        &'a self,
+        group: &'a Group,
+        grasp: &Grasp,
+        to: &Iso3,
+        hold: &'a ArmChecker,
+        leave: Option<&'a ArmChecker>,
+    ) -> Result<impl Iterator<Item = std::result::Result<Vec<Vec<f64>>, String>> + 'a> {
         let target = self.in_arm_base(group, &(to * grasp.pose));
         let branches = group
             .ik()
@@ -599,25 +656,15 @@ impl<'w> Stepper<'w> {
                 ),
             ));
         }
-        usable(
-            branches.iter().map(|q| match (hold.explain(q), leave) {
+        Ok(branches
+            .into_iter()
+            .map(move |q| match (hold.explain(&q), leave) {
                 (Some(why), _) => Err(format!("holding the tool there: {why}")),
                 (None, Some(leave)) => {
-                    self.straight(group, &target, q, -self.approach_distance, leave)
+                    self.straight(group, &target, &q, -self.approach_distance, leave)
                 }
-                (None, None) => Ok(vec![q.clone()]),
-            }),
-            wanted,
-        )
-        .map_err(|why| {
-            Error::no_plan(
-                NoPlanCause::NoIkAtGoal,
-                format!(
-                    "no IK branch of {} is usable at the target ({why})",
-                    group.name()
-                ),
-            )
-        })
+                (None, None) => Ok(vec![q]),
+            }))
     }
 
     /// The checker of `group` moving while it holds the tool with `grasp`, its fingers
@@ -649,13 +696,7 @@ impl<'w> Stepper<'w> {
         to: &Iso3,
         then_release: bool,
     ) -> Result<(FreeMotion<'w>, Vec<Vec<Vec<f64>>>)> {
-        let checker = self.checker(group, Carry::Held(grasp.pose))?;
-        if let Some(why) = checker.explain(&arm_values(&self.q, group.chain())) {
-            return Err(Error::no_plan(
-                NoPlanCause::InvalidStart,
-                format!("{} cannot start its transfer: {why}", group.name()),
-            ));
-        }
+        let checker = self.transfer_checker(group, grasp)?;
         let retreats = self.target_branches(group, grasp, to, then_release)?;
         let retreats = self.within_reach(group, Carry::Held(grasp.pose), retreats, "transfer")?;
         let goals = retreats.iter().map(|p| p[0].clone()).collect();
@@ -663,6 +704,69 @@ impl<'w> Stepper<'w> {
             self.free_motion(group, goals, checker, "transfer"),
             retreats,
         ))
+    }
+
+    /// The checker of the transfer of `group` holding the tool with `grasp`; fails when the
+    /// transfer's start, where the arm is now, is invalid under it.
+    fn transfer_checker(&self, group: &'w Group, grasp: &Grasp) -> Result<ArmChecker<'w>> {
+        let checker = self.checker(group, Carry::Held(grasp.pose))?;
+        if let Some(why) = checker.explain(&arm_values(&self.q, group.chain())) {
+            return Err(Error::no_plan(
+                NoPlanCause::InvalidStart,
+                format!("{} cannot start its transfer: {why}", group.name()),
+            ));
+        }
+        Ok(checker)
+    }
+
+    /// Whether [`Stepper::carry_motion`] would succeed, failing as it would: the goal
+    /// branches are tested one at a time, and the first that is usable and that no joint
+    /// wall separates from the start ends the test.
+    fn carry_possible(
+        &self,
+        group: &'w Group,
+        grasp: &Grasp,
+        to: &Iso3,
+        then_release: bool,
+    ) -> Result<()> {
+        self.transfer_checker(group, grasp)?;
+        let hold = self.holding_checker(group, grasp)?;
+        let leave = if then_release {
+            Some(self.resting_checker(group, to)?)
+        } else {
+            None
+        };
+        let start = arm_values(&self.q, group.chain());
+        // The walls, found lazily, are built at the first usable branch.
+        let collisions = OnceCell::new();
+        let walls = OnceCell::new();
+        let mut usable_paths = 0;
+        let mut reasons: Vec<String> = Vec::new();
+        for path in self.target_per_branch(group, grasp, to, &hold, leave.as_ref())? {
+            match path {
+                Ok(path) => {
+                    usable_paths += 1;
+                    let walls = match walls.get() {
+                        Some(walls) => walls,
+                        None => {
+                            let checker = self.walls_checker(group, Carry::Held(grasp.pose))?;
+                            let checker = collisions.get_or_init(|| checker);
+                            walls.get_or_init(|| self.walls(group, checker, &start))
+                        }
+                    };
+                    if !turns::into_reach(walls, vec![path]).is_empty() {
+                        return Ok(());
+                    }
+                }
+                Err(why) if !reasons.contains(&why) => reasons.push(why),
+                Err(_) => {}
+            }
+        }
+        Err(if usable_paths == 0 {
+            no_usable_target(group, &reasons.join("; "))
+        } else {
+            walled_off(group, "transfer", usable_paths)
+        })
     }
 
     /// Transfer of the tool held by `group` with `grasp` to tool pose `to`; with
@@ -976,6 +1080,26 @@ impl<'w> Stepper<'w> {
         }
         plan
     }
+}
+
+/// The error of a target at which no IK branch of `group` is usable, for the reasons `why`.
+fn no_usable_target(group: &Group, why: &str) -> Error {
+    Error::no_plan(
+        NoPlanCause::NoIkAtGoal,
+        format!(
+            "no IK branch of {} is usable at the target ({why})",
+            group.name()
+        ),
+    )
+}
+
+/// The error of the motion `what` of `group` whose `count` goal branches a joint wall all
+/// separates from the start.
+fn walled_off(group: &Group, what: &str, count: usize) -> Error {
+    Error::no_plan(NoPlanCause::JointWall, format!(
+        "{} {what}: a joint wall (a turn no state can pass) separates all {count} goal branches from the start",
+        group.name()
+    ))
 }
 
 /// The successful results (all, or the first: `wanted`), or (when there is none) the
