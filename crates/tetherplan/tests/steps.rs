@@ -1,6 +1,6 @@
 //! The single-arm steps' shortcuts against the steps they stand for.
 //!
-//! Plans with the OMPL bridge: built with the `ompl` feature (the default).
+//! `task::steps` is built with the `ompl` feature (the default), so this test is too.
 #![cfg(feature = "ompl")]
 
 mod support;
@@ -8,14 +8,17 @@ mod support;
 use support::paper;
 
 use nalgebra::Translation3;
+use tetherplan::error::NoPlanCause;
 use tetherplan::regrasp::handover::HandoverSettings;
 use tetherplan::task::steps::{Branches, Stepper, ThenCarry};
+use tetherplan::Error;
 
 /// [`Stepper::carry_from`], which stops at the first goal branch that will do, answers as
 /// [`Stepper::carry_motion`] of the stepper holding the tool does, its error included:
 /// holding the tool by every approach branch of a few grasps, carrying it to the goal, back
 /// to the start, out of reach and to some of the handover poses, with and without the
-/// release.
+/// release. The paper scene gives no joint wall and no invalid transfer start here, so those
+/// two errors are not among the cases.
 #[test]
 fn carry_from_answers_as_the_carry_motion() {
     let scene = paper();
@@ -61,11 +64,11 @@ fn carry_from_answers_as_the_carry_motion() {
                         };
                         let asked = stepper
                             .carry_from(group, grasp, holding, then)
-                            .map_err(|e| e.to_string());
+                            .map_err(cause_and_why);
                         let motion = held
                             .carry_motion(group, grasp, to, then_release)
                             .map(|_| ())
-                            .map_err(|e| e.to_string());
+                            .map_err(cause_and_why);
                         assert_eq!(asked, motion, "{} `{}`", group.name(), grasp.name);
                         answers.push(asked.clone());
                     }
@@ -77,9 +80,17 @@ fn carry_from_answers_as_the_carry_motion() {
     let met = |what: &str| {
         answers
             .iter()
-            .any(|a| a.as_ref().err().is_some_and(|e| e.contains(what)))
+            .any(|a| a.as_ref().err().is_some_and(|(_, why)| why.contains(what)))
     };
     assert!(answers.iter().any(Result::is_ok), "{answers:?}");
     assert!(met("is usable at the target"), "{answers:?}");
     assert!(met("no IK for"), "{answers:?}");
+}
+
+/// A "no plan" error's cause and words, or the whole error in words for any other.
+fn cause_and_why(error: Error) -> (Option<NoPlanCause>, String) {
+    match error {
+        Error::NoPlan { cause, why } => (Some(cause), why),
+        other => (None, other.to_string()),
+    }
 }

@@ -320,11 +320,12 @@ impl<'w> NodeTests<'w> {
             // Branch by branch: the approaches after the first that carries on to the goal
             // are not tested.
             let carries_on = |path: std::result::Result<Vec<Vec<f64>>, String>| {
-                path.ok()
-                    .and_then(|path| path.last().cloned())
+                path.as_ref()
+                    .ok()
+                    .and_then(|path| path.last())
                     .is_some_and(|holding| {
                         self.after
-                            .carry_from(group, grasp, &holding, to_goal)
+                            .carry_from(group, grasp, holding, to_goal)
                             .is_ok()
                     })
             };

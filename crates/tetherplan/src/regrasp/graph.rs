@@ -465,7 +465,9 @@ pub fn lazy_shortest_path(
     cost: impl Fn(&Edge, f64) -> Option<f64>,
     exists: impl FnMut(&Edge) -> bool,
 ) -> Option<Vec<Edge>> {
-    // Vertex 0 is the virtual start, 1 the virtual goal, 2 + i candidate i.
+    // Vertex 0 is the virtual start, 1 the virtual goal, 2 + i candidate i (the edges give
+    // their targets' indices, which needs the candidates sorted and distinct).
+    debug_assert!(candidates.windows(2).all(|w| w[0] < w[1]));
     let neighbours = Neighbours::new(candidates);
     let out = |v: usize, edges: &mut Vec<(usize, f64, Edge)>| {
         let mut add = |edge: Edge, base: f64, target: Option<usize>| {

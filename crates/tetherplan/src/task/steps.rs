@@ -267,7 +267,7 @@ impl<'w> Stepper<'w> {
     ) -> Result<Vec<Vec<Vec<f64>>>> {
         let collisions = self.walls_checker(group, carry)?;
         let start = arm_values(&self.q, group.chain());
-        let walls = self.walls(group, &collisions, &start);
+        let walls = walls_of(group, &collisions, &start);
         let count = paths.len();
         let reached = turns::into_reach(&walls, paths);
         if reached.is_empty() {
@@ -285,21 +285,6 @@ impl<'w> Stepper<'w> {
             check_theta: false,
         };
         ArmChecker::new(self.world, group, &self.q, spec)
-    }
-
-    /// The joint walls of a motion of `group` from `start`, found by `collisions`.
-    fn walls<'c>(
-        &self,
-        group: &'c Group,
-        collisions: &'c ArmChecker<'c>,
-        start: &'c [f64],
-    ) -> turns::Walls<'c> {
-        turns::Walls::new(
-            collisions,
-            start,
-            group.chain().lower(),
-            group.chain().upper(),
-        )
     }
 
     fn group(&self, index: usize) -> Result<&'w Group> {
@@ -603,13 +588,26 @@ impl<'w> Stepper<'w> {
         to: &Iso3,
         then_release: bool,
     ) -> Result<Vec<Vec<Vec<f64>>>> {
+        let (hold, leave) = self.target_checkers(group, grasp, to, then_release)?;
+        self.target_branches_with(group, grasp, to, &hold, leave.as_ref(), Branches::All)
+    }
+
+    /// The checkers of [`Stepper::target_branches`]: holding the tool with `grasp`, and with
+    /// `then_release` the retreat that leaves it at `to`.
+    fn target_checkers(
+        &self,
+        group: &'w Group,
+        grasp: &Grasp,
+        to: &Iso3,
+        then_release: bool,
+    ) -> Result<(ArmChecker<'w>, Option<ArmChecker<'w>>)> {
         let hold = self.holding_checker(group, grasp)?;
         let leave = if then_release {
             Some(self.resting_checker(group, to)?)
         } else {
             None
         };
-        self.target_branches_with(group, grasp, to, &hold, leave.as_ref(), Branches::All)
+        Ok((hold, leave))
     }
 
     /// [`Stepper::target_branches`] with the checkers given: `hold` from
@@ -730,18 +728,13 @@ impl<'w> Stepper<'w> {
         then_release: bool,
     ) -> Result<()> {
         self.transfer_checker(group, grasp)?;
-        let hold = self.holding_checker(group, grasp)?;
-        let leave = if then_release {
-            Some(self.resting_checker(group, to)?)
-        } else {
-            None
-        };
+        let (hold, leave) = self.target_checkers(group, grasp, to, then_release)?;
         let start = arm_values(&self.q, group.chain());
         // The walls, found lazily, are built at the first usable branch.
         let collisions = OnceCell::new();
         let walls = OnceCell::new();
         let mut usable_paths = 0;
-        let mut reasons: Vec<String> = Vec::new();
+        let mut reasons = Reasons::default();
         for path in self.target_per_branch(group, grasp, to, &hold, leave.as_ref())? {
             match path {
                 Ok(path) => {
@@ -751,19 +744,18 @@ impl<'w> Stepper<'w> {
                         None => {
                             let checker = self.walls_checker(group, Carry::Held(grasp.pose))?;
                             let checker = collisions.get_or_init(|| checker);
-                            walls.get_or_init(|| self.walls(group, checker, &start))
+                            walls.get_or_init(|| walls_of(group, checker, &start))
                         }
                     };
                     if !turns::into_reach(walls, vec![path]).is_empty() {
                         return Ok(());
                     }
                 }
-                Err(why) if !reasons.contains(&why) => reasons.push(why),
-                Err(_) => {}
+                Err(why) => reasons.add(why),
             }
         }
         Err(if usable_paths == 0 {
-            no_usable_target(group, &reasons.join("; "))
+            no_usable_target(group, &reasons.joined())
         } else {
             walled_off(group, "transfer", usable_paths)
         })
@@ -1109,18 +1101,48 @@ fn usable<T>(
     wanted: Branches,
 ) -> std::result::Result<Vec<T>, String> {
     let mut ok = Vec::new();
-    let mut reasons: Vec<String> = Vec::new();
+    let mut reasons = Reasons::default();
     for result in results {
         match result {
             Ok(value) if wanted == Branches::First => return Ok(vec![value]),
             Ok(value) => ok.push(value),
-            Err(why) if !reasons.contains(&why) => reasons.push(why),
-            Err(_) => {}
+            Err(why) => reasons.add(why),
         }
     }
     if ok.is_empty() {
-        Err(reasons.join("; "))
+        Err(reasons.joined())
     } else {
         Ok(ok)
     }
+}
+
+/// The distinct reasons of failed branches, in the order first met.
+#[derive(Default)]
+struct Reasons(Vec<String>);
+
+impl Reasons {
+    fn add(&mut self, why: String) {
+        if !self.0.contains(&why) {
+            self.0.push(why);
+        }
+    }
+
+    /// The reasons, joined for a failure report.
+    fn joined(&self) -> String {
+        self.0.join("; ")
+    }
+}
+
+/// The joint walls of a motion of `group` from `start`, found by `collisions`.
+fn walls_of<'c>(
+    group: &'c Group,
+    collisions: &'c ArmChecker<'c>,
+    start: &'c [f64],
+) -> turns::Walls<'c> {
+    turns::Walls::new(
+        collisions,
+        start,
+        group.chain().lower(),
+        group.chain().upper(),
+    )
 }
