@@ -1030,15 +1030,19 @@ impl<'a> DenseChecker<'a> {
         match body {
             Body::Link(l) => {
                 let (hulls, still) = (self.hulls, self.link_still[l]);
+                // Still links are placed once per motion, the moving ones at each state.
                 let (shapes, shape_start, centres, group_start) = if still {
-                    let placed = (&self.still_links, &self.still_centres);
-                    (placed.0, &hulls.link_start, placed.1, &hulls.group_start)
-                } else {
-                    let placed = (&state.links, &state.group_centres);
                     (
-                        placed.0,
+                        &self.still_links,
+                        &hulls.link_start,
+                        &self.still_centres,
+                        &hulls.group_start,
+                    )
+                } else {
+                    (
+                        &state.links,
                         &self.moving_start,
-                        placed.1,
+                        &state.group_centres,
                         &self.moving_group_start,
                     )
                 };
