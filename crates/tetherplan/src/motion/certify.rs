@@ -611,28 +611,39 @@ struct Placed<'a> {
     theta: f64,
 }
 
+impl Body {
+    /// Where the body's travel is in [`Travel::bodies`], for a robot of `link_count` links:
+    /// the links' first, then the tool's, the cable's and the obstacles' (0).
+    fn slot(self, link_count: usize) -> usize {
+        match self {
+            Body::Link(l) => l,
+            Body::Tool => link_count,
+            Body::Cable => link_count + 1,
+            Body::Obstacle(_) => link_count + 2,
+        }
+    }
+}
+
 /// Bounds on how far each body can travel along one straight step, and on how far θ can
 /// change.
 struct Travel {
-    links: Vec<f64>,
+    /// Per body, at its [`Body::slot`].
+    bodies: Vec<f64>,
     /// With a detour (a blend's tube): each link's travel along the step alone, and the
-    /// detour's joint travel (2 δ on each joint that moves).
-    detour: Option<(Vec<f64>, Vec<f64>)>,
-    tool: f64,
-    cable: f64,
+    /// detour's travel (rad) on each joint that moves along the motion (2 δ).
+    detour: Option<(Vec<f64>, f64)>,
     theta: f64,
 }
 
 impl Travel {
-    fn of(&self, body: Body) -> f64 {
-        match body {
-            Body::Link(l) => self.links[l],
-            Body::Tool => self.tool,
-            Body::Obstacle(_) => 0.0,
-            Body::Cable => self.cable,
-        }
+    /// The two bodies' travel together, given their [`Body::slot`]s.
+    fn of_pair(&self, [x, y]: [usize; 2]) -> f64 {
+        self.bodies[x] + self.bodies[y]
     }
 }
+
+/// The travel bounds of a step, or why they are not bounded ([`DenseChecker::travel`]).
+type StepTravel = Result<Travel, Unproven>;
 
 /// Why a step between two states is not yet proven safe.
 struct Unproven {
@@ -663,6 +674,12 @@ struct DenseChecker<'a> {
     obstacles: Vec<Placement<'a>>,
     /// Every pair that must not touch.
     pairs: Vec<Pair>,
+    /// Each pair's two [`Body::slot`]s.
+    slots: Vec<[usize; 2]>,
+    /// For each pair of links, how far their distance changes per radian of a detour on
+    /// every joint that moves along the motion ([`SweepBounds::pair_path`], which is linear
+    /// in the joints' travel); 0 for other pairs.
+    detour_paths: Vec<f64>,
     /// For each pair, whether neither body moves along the motion: the pair is the same at
     /// every state (bitwise: its joints keep their values), so checking it once is enough.
     still: Vec<bool>,
@@ -691,6 +708,9 @@ struct DenseChecker<'a> {
     next_clearance: Vec<f64>,
     /// Scratch link poses.
     poses: Vec<Iso3>,
+    /// The buffers of states no longer needed ([`Placed::links`], [`Placed::group_centres`]),
+    /// for the next states placed.
+    spare: Vec<(Vec<Placement<'a>>, Vec<Point3>)>,
     /// How far the curve may stray from the polyline's points along it.
     margins: Margins,
 }
@@ -728,6 +748,11 @@ impl<'a> DenseChecker<'a> {
         let tool_present = *motion.tool != ToolState::Absent;
         let tool_in_holder = holder.map_or(Iso3::identity(), |(_, pose)| pose);
         let pairs = pairs(world, &touching, tool_present);
+        let link_count = world.robot().links().len();
+        let slots = pairs
+            .iter()
+            .map(|pair| [pair.x.slot(link_count), pair.y.slot(link_count)])
+            .collect();
         let mut checker = DenseChecker {
             world,
             hulls,
@@ -764,13 +789,38 @@ impl<'a> DenseChecker<'a> {
             moving_group_start: Vec::new(),
             still_links: Vec::new(),
             still_centres: Vec::new(),
+            detour_paths: Vec::new(),
             pairs,
+            slots,
             poses: vec![Iso3::identity(); world.robot().links().len()],
+            spare: Vec::new(),
             margins: Margins::new(motion.waypoints, motion.blends),
         };
         checker.still = checker.still_pairs();
+        checker.detour_paths = checker.detour_paths();
         checker.find_still_links();
         checker
+    }
+
+    /// [`DenseChecker::detour_paths`].
+    fn detour_paths(&self) -> Vec<f64> {
+        let unit: Vec<f64> = (0..self.world.robot().dof())
+            .map(|j| {
+                let moving = self.margins.moving.get(j).copied().unwrap_or(true);
+                if moving {
+                    1.0
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        self.pairs
+            .iter()
+            .map(|pair| match (pair.x, pair.y) {
+                (Body::Link(x), Body::Link(y)) => self.bounds.pair_path(x, y, &unit),
+                _ => 0.0,
+            })
+            .collect()
     }
 
     /// The deviation margin (rad) of the step from `a` to `b`.
@@ -834,40 +884,51 @@ impl<'a> DenseChecker<'a> {
                 } else {
                     lerp(&waypoints[k], &waypoints[k + 1], t)
                 };
-                let state = self.visit(q, k as f64 + t, previous.as_ref(), tally)?;
-                if let Some(before) = &previous {
-                    self.sweep(before, &state, tally)?;
+                let (state, travel) = self.visit(q, k as f64 + t, previous.as_ref(), tally)?;
+                if let (Some(before), Some(travel)) = (&previous, travel) {
+                    self.sweep(before, &state, travel, tally)?;
                 }
-                previous = Some(state);
+                if let Some(done) = previous.replace(state) {
+                    self.recycle(done);
+                }
             }
         }
         Ok(())
     }
 
     /// Places and checks one state, reached by a straight step from `from` (the last state
-    /// proven, whose clearances [`DenseChecker::clearance`] holds) if given.
+    /// proven, whose clearances [`DenseChecker::clearance`] holds) if given; with the bounds on
+    /// that step's travel ([`DenseChecker::travel`]), which its proof reads again.
     fn visit(
         &mut self,
         q: Vec<f64>,
         at: f64,
         from: Option<&Placed<'a>>,
         tally: &mut Tally,
-    ) -> Result<Placed<'a>, Failed> {
+    ) -> Result<(Placed<'a>, Option<StepTravel>), Failed> {
         tally.states += 1;
         let state = self
             .place(q, at)
             .map_err(|(check, detail)| Failed { check, at, detail })?;
-        let travel = from.and_then(|from| self.travel(from, &state).ok());
-        self.check(&state, travel.as_ref())
+        let travel = from.map(|from| self.travel(from, &state));
+        let known_travel = travel.as_ref().and_then(|t| t.as_ref().ok());
+        self.check(&state, known_travel)
             .map_err(|(check, detail)| Failed { check, at, detail })?;
         self.checked_once = true;
         tally.max_theta = tally.max_theta.max(state.theta);
-        Ok(state)
+        Ok((state, travel))
     }
 
-    /// Proves the straight step from `a` to `b` safe, halving it where needed.
-    fn sweep(&mut self, a: &Placed<'a>, b: &Placed<'a>, tally: &mut Tally) -> Result<(), Failed> {
-        let Some(unproven) = self.unproven(a, b) else {
+    /// Proves the straight step from `a` to `b` safe, halving it where needed; `travel` is
+    /// [`DenseChecker::travel`] of the step.
+    fn sweep(
+        &mut self,
+        a: &Placed<'a>,
+        b: &Placed<'a>,
+        travel: StepTravel,
+        tally: &mut Tally,
+    ) -> Result<(), Failed> {
+        let Some(unproven) = self.unproven(a, b, travel) else {
             return Ok(());
         };
         let step = max_abs_difference(&a.q, &b.q);
@@ -893,9 +954,15 @@ impl<'a> DenseChecker<'a> {
                 ),
             });
         }
-        let middle = self.visit(lerp(&a.q, &b.q, 0.5), (a.at + b.at) / 2.0, Some(a), tally)?;
-        self.sweep(a, &middle, tally)?;
-        self.sweep(&middle, b, tally)
+        let (middle, first_half) =
+            self.visit(lerp(&a.q, &b.q, 0.5), (a.at + b.at) / 2.0, Some(a), tally)?;
+        if let Some(first_half) = first_half {
+            self.sweep(a, &middle, first_half, tally)?;
+        }
+        let second_half = self.travel(&middle, b);
+        self.sweep(&middle, b, second_half, tally)?;
+        self.recycle(middle);
+        Ok(())
     }
 
     /// The tool's world pose at the current scratch link poses.
@@ -935,10 +1002,12 @@ impl<'a> DenseChecker<'a> {
         }
         robot.link_poses(&q, &world.root_pose(), &mut self.poses);
         if self.still_links.is_empty() {
-            (self.still_links, self.still_centres) = self.placed_links(|_| true);
+            let (mut links, mut centres) = Default::default();
+            self.placed_links(|_| true, &mut links, &mut centres);
+            (self.still_links, self.still_centres) = (links, centres);
         }
-        let link_still = &self.link_still;
-        let (links, group_centres) = self.placed_links(|l| !link_still[l]);
+        let (mut links, mut group_centres) = self.spare.pop().unwrap_or_default();
+        self.placed_links(|l| !self.link_still[l], &mut links, &mut group_centres);
         if !self.tool_present {
             // No tool, no cable, no θ: a cable of length 0 never passes the grasp
             // clearance, so [`DenseChecker::travel`] gives it no travel.
@@ -1003,26 +1072,36 @@ impl<'a> DenseChecker<'a> {
     }
 
     /// The shapes of the links that `wanted` picks, and their groups' centres, at the scratch
-    /// link poses, link after link.
-    fn placed_links(&self, wanted: impl Fn(usize) -> bool) -> (Vec<Placement<'a>>, Vec<Point3>) {
+    /// link poses, link after link, into `shapes` and `centres` (emptied first).
+    fn placed_links(
+        &self,
+        wanted: impl Fn(usize) -> bool,
+        shapes: &mut Vec<Placement<'a>>,
+        centres: &mut Vec<Point3>,
+    ) {
         let hulls = self.hulls;
         let chosen = || {
             let links = self.world.robot().links().iter().zip(&self.poses);
             links.enumerate().filter(|(l, _)| wanted(*l))
         };
-        let shapes = chosen()
-            .flat_map(|(l, (link, pose))| {
-                link.collision
-                    .iter()
-                    .zip(&hulls.links[l])
-                    .map(move |(s, data)| Placement::of(&*s.shape, data, pose * s.origin))
-            })
-            .collect();
-        let centres = chosen()
-            .filter(|(l, _)| !hulls.groups[*l].is_empty())
-            .flat_map(|(l, (_, pose))| hulls.groups[l].iter().map(move |g| pose * g.centre))
-            .collect();
-        (shapes, centres)
+        shapes.clear();
+        shapes.extend(chosen().flat_map(|(l, (link, pose))| {
+            link.collision
+                .iter()
+                .zip(&hulls.links[l])
+                .map(move |(s, data)| Placement::of(&*s.shape, data, pose * s.origin))
+        }));
+        centres.clear();
+        centres.extend(
+            chosen()
+                .filter(|(l, _)| !hulls.groups[*l].is_empty())
+                .flat_map(|(l, (_, pose))| hulls.groups[l].iter().map(move |g| pose * g.centre)),
+        );
+    }
+
+    /// Keeps the buffers of a state no longer needed for the next one placed.
+    fn recycle(&mut self, state: Placed<'a>) {
+        self.spare.push((state.links, state.group_centres));
     }
 
     /// The shapes of `body` at `state`.
@@ -1149,12 +1228,14 @@ impl<'a> DenseChecker<'a> {
         state: &Placed<'a>,
         travel: Option<&Travel>,
     ) -> Result<(), (CheckKind, String)> {
-        let pairs = self.pairs.iter().zip(&self.axes).zip(&self.still);
-        for (((pair, axes), &still), &known) in pairs.zip(&self.clearance) {
+        let pairs = self.pairs.iter().zip(&self.slots).zip(&self.axes);
+        for (((pair, &slots), axes), (&still, &known)) in
+            pairs.zip(self.still.iter().zip(&self.clearance))
+        {
             if still && self.checked_once {
                 continue;
             }
-            if travel.is_some_and(|travel| known > travel.of(pair.x) + travel.of(pair.y)) {
+            if travel.is_some_and(|travel| known > travel.of_pair(slots)) {
                 continue;
             }
             if touch(self.body(pair.x, state), self.body(pair.y, state), axes) {
@@ -1183,7 +1264,7 @@ impl<'a> DenseChecker<'a> {
     /// How far everything can travel along the straight step from `a` to `b` (and, with a
     /// deviation margin, out to the tube's edge and back); `Err` when the cable's end may come
     /// or go within the step (it passes the grasp clearance).
-    fn travel(&self, a: &Placed<'a>, b: &Placed<'a>) -> Result<Travel, Unproven> {
+    fn travel(&self, a: &Placed<'a>, b: &Placed<'a>) -> StepTravel {
         // Along the step, and out to the tube's edge and back on every joint.
         // Only the joints that move along the motion stray: the curve lies in the affine
         // span of the waypoints, where the others keep their value.
@@ -1198,25 +1279,14 @@ impl<'a> DenseChecker<'a> {
                 })
                 .collect();
         let link_count = self.world.robot().links().len();
-        let links = (0..link_count)
-            .map(|l| self.bounds.link_path(l, &dq))
-            .collect();
+        let mut bodies = Vec::with_capacity(link_count + 3);
+        bodies.extend((0..link_count).map(|l| self.bounds.link_path(l, &dq)));
         let detour = (detour > 0.0).then(|| {
             let along: Vec<f64> = b.q.iter().zip(&a.q).map(|(y, x)| y - x).collect();
-            let out_and_back = (0..along.len())
-                .map(|j| {
-                    let moving = self.margins.moving.get(j).copied().unwrap_or(true);
-                    if moving {
-                        detour
-                    } else {
-                        0.0
-                    }
-                })
-                .collect();
             let step = (0..link_count)
                 .map(|l| self.bounds.link_path(l, &along))
                 .collect();
-            (step, out_and_back)
+            (step, detour)
         });
         let (tool, connection, turn) = match self.holder {
             Some((tip, _)) => (
@@ -1252,19 +1322,19 @@ impl<'a> DenseChecker<'a> {
             ReferenceDirection::Cable if shortest > 0.0 => connection / shortest,
             ReferenceDirection::Cable => f64::INFINITY,
         };
+        bodies.extend([tool, cable, 0.0]);
         Ok(Travel {
-            links,
+            bodies,
             detour,
-            tool,
-            cable,
             theta: turn + reference_turn,
         })
     }
 
-    /// The first pair (or θ) not proven safe along the straight step from `a` to `b`, if any.
-    /// When all are proven, the pairs' clearance bounds move on to `b`.
-    fn unproven(&mut self, a: &Placed<'a>, b: &Placed<'a>) -> Option<Unproven> {
-        let travel = match self.travel(a, b) {
+    /// The first pair (or θ) not proven safe along the straight step from `a` to `b`, if any,
+    /// given the step's `travel`. When all are proven, the pairs' clearance bounds move on to
+    /// `b`.
+    fn unproven(&mut self, a: &Placed<'a>, b: &Placed<'a>, travel: StepTravel) -> Option<Unproven> {
+        let travel = match travel {
             Ok(travel) => travel,
             Err(unproven) => return Some(unproven),
         };
@@ -1280,25 +1350,48 @@ impl<'a> DenseChecker<'a> {
                 });
             }
         }
-        for (i, pair) in self.pairs.iter().enumerate() {
-            let mut reach = travel.of(pair.x) + travel.of(pair.y);
-            let known = self.clearance[i];
+        let mut next = std::mem::take(&mut self.next_clearance);
+        let unproven = self.prove_pairs(a, b, &travel, &mut next);
+        if unproven.is_none() {
+            next = std::mem::replace(&mut self.clearance, next);
+        }
+        self.next_clearance = next;
+        unproven
+    }
+
+    /// Proves every pair apart along the step from `a` to `b` (see
+    /// [`DenseChecker::unproven`]), writing their clearance bounds at `b` to `next_clearance`;
+    /// the first pair not proven, if any.
+    fn prove_pairs(
+        &self,
+        a: &Placed<'a>,
+        b: &Placed<'a>,
+        travel: &Travel,
+        next_clearance: &mut [f64],
+    ) -> Option<Unproven> {
+        let count = self.pairs.len();
+        let (slots, clearance) = (&self.slots[..count], &self.clearance[..count]);
+        let next_clearance = &mut next_clearance[..count];
+        for i in 0..count {
+            let mut reach = travel.of_pair(slots[i]);
+            let known = clearance[i];
             if known > reach {
                 // Proven by the clearance known at the start, with the two bodies' own travel.
                 // A tighter reach would only tighten the clearance carried on; the verdicts
                 // of later steps do not depend on it (prove_apart's last test is exact at
                 // both ends).
-                self.next_clearance[i] = known - reach;
+                next_clearance[i] = known - reach;
                 continue;
             }
+            let pair = self.pairs[i];
             // Two links' distance changes on the tube's detour only by the joints that are
             // not above both (the step's own travel counted as before).
-            if let (Some((step, out_and_back)), Body::Link(x), Body::Link(y)) =
+            if let (Some((step, detour)), Body::Link(x), Body::Link(y)) =
                 (&travel.detour, pair.x, pair.y)
             {
-                reach = reach.min(step[x] + step[y] + self.bounds.pair_path(x, y, out_and_back));
+                reach = reach.min(step[x] + step[y] + detour * self.detour_paths[i]);
             }
-            self.next_clearance[i] = if reach == 0.0 {
+            next_clearance[i] = if reach == 0.0 {
                 // Neither moves: the checks of the two states decide.
                 known
             } else {
@@ -1310,7 +1403,7 @@ impl<'a> DenseChecker<'a> {
                     Some(clearance) => clearance,
                     None => {
                         return Some(Unproven {
-                            check: self.check_of(pair),
+                            check: self.check_of(&pair),
                             what: format!(
                                 "{} and {} not proven apart",
                                 self.name(pair.x),
@@ -1321,7 +1414,6 @@ impl<'a> DenseChecker<'a> {
                 }
             };
         }
-        std::mem::swap(&mut self.clearance, &mut self.next_clearance);
         None
     }
 }
