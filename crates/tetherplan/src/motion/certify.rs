@@ -49,7 +49,7 @@ use super::blend::{straight_drift, Curve};
 use super::certificate::{Certificate, CheckKind, TrustedPair, Violation};
 use super::description::{Motion, ToolState};
 use super::shape_groups::{self, ShapeGroup};
-use super::sweep::{self, SweepBounds};
+use super::sweep::{self, path_from_factors, SweepBounds};
 use crate::collision::hull::{distance_from, exact_intersection, HullSupport};
 use crate::collision::AllowReason;
 use crate::math::{Iso3, Point3, Vec3};
@@ -630,7 +630,8 @@ struct Travel {
     /// Per body, at its [`Body::slot`].
     bodies: Vec<f64>,
     /// With a detour (a blend's tube): each link's travel along the step alone, and the
-    /// detour's travel (rad) on each joint that moves along the motion (2 δ).
+    /// detour's travel on each joint that moves along the motion (2 δ; rad, or m for a
+    /// prismatic joint).
     detour: Option<(Vec<f64>, f64)>,
     theta: f64,
 }
@@ -676,10 +677,12 @@ struct DenseChecker<'a> {
     pairs: Vec<Pair>,
     /// Each pair's two [`Body::slot`]s.
     slots: Vec<[usize; 2]>,
-    /// For each pair of links, how far their distance changes per radian of a detour on
-    /// every joint that moves along the motion ([`SweepBounds::pair_path`], which is linear
-    /// in the joints' travel); 0 for other pairs.
-    detour_paths: Vec<f64>,
+    /// The factors of each pair of links' [`SweepBounds::pair_path`] on a detour of the same
+    /// travel on every joint that moves along the motion ([`SweepBounds::pair_path_factors`]):
+    /// pair `i`'s are `detour_factors[s..m]` (its first link's) and `[m..e]` (its second's),
+    /// `[s, m, e] = detour_split[i]`; none for other pairs.
+    detour_factors: Vec<f64>,
+    detour_split: Vec<[usize; 3]>,
     /// For each pair, whether neither body moves along the motion: the pair is the same at
     /// every state (bitwise: its joints keep their values), so checking it once is enough.
     still: Vec<bool>,
@@ -789,7 +792,8 @@ impl<'a> DenseChecker<'a> {
             moving_group_start: Vec::new(),
             still_links: Vec::new(),
             still_centres: Vec::new(),
-            detour_paths: Vec::new(),
+            detour_factors: Vec::new(),
+            detour_split: Vec::new(),
             pairs,
             slots,
             poses: vec![Iso3::identity(); world.robot().links().len()],
@@ -797,30 +801,30 @@ impl<'a> DenseChecker<'a> {
             margins: Margins::new(motion.waypoints, motion.blends),
         };
         checker.still = checker.still_pairs();
-        checker.detour_paths = checker.detour_paths();
+        (checker.detour_factors, checker.detour_split) = checker.detour_factors();
         checker.find_still_links();
         checker
     }
 
-    /// [`DenseChecker::detour_paths`].
-    fn detour_paths(&self) -> Vec<f64> {
-        let unit: Vec<f64> = (0..self.world.robot().dof())
-            .map(|j| {
-                let moving = self.margins.moving.get(j).copied().unwrap_or(true);
-                if moving {
-                    1.0
-                } else {
-                    0.0
-                }
+    /// [`DenseChecker::detour_factors`] and [`DenseChecker::detour_split`].
+    fn detour_factors(&self) -> (Vec<f64>, Vec<[usize; 3]>) {
+        let mut factors = Vec::new();
+        let split = self
+            .pairs
+            .iter()
+            .map(|pair| {
+                let start = factors.len();
+                let firsts = match (pair.x, pair.y) {
+                    (Body::Link(x), Body::Link(y)) => {
+                        self.bounds
+                            .pair_path_factors(x, y, &self.margins.moving, &mut factors)
+                    }
+                    _ => 0,
+                };
+                [start, start + firsts, factors.len()]
             })
             .collect();
-        self.pairs
-            .iter()
-            .map(|pair| match (pair.x, pair.y) {
-                (Body::Link(x), Body::Link(y)) => self.bounds.pair_path(x, y, &unit),
-                _ => 0.0,
-            })
-            .collect()
+        (factors, split)
     }
 
     /// The deviation margin (rad) of the step from `a` to `b`.
@@ -885,7 +889,9 @@ impl<'a> DenseChecker<'a> {
                     lerp(&waypoints[k], &waypoints[k + 1], t)
                 };
                 let (state, travel) = self.visit(q, k as f64 + t, previous.as_ref(), tally)?;
-                if let (Some(before), Some(travel)) = (&previous, travel) {
+                if let Some(before) = &previous {
+                    // `visit` bounded the step from `before`; never skip its proof.
+                    let travel = travel.unwrap_or_else(|| self.travel(before, &state));
                     self.sweep(before, &state, travel, tally)?;
                 }
                 if let Some(done) = previous.replace(state) {
@@ -956,9 +962,8 @@ impl<'a> DenseChecker<'a> {
         }
         let (middle, first_half) =
             self.visit(lerp(&a.q, &b.q, 0.5), (a.at + b.at) / 2.0, Some(a), tally)?;
-        if let Some(first_half) = first_half {
-            self.sweep(a, &middle, first_half, tally)?;
-        }
+        let first_half = first_half.unwrap_or_else(|| self.travel(a, &middle));
+        self.sweep(a, &middle, first_half, tally)?;
         let second_half = self.travel(&middle, b);
         self.sweep(&middle, b, second_half, tally)?;
         self.recycle(middle);
@@ -1389,7 +1394,10 @@ impl<'a> DenseChecker<'a> {
             if let (Some((step, detour)), Body::Link(x), Body::Link(y)) =
                 (&travel.detour, pair.x, pair.y)
             {
-                reach = reach.min(step[x] + step[y] + detour * self.detour_paths[i]);
+                let [start, middle, end] = self.detour_split[i];
+                let factors = &self.detour_factors;
+                let (own_x, own_y) = (&factors[start..middle], &factors[middle..end]);
+                reach = reach.min(step[x] + step[y] + path_from_factors(*detour, own_x, own_y));
             }
             next_clearance[i] = if reach == 0.0 {
                 // Neither moves: the checks of the two states decide.

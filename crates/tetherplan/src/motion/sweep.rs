@@ -42,6 +42,24 @@ impl Lever {
             LeverKind::Slide => step,
         }
     }
+
+    /// [`Lever::path`] per unit of this joint's travel: the path is the travel times this,
+    /// to the last bit.
+    fn factor(&self, reach: f64) -> f64 {
+        match self.kind {
+            LeverKind::Turn { to_origin } => to_origin + reach,
+            LeverKind::Slide => 1.0,
+        }
+    }
+}
+
+/// [`SweepBounds::pair_path`] from the factors of [`SweepBounds::pair_path_factors`] (`a`'s
+/// and `b`'s) when every moving joint travels `travel`: the same terms, summed in the same
+/// order, so the same bound to the last bit (the still joints' terms, zeros, left out, can
+/// only change the sign of a zero).
+pub fn path_from_factors(travel: f64, a: &[f64], b: &[f64]) -> f64 {
+    let own = |factors: &[f64]| -> f64 { factors.iter().map(|f| travel * f).sum() };
+    own(a) + own(b)
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -120,13 +138,7 @@ impl SweepBounds {
     /// is, so only the others count (each on the link it is above). At most
     /// `link_path(a, dq) + link_path(b, dq)`.
     pub fn pair_path(&self, a: usize, b: usize, dq: &[f64]) -> f64 {
-        // A link's levers run from the root down, so the joints above both links are the
-        // levers the two lists begin with.
-        let shared = self.levers[a]
-            .iter()
-            .zip(&self.levers[b])
-            .take_while(|(x, y)| x.joint == y.joint)
-            .count();
+        let shared = self.shared_levers(a, b);
         let own = |link: usize| -> f64 {
             self.levers[link][shared..]
                 .iter()
@@ -134,6 +146,41 @@ impl SweepBounds {
                 .sum()
         };
         own(a) + own(b)
+    }
+
+    /// The factors of [`SweepBounds::pair_path`] when the joints flagged in `moving` (one flag
+    /// per configuration value; a missing one counts as moving) all travel the same, and the
+    /// others not at all: the bound is then [`path_from_factors`] of that travel. Appends
+    /// `a`'s factors, then `b`'s, to `out`, and returns how many are `a`'s.
+    pub fn pair_path_factors(
+        &self,
+        a: usize,
+        b: usize,
+        moving: &[bool],
+        out: &mut Vec<f64>,
+    ) -> usize {
+        let shared = self.shared_levers(a, b);
+        let own = |link: usize| {
+            self.levers[link][shared..]
+                .iter()
+                .filter(|lever| moving.get(lever.dof).copied().unwrap_or(true))
+                .map(move |lever| lever.factor(self.reach[link]))
+        };
+        let before = out.len();
+        out.extend(own(a));
+        let count = out.len() - before;
+        out.extend(own(b));
+        count
+    }
+
+    /// How many levers `a` and `b` share: a link's levers run from the root down, so the
+    /// joints above both links are the levers the two lists begin with.
+    fn shared_levers(&self, a: usize, b: usize) -> usize {
+        self.levers[a]
+            .iter()
+            .zip(&self.levers[b])
+            .take_while(|(x, y)| x.joint == y.joint)
+            .count()
     }
 
     /// Whether `link` moves when the joints flagged in `moving` (one flag per configuration
@@ -231,6 +278,30 @@ mod tests {
         assert!((bounds.pair_path(2, 1, &[0.1, 0.0])).abs() < 1e-12);
         // Against the base, which nothing moves, the whole path counts.
         assert!((bounds.pair_path(0, 2, &[0.1, 0.0]) - 0.09).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_pair_path_from_its_factors_is_the_same_bound() {
+        let robot = arm();
+        let bounds = SweepBounds::new(&robot);
+        for moving in [[true, true], [true, false], [false, true]] {
+            for travel in [0.013, 0.1, 1.0 / 3.0, 0.7] {
+                let dq: Vec<f64> = moving
+                    .iter()
+                    .map(|&m| if m { travel } else { 0.0 })
+                    .collect();
+                for (a, b) in [(0, 1), (0, 2), (1, 2), (2, 1), (2, 2)] {
+                    let mut factors = vec![9.0];
+                    let firsts = bounds.pair_path_factors(a, b, &moving, &mut factors);
+                    let (x, y) = factors[1..].split_at(firsts);
+                    assert_eq!(
+                        path_from_factors(travel, x, y),
+                        bounds.pair_path(a, b, &dq),
+                        "links {a} and {b}, moving {moving:?}, travel {travel}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

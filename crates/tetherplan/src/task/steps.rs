@@ -1133,11 +1133,8 @@ fn first_invalid(checker: &ArmChecker, dense: &[Vec<f64>]) -> Option<String> {
         valid.clear();
         valid.resize(chunk.len(), false);
         checker.check_many(&states, &mut valid);
-        let rejected = chunk.iter().zip(&valid).filter(|(_, &ok)| !ok);
-        if let Some(why) = rejected
-            .into_iter()
-            .find_map(|(&i, _)| checker.explain(&dense[i]))
-        {
+        let mut rejected = chunk.iter().zip(&valid).filter(|(_, &ok)| !ok);
+        if let Some(why) = rejected.find_map(|(&i, _)| checker.explain(&dense[i])) {
             return Some(why);
         }
     }
