@@ -20,6 +20,7 @@
 //!
 //! [`Robot::update_link_poses`]: crate::robot::Robot::update_link_poses
 
+use super::interpolate::spread_order;
 use super::planner::StateValidity;
 use crate::collision::screen::{
     ConeAxis, Lanes, Pair, Place, Screen, ScreenCable, ScreenCone, ScreenScratch, ScreenSetup,
@@ -89,6 +90,9 @@ pub struct MotionSpec {
     /// Whether θ must stay within the threshold (only meaningful while the tool is held).
     pub check_theta: bool,
 }
+
+/// States [`ArmChecker::first_rejected`] checks together: two runs of the screen's lanes.
+const SPREAD_BATCH: usize = 8;
 
 /// The validity checker of one motion of one arm.
 pub struct ArmChecker<'w> {
@@ -324,6 +328,29 @@ impl<'w> ArmChecker<'w> {
                 &self.tool_links,
                 &self.cable_links,
             )
+        })
+    }
+
+    /// The index of the first of `states` (arm configurations) in spread order
+    /// ([`spread_order`]: the two ends, then ever finer halvings) that the check rejects;
+    /// `None` when every one is valid. They are checked [`SPREAD_BATCH`] at a time
+    /// ([`ArmChecker::check_many`]) in that order, so an invalid state in the middle of a
+    /// long motion is met about as early as one at a time.
+    pub fn first_rejected(&self, states: &[Vec<f64>]) -> Option<usize> {
+        let order: Vec<usize> = spread_order(states.len()).collect();
+        let mut values = Vec::new();
+        let mut valid = Vec::new();
+        order.chunks(SPREAD_BATCH).find_map(|chunk| {
+            values.clear();
+            values.extend(chunk.iter().flat_map(|&i| states[i].iter().copied()));
+            valid.clear();
+            valid.resize(chunk.len(), false);
+            self.check_many(&values, &mut valid);
+            chunk
+                .iter()
+                .zip(&valid)
+                .find(|(_, &ok)| !ok)
+                .map(|(&i, _)| i)
         })
     }
 

@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::motion::checker::ArmChecker;
-use crate::motion::interpolate::{densify, spread_order};
+use crate::motion::interpolate::densify;
 use crate::motion::ompl::{self, MotionQuery, PlannerSettings};
 use crate::world::Group;
 
@@ -68,8 +68,9 @@ impl FreeMotion<'_> {
         goals.into_iter().find_map(|goal| {
             let path = vec![self.start.clone(), goal.clone()];
             let dense = densify(&path, self.joint_step);
-            spread_order(dense.len())
-                .all(|i| self.checker.check(&dense[i]))
+            self.checker
+                .first_rejected(&dense)
+                .is_none()
                 .then_some(path)
         })
     }

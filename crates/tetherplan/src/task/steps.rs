@@ -28,7 +28,7 @@ use crate::motion::blend::{blend_lengths, Curve};
 use crate::motion::checker::{ArmChecker, CableRule, Carry, MotionSpec};
 use crate::motion::description::Motion;
 use crate::motion::free::{closest, planner_settings, FreeMotion};
-use crate::motion::interpolate::{densify, spread_order};
+use crate::motion::interpolate::densify;
 use crate::motion::linear::straight_line;
 use crate::motion::timing::time_curve;
 use crate::plan::{Certificate, GripEvent, GripKind, Plan, Segment, SegmentKind, ToolState};
@@ -347,8 +347,11 @@ impl<'w> Stepper<'w> {
         )
         .ok_or_else(|| "the IK branch breaks along the straight line".to_string())?;
         let dense = densify(&path, self.settings.certify.max_joint_step);
-        match first_invalid(checker, &dense) {
-            Some(why) => Err(why),
+        match checker.first_rejected(&dense) {
+            // The batched check answers as the exact one, which says why.
+            Some(i) => Err(checker
+                .explain(&dense[i])
+                .unwrap_or_else(|| format!("state {i} of the straight line is rejected"))),
             None => Ok(path),
         }
     }
@@ -1114,31 +1117,6 @@ fn usable<T>(
     } else {
         Ok(ok)
     }
-}
-
-/// States checked together by [`first_invalid`]: two runs of the sphere screen's lanes.
-const STRAIGHT_BATCH: usize = 8;
-
-/// Why the first state of `dense` in spread order ([`spread_order`]) that `checker` rejects
-/// is invalid, in words; `None` when every state is valid. The states are checked
-/// [`STRAIGHT_BATCH`] at a time ([`ArmChecker::check_many`], which answers as the exact
-/// check), in that order, and the first rejected one explained.
-fn first_invalid(checker: &ArmChecker, dense: &[Vec<f64>]) -> Option<String> {
-    let order: Vec<usize> = spread_order(dense.len()).collect();
-    let mut states = Vec::new();
-    let mut valid = Vec::new();
-    for chunk in order.chunks(STRAIGHT_BATCH) {
-        states.clear();
-        states.extend(chunk.iter().flat_map(|&i| dense[i].iter().copied()));
-        valid.clear();
-        valid.resize(chunk.len(), false);
-        checker.check_many(&states, &mut valid);
-        let mut rejected = chunk.iter().zip(&valid).filter(|(_, &ok)| !ok);
-        if let Some(why) = rejected.find_map(|(&i, _)| checker.explain(&dense[i])) {
-            return Some(why);
-        }
-    }
-    None
 }
 
 /// The distinct reasons of failed branches, in the order first met.
