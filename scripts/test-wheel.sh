@@ -28,7 +28,9 @@ if [ -z "${WHEEL:-}" ]; then
   rm -f target/wheels/tetherplan-*.whl
   # --auditwheel repair: copy every shared library outside the manylinux policy (OMPL, boost)
   # into the wheel and point the extension's RPATH at it (patchelf, from PyPI above).
-  PATH="$root/$build/bin:$PATH" CARGO_TARGET_DIR="$root/target" \
+  # RUSTFLAGS set (empty unless the caller chose flags) replaces .cargo/config.toml's
+  # target-cpu=x86-64-v3: a manylinux wheel must run on any x86-64 CPU.
+  PATH="$root/$build/bin:$PATH" CARGO_TARGET_DIR="$root/target" RUSTFLAGS="${RUSTFLAGS-}" \
     "$build/bin/maturin" build --release --strip --auditwheel repair \
     --manifest-path python/Cargo.toml --out target/wheels
   WHEEL=$(ls target/wheels/tetherplan-*.whl)
