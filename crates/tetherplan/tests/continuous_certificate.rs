@@ -5,7 +5,7 @@ mod support;
 
 use tetherplan::math::Iso3;
 use tetherplan::motion::blend::Curve;
-use tetherplan::motion::certify::{certify_motion, CertifySettings};
+use tetherplan::motion::certify::{certify_motion, certify_retrying, CertifySettings};
 use tetherplan::motion::description::Motion;
 use tetherplan::plan::{Certificate, CheckKind, Segment, SegmentKind, ToolState};
 use tetherplan::scene::{ObstacleConfig, Pose, Shape};
@@ -207,4 +207,137 @@ fn a_blend_is_refused_where_the_polyline_is_clear_by_less_than_its_deviation() {
     assert!(polyline.certified, "{:?}", polyline.failure);
     let failure = blended.failure.expect("the blended motion fails");
     assert!(failure.detail.contains("pebble"), "{failure:?}");
+}
+
+/// A world of the paper scene with 5 mm pebbles at `at` (world points), named `pebble 0`, …
+fn with_pebbles(scene: &tetherplan::scene::Scene, at: &[tetherplan::math::Vec3]) -> World {
+    let mut builder = WorldBuilder::from_config(&scene.config);
+    for (i, p) in at.iter().enumerate() {
+        builder = builder.obstacle(ObstacleConfig {
+            name: format!("pebble {i}"),
+            shape: Shape::Sphere { radius: 0.005 },
+            pose: Pose {
+                xyz: [p.x, p.y, p.z],
+                rpy_deg: [0.0; 3],
+            },
+        });
+    }
+    builder.build().expect("the paper world with pebbles")
+}
+
+/// A walk certified again with other blends goes on from where the blends part, and gives
+/// each time the certificate that certifying those blends from the start gives, to the last
+/// bit. Along a path of four corners, pebble 1 touches the finger at the last corner (every
+/// choice is refused there, late in the walk) and pebble 0 lies off the first corner, where
+/// the polyline passes it and the blend does not: a blend added there after a refusal at the
+/// last corner must be refused at the first, so the walk goes back that far.
+#[test]
+fn certifying_other_blends_again_gives_the_certificates_of_a_fresh_walk() {
+    let scene = support::paper();
+    let world = &scene.world;
+    let group = world.arm("left_arm").expect("left arm");
+    let mut path = vec![world.home_configuration()];
+    for (joint, turn) in [(0, 20f64), (1, 20f64), (0, 20f64), (1, 20f64), (0, 20f64)] {
+        let mut arm = arm_values(&path[path.len() - 1], group.chain());
+        arm[joint] += turn.to_radians();
+        let mut q = path[path.len() - 1].clone();
+        set_arm(&mut q, group.chain(), &arm);
+        path.push(q);
+    }
+    let tool = ToolState::Resting {
+        pose: scene.task.start,
+    };
+    fn motion<'a>(path: &'a [Vec<f64>], blends: &'a [f64], tool: &'a ToolState) -> Motion<'a> {
+        Motion {
+            waypoints: path,
+            blends,
+            tool,
+            tool_was_grasped: false,
+            gripping: None,
+        }
+    }
+    let b = 0.01;
+    let only_first = [0.0, b, 0.0, 0.0, 0.0, 0.0];
+    let finger = world
+        .robot()
+        .link_index("left_finger_a")
+        .expect("the paper robot's left finger");
+    let centre_at = |q: &[f64]| world.link_poses(q)[finger].translation.vector;
+    let corner = centre_at(&path[1]);
+    let curve = Curve::new(&path, &only_first);
+    // The arc's middle: its point nearest the corner.
+    let gap = |q: &[f64]| {
+        q.iter()
+            .zip(&path[1])
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>()
+    };
+    let middle = (0..=2000)
+        .map(|i| curve.point(curve.length() * i as f64 / 2000.0))
+        .min_by(|x, y| gap(x).total_cmp(&gap(y)))
+        .expect("points of the curve");
+    let outwards = (corner - centre_at(&middle)).normalize();
+    let settings = CertifySettings::default();
+    let last_corner = centre_at(&path[4]);
+    let world_at =
+        |mm: f64| with_pebbles(&scene, &[corner + outwards * (mm / 1000.0), last_corner]);
+    // Pebble 0 as near as the polyline passes it, to 1 µm, then halfway to where the blend does.
+    let passes_from = |blends: &[f64]| {
+        let (mut fails, mut passes) = (0.0, 150.0);
+        while passes - fails > 1e-3 {
+            let mm = 0.5 * (fails + passes);
+            let refused =
+                certify_motion(&world_at(mm), 0, &motion(&path, blends, &tool), &settings)
+                    .failure
+                    .is_some_and(|f| f.detail.contains("pebble 0"));
+            if refused {
+                fails = mm;
+            } else {
+                passes = mm;
+            }
+        }
+        passes
+    };
+    let (for_polyline, for_blend) = (passes_from(&[]), passes_from(&only_first));
+    assert!(
+        for_blend > for_polyline + 0.01,
+        "{for_polyline} {for_blend}"
+    );
+    let pebbles = world_at(0.5 * (for_polyline + for_blend));
+    let first = [0.0, 0.0, b, b, b, 0.0];
+    let mut next = vec![
+        vec![0.0; 6],
+        vec![0.0, b, b, b, 0.0, 0.0],
+        vec![0.0, 0.0, b / 2.0, b, 0.0, 0.0],
+        vec![0.0, 0.0, b, b, b / 4.0, 0.0],
+    ];
+    let mut refused = Vec::new();
+    let (last, last_blends) = certify_retrying(
+        &pebbles,
+        0,
+        &motion(&path, &first, &tool),
+        &settings,
+        |certificate, blends| {
+            refused.push((blends.clone(), certificate.clone()));
+            next.pop().map(|then| *blends = then).is_some()
+        },
+    );
+    assert_eq!(refused.len(), 5, "every blend choice refused: {refused:?}");
+    assert_eq!(last_blends, vec![0.0; 6]);
+    let fresh =
+        |blends: &[f64]| certify_motion(&pebbles, 0, &motion(&path, blends, &tool), &settings);
+    for (k, (blends, certificate)) in refused.iter().enumerate() {
+        let failure = certificate.failure.as_ref().expect("refused");
+        let (pebble, at) = if k == 3 {
+            ("pebble 0", 0.0..2.0)
+        } else {
+            ("pebble 1", 3.0..5.0)
+        };
+        assert!(
+            failure.detail.contains(pebble) && at.contains(&failure.waypoint),
+            "blends {blends:?}: {failure:?}"
+        );
+        assert_eq!(certificate, &fresh(blends), "blends {blends:?}");
+    }
+    assert_eq!(last, fresh(&last_blends));
 }

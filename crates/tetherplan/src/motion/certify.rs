@@ -173,21 +173,58 @@ pub fn certify_motion(
     motion: &Motion,
     settings: &CertifySettings,
 ) -> Certificate {
+    certify_retrying(world, index, motion, settings, |_, _| false).0
+}
+
+/// [`certify_motion`] of `motion`, then of its waypoints with other blends for as long as
+/// `retry` asks: given each refused certificate and its blends, `retry` changes the blends
+/// and returns `true` to certify again, or returns `false` to stop. Returns the last
+/// certificate and the blends it was given.
+///
+/// Each certificate is the one [`certify_motion`] gives for its blends, to the last bit (the
+/// states checked and θ included), but a walk after a refusal does not start again from the
+/// first waypoint: it goes on from the last waypoint it had reached before the first stretch
+/// of the polyline whose margin the new blends change (every step before it was proven with
+/// the same margins, from the same states), with the clearances, separating axes and tally
+/// the first walk had there.
+pub fn certify_retrying(
+    world: &World,
+    index: usize,
+    motion: &Motion,
+    settings: &CertifySettings,
+    mut retry: impl FnMut(&Certificate, &mut Vec<f64>) -> bool,
+) -> (Certificate, Vec<f64>) {
     let hulls = Hulls::new(world, settings.bounds);
     let mut checker = DenseChecker::new(world, &hulls, motion);
-    let mut tally = Tally::default();
-    let outcome = checker.walk(motion.waypoints, settings.max_joint_step, &mut tally);
-    Certificate {
-        certified: outcome.is_ok(),
-        failure: outcome.err().map(|failed| Violation {
-            check: failed.check,
-            segment: index,
-            waypoint: failed.at,
-            detail: failed.detail,
-        }),
-        max_theta_deg: tally.max_theta.to_degrees(),
-        states_checked: tally.states,
-        trusted_pairs: trusted_pairs(world, motion.waypoints),
+    let mut blends = motion.blends.to_vec();
+    let mut checkpoints = Vec::new();
+    loop {
+        let mut tally = Tally::default();
+        let outcome = checker.walk(
+            motion.waypoints,
+            settings.max_joint_step,
+            &mut tally,
+            &mut checkpoints,
+        );
+        let certificate = Certificate {
+            certified: outcome.is_ok(),
+            failure: outcome.err().map(|failed| Violation {
+                check: failed.check,
+                segment: index,
+                waypoint: failed.at,
+                detail: failed.detail,
+            }),
+            max_theta_deg: tally.max_theta.to_degrees(),
+            states_checked: tally.states,
+            trusted_pairs: trusted_pairs(world, motion.waypoints),
+        };
+        if certificate.certified || !retry(&certificate, &mut blends) {
+            return (certificate, blends);
+        }
+        let margins = Margins::new(motion.waypoints, &blends);
+        let same_until = checker.margins.same_until(&margins);
+        checkpoints.retain(|c: &Checkpoint| margins.along[c.waypoint] < same_until);
+        checker.margins = margins;
     }
 }
 
@@ -215,13 +252,6 @@ impl Margins {
                 .collect(),
             None => Vec::new(),
         };
-        if blends.iter().all(|b| !(*b > 0.0)) {
-            return Margins {
-                drift,
-                moving,
-                ..Margins::default()
-            };
-        }
         let mut along = vec![0.0; waypoints.len()];
         for k in 1..waypoints.len() {
             let step = waypoints[k]
@@ -231,6 +261,14 @@ impl Margins {
                 .sum::<f64>()
                 .sqrt();
             along[k] = along[k - 1] + step;
+        }
+        if blends.iter().all(|b| !(*b > 0.0)) {
+            return Margins {
+                along,
+                drift,
+                moving,
+                blends: Vec::new(),
+            };
         }
         let blends = Curve::new(waypoints, blends)
             .blends()
@@ -260,6 +298,20 @@ impl Margins {
             Some(next) => self.along[k] + (at - k as f64).clamp(0.0, 1.0) * (next - self.along[k]),
             None => self.along[last],
         }
+    }
+
+    /// The polyline length before which every step has the same margin by these margins as
+    /// by `other` (of the same waypoints): where the first blend's stretch that only one of
+    /// them has begins (∞ when they have the same blends).
+    fn same_until(&self, other: &Margins) -> f64 {
+        let first_not_in = |a: &Margins, b: &Margins| {
+            a.blends
+                .iter()
+                .filter(|blend| !b.blends.contains(blend))
+                .map(|&(start, _, _)| start)
+                .fold(f64::INFINITY, f64::min)
+        };
+        first_not_in(self, other).min(first_not_in(other, self))
     }
 
     /// The margin of the polyline between waypoint positions `from` and `to`.
@@ -344,7 +396,7 @@ struct Failed {
 }
 
 /// What a walk along a segment met.
-#[derive(Default)]
+#[derive(Debug, Clone, Default)]
 struct Tally {
     max_theta: f64,
     states: usize,
@@ -589,7 +641,22 @@ struct Pair {
     y: Body,
 }
 
+/// A walk's proof up to one waypoint ([`DenseChecker::walk`]): enough to go on from there
+/// as the walk would have.
+struct Checkpoint<'a> {
+    waypoint: usize,
+    /// The state at the waypoint.
+    state: Placed<'a>,
+    tally: Tally,
+    /// [`DenseChecker::clearance`] and [`DenseChecker::checked_once`] there.
+    clearance: Vec<f64>,
+    checked_once: bool,
+    /// [`DenseChecker::axes`] there, pair after pair.
+    axes: Vec<Vec3>,
+}
+
 /// Everything the checks read of one state.
+#[derive(Clone)]
 struct Placed<'a> {
     /// Position along the segment, in waypoints.
     at: f64,
@@ -834,11 +901,15 @@ impl<'a> DenseChecker<'a> {
 
     /// Checks the states along `waypoints`, at most `max_step` apart, and proves the
     /// segment safe between each two.
+    ///
+    /// The walk goes on from the last of `checkpoints` if there is one (then `tally` becomes
+    /// its tally), and adds one at each waypoint it then reaches but the last.
     fn walk(
         &mut self,
         waypoints: &[Vec<f64>],
         max_step: f64,
         tally: &mut Tally,
+        checkpoints: &mut Vec<Checkpoint<'a>>,
     ) -> Result<(), Failed> {
         if let Some(arm) = &self.unknown_arm {
             return Err(Failed {
@@ -874,14 +945,20 @@ impl<'a> DenseChecker<'a> {
             }
         }
         let mut previous: Option<Placed> = None;
-        for k in 0..=last {
+        let mut start = 0;
+        if let Some(checkpoint) = checkpoints.last() {
+            previous = Some(self.restore(checkpoint, tally));
+            start = checkpoint.waypoint;
+        }
+        for k in start..=last {
             let steps = if k == last {
                 1
             } else {
                 let gap = max_abs_difference(&waypoints[k], &waypoints[k + 1]);
                 ((gap / max_step).ceil() as usize).max(1)
             };
-            for s in 0..steps {
+            let resumed = k == start && previous.is_some();
+            for s in usize::from(resumed)..steps {
                 let t = s as f64 / steps as f64;
                 let q = if k == last {
                     waypoints[k].clone()
@@ -897,9 +974,37 @@ impl<'a> DenseChecker<'a> {
                 if let Some(done) = previous.replace(state) {
                     self.recycle(done);
                 }
+                if s == 0 && k < last {
+                    if let Some(state) = &previous {
+                        checkpoints.push(self.checkpoint(k, state, tally));
+                    }
+                }
             }
         }
         Ok(())
+    }
+
+    /// What the walk has proven when it reaches waypoint `waypoint` at `state`.
+    fn checkpoint(&self, waypoint: usize, state: &Placed<'a>, tally: &Tally) -> Checkpoint<'a> {
+        Checkpoint {
+            waypoint,
+            state: state.clone(),
+            tally: tally.clone(),
+            clearance: self.clearance.clone(),
+            checked_once: self.checked_once,
+            axes: self.axes.iter().flatten().map(Cell::get).collect(),
+        }
+    }
+
+    /// The walk's proof as at `checkpoint`, into `tally`; its state, to walk on from.
+    fn restore(&mut self, checkpoint: &Checkpoint<'a>, tally: &mut Tally) -> Placed<'a> {
+        tally.clone_from(&checkpoint.tally);
+        self.clearance.clone_from(&checkpoint.clearance);
+        for (axis, &saved) in self.axes.iter().flatten().zip(&checkpoint.axes) {
+            axis.set(saved);
+        }
+        self.checked_once = checkpoint.checked_once;
+        checkpoint.state.clone()
     }
 
     /// Places and checks one state, reached by a straight step from `from` (the last state

@@ -2,24 +2,16 @@
 //! checker as it is planned, and which refusals end the step.
 
 use crate::error::{Error, NoPlanCause, Result};
-use crate::motion::certify::{certify_motion, discontinuity, refused, CertifySettings};
+use crate::motion::certify::{certify_retrying, discontinuity, refused, CertifySettings};
 use crate::motion::description::Motion;
 use crate::plan::{Certificate, CheckKind};
 use crate::world::World;
 
-/// Certifies `motion`, the step called `name` that becomes segment `index` of the plan. A
-/// motion the certifier refuses is a failed motion ([`Error::NoPlan`]), except that an
+/// `certificate`, of the step called `name`, or the failed motion its refusal makes: a motion
+/// the certifier refuses is a failed motion ([`Error::NoPlan`]), except that an
 /// unconstrained task keeps motions whose only fault is θ or the cable: reporting those is
 /// what the unconstrained mode is for.
-pub(super) fn certify_step(
-    world: &World,
-    index: usize,
-    motion: &Motion,
-    settings: &CertifySettings,
-    constrained: bool,
-    name: &str,
-) -> Result<Certificate> {
-    let certificate = certify_motion(world, index, motion, settings);
+fn judged(certificate: Certificate, constrained: bool, name: &str) -> Result<Certificate> {
     if let Some(failure) = &certificate.failure {
         let tether_only = matches!(
             failure.check,
@@ -42,12 +34,15 @@ pub(super) fn certify_step(
 /// with smaller blends next to the refusal, before the whole polyline is certified instead.
 const BLEND_RETRIES: usize = 3;
 
-/// Certifies `motion` as [`certify_step`] does, along its blended curve when it has blends.
+/// Certifies `motion`, the step called `name` that becomes segment `index` of the plan, as
+/// [`judged`], along its blended curve when it has blends.
 /// Where the certifier cannot prove the curve, the blends of the corners next to the refusal
 /// shrink to a quarter, then to nothing (the motion stops there), and the curve is certified
 /// again, up to [`BLEND_RETRIES`] times; then the motion is certified (and will be timed)
-/// along its polyline, so the verdict on the path is the polyline's. Returns the certificate and the
-/// blends it proved (all zero for the polyline).
+/// along its polyline, so the verdict on the path is the polyline's. Returns the certificate
+/// and the blends it proved (all zero for the polyline). The certifier goes on from where a
+/// refused curve and the next one part ([`certify_retrying`]), with the same certificates as
+/// certifying each curve from its start.
 pub(super) fn certify_blended(
     world: &World,
     index: usize,
@@ -56,49 +51,62 @@ pub(super) fn certify_blended(
     constrained: bool,
     name: &str,
 ) -> Result<(Certificate, Vec<f64>)> {
-    let mut blends = motion.blends.to_vec();
-    for _ in 0..=BLEND_RETRIES {
-        if !blends.iter().any(|b| *b > 0.0) {
-            break;
-        }
-        let blended = Motion {
-            blends: &blends,
-            ..*motion
-        };
-        let certificate = certify_motion(world, index, &blended, settings);
-        let Some(failure) = &certificate.failure else {
-            return Ok((certificate, blends));
-        };
-        // A blend rounds its corner within half of each leg beside it: a refusal between two
-        // corners is near the blends of those two, the nearest blended waypoints on either
-        // side. Each is first cut to a quarter (a quarter of the deviation), then removed.
-        let at = failure.waypoint.max(0.0);
-        let before = (0..=at.floor() as usize)
-            .rev()
-            .find(|&i| blends.get(i).is_some_and(|b| *b > 0.0));
-        let after = (at.ceil() as usize..blends.len()).find(|&i| blends[i] > 0.0);
-        let mut changed = false;
-        for i in [before, after.filter(|&a| Some(a) != before)]
-            .into_iter()
-            .flatten()
-        {
-            changed = true;
-            blends[i] = if blends[i] == motion.blends[i] {
-                blends[i] / 4.0
-            } else {
-                0.0
-            };
-        }
-        if !changed {
-            break;
-        }
-    }
-    let polyline = Motion {
-        blends: &[],
+    let polyline = vec![0.0; motion.blends.len()];
+    let blended = Motion {
+        blends: if motion.blends.iter().any(|b| *b > 0.0) {
+            motion.blends
+        } else {
+            &polyline
+        },
         ..*motion
     };
-    let certificate = certify_step(world, index, &polyline, settings, constrained, name)?;
-    Ok((certificate, vec![0.0; motion.blends.len()]))
+    let mut refusals = 0;
+    let (certificate, blends) =
+        certify_retrying(world, index, &blended, settings, |refused, blends| {
+            if !blends.iter().any(|b| *b > 0.0) {
+                return false;
+            }
+            refusals += 1;
+            if refusals > BLEND_RETRIES || !shrink_near(refused_at(refused), motion.blends, blends)
+            {
+                blends.fill(0.0);
+            }
+            true
+        });
+    if blends.iter().any(|b| *b > 0.0) {
+        return Ok((certificate, blends));
+    }
+    Ok((judged(certificate, constrained, name)?, polyline))
+}
+
+/// The waypoint position where `certificate` was refused (0 if it was not).
+fn refused_at(certificate: &Certificate) -> f64 {
+    certificate.failure.as_ref().map_or(0.0, |f| f.waypoint)
+}
+
+/// Shrinks the blends next to waypoint position `at` (`original` as planned): a blend rounds
+/// its corner within half of each leg beside it, so a refusal between two corners is near the
+/// blends of those two, the nearest blended waypoints on either side. Each is first cut to a
+/// quarter (a quarter of the deviation), then removed. Whether any blend changed.
+fn shrink_near(at: f64, original: &[f64], blends: &mut [f64]) -> bool {
+    let at = at.max(0.0);
+    let before = (0..=at.floor() as usize)
+        .rev()
+        .find(|&i| blends.get(i).is_some_and(|b| *b > 0.0));
+    let after = (at.ceil() as usize..blends.len()).find(|&i| blends[i] > 0.0);
+    let mut changed = false;
+    for i in [before, after.filter(|&a| Some(a) != before)]
+        .into_iter()
+        .flatten()
+    {
+        changed = true;
+        blends[i] = if blends[i] == original[i] {
+            blends[i] / 4.0
+        } else {
+            0.0
+        };
+    }
+    changed
 }
 
 /// The certificate of segment `index` of a finished plan: refused when it does not start at

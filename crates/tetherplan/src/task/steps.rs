@@ -930,7 +930,7 @@ impl<'w> Stepper<'w> {
     }
 
     /// Certifies the motion of `group` along `arm_path` (the other joints where they are) and
-    /// appends it as the next segment; fails as [`certify_step`] does.
+    /// appends it as the next segment; fails as [`certify_blended`] does.
     fn push(
         &mut self,
         group: &Group,
@@ -953,7 +953,7 @@ impl<'w> Stepper<'w> {
 
     /// Certifies the motion of `group` through the full configurations `waypoints` (in a
     /// close or an open, its gripper may touch the tool: [`Motion::gripping`]) and appends it
-    /// as the next segment; fails as [`certify_step`] does.
+    /// as the next segment; fails as [`certify_blended`] does.
     fn push_waypoints(
         &mut self,
         group: &Group,
