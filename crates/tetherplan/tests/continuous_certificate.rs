@@ -108,6 +108,40 @@ fn an_obstacle_met_only_between_two_checked_states_fails_the_certificate() {
     );
 }
 
+/// The left arm's path from home turning one joint after another, `(joint, degrees)`.
+fn turns(world: &World, turns: &[(usize, f64)]) -> Vec<Vec<f64>> {
+    let group = world.arm("left_arm").expect("left arm");
+    let mut path = vec![world.home_configuration()];
+    for &(joint, turn) in turns {
+        let mut arm = arm_values(&path[path.len() - 1], group.chain());
+        arm[joint] += turn.to_radians();
+        let mut q = path[path.len() - 1].clone();
+        set_arm(&mut q, group.chain(), &arm);
+        path.push(q);
+    }
+    path
+}
+
+/// Where the left arm's finger `left_finger_a` is in `world` at a configuration.
+fn finger_at(world: &World) -> impl Fn(&[f64]) -> tetherplan::math::Vec3 + '_ {
+    let finger = world
+        .robot()
+        .link_index("left_finger_a")
+        .expect("the paper robot's left finger");
+    move |q| world.link_poses(q)[finger].translation.vector
+}
+
+/// The motion along `path` with `blends`, the tool at `tool`, nothing gripping.
+fn motion<'a>(path: &'a [Vec<f64>], blends: &'a [f64], tool: &'a ToolState) -> Motion<'a> {
+    Motion {
+        waypoints: path,
+        blends,
+        tool,
+        tool_was_grasped: false,
+        gripping: None,
+    }
+}
+
 /// The certifier proves the blended curve, not only its polyline: a pebble next to a corner
 /// that the polyline keeps clear of, but not by the blend's deviation, fails the blended
 /// motion's certificate and not the polyline's; a blended certificate never passes where the
@@ -116,16 +150,8 @@ fn an_obstacle_met_only_between_two_checked_states_fails_the_certificate() {
 fn a_blend_is_refused_where_the_polyline_is_clear_by_less_than_its_deviation() {
     let scene = support::paper();
     let world = &scene.world;
-    let group = world.arm("left_arm").expect("left arm");
     // Home, the first joint turned by 30°, then the second by 30°: a 90° corner in joint space.
-    let mut path = vec![world.home_configuration()];
-    for (joint, turn) in [(0, 30f64), (1, 30f64)] {
-        let mut arm = arm_values(&path[path.len() - 1], group.chain());
-        arm[joint] += turn.to_radians();
-        let mut q = path[path.len() - 1].clone();
-        set_arm(&mut q, group.chain(), &arm);
-        path.push(q);
-    }
+    let path = turns(world, &[(0, 30.0), (1, 30.0)]);
     // A blend that strays 0.17° from the corner (the default allows 0.25°).
     let blends = [0.0, 0.01, 0.0];
     let curve = Curve::new(&path, &blends);
@@ -134,25 +160,12 @@ fn a_blend_is_refused_where_the_polyline_is_clear_by_less_than_its_deviation() {
     let tool = ToolState::Resting {
         pose: scene.task.start,
     };
-    fn motion<'a>(path: &'a [Vec<f64>], blends: &'a [f64], tool: &'a ToolState) -> Motion<'a> {
-        Motion {
-            waypoints: path,
-            blends,
-            tool,
-            tool_was_grasped: false,
-            gripping: None,
-        }
-    }
     let settings = CertifySettings::default();
     let clear = certify_motion(world, 0, &motion(&path, &blends, &tool), &settings);
     assert!(clear.certified, "{:?}", clear.failure);
     // Pebbles ever farther out from a finger at the corner, away from the arc (which cuts
     // the corner): there the corner's state is the one nearest the pebble.
-    let finger = world
-        .robot()
-        .link_index("left_finger_a")
-        .expect("the paper robot's left finger");
-    let centre_at = |q: &[f64]| world.link_poses(q)[finger].translation.vector;
+    let centre_at = finger_at(world);
     let corner = centre_at(&path[1]);
     let outwards = (corner - centre_at(&curve.point(curve.length() / 2.0))).normalize();
     // The certificates with a pebble `mm` millimetres out.
@@ -235,34 +248,16 @@ fn with_pebbles(scene: &tetherplan::scene::Scene, at: &[tetherplan::math::Vec3])
 fn certifying_other_blends_again_gives_the_certificates_of_a_fresh_walk() {
     let scene = support::paper();
     let world = &scene.world;
-    let group = world.arm("left_arm").expect("left arm");
-    let mut path = vec![world.home_configuration()];
-    for (joint, turn) in [(0, 20f64), (1, 20f64), (0, 20f64), (1, 20f64), (0, 20f64)] {
-        let mut arm = arm_values(&path[path.len() - 1], group.chain());
-        arm[joint] += turn.to_radians();
-        let mut q = path[path.len() - 1].clone();
-        set_arm(&mut q, group.chain(), &arm);
-        path.push(q);
-    }
+    let path = turns(
+        world,
+        &[(0, 20.0), (1, 20.0), (0, 20.0), (1, 20.0), (0, 20.0)],
+    );
     let tool = ToolState::Resting {
         pose: scene.task.start,
     };
-    fn motion<'a>(path: &'a [Vec<f64>], blends: &'a [f64], tool: &'a ToolState) -> Motion<'a> {
-        Motion {
-            waypoints: path,
-            blends,
-            tool,
-            tool_was_grasped: false,
-            gripping: None,
-        }
-    }
     let b = 0.01;
     let only_first = [0.0, b, 0.0, 0.0, 0.0, 0.0];
-    let finger = world
-        .robot()
-        .link_index("left_finger_a")
-        .expect("the paper robot's left finger");
-    let centre_at = |q: &[f64]| world.link_poses(q)[finger].translation.vector;
+    let centre_at = finger_at(world);
     let corner = centre_at(&path[1]);
     let curve = Curve::new(&path, &only_first);
     // The arc's middle: its point nearest the corner.
