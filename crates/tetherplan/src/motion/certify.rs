@@ -173,7 +173,8 @@ pub fn certify_motion(
     motion: &Motion,
     settings: &CertifySettings,
 ) -> Certificate {
-    certify_retrying(world, index, motion, settings, |_, _| false).0
+    let hulls = Hulls::new(world, settings.bounds);
+    DenseChecker::new(world, &hulls, motion).certificate(index, motion, settings, None)
 }
 
 /// [`certify_motion`] of `motion`, then of its waypoints with other blends for as long as
@@ -199,25 +200,7 @@ pub fn certify_retrying(
     let mut blends = motion.blends.to_vec();
     let mut checkpoints = Vec::new();
     loop {
-        let mut tally = Tally::default();
-        let outcome = checker.walk(
-            motion.waypoints,
-            settings.max_joint_step,
-            &mut tally,
-            &mut checkpoints,
-        );
-        let certificate = Certificate {
-            certified: outcome.is_ok(),
-            failure: outcome.err().map(|failed| Violation {
-                check: failed.check,
-                segment: index,
-                waypoint: failed.at,
-                detail: failed.detail,
-            }),
-            max_theta_deg: tally.max_theta.to_degrees(),
-            states_checked: tally.states,
-            trusted_pairs: trusted_pairs(world, motion.waypoints),
-        };
+        let certificate = checker.certificate(index, motion, settings, Some(&mut checkpoints));
         if certificate.certified || !retry(&certificate, &mut blends) {
             return (certificate, blends);
         }
@@ -899,17 +882,47 @@ impl<'a> DenseChecker<'a> {
         self.margins.between(a.at, b.at)
     }
 
+    /// The certificate of `motion` (this checker's, with its current margins) as segment
+    /// `index`, from a walk along its waypoints ([`DenseChecker::walk`]).
+    fn certificate(
+        &mut self,
+        index: usize,
+        motion: &Motion,
+        settings: &CertifySettings,
+        checkpoints: Option<&mut Vec<Checkpoint<'a>>>,
+    ) -> Certificate {
+        let mut tally = Tally::default();
+        let outcome = self.walk(
+            motion.waypoints,
+            settings.max_joint_step,
+            &mut tally,
+            checkpoints,
+        );
+        Certificate {
+            certified: outcome.is_ok(),
+            failure: outcome.err().map(|failed| Violation {
+                check: failed.check,
+                segment: index,
+                waypoint: failed.at,
+                detail: failed.detail,
+            }),
+            max_theta_deg: tally.max_theta.to_degrees(),
+            states_checked: tally.states,
+            trusted_pairs: trusted_pairs(self.world, motion.waypoints),
+        }
+    }
+
     /// Checks the states along `waypoints`, at most `max_step` apart, and proves the
     /// segment safe between each two.
     ///
-    /// The walk goes on from the last of `checkpoints` if there is one (then `tally` becomes
-    /// its tally), and adds one at each waypoint it then reaches but the last.
+    /// Given `checkpoints`, the walk goes on from the last of them if there is one (then
+    /// `tally` becomes its tally), and adds one at each waypoint it then reaches but the last.
     fn walk(
         &mut self,
         waypoints: &[Vec<f64>],
         max_step: f64,
         tally: &mut Tally,
-        checkpoints: &mut Vec<Checkpoint<'a>>,
+        mut checkpoints: Option<&mut Vec<Checkpoint<'a>>>,
     ) -> Result<(), Failed> {
         if let Some(arm) = &self.unknown_arm {
             return Err(Failed {
@@ -946,7 +959,7 @@ impl<'a> DenseChecker<'a> {
         }
         let mut previous: Option<Placed> = None;
         let mut start = 0;
-        if let Some(checkpoint) = checkpoints.last() {
+        if let Some(checkpoint) = checkpoints.as_deref().and_then(|c| c.last()) {
             previous = Some(self.restore(checkpoint, tally));
             start = checkpoint.waypoint;
         }
@@ -971,13 +984,11 @@ impl<'a> DenseChecker<'a> {
                     let travel = travel.unwrap_or_else(|| self.travel(before, &state));
                     self.sweep(before, &state, travel, tally)?;
                 }
+                if let (0, true, Some(checkpoints)) = (s, k < last, checkpoints.as_deref_mut()) {
+                    checkpoints.push(self.checkpoint(k, &state, tally));
+                }
                 if let Some(done) = previous.replace(state) {
                     self.recycle(done);
-                }
-                if s == 0 && k < last {
-                    if let Some(state) = &previous {
-                        checkpoints.push(self.checkpoint(k, state, tally));
-                    }
                 }
             }
         }

@@ -2,7 +2,9 @@
 //! checker as it is planned, and which refusals end the step.
 
 use crate::error::{Error, NoPlanCause, Result};
-use crate::motion::certify::{certify_retrying, discontinuity, refused, CertifySettings};
+use crate::motion::certify::{
+    certify_motion, certify_retrying, discontinuity, refused, CertifySettings,
+};
 use crate::motion::description::Motion;
 use crate::plan::{Certificate, CheckKind};
 use crate::world::World;
@@ -52,17 +54,13 @@ pub(super) fn certify_blended(
     name: &str,
 ) -> Result<(Certificate, Vec<f64>)> {
     let polyline = vec![0.0; motion.blends.len()];
-    let blended = Motion {
-        blends: if motion.blends.iter().any(|b| *b > 0.0) {
-            motion.blends
-        } else {
-            &polyline
-        },
-        ..*motion
-    };
+    if !motion.blends.iter().any(|b| *b > 0.0) {
+        let certificate = certify_motion(world, index, motion, settings);
+        return Ok((judged(certificate, constrained, name)?, polyline));
+    }
     let mut refusals = 0;
     let (certificate, blends) =
-        certify_retrying(world, index, &blended, settings, |refused, blends| {
+        certify_retrying(world, index, motion, settings, |refused, blends| {
             if !blends.iter().any(|b| *b > 0.0) {
                 return false;
             }
