@@ -85,7 +85,8 @@ struct Interval {
 impl Interval {
     fn new(strips: &[Strip], x_max: f64, length: f64) -> Self {
         let mut x_max = x_max;
-        let (mut upper, mut lower) = (Vec::new(), Vec::new());
+        let mut upper = Vec::with_capacity(strips.len());
+        let mut lower = Vec::with_capacity(strips.len() + 1);
         for st in strips {
             if !st.a.is_finite() {
                 continue;
