@@ -334,8 +334,8 @@ fn odd_values_and_layouts_agree() {
 
 /// The fast path is taken: the screen alone decides most valid states of each arm of the
 /// paper scene with the tool resting and the whole cable an obstacle (90 % when measured),
-/// and about half with the tool held (53–58 %: the hanging cable passes near the torso's
-/// balls).
+/// and with the tool held (87 %: the hanging cable, which passes near the torso's boxes, is
+/// tested against their edges too).
 #[test]
 fn the_screen_decides_most_valid_states() {
     let scene = support::paper();
@@ -368,11 +368,7 @@ fn the_screen_decides_most_valid_states() {
                 .collect();
             assert!(valid.len() > 100, "{name}: {} valid states", valid.len());
             let decided = valid.iter().filter(|q| checker.screened(q)).count();
-            let least = if matches!(carry, Carry::Held(_)) {
-                0.45
-            } else {
-                0.8
-            };
+            let least = 0.8;
             assert!(
                 decided as f64 >= least * valid.len() as f64,
                 "{} {name}: the screen decides {decided} of {} valid states",

@@ -1669,7 +1669,8 @@ impl Screen {
 
     /// The lanes among `live` where part set `p` and the moving cable are not proven apart:
     /// a part is apart when the cable's segment, grown by its radius and the margin, lies
-    /// beyond a face of the part's box (in the part's frame).
+    /// beyond a face of the part's box (in the part's frame), or beyond a plane along the
+    /// segment and an edge of the box ([`beyond_edges`]).
     fn cable_parts<L: Lanes>(&self, p: usize, cable: &CableLanes<L>, live: u8) -> u8 {
         let ps = &self.part_sets[p];
         let band = live & cable.band;
@@ -1693,6 +1694,9 @@ impl Screen {
             for i in 0..3 {
                 apart |= (pa[i].min(pb[i]) - reach).gt(L::splat(hi[i]));
                 apart |= L::splat(lo[i]).gt(pa[i].max(pb[i]) + reach);
+            }
+            if open & !found & !apart != 0 {
+                apart |= beyond_edges(&pa, &pb, lo, hi, reach);
             }
             found |= open & !apart;
         }
@@ -1755,6 +1759,31 @@ struct CableLanes<L> {
     radius: f64,
 }
 
+/// The lanes where the segment `pa`–`pb`, grown by `reach`, is apart from the box
+/// `lo`–`hi` (all in the box's frame) along an axis `d × e_i`: the segment's direction `d`
+/// crossed with one of the box's edge directions. These are the separating axes of a
+/// segment and a box that the box's faces miss, as when a long cable passes a box's edge
+/// slantwise. Along a unit axis `n ⟂ d` the segment projects to the point `pa · n` and the
+/// box to `c · n ± Σ h_k |n_k|` (centre `c`, half sizes `h`), so a gap `s` there, with
+/// `s > reach |n|`, puts the two more than `reach` apart. A segment parallel to an edge
+/// (`n` = 0) is never apart by that axis.
+fn beyond_edges<L: Lanes>(pa: &[L; 3], pb: &[L; 3], lo: &V3, hi: &V3, reach: L) -> u8 {
+    let d = sub3(pb, pa);
+    let zero = L::splat(0.0);
+    let mut apart = 0;
+    for i in 0..3 {
+        let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+        // `d × e_i` has no `i` component; its `j` and `k` ones are `d_k` and `−d_j`.
+        let (nj, nk) = (d[k], zero - d[j]);
+        let offset = |m: usize| pa[m] - L::splat((lo[m] + hi[m]) / 2.0);
+        let half = |m: usize| L::splat((hi[m] - lo[m]) / 2.0);
+        let gap =
+            (offset(j) * nj + offset(k) * nk).abs() - (half(j) * nj.abs() + half(k) * nk.abs());
+        apart |= gap.gt(zero) & (gap * gap).gt(reach * reach * (nj * nj + nk * nk));
+    }
+    apart
+}
+
 /// Every lane.
 fn lane_mask<L: Lanes>() -> u8 {
     ((1u16 << L::WIDTH) - 1) as u8
@@ -1796,6 +1825,55 @@ impl Body {
         match self {
             Body::Balls(b) => Test::Balls(balls, b),
             Body::Parts(p) => Test::Parts(balls, p),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use parry3d_f64::shape::{Cuboid, Segment};
+
+    /// The distance from the segment `a`–`b` to the box `lo`–`hi`, by parry.
+    fn distance(a: V3, b: V3, lo: V3, hi: V3) -> f64 {
+        let half = Vec3::new(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) / 2.0;
+        let centre = Iso3::translation(
+            (lo[0] + hi[0]) / 2.0,
+            (lo[1] + hi[1]) / 2.0,
+            (lo[2] + hi[2]) / 2.0,
+        );
+        let segment = Segment::new(Point3::from(a), Point3::from(b));
+        query::distance(&centre, &Cuboid::new(half), &Iso3::identity(), &segment)
+            .expect("parry measures a box and a segment")
+    }
+
+    #[test]
+    fn a_cable_passing_a_box_edge_slantwise_is_apart_by_the_edge_axes() {
+        // The unit cube, and a segment across its (x = 1, y = 1) edge, 0.05 m outside it:
+        // every face plane has the segment on both sides.
+        let (lo, hi) = ([0.0; 3], [1.0; 3]);
+        let off = 1.0 + 0.05 / 2f64.sqrt();
+        let (a, b) = ([off + 2.0, off - 2.0, 0.5], [off - 2.0, off + 2.0, 0.5]);
+        assert!((distance(a, b, lo, hi) - 0.05).abs() < 1e-9);
+        assert_eq!(beyond_edges::<f64>(&a, &b, &lo, &hi, 0.04), 1);
+        assert_eq!(beyond_edges::<f64>(&a, &b, &lo, &hi, 0.06), 0);
+    }
+
+    proptest::proptest! {
+        /// What the edge axes call apart by `reach` is farther than `reach` from the box.
+        #[test]
+        fn apart_by_the_edge_axes_is_apart(
+            a in proptest::array::uniform3(-2.0..2.0f64),
+            b in proptest::array::uniform3(-2.0..2.0f64),
+            lo in proptest::array::uniform3(-1.0..0.0f64),
+            size in proptest::array::uniform3(0.01..1.0f64),
+            reach in 0.0..0.5f64,
+        ) {
+            let hi = [lo[0] + size[0], lo[1] + size[1], lo[2] + size[2]];
+            if beyond_edges::<f64>(&a, &b, &lo, &hi, reach) != 0 {
+                let d = distance(a, b, lo, hi);
+                proptest::prop_assert!(d > reach - 1e-12, "{d} within {reach}");
+            }
         }
     }
 }
