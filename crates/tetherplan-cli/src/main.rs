@@ -5,6 +5,13 @@ use clap::Parser;
 use std::process::ExitCode;
 use tetherplan_cli::command::{run, Cli};
 
+/// mimalloc rather than the system allocator: planning makes many short-lived vectors and a
+/// few large graph tables per task, which mimalloc serves in fewer instructions and with
+/// fewer page faults than glibc's malloc, for some more resident memory (docs/performance.md,
+/// "mimalloc in the CLI").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() -> ExitCode {
     tetherplan::motion::ompl::forward_logs_to_tracing();
     tracing_subscriber::fmt()
