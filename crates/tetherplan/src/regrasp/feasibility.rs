@@ -63,6 +63,7 @@ pub(super) struct ArmTests<'w> {
     at_start: OnceCell<ArmChecker<'w>>,
     at_goal: OnceCell<ArmChecker<'w>>,
     at_handover: Vec<OnceCell<ArmChecker<'w>>>,
+    /// One per grasp the graph uses (the task's first [`RegraspSettings::max_grasps`]).
     hold: Vec<OnceCell<ArmChecker<'w>>>,
 }
 
@@ -114,7 +115,9 @@ impl<'w> NodeTests<'w> {
                 at_start: OnceCell::new(),
                 at_goal: OnceCell::new(),
                 at_handover: handovers.iter().map(|_| OnceCell::new()).collect(),
-                hold: task.grasps.iter().map(|_| OnceCell::new()).collect(),
+                hold: (0..task.grasps.len().min(settings.max_grasps))
+                    .map(|_| OnceCell::new())
+                    .collect(),
             })
             .collect();
         let grippers = world

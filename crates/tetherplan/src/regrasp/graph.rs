@@ -5,6 +5,7 @@
 
 pub use crate::config::CostModel;
 use crate::math::Iso3;
+use foldhash::HashMap;
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashSet};
 
@@ -536,7 +537,9 @@ fn dijkstra(
     remaining: impl Fn(usize) -> f64,
 ) -> Option<Vec<Edge>> {
     let mut settled = vec![false; vertices];
-    let mut via: Vec<Option<(usize, Edge)>> = vec![None; vertices];
+    // The way into each settled vertex but the start: a map, as the search settles few of
+    // the graph's vertices (a table of them all was megabytes to clear at every search).
+    let mut via: HashMap<usize, (usize, Edge)> = HashMap::default();
     // The way of each queue entry (previous vertex and edge), by the entry's `order`: the
     // queue holds only small entries, as it moves them at every push and pop.
     let mut ways: Vec<(usize, Edge)> = Vec::new();
@@ -561,7 +564,9 @@ fn dijkstra(
             }
         }
         settled[vertex] = true;
-        via[vertex] = way;
+        if let Some(way) = way {
+            via.insert(vertex, way);
+        }
         if vertex == 1 {
             break;
         }
@@ -583,7 +588,7 @@ fn dijkstra(
     let mut path = Vec::new();
     let mut vertex = 1;
     while vertex != 0 {
-        let (previous, edge) = via[vertex]?;
+        let &(previous, edge) = via.get(&vertex)?;
         path.push(edge);
         vertex = previous;
     }
