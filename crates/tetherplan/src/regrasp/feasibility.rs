@@ -60,22 +60,26 @@ pub(super) struct NodeTests<'w> {
 /// The checkers of one arm's node tests, each built when first needed.
 pub(super) struct ArmTests<'w> {
     group: &'w Group,
-    at_start: OnceCell<ArmChecker<'w>>,
-    at_goal: OnceCell<ArmChecker<'w>>,
-    at_handover: Vec<OnceCell<ArmChecker<'w>>>,
+    at_start: LazyChecker<'w>,
+    at_goal: LazyChecker<'w>,
+    at_handover: Vec<LazyChecker<'w>>,
     /// One per grasp the graph uses (the task's first [`RegraspSettings::max_grasps`]).
-    hold: Vec<OnceCell<ArmChecker<'w>>>,
+    hold: Vec<LazyChecker<'w>>,
 }
+
+/// A checker built when first needed, boxed: a search builds few of the thousands it could
+/// need (one per handover pose and grasp), so an unbuilt one is a pointer, not a checker.
+pub(super) type LazyChecker<'w> = OnceCell<Box<ArmChecker<'w>>>;
 
 /// The checker in `cell`, built by `build` the first time.
 pub(super) fn built<'c, 'w>(
-    cell: &'c OnceCell<ArmChecker<'w>>,
+    cell: &'c LazyChecker<'w>,
     build: impl FnOnce() -> Result<ArmChecker<'w>>,
 ) -> Result<&'c ArmChecker<'w>> {
     match cell.get() {
         Some(checker) => Ok(checker),
         None => {
-            let checker = build()?;
+            let checker = Box::new(build()?);
             Ok(cell.get_or_init(|| checker))
         }
     }
@@ -152,9 +156,10 @@ impl<'w> NodeTests<'w> {
             .chain((0..self.handovers.len()).map(Place::Handover))
             .chain(std::iter::once(Place::Goal))
             .collect();
-        let mut nodes = Vec::new();
+        let grasps = self.task.grasps.len().min(self.max_grasps);
+        let mut nodes = Vec::with_capacity(self.arms.len() * grasps * places.len());
         for arm in 0..self.arms.len() {
-            for grasp in 0..self.task.grasps.len().min(self.max_grasps) {
+            for grasp in 0..grasps {
                 nodes.extend(places.iter().map(|&place| Node { arm, grasp, place }));
             }
         }
