@@ -276,25 +276,48 @@ pub struct Graph {
 }
 
 /// The nodes of a graph (sorted, no duplicates) indexed for [`out_edges`]: the nodes of one
-/// hold (arm and grasp) are contiguous, and `by_handover[k]` lists the nodes at handover
-/// pose `k`.
+/// hold (arm and grasp) are contiguous, and the nodes at handover pose `k` are
+/// `at_pose[starts[k]..starts[k + 1]]` (in their order among the nodes: one table for all
+/// the poses, as a graph has hundreds of them).
 struct Neighbours<'a> {
     nodes: &'a [Node],
-    by_handover: Vec<Vec<usize>>,
+    at_pose: Vec<usize>,
+    starts: Vec<usize>,
 }
 
 impl<'a> Neighbours<'a> {
     fn new(nodes: &'a [Node]) -> Self {
-        let mut by_handover: Vec<Vec<usize>> = Vec::new();
+        let pose = |n: &Node| match n.place {
+            Place::Handover(k) => Some(k),
+            Place::Start | Place::Goal => None,
+        };
+        let poses = nodes.iter().filter_map(pose).max().map_or(0, |k| k + 1);
+        // A counting sort: the nodes per pose, then each node into its pose's next slot.
+        let mut starts = vec![0; poses + 1];
+        for k in nodes.iter().filter_map(pose) {
+            starts[k + 1] += 1;
+        }
+        for k in 0..poses {
+            starts[k + 1] += starts[k];
+        }
+        let mut next = starts.clone();
+        let mut at_pose = vec![0; starts[poses]];
         for (i, n) in nodes.iter().enumerate() {
-            if let Place::Handover(k) = n.place {
-                if by_handover.len() <= k {
-                    by_handover.resize_with(k + 1, Vec::new);
-                }
-                by_handover[k].push(i);
+            if let Some(k) = pose(n) {
+                at_pose[next[k]] = i;
+                next[k] += 1;
             }
         }
-        Neighbours { nodes, by_handover }
+        Neighbours {
+            nodes,
+            at_pose,
+            starts,
+        }
+    }
+
+    /// Number of handover poses (one more than the largest of the nodes' poses).
+    fn poses(&self) -> usize {
+        self.starts.len() - 1
     }
 
     /// The nodes with `n`'s arm and grasp, and the index of the first of them.
@@ -309,10 +332,12 @@ impl<'a> Neighbours<'a> {
     /// indices.
     fn at(&self, place: Place) -> impl Iterator<Item = (usize, &'a Node)> + '_ {
         let at = match place {
-            Place::Handover(k) => self.by_handover.get(k),
-            Place::Start | Place::Goal => None,
+            Place::Handover(k) if k < self.poses() => {
+                &self.at_pose[self.starts[k]..self.starts[k + 1]]
+            }
+            Place::Handover(_) | Place::Start | Place::Goal => &[],
         };
-        at.into_iter().flatten().map(|&i| (i, &self.nodes[i]))
+        at.iter().map(|&i| (i, &self.nodes[i]))
     }
 }
 
@@ -495,7 +520,7 @@ pub fn lazy_shortest_path(
     };
     // The bound's terms that depend on a node's place or arm alone, computed once.
     let turns_to_goal: Vec<f64> = std::iter::once(Place::Start)
-        .chain((0..neighbours.by_handover.len()).map(Place::Handover))
+        .chain((0..neighbours.poses()).map(Place::Handover))
         .map(|place| turn_to_goal(&pose, place))
         .collect();
     let turn_of = |n: &Node| match n.place {
