@@ -621,6 +621,32 @@ fn ik_enum_solves_and_sorts_by_distance() {
         ur.solve_all(&target, &[0.0; 5]),
         Err(Error::Ik(_))
     ));
+    // The closed form's nearest solution is solve_all's first, from random references and
+    // from references on a grid of π/2.
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    for i in 0..200 {
+        let reference: Vec<f64> = if i % 2 == 0 {
+            random_q(&chain, &mut rng)
+        } else {
+            (0..6)
+                .map(|_| f64::from(rng.random_range(-2..=2i8)) * FRAC_PI_2)
+                .collect()
+        };
+        let target = chain.fk(&random_q(&chain, &mut rng));
+        let first = ur
+            .solve_all(&target, &reference)
+            .expect("6 values")
+            .into_iter()
+            .next();
+        assert_eq!(
+            ur.solve_nearest(&target, &reference).expect("6 values"),
+            first
+        );
+    }
+    assert!(matches!(
+        ur.solve_nearest(&target, &[0.0; 5]),
+        Err(Error::Ik(_))
+    ));
 
     let numeric = ik::for_chain(&chain, IkKind::Numeric).expect("numeric IK fits any chain");
     let seed = [0.3, -1.1, 1.0, -0.5, 0.8, 0.2];

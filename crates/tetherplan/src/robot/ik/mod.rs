@@ -44,14 +44,11 @@ impl Ik {
     /// found). Fails with [`Error::Ik`] when `reference` does not have one value per joint.
     pub fn solve_all(&self, target: &Iso3, reference: &[f64]) -> Result<Vec<Vec<f64>>> {
         let mut out: Vec<Vec<f64>> = match self {
-            Ik::Ur(ik) => {
-                let reference: &[f64; 6] = reference
-                    .try_into()
-                    .map_err(|_| self.length_error(reference))?;
-                let mut sols = IkSolutions::new();
-                ik.solve_into(target, reference, &mut sols);
-                sols.iter().map(|q| q.to_vec()).collect()
-            }
+            Ik::Ur(ik) => self
+                .closed_form(ik, target, reference)?
+                .iter()
+                .map(|q| q.to_vec())
+                .collect(),
             Ik::Numeric(ik) => {
                 if reference.len() != ik.chain().dof() {
                     return Err(self.length_error(reference));
@@ -59,13 +56,7 @@ impl Ik {
                 ik.solve_branches(target, reference)
             }
         };
-        let dist = |q: &[f64]| {
-            q.iter()
-                .zip(reference)
-                .map(|(a, b)| (a - b) * (a - b))
-                .sum::<f64>()
-        };
-        out.sort_by(|a, b| dist(a).total_cmp(&dist(b)));
+        out.sort_by(|a, b| distance2(a, reference).total_cmp(&distance2(b, reference)));
         Ok(out)
     }
 
@@ -80,8 +71,25 @@ impl Ik {
                 }
                 Ok(ik.solve(target, reference))
             }
-            Ik::Ur(_) => Ok(self.solve_all(target, reference)?.into_iter().next()),
+            // The first of the closest, as the stable sort of `solve_all` puts first.
+            Ik::Ur(ik) => Ok(self
+                .closed_form(ik, target, reference)?
+                .iter()
+                .min_by(|a, b| {
+                    distance2(&a[..], reference).total_cmp(&distance2(&b[..], reference))
+                })
+                .map(|q| q.to_vec())),
         }
+    }
+
+    /// The closed form's branches of `target`, in its own order.
+    fn closed_form(&self, ik: &UrIk, target: &Iso3, reference: &[f64]) -> Result<IkSolutions> {
+        let reference: &[f64; 6] = reference
+            .try_into()
+            .map_err(|_| self.length_error(reference))?;
+        let mut solutions = IkSolutions::new();
+        ik.solve_into(target, reference, &mut solutions);
+        Ok(solutions)
     }
 
     /// Number of joints of the chain.
@@ -99,4 +107,12 @@ impl Ik {
             self.dof()
         ))
     }
+}
+
+/// The squared Euclidean distance between two configurations.
+fn distance2(q: &[f64], reference: &[f64]) -> f64 {
+    q.iter()
+        .zip(reference)
+        .map(|(a, b)| (a - b) * (a - b))
+        .sum()
 }
