@@ -53,15 +53,11 @@ pub(super) fn certify_blended(
     constrained: bool,
     name: &str,
 ) -> Result<(Certificate, Vec<f64>)> {
-    let polyline = vec![0.0; motion.blends.len()];
-    if !motion.blends.iter().any(|b| *b > 0.0) {
-        let certificate = certify_motion(world, index, motion, settings);
-        return Ok((judged(certificate, constrained, name)?, polyline));
-    }
-    let mut refusals = 0;
-    let (certificate, blends) =
+    let blended = |blends: &[f64]| blends.iter().any(|b| *b > 0.0);
+    let (certificate, blends) = if blended(motion.blends) {
+        let mut refusals = 0;
         certify_retrying(world, index, motion, settings, |refused, blends| {
-            if !blends.iter().any(|b| *b > 0.0) {
+            if !blended(blends) {
                 return false;
             }
             refusals += 1;
@@ -70,10 +66,15 @@ pub(super) fn certify_blended(
                 blends.fill(0.0);
             }
             true
-        });
-    if blends.iter().any(|b| *b > 0.0) {
+        })
+    } else {
+        // Nothing to retry: the walk keeps no checkpoints.
+        (certify_motion(world, index, motion, settings), Vec::new())
+    };
+    if blended(&blends) {
         return Ok((certificate, blends));
     }
+    let polyline = vec![0.0; motion.blends.len()];
     Ok((judged(certificate, constrained, name)?, polyline))
 }
 

@@ -110,7 +110,7 @@ impl Ik {
 }
 
 /// The squared Euclidean distance between two configurations.
-fn distance2(q: &[f64], reference: &[f64]) -> f64 {
+pub(super) fn distance2(q: &[f64], reference: &[f64]) -> f64 {
     q.iter()
         .zip(reference)
         .map(|(a, b)| (a - b) * (a - b))

@@ -404,8 +404,7 @@ fn null_space_step(columns: &[Vector6<f64>], heading: &DVector<f64>) -> Option<D
 
 /// Whether `q` lies at least [`DISTINCT_BRANCHES`] from every solution in `found`.
 fn is_new(found: &[Vec<f64>], q: &[f64]) -> bool {
-    found.iter().all(|f| {
-        f.iter().zip(q).map(|(a, b)| (a - b) * (a - b)).sum::<f64>()
-            >= DISTINCT_BRANCHES * DISTINCT_BRANCHES
-    })
+    found
+        .iter()
+        .all(|f| super::distance2(f, q) >= DISTINCT_BRANCHES * DISTINCT_BRANCHES)
 }
