@@ -3,7 +3,9 @@
 //! A pair of shapes is rejected, cheapest first, by: their bounding spheres; for two capsules,
 //! the exact distance between their segments (no further test); each one's bounding sphere
 //! against the other's box (its local AABB, placed in the world: an oriented box); and only
-//! then parry's exact intersection test. A shape and the cable's capsule are rejected by the
+//! then the exact test: for two convex hulls GJK on their hill-climbing support maps (their
+//! covering balls, up to two dozen each, cost more than GJK), for other pairs their covering
+//! balls first, then parry's exact intersection test. A shape and the cable's capsule are rejected by the
 //! sphere, then (unless the shape is a capsule: exact segment distance) by the capsule's box
 //! in the shape's frame against the shape's box, before parry.
 
@@ -213,12 +215,17 @@ pub(super) fn shapes_intersect(
         return false;
     }
     let wb = pb * b.origin;
-    sphere_near_box(ca, a.radius, &wb, &b.aabb)
-        && match a.sphere_verdict(pa, b, pb) {
-            Verdict::Apart => false,
-            Verdict::Hit => true,
-            Verdict::Unknown => a.exact_with(&wa, b, &wb, axis),
-        }
+    if !sphere_near_box(ca, a.radius, &wb, &b.aabb) {
+        return false;
+    }
+    if a.hull.is_some() && b.hull.is_some() {
+        return a.exact_with(&wa, b, &wb, axis);
+    }
+    match a.sphere_verdict(pa, b, pb) {
+        Verdict::Apart => false,
+        Verdict::Hit => true,
+        Verdict::Unknown => a.exact_with(&wa, b, &wb, axis),
+    }
 }
 
 /// Whether shape `a` in frame `pa` intersects the world capsule `capsule`, given the squared
@@ -345,8 +352,10 @@ impl LinkGeometry {
         {
             return true;
         }
+        // Then their spheres and the exact test, without their balls: bounds that touch
+        // prove nothing, so the balls could only prove them apart, at a higher cost than GJK.
         let (ca, cb) = (pose * a.centre, other_pose * b.centre);
-        !shapes_intersect(a, pose, &ca, b, other_pose, &cb, axis)
+        !spheres_overlap(&ca, a.radius, &cb, b.radius) || !a.exact_with(&wa, b, &wb, axis)
     }
 
     /// One shape that holds all of this link's: its bound, or its only shape.

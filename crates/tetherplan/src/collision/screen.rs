@@ -23,12 +23,13 @@
 //! - a link of more than 16 shapes (a concave mesh's convex pieces) is tested against
 //!   another link with an outer shape (the hull of all a link's pieces, or its only shape)
 //!   by the two outer shapes' balls, grouped a few at a time (the groups only cull): the
-//!   exact test of two such links compares those same balls first (its bounds' test) and
+//!   exact test of two such links tests those outer shapes first (its bounds' test) and
 //!   calls the pair apart when they are, the outer shapes holding every shape of their
 //!   links. Against anything else such a link is left to the exact tests;
-//! - what the exact check tests without balls (two capsules' segments, the held tool
-//!   against an obstacle by parry) is then apart by at least the margin, which those exact
-//!   computations resolve; pairs parry cannot test are never cleared.
+//! - what the exact check tests without balls (two capsules' segments, two convex hulls
+//!   by GJK, among them the outer shapes, the held tool against an obstacle by parry) is
+//!   then apart by at least the margin, which those exact computations resolve; pairs parry
+//!   cannot test are never cleared.
 //!
 //! The screen never proves a contact: a state it does not clear goes to the exact tests
 //! that it did not clear, except the cone, which it decides both ways when the state is
@@ -1130,10 +1131,11 @@ impl Screen {
     /// The test of links `a` and `b` by their balls, made on first use; `None` when either
     /// has no geometry. Each link's shapes' balls, unless either link has more than
     /// [`MAX_GROUPS`] shapes and both have an outer shape (the hull of all their pieces, or
-    /// their only shape: [`LinkGeometry::outer`]): then the outer shapes' balls, which the
-    /// exact test compares first (its bounds' test, [`LinkGeometry::bounds_apart`]). (Their
-    /// shapes' balls as well, for the states the outer ones do not clear, cost a batch of
-    /// the mesh UR3 more than the exact tests they save.)
+    /// their only shape: [`LinkGeometry::outer`]): then the outer shapes' balls, the outer
+    /// shapes being what the exact test tests first (its bounds' test,
+    /// [`LinkGeometry::bounds_apart`]). (Their shapes' balls as well, for the states the outer
+    /// ones do not clear, cost a batch of the mesh UR3 more than the exact tests they save,
+    /// in groups by shape and in a binary tree of balls alike.)
     fn link_pair(
         &mut self,
         model: &CollisionModel,
