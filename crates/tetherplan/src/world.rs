@@ -15,6 +15,7 @@ use crate::robot::ik::{self, Ik, IkKind};
 use crate::robot::JointLimits;
 use crate::robot::{Chain, LinkShape, Robot};
 use crate::tether::{Tether, ToolMass};
+use std::sync::OnceLock;
 
 /// How much (m) the planner's checker grows the static scene (the obstacles and the robot's
 /// links that no joint moves, such as the table) and the cable: its plans clear the exact
@@ -197,6 +198,9 @@ pub struct World {
     tool: Tool,
     /// The balancer and its cable.
     tether: Tether,
+    /// The default handover positions, which depend on the robot and its arms alone:
+    /// computed by [`crate::regrasp::handover::default_positions`] on first use.
+    handover_positions: OnceLock<Vec<[f64; 3]>>,
 }
 
 impl World {
@@ -251,7 +255,14 @@ impl World {
             planning_margin,
             tool,
             tether,
+            handover_positions: OnceLock::new(),
         })
+    }
+
+    /// Where the default handover positions are kept once computed (they depend on the
+    /// robot and its arms, which a world never changes).
+    pub(crate) fn handover_positions_memo(&self) -> &OnceLock<Vec<[f64; 3]>> {
+        &self.handover_positions
     }
 
     /// The same world with the planner's checker using `margin` (m) instead of

@@ -75,14 +75,19 @@ impl HandoverSettings {
         }
     }
 
-    /// Every candidate pose in `world`, positions outer, orientations inner.
+    /// Every candidate pose in `world`, positions outer, orientations inner. The default
+    /// positions are computed once per world.
     ///
     /// # Errors
     /// [`Error::Invalid`] when the default positions are asked of a world without two arms.
     pub fn poses(&self, world: &World) -> Result<Vec<Iso3>> {
-        let positions = match &self.positions {
-            Some(list) => list.clone(),
-            None => default_positions(world)?,
+        let memo = world.handover_positions_memo();
+        let positions = match (&self.positions, memo.get()) {
+            (Some(list), _) | (None, Some(list)) => list,
+            (None, None) => {
+                let positions = default_positions(world)?;
+                memo.get_or_init(|| positions)
+            }
         };
         let rotations = self.rotations();
         Ok(positions
@@ -283,4 +288,45 @@ fn reach_bound(chain: &crate::robot::Chain) -> (Vec3, f64) {
         first,
         offsets + travel + chain.tip_offset().translation.vector.norm(),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::load_scene;
+    use crate::world::WorldBuilder;
+    use std::path::Path;
+
+    /// The default poses are the default positions (kept in the world once computed) with
+    /// every rotation, positions outer; positions given in the settings are used as given.
+    #[test]
+    fn poses_use_the_worlds_default_positions_once_computed() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/paper.toml");
+        let config = load_scene(&path).expect("the paper scene parses");
+        let world = &WorldBuilder::from_config(&config)
+            .build()
+            .expect("the paper world builds");
+        assert!(world.handover_positions_memo().get().is_none());
+        let settings = HandoverSettings::default();
+        let first = settings.poses(world).expect("default poses");
+        let positions = default_positions(world).expect("default positions");
+        assert_eq!(world.handover_positions_memo().get(), Some(&positions));
+        let rotations = settings.rotations();
+        assert_eq!(first.len(), positions.len() * rotations.len());
+        for (k, pose) in first.iter().enumerate() {
+            let p = positions[k / rotations.len()];
+            assert_eq!(pose.translation.vector.as_slice(), &p[..]);
+            assert_eq!(pose.rotation, rotations[k % rotations.len()]);
+        }
+        assert_eq!(settings.poses(world).expect("default poses again"), first);
+        let given = HandoverSettings {
+            positions: Some(vec![[0.1, 0.2, 0.3]]),
+            ..HandoverSettings::default()
+        };
+        let poses = given.poses(world).expect("given poses");
+        assert_eq!(poses.len(), rotations.len());
+        assert!(poses
+            .iter()
+            .all(|p| p.translation.vector.as_slice() == [0.1, 0.2, 0.3]));
+    }
 }
