@@ -156,21 +156,31 @@ impl FixedShape {
             return d2 <= r * r;
         }
         let wa = pa * a.origin;
-        sphere_near_box(&self.centre, b.radius, &wa, &a.aabb)
-            && sphere_near_box(ca, a.radius, &self.pose, &b.aabb)
-            && if a_first {
-                match a.sphere_verdict(pa, b, link_pose) {
-                    Verdict::Apart => false,
-                    Verdict::Hit => true,
-                    Verdict::Unknown => a.exact_with(&wa, b, &self.pose, axis),
-                }
+        if !(sphere_near_box(&self.centre, b.radius, &wa, &a.aabb)
+            && sphere_near_box(ca, a.radius, &self.pose, &b.aabb))
+        {
+            return false;
+        }
+        if a.is_hull() && b.is_hull() {
+            return if a_first {
+                a.exact_with(&wa, b, &self.pose, axis)
             } else {
-                match b.sphere_verdict(link_pose, a, pa) {
-                    Verdict::Apart => false,
-                    Verdict::Hit => true,
-                    Verdict::Unknown => b.exact_with(&self.pose, a, &wa, axis),
-                }
+                b.exact_with(&self.pose, a, &wa, axis)
+            };
+        }
+        if a_first {
+            match a.sphere_verdict(pa, b, link_pose) {
+                Verdict::Apart => false,
+                Verdict::Hit => true,
+                Verdict::Unknown => a.exact_with(&wa, b, &self.pose, axis),
             }
+        } else {
+            match b.sphere_verdict(link_pose, a, pa) {
+                Verdict::Apart => false,
+                Verdict::Hit => true,
+                Verdict::Unknown => b.exact_with(&self.pose, a, &wa, axis),
+            }
+        }
     }
 }
 

@@ -166,6 +166,13 @@ impl PlacedShape {
             )
     }
 
+    /// Whether the shape is a convex hull (plain or round): its exact test is GJK on its
+    /// hill-climbing support map.
+    #[inline]
+    pub(super) fn is_hull(&self) -> bool {
+        self.hull.is_some()
+    }
+
     pub(super) fn shape(&self) -> &SharedShape {
         &self.shape
     }
@@ -218,7 +225,7 @@ pub(super) fn shapes_intersect(
     if !sphere_near_box(ca, a.radius, &wb, &b.aabb) {
         return false;
     }
-    if a.hull.is_some() && b.hull.is_some() {
+    if a.is_hull() && b.is_hull() {
         return a.exact_with(&wa, b, &wb, axis);
     }
     match a.sphere_verdict(pa, b, pb) {
