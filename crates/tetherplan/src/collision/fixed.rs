@@ -42,6 +42,8 @@ pub(super) struct FixedLink {
     /// The link's geometry (for its tree and bound, in the link frame) and world pose.
     geometry: LinkGeometry,
     pose: Iso3,
+    /// World centres of the spheres of the geometry's tree, by node.
+    tree_centres: Vec<Point3>,
 }
 
 impl FixedLink {
@@ -71,6 +73,7 @@ impl FixedLink {
             radius: geometry.radius,
             aabb,
             shapes,
+            tree_centres: geometry.tree.node_centres(pose),
             geometry: geometry.clone(),
             pose: *pose,
         }
@@ -106,13 +109,18 @@ impl FixedLink {
         if apart {
             return false;
         }
-        link.tree
-            .any_pair(pose, &self.geometry.tree, &self.pose, |i, j| {
+        let tree = &link.tree;
+        tree.any_pair_placed(
+            |n| pose * tree.centre(n),
+            &self.geometry.tree,
+            |n| self.tree_centres[n],
+            |i, j| {
                 let a = &link.shapes[i];
                 let ca = link.shape_centre(a, pose, centre);
                 let b = (&self.geometry.shapes[j], &self.pose);
                 self.shapes[j].hit_by(b, a, pose, &ca, link_first, axes.get_mut(i * count + j))
-            })
+            },
+        )
     }
 
     /// Number of shapes.

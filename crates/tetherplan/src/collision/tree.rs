@@ -144,6 +144,36 @@ impl ShapeTree {
         pose: &Iso3,
         other: &ShapeTree,
         other_pose: &Iso3,
+        hit: impl FnMut(usize, usize) -> bool,
+    ) -> bool {
+        self.any_pair_placed(
+            |n| pose * self.centre(n),
+            other,
+            |n| other_pose * other.centre(n),
+            hit,
+        )
+    }
+
+    /// The centre of node `n`'s sphere, in the link frame.
+    #[inline]
+    pub(super) fn centre(&self, n: usize) -> Point3 {
+        self.nodes[n].centre
+    }
+
+    /// The world centres of the nodes' spheres, the tree placed at `pose`, by node index (for
+    /// [`ShapeTree::any_pair_placed`]).
+    pub(super) fn node_centres(&self, pose: &Iso3) -> Vec<Point3> {
+        self.nodes.iter().map(|n| pose * n.centre).collect()
+    }
+
+    /// [`ShapeTree::any_pair`] with the world centre of each node given by `centre` (and
+    /// `other_centre` for `other`'s nodes): a still tree's centres placed once.
+    #[inline]
+    pub(super) fn any_pair_placed(
+        &self,
+        centre: impl Fn(usize) -> Point3,
+        other: &ShapeTree,
+        other_centre: impl Fn(usize) -> Point3,
         mut hit: impl FnMut(usize, usize) -> bool,
     ) -> bool {
         let (Some(ra), Some(rb)) = (self.nodes.first(), other.nodes.first()) else {
@@ -163,9 +193,7 @@ impl ShapeTree {
             let (a, b) = stack[top];
             let (na, nb) = (&self.nodes[a], &other.nodes[b]);
             let reach = na.radius + nb.radius;
-            if (a, b) != (0, 0)
-                && (pose * na.centre - other_pose * nb.centre).norm_squared() > reach * reach
-            {
+            if (a, b) != (0, 0) && (centre(a) - other_centre(b)).norm_squared() > reach * reach {
                 continue;
             }
             // Descend into the larger node (or the only inner one).
