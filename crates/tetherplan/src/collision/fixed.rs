@@ -169,13 +169,6 @@ impl FixedShape {
         {
             return false;
         }
-        if a.is_hull() && b.is_hull() {
-            return if a_first {
-                a.exact_with(&wa, b, &self.pose, axis)
-            } else {
-                b.exact_with(&self.pose, a, &wa, axis)
-            };
-        }
         if a_first {
             match a.sphere_verdict(pa, b, link_pose) {
                 Verdict::Apart => false,

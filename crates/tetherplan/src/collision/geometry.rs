@@ -3,9 +3,10 @@
 //! A pair of shapes is rejected, cheapest first, by: their bounding spheres; for two capsules,
 //! the exact distance between their segments (no further test); each one's bounding sphere
 //! against the other's box (its local AABB, placed in the world: an oriented box); and only
-//! then the exact test: for two convex hulls GJK on their hill-climbing support maps (their
-//! covering balls, up to two dozen each, cost more than GJK), for other pairs their covering
-//! balls first, then parry's exact intersection test. A shape and the cable's capsule are rejected by the
+//! then their covering balls (whose inner balls also prove a contact, where GJK would iterate
+//! to find it), and parry's exact intersection test or GJK on a hull's hill-climbing support
+//! map. The bounds of two links of many pieces skip the balls ([`LinkGeometry::bounds_apart`]):
+//! bounds that touch prove nothing. A shape and the cable's capsule are rejected by the
 //! sphere, then (unless the shape is a capsule: exact segment distance) by the capsule's box
 //! in the shape's frame against the shape's box, before parry.
 
@@ -166,13 +167,6 @@ impl PlacedShape {
             )
     }
 
-    /// Whether the shape is a convex hull (plain or round): its exact test is GJK on its
-    /// hill-climbing support map.
-    #[inline]
-    pub(super) fn is_hull(&self) -> bool {
-        self.hull.is_some()
-    }
-
     pub(super) fn shape(&self) -> &SharedShape {
         &self.shape
     }
@@ -224,9 +218,6 @@ pub(super) fn shapes_intersect(
     let wb = pb * b.origin;
     if !sphere_near_box(ca, a.radius, &wb, &b.aabb) {
         return false;
-    }
-    if a.is_hull() && b.is_hull() {
-        return a.exact_with(&wa, b, &wb, axis);
     }
     match a.sphere_verdict(pa, b, pb) {
         Verdict::Apart => false,

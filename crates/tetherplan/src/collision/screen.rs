@@ -26,10 +26,10 @@
 //!   exact test of two such links tests those outer shapes first (its bounds' test) and
 //!   calls the pair apart when they are, the outer shapes holding every shape of their
 //!   links. Against anything else such a link is left to the exact tests;
-//! - what the exact check tests without balls (two capsules' segments, two convex hulls
-//!   by GJK, among them the outer shapes, the held tool against an obstacle by parry) is
-//!   then apart by at least the margin, which those exact computations resolve; pairs parry
-//!   cannot test are never cleared.
+//! - what the exact check tests without balls (two capsules' segments, the outer shapes of
+//!   two links of pieces by GJK, the held tool against an obstacle by parry) is then apart
+//!   by at least the margin, which those exact computations resolve; pairs parry cannot test
+//!   are never cleared.
 //!
 //! The screen never proves a contact: a state it does not clear goes to the exact tests
 //! that it did not clear, except the cone, which it decides both ways when the state is
