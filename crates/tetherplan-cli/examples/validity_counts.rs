@@ -3,12 +3,13 @@
 //! states (random within the joint limits, seed 7) of the mesh UR3's transit checker, or with
 //! `paper` of the paper scene's transit and transfer checkers, each state checked 4 times one
 //! at a time (`ArmChecker::check`) in `run_single` and once in batches of 64 (`check_batch`)
-//! in `run_batches`, after a first batch that builds the sphere screen. Count only those two:
+//! in `run_batches`, after a first batch that builds the sphere screen; with `random`, 256
+//! random states (most of them in collision) instead of valid ones. Count only those two:
 //!
 //! ```text
 //! cargo build --release -p tetherplan-cli --example validity_counts
 //! valgrind --tool=callgrind --collect-atstart=no --toggle-collect='validity_counts::run_*' \
-//!     target/release/examples/validity_counts [paper]
+//!     target/release/examples/validity_counts [paper] [random]
 //! callgrind_annotate --inclusive=yes --tree=calling callgrind.out.<pid> | grep 'run_.*(1x)'
 //! ```
 
@@ -25,7 +26,9 @@ use tetherplan::motion::planner::StateValidity;
 const BATCH: usize = 64;
 
 fn main() {
-    if std::env::args().nth(1).as_deref() == Some("paper") {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let random = args.iter().any(|a| a == "random");
+    if args.iter().any(|a| a == "paper") {
         let scene = support::paper_scene();
         let motions = support::paper_motions(&scene);
         let group = scene
@@ -33,7 +36,12 @@ fn main() {
             .arm(&scene.task.arm)
             .expect("the task arm is a group");
         for checker in [&motions.transit.checker, &motions.transfer.checker] {
-            count(checker, group.chain().lower(), group.chain().upper());
+            count(
+                checker,
+                group.chain().lower(),
+                group.chain().upper(),
+                random,
+            );
         }
         return;
     }
@@ -43,11 +51,17 @@ fn main() {
     };
     let checker = support::mesh_ur3_checker(&scene);
     let group = scene.world.arm("arm").expect("the arm group");
-    count(&checker, group.chain().lower(), group.chain().upper());
+    count(
+        &checker,
+        group.chain().lower(),
+        group.chain().upper(),
+        random,
+    );
 }
 
-/// 256 valid states of `checker` checked one at a time and in batches.
-fn count(checker: &ArmChecker, lower: &[f64], upper: &[f64]) {
+/// 256 valid states of `checker` (any states if `random`) checked one at a time and in
+/// batches.
+fn count(checker: &ArmChecker, lower: &[f64], upper: &[f64], random: bool) {
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let states: Vec<Vec<f64>> = std::iter::repeat_with(|| {
         lower
@@ -57,7 +71,7 @@ fn count(checker: &ArmChecker, lower: &[f64], upper: &[f64]) {
             .collect::<Vec<f64>>()
     })
     .take(200_000)
-    .filter(|q| checker.check(q))
+    .filter(|q| random || checker.check(q))
     .take(256)
     .collect();
     let flat: Vec<f64> = states.iter().flatten().copied().collect();
@@ -66,7 +80,8 @@ fn count(checker: &ArmChecker, lower: &[f64], upper: &[f64]) {
     checker.check_batch(&flat[..dof.min(flat.len())], &mut [false]);
     run_single(checker, &states);
     run_batches(checker, &flat, states.len());
-    println!("{} valid states checked", states.len());
+    let kind = if random { "random" } else { "valid" };
+    println!("{} {kind} states checked", states.len());
 }
 
 /// Each of `states` checked 4 times, one at a time.
