@@ -378,3 +378,36 @@ fn the_screen_decides_most_valid_states() {
         }
     }
 }
+
+/// The screen also proves contacts: of the random states of the paper scene the exact check
+/// rejects, with the tool resting, it decides most alone (a link's inner ball reaching into
+/// the table, the torso's boxes or the resting tool; 70 % when measured), so a batch needs
+/// no exact test for them.
+#[test]
+fn the_screen_proves_most_contacts() {
+    let scene = support::paper();
+    let world = &scene.world;
+    let home = world.home_configuration();
+    let mut rng = ChaCha8Rng::seed_from_u64(6);
+    for group in world.groups() {
+        let spec = MotionSpec {
+            carry: Carry::Resting(scene.task.start),
+            cable: CableRule::Whole,
+            check_theta: false,
+        };
+        let checker = ArmChecker::new(world, group, &home, spec).expect("a checker");
+        let invalid: Vec<Vec<f64>> = std::iter::repeat_with(|| random_q(&mut rng, group))
+            .take(2_000)
+            .filter(|q| checker.explain(q).is_some())
+            .take(500)
+            .collect();
+        assert!(invalid.len() > 100, "{} invalid states", invalid.len());
+        let decided = invalid.iter().filter(|q| checker.screened(q)).count();
+        assert!(
+            decided as f64 >= 0.6 * invalid.len() as f64,
+            "{}: the screen decides {decided} of {} invalid states",
+            group.name(),
+            invalid.len()
+        );
+    }
+}

@@ -31,14 +31,19 @@
 //!   by at least the margin, which those exact computations resolve; pairs parry cannot test
 //!   are never cleared.
 //!
-//! The screen never proves a contact: a state it does not clear goes to the exact tests
-//! that it did not clear, except the cone, which it decides both ways when the state is
-//! clear of the bound by a relative 1e-9. Values that are not finite or beyond ±1e4 are
-//! never screened.
+//! A state the screen does not clear goes to the exact tests that it did not clear, unless
+//! the screen proves it invalid: the cone, which it decides both ways when the state is clear
+//! of the bound by a relative 1e-9, and a contact with a body in closed form (a still link's
+//! or an obstacle's parts, the resting tool), where an inner ball of the other body (a ball
+//! inside it) reaches into a part by more than [`HIT_DEPTH`] plus the margin. The exact test
+//! of that pair compares the same inner balls and closed forms and finds the overlap, or,
+//! testing the pair the other way round, runs an exact test on two shapes that overlap by
+//! more than the margin; the tests before either reject only shapes apart. Values that are
+//! not finite or beyond ±1e4 are never screened.
 
 use super::geometry::{LinkGeometry, PlacedShape};
 use super::model::{CollisionModel, MovingShape};
-use super::spheres::{CoverBall, Primitive, SphereSet};
+use super::spheres::{CoverBall, Primitive, SphereSet, HIT_DEPTH};
 use crate::math::{Iso3, Point3, Vec3};
 use crate::robot::{JointKind, Robot};
 use parry3d_f64::query;
@@ -319,16 +324,25 @@ fn segment_d2<L: Lanes>(p: &[L; 3], a: &[L; 3], ab: &[L; 3], inv: L) -> L {
 /// squares (every primitive is a core grown by a border).
 #[inline]
 fn apart_from<L: Lanes>(primitive: &Primitive, p: &[L; 3], reach: f64) -> u8 {
+    let (d2, border) = core_distance2(primitive, p);
+    let grown = border + reach;
+    d2.gt(L::splat(grown * grown))
+}
+
+/// The squared distance from `p` (in the primitive's frame) to `primitive`'s core, and the
+/// border the core is grown by.
+#[inline]
+fn core_distance2<L: Lanes>(primitive: &Primitive, p: &[L; 3]) -> (L, f64) {
     let zero = L::splat(0.0);
-    let (d2, grown) = match *primitive {
-        Primitive::Ball(r) => (dot3(p, p), r + reach),
+    match *primitive {
+        Primitive::Ball(r) => (dot3(p, p), r),
         Primitive::Cuboid(h, border) => {
             let e = [
                 (p[0].abs() - L::splat(h.x)).max(zero),
                 (p[1].abs() - L::splat(h.y)).max(zero),
                 (p[2].abs() - L::splat(h.z)).max(zero),
             ];
-            (dot3(&e, &e), border + reach)
+            (dot3(&e, &e), border)
         }
         Primitive::Capsule { a, b, radius } => {
             let ab = b - a;
@@ -340,16 +354,24 @@ fn apart_from<L: Lanes>(primitive: &Primitive, p: &[L; 3], reach: f64) -> u8 {
                 &splat3(&[ab.x, ab.y, ab.z]),
                 L::splat(inv),
             );
-            (d2, radius + reach)
+            (d2, radius)
         }
         Primitive::Cylinder(half_height, radius, border) => {
             let radial = (p[0] * p[0] + p[2] * p[2]).sqrt();
             let dr = (radial - L::splat(radius)).max(zero);
             let dy = (p[1].abs() - L::splat(half_height)).max(zero);
-            (dr * dr + dy * dy, border + reach)
+            (dr * dr + dy * dy, border)
         }
-    };
-    d2.gt(L::splat(grown * grown))
+    }
+}
+
+/// Mask of the lanes where `p` (in the primitive's frame) is nearer to `primitive` than
+/// `reach` (or inside it), compared in squares; NaN lanes are never near.
+#[inline]
+fn nearer_than<L: Lanes>(primitive: &Primitive, p: &[L; 3], reach: f64) -> u8 {
+    let (d2, border) = core_distance2(primitive, p);
+    let grown = border + reach;
+    L::splat(grown * grown).gt(d2)
 }
 
 /// How a moving joint places its child link in its parent's frame.
@@ -399,6 +421,8 @@ struct BallSet {
     step: Option<usize>,
     centres: Vec<V3>,
     radii: Vec<f64>,
+    /// The radius of each ball's inner ball, which lies inside the body (0 for none).
+    inners: Vec<f64>,
     groups: Vec<BallGroup>,
     clusters: Vec<BallGroup>,
     bound: V3,
@@ -434,12 +458,14 @@ impl BallSet {
     fn new(sets: &[Vec<CoverBall>], pose: &Iso3, step: Option<usize>) -> Self {
         let mut centres = Vec::new();
         let mut radii = Vec::new();
+        let mut inners = Vec::new();
         let mut groups = Vec::with_capacity(sets.len());
         for set in sets {
             let start = centres.len();
             for ball in set {
                 centres.push(v3(&(pose * ball.centre)));
                 radii.push(ball.radius);
+                inners.push(ball.inner);
             }
             let (bound, radius) = bound_of(&centres[start..], &radii[start..]);
             groups.push(BallGroup {
@@ -474,6 +500,7 @@ impl BallSet {
             step,
             centres,
             radii,
+            inners,
             groups,
             clusters,
             bound,
@@ -823,6 +850,9 @@ pub struct Screened {
     pub cone_fails: u8,
     /// States some test did not clear (or whose cone was not decided): for the exact check.
     pub unclear: u8,
+    /// States where a body's inner ball reaches into a still body's closed form: in
+    /// collision, as the exact check finds them.
+    pub contact: u8,
 }
 
 impl Screen {
@@ -1314,7 +1344,8 @@ impl Screen {
         // A lane whose cone is not decided is still screened: the exact check always tests
         // the cone, and then only the tests the screen did not clear.
         let (cone_fails, cone_unclear) = self.cone(scratch, screened);
-        let live = screened & !cone_fails;
+        let mut live = screened & !cone_fails;
+        let mut contact = 0;
         let cable = self.cable.as_ref().map(|c| self.cable_lanes(c, scratch));
         let mut any = forced | cone_unclear;
         for (t, test) in self.tests.iter().enumerate() {
@@ -1323,7 +1354,13 @@ impl Screen {
             } else {
                 match *test {
                     Test::Balls(a, b) => self.balls(a, b, live, scratch),
-                    Test::Parts(a, p) => self.parts(a, p, live, scratch),
+                    Test::Parts(a, p) => {
+                        // A lane in collision needs no further test.
+                        let (found, hit) = self.parts(a, p, live, scratch);
+                        contact |= hit;
+                        live &= !hit;
+                        found
+                    }
                     Test::Cable(a) => match &cable {
                         Some(c) => self.cable_test(a, c, live, scratch),
                         None => 0,
@@ -1342,7 +1379,8 @@ impl Screen {
         }
         Screened {
             cone_fails,
-            unclear: any,
+            unclear: any & !contact,
+            contact,
         }
     }
 
@@ -1587,9 +1625,19 @@ impl Screen {
         unclear
     }
 
-    /// The lanes among `live` where set `a` and part set `p` are not proven apart: set
-    /// against set, then each cluster, group and ball against each part.
-    fn parts<L: Lanes>(&self, a: usize, p: usize, live: u8, scratch: &mut ScreenScratch<L>) -> u8 {
+    /// The lanes among `live` where set `a` and part set `p` are not proven apart (set
+    /// against set, then each cluster, group and ball against each part), and those where
+    /// they are proven in contact: a ball's inner ball reaches into a part by more than
+    /// [`HIT_DEPTH`] plus [`SCREEN_MARGIN`] (the exact test's ball verdict finds that overlap
+    /// too, by the same balls and closed forms; its box and sphere tests before it never
+    /// reject shapes that overlap).
+    fn parts<L: Lanes>(
+        &self,
+        a: usize,
+        p: usize,
+        live: u8,
+        scratch: &mut ScreenScratch<L>,
+    ) -> (u8, u8) {
         let (sa, ps) = (&self.sets[a], &self.part_sets[p]);
         let bp = splat3(&ps.bound);
         let near_sets = live
@@ -1598,9 +1646,10 @@ impl Screen {
                 sa.bound_radius + ps.bound_radius + SCREEN_MARGIN,
             );
         if near_sets == 0 || sa.radii.is_empty() || ps.parts.is_empty() {
-            return near_sets;
+            return (near_sets, 0);
         }
         let mut unclear = 0;
+        let mut hit = 0;
         // A ball reaches the parts unless it is apart from each.
         let reach = |c: &[L; 3], r: f64| {
             let mut all_apart = lane_mask::<L>();
@@ -1613,6 +1662,17 @@ impl Screen {
             }
             !all_apart
         };
+        // The lanes where the inner ball of radius `inner` at `c` reaches into a part by
+        // more than the hit depth and the margin.
+        let reaches_into = |c: &[L; 3], inner: f64| {
+            let reach = inner - HIT_DEPTH - SCREEN_MARGIN;
+            let mut into = 0;
+            for (rot, t, primitive) in &ps.parts {
+                let local = Frame::splat(rot, t).point_lanes(c);
+                into |= nearer_than(primitive, &local, reach);
+            }
+            into
+        };
         self.visit_groups(
             a,
             near_sets,
@@ -1621,16 +1681,25 @@ impl Screen {
             &reach,
             &mut |g, open, unclear, scratch| {
                 let group = &sa.groups[g];
+                // Lanes already unclear still look for a contact among the group's balls.
                 for i in group.start..group.end {
-                    let open_i = open & !*unclear;
+                    let open_i = open & !hit;
                     if open_i == 0 {
                         break;
                     }
-                    *unclear |= open_i & reach(&self.centre(sa, i, scratch), sa.radii[i]);
+                    let c = self.centre(sa, i, scratch);
+                    let fresh = open_i & !*unclear;
+                    if fresh != 0 {
+                        *unclear |= fresh & reach(&c, sa.radii[i]);
+                    }
+                    let look = open_i & *unclear;
+                    if look != 0 && sa.inners[i] > HIT_DEPTH + SCREEN_MARGIN {
+                        hit |= look & reaches_into(&c, sa.inners[i]);
+                    }
                 }
             },
         );
-        unclear
+        (unclear, hit)
     }
 
     /// The moving cable's segment in lanes.

@@ -9,11 +9,13 @@
 //!
 //! A batch of states ([`StateValidity::check_batch`]) first goes through the motion's
 //! sphere [`Screen`], four states at once in `f64x4` lanes, built on the first batch: the
-//! covering balls clear most tests, and decide θ far from its bound. Only the tests the
-//! screen did not clear run exactly, in the exact check's order, on the link poses
-//! [`Robot::update_link_poses`] gives; a state the screen clears entirely needs no exact
-//! test. The answers are those of the exact check alone, since a test the screen clears
-//! would have found no contact there (see [`crate::collision::screen`]). One state at a time
+//! covering balls clear most tests, decide θ far from its bound, and prove many contacts with
+//! bodies in closed form (the table, the torso's boxes). Only the tests the screen did not
+//! clear run exactly, in the exact check's order, on the link poses
+//! [`Robot::update_link_poses`] gives; a state the screen clears entirely, or proves invalid,
+//! needs no exact test. The answers are those of the exact check alone, since a test the
+//! screen clears would have found no contact there, and one it proves in contact would have
+//! found one (see [`crate::collision::screen`]). One state at a time
 //! ([`ArmChecker::check`]) runs the exact check alone: on the bundled scene it was faster than
 //! the screen for one state (the validity bench, 2026-12-24), and a checker that never sees a
 //! batch never builds a screen.
@@ -391,7 +393,7 @@ impl<'w> ArmChecker<'w> {
                 );
                 for (i, v) in chunk.iter_mut().enumerate() {
                     let bit = 1 << i;
-                    *v = screened.cone_fails & bit == 0
+                    *v = (screened.cone_fails | screened.contact) & bit == 0
                         && (screened.unclear & bit == 0 || self.exact(state(i), scratch, i));
                 }
             }
@@ -399,7 +401,8 @@ impl<'w> ArmChecker<'w> {
     }
 
     /// Whether the sphere screen alone decides `arm_q`, no exact test needed: it clears
-    /// every test (and θ), or puts θ out of bounds. For measures of the screen's reach.
+    /// every test (and θ), puts θ out of bounds, or proves a contact. For measures of the
+    /// screen's reach.
     pub fn screened(&self, arm_q: &[f64]) -> bool {
         if self.static_contact.is_some() || arm_q.len() != self.group.chain().dof() {
             return false;
@@ -410,7 +413,7 @@ impl<'w> ArmChecker<'w> {
             let scratch = self.own(&mut scratch);
             scratch.unclear.resize(screen.test_count(), 0);
             let screened = screen.run(arm_q, 1, &mut scratch.one, &mut scratch.unclear);
-            screened.cone_fails != 0 || screened.unclear == 0
+            screened.cone_fails != 0 || screened.contact != 0 || screened.unclear == 0
         })
     }
 
