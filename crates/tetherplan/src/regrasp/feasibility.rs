@@ -222,27 +222,12 @@ impl<'w> NodeTests<'w> {
                     let goal = &self.task.goal;
                     let at_goal = built(&arm.at_goal, || self.after.resting_checker(group, goal))?;
                     self.after
-                        .target_branches_with(
-                            group,
-                            grasp,
-                            goal,
-                            hold()?,
-                            Some(at_goal),
-                            Branches::First,
-                        )
-                        .is_ok()
+                        .target_usable(group, grasp, goal, hold()?, Some(at_goal))
                 }
-                Place::Handover(k) => self
-                    .after
-                    .target_branches_with(
-                        group,
-                        grasp,
-                        &self.handovers[k],
-                        hold()?,
-                        None,
-                        Branches::First,
-                    )
-                    .is_ok(),
+                Place::Handover(k) => {
+                    self.after
+                        .target_usable(group, grasp, &self.handovers[k], hold()?, None)
+                }
             })
         })
     }
@@ -306,8 +291,7 @@ impl<'w> NodeTests<'w> {
             })?;
             Ok(self
                 .after
-                .target_branches_with(group, grasp, pose, hold, Some(at_handover), Branches::First)
-                .is_ok())
+                .target_usable(group, grasp, pose, hold, Some(at_handover)))
         })
     }
 

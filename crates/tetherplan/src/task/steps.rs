@@ -632,6 +632,45 @@ impl<'w> Stepper<'w> {
         .map_err(|why| no_usable_target(group, &why))
     }
 
+    /// Whether [`Stepper::target_branches_with`] would find a usable branch, without saying
+    /// why the others fail: the IK branches are checked by `hold` in one batch
+    /// ([`ArmChecker::check_many`]: the same answers, but most rejections proven by the
+    /// sphere screen rather than the exact check), then, in order, the retreat of each that
+    /// passes (with `leave`) until one is usable. `false` when the target has no IK branch
+    /// or the IK fails.
+    pub fn target_usable(
+        &self,
+        group: &Group,
+        grasp: &Grasp,
+        to: &Iso3,
+        hold: &ArmChecker,
+        leave: Option<&ArmChecker>,
+    ) -> bool {
+        let Ok((target, branches)) = self.target_ik(group, grasp, to) else {
+            return false;
+        };
+        let values: Vec<f64> = branches.iter().flatten().copied().collect();
+        let mut valid = vec![false; branches.len()];
+        hold.check_many(&values, &mut valid);
+        branches.iter().zip(valid).any(|(q, valid)| {
+            valid
+                && leave.is_none_or(|leave| {
+                    self.straight(group, &target, q, -self.approach_distance, leave)
+                        .is_ok()
+                })
+        })
+    }
+
+    /// The target pose of `group`'s TCP (in its arm base frame) holding the tool with
+    /// `grasp` at `to`, and its IK branches.
+    fn target_ik(&self, group: &Group, grasp: &Grasp, to: &Iso3) -> Result<(Iso3, Vec<Vec<f64>>)> {
+        let target = self.in_arm_base(group, &(to * grasp.pose));
+        let branches = group
+            .ik()
+            .solve_all(&target, &arm_values(&self.q, group.chain()))?;
+        Ok((target, branches))
+    }
+
     /// As [`Stepper::target_branches_with`], one IK branch at a time: each branch's path
     /// (its retreat, or the branch alone), or why it is not usable, tested only when the
     /// iterator reaches it. Fails when the target has no IK branch at all.
@@ -643,10 +682,7 @@ impl<'w> Stepper<'w> {
         hold: &'a ArmChecker,
         leave: Option<&'a ArmChecker>,
     ) -> Result<impl Iterator<Item = std::result::Result<Vec<Vec<f64>>, String>> + 'a> {
-        let target = self.in_arm_base(group, &(to * grasp.pose));
-        let branches = group
-            .ik()
-            .solve_all(&target, &arm_values(&self.q, group.chain()))?;
+        let (target, branches) = self.target_ik(group, grasp, to)?;
         if branches.is_empty() {
             return Err(Error::no_plan(
                 NoPlanCause::NoIkAtGoal,
