@@ -366,7 +366,8 @@ fn core_distance2<L: Lanes>(primitive: &Primitive, p: &[L; 3]) -> (L, f64) {
 }
 
 /// Mask of the lanes where `p` (in the primitive's frame) is nearer to `primitive` than
-/// `reach` (or inside it), compared in squares; NaN lanes are never near.
+/// `reach` (or inside it), compared in squares. (A NaN coordinate may count as near: the
+/// run never screens states with values that are not finite.)
 #[inline]
 fn nearer_than<L: Lanes>(primitive: &Primitive, p: &[L; 3], reach: f64) -> u8 {
     let (d2, border) = core_distance2(primitive, p);
@@ -1628,9 +1629,10 @@ impl Screen {
     /// The lanes among `live` where set `a` and part set `p` are not proven apart (set
     /// against set, then each cluster, group and ball against each part), and those where
     /// they are proven in contact: a ball's inner ball reaches into a part by more than
-    /// [`HIT_DEPTH`] plus [`SCREEN_MARGIN`] (the exact test's ball verdict finds that overlap
-    /// too, by the same balls and closed forms; its box and sphere tests before it never
-    /// reject shapes that overlap).
+    /// [`HIT_DEPTH`] plus [`SCREEN_MARGIN`] (the exact test finds that overlap too: by the same
+    /// balls and closed forms when it tests the pair in this order, by an exact test of the
+    /// two shapes otherwise; its box and sphere tests before either never reject shapes that
+    /// overlap).
     fn parts<L: Lanes>(
         &self,
         a: usize,
